@@ -1,0 +1,79 @@
+/*
+ * ClampPipe: configuration of the clamp-pipe model.
+ *
+ * Everything that names or sizes the model lives here: the model identifier, the value
+ * references (they must match the modelDescription templates), the number of states and
+ * event indicators, and the default (start) values, which are the paper's 5 N m case
+ * (Lin et al., IEEE Access 9, 2021, Table 2 and Eq. 30).
+ */
+#ifndef CLAMPPIPE_CONFIG_H
+#define CLAMPPIPE_CONFIG_H
+
+#define MODEL_IDENTIFIER ClampPipe
+#define MODEL_IDENTIFIER_STRING "ClampPipe"
+
+/* Continuous states: x, v and six drive-period quadratures (see model.h). */
+#define N_STATES 8
+/* Event indicators: the two kinks of the clearance spring (x = +gap/2, x = -gap/2). */
+#define N_EVENT_INDICATORS 2
+
+/* Value references. Keep in step with modelDescription_fmi2.xml.in / _fmi3.xml.in. */
+typedef enum {
+    VR_TIME = 0,
+    /* parameters */
+    VR_M = 1, VR_K = 2, VR_C = 3, VR_B = 4, VR_GAP = 5, VR_TORQUE = 6,
+    VR_SPRING = 7, VR_EXCITATION = 8,
+    VR_F0 = 9, VR_F_EXC = 10, VR_AMP_G = 11, VR_F_START = 12, VR_F_STOP = 13,
+    VR_SWEEP_RATE = 14, VR_G_N = 15, VR_F_C = 16, VR_V_EPS = 17,
+    /* inputs */
+    VR_F_IN = 20, VR_A_BASE_IN = 21,
+    /* outputs */
+    VR_X = 30, VR_V = 31, VR_A_ABS = 32, VR_F_SUPPORT = 33, VR_F_DRIVE = 34,
+    VR_A_BASE = 35, VR_X_AMP = 36, VR_A_ABS_AMP = 37, VR_F_SUPPORT_AMP = 38,
+    VR_TRANSMISSIBILITY = 39, VR_PHASE = 40,
+    /* derivatives and the period quadrature states */
+    VR_DER_X = 50, VR_DER_V = 51,
+    VR_Q_X_C = 52, VR_Q_X_S = 53, VR_Q_A_C = 54, VR_Q_A_S = 55, VR_Q_F_C = 56, VR_Q_F_S = 57,
+    VR_DER_Q_X_C = 58, VR_DER_Q_X_S = 59, VR_DER_Q_A_C = 60, VR_DER_Q_A_S = 61,
+    VR_DER_Q_F_C = 62, VR_DER_Q_F_S = 63,
+    /* calculated parameters: the clamp as the model uses it */
+    VR_K_EFF = 70, VR_C_EFF = 71, VR_B_EFF = 72, VR_F_C_EFF = 73, VR_GAP_EFF = 74,
+    VR_F_N = 75, VR_X_ESCAPE = 76, VR_V_EPS_EFF = 77,
+    /* event indicators */
+    VR_Z_UPPER = 80, VR_Z_LOWER = 81
+} ValueReference;
+
+#define VR_MAX 81
+
+/* Enumerations */
+typedef enum { SPRING_CUBIC = 1, SPRING_CLEARANCE = 2, SPRING_CLAMP_LAW = 3 } SpringKind;
+typedef enum {
+    EXCITATION_FORCE_INPUT = 1,
+    EXCITATION_BASE_INPUT = 2,
+    EXCITATION_HARMONIC_FORCE = 3,
+    EXCITATION_BASE_SWEEP = 4
+} ExcitationKind;
+
+/* Default values: Table 2 / Eq. 30 of the paper (5 N m clamp, linear identification). */
+#define DEFAULT_M          0.162       /* kg, pipe mass */
+#define DEFAULT_K          1.129e5     /* N/m, support stiffness */
+#define DEFAULT_C          9.996       /* N s/m, viscous damping */
+#define DEFAULT_B          0.0         /* N/m^3, cubic coefficient (Eq. 30 is linear) */
+#define DEFAULT_GAP        7.6e-5      /* m, full clearance s at 5 N m (Fig. 8) */
+#define DEFAULT_TORQUE     5.0         /* N m */
+#define DEFAULT_SPRING     SPRING_CUBIC
+#define DEFAULT_EXCITATION EXCITATION_HARMONIC_FORCE
+#define DEFAULT_F0         6.378       /* N, Table 2 */
+#define DEFAULT_F_EXC      136.0       /* Hz, 854.513 rad/s */
+#define DEFAULT_AMP_G      2.0         /* g, the level of Table 2's test */
+#define DEFAULT_F_START    110.0       /* Hz, rig sweep */
+#define DEFAULT_F_STOP     150.0       /* Hz */
+#define DEFAULT_SWEEP_RATE 1.0         /* Hz/s */
+#define DEFAULT_G_N        9.80665     /* m/s^2, standard gravity (the paper used 9.8) */
+#define DEFAULT_F_C        0.0         /* N, Coulomb friction force of the cubic/clearance springs */
+#define DEFAULT_V_EPS      1.0e-3      /* m/s, regularisation velocity of the friction */
+
+/* Co-Simulation integrator: relative tolerance when the importer gives none. */
+#define DEFAULT_REL_TOL 1.0e-9
+
+#endif

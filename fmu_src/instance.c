@@ -1,0 +1,158 @@
+/* ClampPipe: version-independent instance operations (see instance.h). */
+#include <math.h>
+#include "instance.h"
+#include "integrator.h"
+
+void instance_enter_initialization(Model *M, double start_time, int tolerance_defined, double tolerance)
+{
+    model_reset_states(M, start_time);
+    if (tolerance_defined && tolerance > 0.0 && isfinite(tolerance))
+        M->rel_tol = fmin(fmax(tolerance, 1e-13), 1e-2);
+    M->phase = PHASE_INITIALIZATION;
+}
+
+Status instance_exit_initialization(Model *M)
+{
+    Status s = model_prepare(M);
+    M->mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
+    return s;
+}
+
+Status instance_do_step(Model *M, double current_time, double step, double *last_time)
+{
+    double tol = 1e-9 * fmax(1.0, fabs(M->time));
+    Status s;
+    *last_time = M->time;
+    if (M->phase != PHASE_STEP) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "doStep: not in step mode (call exitInitializationMode first)");
+        return STATUS_ERROR;
+    }
+    if (M->escaped) {
+        model_log(M, STATUS_ERROR, LOG_ERROR,
+                  "doStep: the simulation ended at t = %.9g s when the response escaped; reset the FMU",
+                  M->time);
+        return STATUS_ERROR;
+    }
+    if (!isfinite(step) || step <= 0.0) {
+        model_log(M, STATUS_ERROR, LOG_ERROR,
+                  "doStep: communicationStepSize = %g s; it must be a positive finite number", step);
+        return STATUS_ERROR;
+    }
+    if (!isfinite(current_time) || fabs(current_time - M->time) > tol) {
+        model_log(M, STATUS_ERROR, LOG_ERROR,
+                  "doStep: currentCommunicationPoint = %.12g s does not match the FMU's time %.12g s",
+                  current_time, M->time);
+        return STATUS_ERROR;
+    }
+    s = integrator_advance(M, current_time + step);
+    if (s == STATUS_OK) M->time = current_time + step;   /* exact communication point */
+    *last_time = M->time;
+    return s;
+}
+
+void instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time)
+{
+    double t_ev = model_next_time_event(M);
+    *states_changed = 0;
+    if (model_has_drive(M) && M->time >= t_ev - 1e-12 * fmax(1.0, fabs(t_ev))) {
+        model_latch_period(M);
+        *states_changed = 1;
+    }
+    if (M->spring == SPRING_CLEARANCE) {
+        int mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
+        if (mode != M->mode)
+            model_log(M, STATUS_OK, LOG_EVENTS, "clearance kink at t = %.12g s: mode %d -> %d",
+                      M->time, M->mode, mode);
+        M->mode = mode;
+    }
+    *next_defined = model_has_drive(M);
+    *next_time = *next_defined ? model_next_time_event(M) : 0.0;
+}
+
+Status instance_set_time(Model *M, double t)
+{
+    if (!isfinite(t)) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "setTime: time = %g is not finite", t);
+        return STATUS_ERROR;
+    }
+    M->time = t;
+    return STATUS_OK;
+}
+
+Status instance_set_states(Model *M, const double *x, size_t n)
+{
+    size_t i;
+    if (n != N_STATES) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "setContinuousStates: %lu states given, the model has %d",
+                  (unsigned long)n, N_STATES);
+        return STATUS_ERROR;
+    }
+    for (i = 0; i < n; i++) {
+        if (!isfinite(x[i])) {
+            model_log(M, STATUS_ERROR, LOG_ERROR, "setContinuousStates: state %lu = %g is not finite",
+                      (unsigned long)i, x[i]);
+            return STATUS_ERROR;
+        }
+    }
+    for (i = 0; i < n; i++) M->s[i] = x[i];
+    return STATUS_OK;
+}
+
+Status instance_completed_step(Model *M, int *terminate)
+{
+    Status s = model_check_escape(M);
+    *terminate = s != STATUS_OK;
+    return s;
+}
+
+Status instance_directional(Model *M, const unsigned *unknowns, size_t n_unknowns,
+                            const unsigned *knowns, size_t n_knowns,
+                            const double *seed, double *out)
+{
+    size_t i, j;
+    double p;
+    for (i = 0; i < n_unknowns; i++) {
+        out[i] = 0.0;
+        for (j = 0; j < n_knowns; j++) {
+            if (model_partial(M, unknowns[i], knowns[j], &p) != STATUS_OK) return STATUS_ERROR;
+            out[i] += p * seed[j];
+        }
+    }
+    return STATUS_OK;
+}
+
+Status instance_adjoint(Model *M, const unsigned *unknowns, size_t n_unknowns,
+                        const unsigned *knowns, size_t n_knowns,
+                        const double *seed, double *out)
+{
+    size_t i, j;
+    double p;
+    for (j = 0; j < n_knowns; j++) {
+        out[j] = 0.0;
+        for (i = 0; i < n_unknowns; i++) {
+            if (model_partial(M, unknowns[i], knowns[j], &p) != STATUS_OK) return STATUS_ERROR;
+            out[j] += p * seed[i];
+        }
+    }
+    return STATUS_OK;
+}
+
+Status instance_set_logging(Model *M, int on, size_t n, const char *const categories[])
+{
+    size_t i;
+    unsigned bit, mask = 0;
+    if (n == 0) {
+        M->log_mask = on ? LOG_ALL : 0;
+        return STATUS_OK;
+    }
+    for (i = 0; i < n; i++) {
+        if (!model_log_category(categories[i], &bit)) {
+            model_log(M, STATUS_ERROR, LOG_ERROR, "setDebugLogging: unknown log category '%s'",
+                      categories[i] ? categories[i] : "(null)");
+            return STATUS_ERROR;
+        }
+        mask |= bit;
+    }
+    if (on) M->log_mask |= mask; else M->log_mask &= ~mask;
+    return STATUS_OK;
+}
