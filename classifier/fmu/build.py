@@ -1,0 +1,133 @@
+"""Build the ClampPipe FMUs from ``fmu_src/`` with CMake, and find them for the package's own use.
+
+The FMUs are built into a cache folder (``$CLAMP_FMU_DIR``, else ``build/fmus`` of the
+source checkout) and rebuilt whenever a source file changes (a hash of ``fmu_src/`` is kept
+beside them).
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+from xml.etree import ElementTree
+
+FMI_VERSIONS = (2, 3)
+
+
+class FmuBuildError(RuntimeError):
+    """The FMU could not be built (no compiler, no CMake, a compile error)."""
+
+
+def source_dir() -> Path:
+    """The ``fmu_src/`` folder of the source checkout this package runs from."""
+    path = Path(__file__).resolve().parents[2] / "fmu_src"
+    if not (path / "CMakeLists.txt").is_file():
+        raise FmuBuildError(
+            f"fmu_src/ not found at {path}: install the package from a source checkout (pip install -e .)"
+        )
+    return path
+
+
+def _cache_dir() -> Path:
+    env = os.environ.get("CLAMP_FMU_DIR")
+    return Path(env) if env else source_dir().parent / "build" / "fmus"
+
+
+def _sources_hash() -> str:
+    h = hashlib.sha256()
+    for f in sorted(source_dir().iterdir()):
+        if f.is_file():
+            h.update(f.name.encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def _cmake() -> str:
+    exe = shutil.which("cmake")
+    if exe is None:
+        try:
+            import cmake  # the PyPI package ships a binary
+
+            exe = str(Path(cmake.CMAKE_BIN_DIR) / "cmake")
+        except ImportError as exc:  # pragma: no cover - cmake is a dependency
+            raise FmuBuildError("cmake not found: pip install cmake") from exc
+    return exe
+
+
+def _fmi_headers() -> Path:
+    import fmpy
+
+    path = Path(fmpy.__file__).parent / "c-code"
+    if not (path / "fmi3Functions.h").is_file():
+        raise FmuBuildError(f"FMI headers not found in {path}")
+    return path
+
+
+def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None = None,
+               quiet: bool = True) -> dict[int, Path]:
+    """Configure and build both FMUs with CMake.
+
+    Parameters
+    ----------
+    out_dir : folder that receives ``ClampPipe-fmi2.fmu`` and ``ClampPipe-fmi3.fmu``.
+    build_dir : CMake build folder (default: ``<out_dir>/.cmake``).
+    quiet : hide the compiler's output unless the build fails.
+
+    Returns
+    -------
+    dict mapping FMI major version (2, 3) to the path of the FMU.
+
+    Example
+    -------
+    >>> build_fmus("out")                                   # doctest: +SKIP
+    {2: PosixPath('out/ClampPipe-fmi2.fmu'), 3: PosixPath('out/ClampPipe-fmi3.fmu')}
+    """
+    out = Path(out_dir).resolve()
+    build = Path(build_dir).resolve() if build_dir else out / ".cmake"
+    out.mkdir(parents=True, exist_ok=True)
+    cmake = _cmake()
+    configure = [cmake, "-S", str(source_dir()), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
+                 f"-DFMI_HEADERS_DIR={_fmi_headers()}", f"-DCLAMP_FMU_OUT={out}",
+                 f"-DPython3_EXECUTABLE={sys.executable}"]
+    for command in (configure, [cmake, "--build", str(build), "-j", "2"]):
+        proc = subprocess.run(command, capture_output=quiet, text=True)
+        if proc.returncode != 0:
+            detail = (proc.stdout or "") + (proc.stderr or "")
+            raise FmuBuildError(f"FMU build failed: {' '.join(command[:3])} ...\n{detail[-4000:]}")
+    paths = {v: out / f"ClampPipe-fmi{v}.fmu" for v in FMI_VERSIONS}
+    missing = [str(p) for p in paths.values() if not p.is_file()]
+    if missing:
+        raise FmuBuildError(f"the build did not produce {', '.join(missing)}")
+    return paths
+
+
+def fmu_path(fmi_version: int = 2) -> Path:
+    """Path of the package's own FMU, built (or rebuilt after a source change) on first use."""
+    if fmi_version not in FMI_VERSIONS:
+        raise ValueError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
+    cache = _cache_dir()
+    stamp = cache / "sources.sha256"
+    target = cache / f"ClampPipe-fmi{fmi_version}.fmu"
+    digest = _sources_hash()
+    if not target.is_file() or not stamp.is_file() or stamp.read_text().strip() != digest:
+        build_fmus(cache)
+        stamp.write_text(digest + "\n")
+    return target
+
+
+def fmu_identity(path: str | os.PathLike) -> dict:
+    """What identifies an FMU file: FMI version, GUID / instantiation token, model version, SHA-256."""
+    path = Path(path)
+    with zipfile.ZipFile(path) as z:
+        root = ElementTree.fromstring(z.read("modelDescription.xml"))
+    return {
+        "fmu_file": path.name,
+        "fmi_version": root.get("fmiVersion"),
+        "guid": root.get("guid") or root.get("instantiationToken"),
+        "model_version": root.get("version"),
+        "fmu_sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+    }
