@@ -26,7 +26,7 @@ if(NOT EXISTS "${FMI_HEADERS_DIR}/fmi3Functions.h")
 endif()
 
 set(MODEL_SOURCES model.c integrator.c instance.c state_codec.c)
-set(MODEL_HEADERS config.h model.h integrator.h instance.h state_codec.h)
+set(MODEL_HEADERS config.h model.h integrator.h dop853_tableau.h instance.h state_codec.h)
 
 # The instantiation token: a UUID made from a hash of the model sources.
 set(hash_input "")
@@ -42,7 +42,7 @@ string(SUBSTRING "${digest}" 16 4 p4)
 string(SUBSTRING "${digest}" 20 12 p5)
 set(TOKEN "{${p1}-${p2}-${p3}-${p4}-${p5}}")
 set(VERSION "${CLAMP_VERSION}")
-set(LAW_NOTE "placeholder: the linear Table 2 clamp at every torque until the calibrated law is ported")
+set(LAW_NOTE "calibrated to the paper's Tables 3-5 over 0.5-12 N m: softening cubic, viscous damping and regularised Coulomb friction from the torque; see docs/clamp-law.md")
 
 set(GEN "${CMAKE_BINARY_DIR}/generated")
 configure_file(token.h.in "${GEN}/token.h" @ONLY)

@@ -73,6 +73,23 @@ typedef enum {
 #define DEFAULT_F_C        0.0         /* N, Coulomb friction force of the cubic/clearance springs */
 #define DEFAULT_V_EPS      1.0e-3      /* m/s, regularisation velocity of the friction */
 
+/* The calibrated clamp law (spring = 3); constants fitted in classifier/physics/clamp_law_fit.py,
+   documented one by one in classifier/physics/clamp_law.py and docs/clamp-law.md. */
+#define LAW_K_NUT        0.20          /* -      nut factor of T = K D P (literature) */
+#define LAW_D_BOLT       5.0e-3        /* m      clamp bolt diameter (M5, assumed) */
+#define LAW_P_SEAT       1.0e4         /* N      preload at which half the liner is seated (fitted) */
+#define LAW_N_SEAT       4.0           /* -      exponent of the seating curve (chosen) */
+#define LAW_K_TIGHT      1.2074e5      /* N/m    support stiffness, fully seated (fitted) */
+#define LAW_K_LOOSE_DROP 2.6283e-2     /* -      stiffness fraction lost fully unseated (fitted) */
+#define LAW_C_TIGHT      5.5232        /* N s/m  viscous damping, fully seated (fitted) */
+#define LAW_C_LOOSE_DROP 0.15436       /* -      viscous damping fraction lost fully unseated (fitted) */
+#define LAW_B_TIGHT      -5.5314e9     /* N/m^3  residual softening, seated (fitted) */
+#define LAW_B_LOOSE      -6.8028e9     /* N/m^3  extra softening, fully unseated (fitted) */
+#define LAW_MU_LINER     0.20          /* -      friction coefficient pipe/liner (literature) */
+#define LAW_N_LOOSE      0.72333       /* N      residual contact load on the unseated liner (fitted) */
+#define LAW_V_EPS        0.01          /* m/s    friction regularisation velocity (chosen) */
+#define LAW_S_LOOSE      1.7226666666666667e-4  /* m      clearance fully unseated: s(5) - s(10) = 7.6e-5 m (derived) */
+
 /* Co-Simulation integrator: relative tolerance when the importer gives none. */
 #define DEFAULT_REL_TOL 1.0e-9
 

@@ -1,10 +1,10 @@
 /*
  * ClampPipe: the Co-Simulation integrator.
  *
- * Dormand-Prince 5(4) with step-size control and its fourth-order dense output, which
- * locates the clearance kinks (the same event indicators as Model Exchange) so that no
- * step straddles one; steps also end exactly on every drive-period boundary, where the
- * period's fundamental is latched.
+ * Dormand-Prince 8(5,3) (DOP853) with step-size control. Steps end exactly on every
+ * drive-period boundary (where the period's fundamental is latched) and on every
+ * clearance kink: a kink is found from the Hermite interpolant of the step that crossed it
+ * and then landed on by secant iteration with real steps, so no step straddles one.
  */
 #ifndef CLAMPPIPE_INTEGRATOR_H
 #define CLAMPPIPE_INTEGRATOR_H

@@ -14,18 +14,25 @@
 
 /* ---------------------------------------------------------------------------------------
  * The calibrated clamp law (spring = 3): torque (N m) -> clamp parameters.
- * PLACEHOLDER until the calibration is ported: a linear clamp with Table 2's stiffness and
- * damping, no softening and no friction, the same at every torque.
+ * Derivation, fit and limits: docs/clamp-law.md; Python mirror: classifier/physics/clamp_law.py
+ * (a test checks that both give the same parameters over 0.5-12 N m).
+ *
+ *   P   = tau / (K_NUT D_BOLT)                 bolt preload (N)
+ *   lam = 1 / (1 + (P / P_SEAT)^N_SEAT)         unseated fraction of the liner, 1 loose -> 0 tight
+ *   k   = K_TIGHT (1 - K_LOOSE_DROP lam)        c = C_TIGHT (1 - C_LOOSE_DROP lam)
+ *   b   = B_TIGHT + B_LOOSE lam (softening)     F_c = MU_LINER N_LOOSE lam
+ *   s   = S_LOOSE lam (clearance; it acts through k, b and F_c, not as a dead zone)
  * ------------------------------------------------------------------------------------- */
 void model_clamp_law(double torque, Clamp *clamp)
 {
-    (void)torque;
-    clamp->k = DEFAULT_K;
-    clamp->c = DEFAULT_C;
-    clamp->b = 0.0;
-    clamp->F_c = 0.0;
-    clamp->v_eps = DEFAULT_V_EPS;
-    clamp->gap = 0.0;
+    double P = torque / (LAW_K_NUT * LAW_D_BOLT);
+    double lam = 1.0 / (1.0 + pow(P / LAW_P_SEAT, LAW_N_SEAT));
+    clamp->k = LAW_K_TIGHT * (1.0 - LAW_K_LOOSE_DROP * lam);
+    clamp->c = LAW_C_TIGHT * (1.0 - LAW_C_LOOSE_DROP * lam);
+    clamp->b = LAW_B_TIGHT + LAW_B_LOOSE * lam;
+    clamp->F_c = LAW_MU_LINER * LAW_N_LOOSE * lam;
+    clamp->v_eps = LAW_V_EPS;
+    clamp->gap = LAW_S_LOOSE * lam;
     clamp->x_escape = 0.0;
 }
 
@@ -226,13 +233,15 @@ void model_point(const Model *M, double t, const double *s, int mode, Point *p)
     double x = s[S_X], v = s[S_V];
     p->theta = model_drive_phase(M, t);
     p->omega = TWO_PI * model_drive_frequency(M, t);
+    p->cos_theta = p->omega > 0.0 ? cos(p->theta) : 1.0;
+    p->sin_theta = p->omega > 0.0 ? sin(p->theta) : 0.0;
     p->F_ext = 0.0;
     p->a_base = 0.0;
     switch (M->excitation) {
     case EXCITATION_FORCE_INPUT: p->F_ext = M->F_in; break;
     case EXCITATION_BASE_INPUT: p->a_base = M->a_base_in; break;
-    case EXCITATION_HARMONIC_FORCE: p->F_ext = M->F0 * cos(p->theta); break;
-    case EXCITATION_BASE_SWEEP: p->a_base = M->amp_g * M->g_n * sin(p->theta); break;
+    case EXCITATION_HARMONIC_FORCE: p->F_ext = M->F0 * p->cos_theta; break;
+    case EXCITATION_BASE_SWEEP: p->a_base = M->amp_g * M->g_n * p->sin_theta; break;
     default: break;
     }
     p->f_spring = spring_force(M, x, mode);
@@ -249,8 +258,8 @@ void model_derivatives(const Model *M, double t, const double *s, int mode, doub
     ds[S_X] = s[S_V];
     ds[S_V] = p.a_abs - p.a_base;
     if (p.omega > 0.0) {
-        wc = p.omega * cos(p.theta);
-        ws = p.omega * sin(p.theta);
+        wc = p.omega * p.cos_theta;
+        ws = p.omega * p.sin_theta;
         ds[S_QXC] = s[S_X] * wc;  ds[S_QXS] = s[S_X] * ws;
         ds[S_QAC] = p.a_abs * wc; ds[S_QAS] = p.a_abs * ws;
         ds[S_QFC] = p.F_support * wc; ds[S_QFS] = p.F_support * ws;

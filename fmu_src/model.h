@@ -46,7 +46,7 @@ typedef struct {
     double b;       /* N/m^3   cubic coefficient (> 0 hardening, < 0 softening) */
     double F_c;     /* N       Coulomb friction force */
     double v_eps;   /* m/s     friction regularisation velocity */
-    double gap;     /* m       full clearance of the dead zone (spring 2 only; else 0) */
+    double gap;     /* m       full clearance: the dead zone of spring 2; the law's clearance for spring 3 */
     double x_escape;/* m       |x| beyond which a softening cubic has no restoring force (0: none) */
 } Clamp;
 
@@ -101,6 +101,7 @@ typedef struct {
     double a_abs;     /* m/s^2 absolute acceleration of the pipe */
     double F_support; /* N     force through the clamp: c v + f_spring + f_friction */
     double theta;     /* rad   drive phase (internal excitations) */
+    double cos_theta, sin_theta;
     double omega;     /* rad/s drive angular frequency, 0 without an internal drive */
 } Point;
 
