@@ -60,49 +60,75 @@ def fmpy_loop(unzipdir, md) -> float:
     return dt
 
 
-def scipy_sweep(rtol: float) -> tuple[float, float]:
-    """The 1 g up-sweep with the default linear clamp (Table 2), as a researcher would script it."""
-    m, k, c, A = 0.162, 1.129e5, 9.996, 9.8
+CLAMP = None  # the calibrated 5 N m clamp, filled in main()
+
+
+def clamp_5nm() -> dict:
+    from classifier.physics.clamp_law import clamp_parameters
+
+    p = clamp_parameters(5.0)
+    return {name: float(p[name]) for name in ("m", "k", "c", "b", "F_c", "v_eps")}
+
+
+def scipy_sweep(rtol: float, method: str, t_eval) -> tuple[float, np.ndarray]:
+    """The 1 g up-sweep of the 5 N m clamp, as a researcher would script it with solve_ivp."""
+    p = CLAMP
+    m, k, c, b, Fc, ve, A = p["m"], p["k"], p["c"], p["b"], p["F_c"], p["v_eps"], 9.8
 
     def rhs(t, y):
         theta = 2 * np.pi * (110.0 * t + 0.5 * t * t)
-        return [y[1], (-c * y[1] - k * y[0]) / m - A * np.sin(theta)]
+        x, v = y
+        return [v, -(c * v + k * x + b * x ** 3 + Fc * np.tanh(v / ve)) / m - A * np.sin(theta)]
 
     t0 = time.perf_counter()
-    sol = solve_ivp(rhs, (0, SWEEP_T), [0.0, 0.0], method="DOP853", rtol=rtol, atol=rtol * 1e-6)
-    return time.perf_counter() - t0, float(sol.y[0, -1])
+    sol = solve_ivp(rhs, (0, SWEEP_T), [0.0, 0.0], method=method, rtol=rtol, atol=rtol * 1e-6, t_eval=t_eval)
+    return time.perf_counter() - t0, sol.y[0]
+
+
+def fmu_sampled(tolerance: float, t_eval) -> np.ndarray:
+    from classifier.fmu import ClampPipe
+
+    params = dict(CLAMP, spring=1, excitation=4, amp_g=1.0, g_n=9.8, f_start=110.0, f_stop=150.0, sweep_rate=1.0)
+    with ClampPipe(2) as fmu:
+        r = fmu.run(params, stop_time=SWEEP_T, output_interval=t_eval[1] - t_eval[0], outputs=["x"],
+                    tolerance=tolerance)
+    return r.values["x"]
 
 
 def main():
+    global CLAMP
+    CLAMP = clamp_5nm()
     path = str(fmu_path(2))
     md = read_model_description(path)
     unzipdir = extract(path)
     so = str(Path(unzipdir) / "binaries" / "linux64" / "ClampPipe.so")
+    t_eval = np.linspace(0.0, SWEEP_T, int(SWEEP_T / 1e-3) + 1)
     with tempfile.TemporaryDirectory() as tmp:
         exe = build_harness(Path(tmp))
         c_steps, _ = harness(exe, so, md.guid, "steps", N_STEPS, H)
         py_steps = fmpy_loop(unzipdir, md)
-        c_sweep, x_c = harness(exe, so, md.guid, "sweep", SWEEP_T, 1e-8)
-        c_sweep_ref, x_ref = harness(exe, so, md.guid, "sweep", SWEEP_T, 1e-12)
-    x_c = float(x_c.split("=")[1])
-    x_ref = float(x_ref.split("=")[1])
-    fmu_err = abs(x_c - x_ref)
-    # scipy at the same accuracy: tighten until its end-point error is no worse than the FMU's
-    for rtol in (1e-8, 1e-9, 1e-10, 1e-11):
-        sp_time, x_sp = scipy_sweep(rtol)
-        if abs(x_sp - x_ref) <= max(fmu_err, 1e-15) * 1.5:
-            break
+        fmu_tol = 1e-8
+        c_sweep, _ = harness(exe, so, md.guid, "sweep", SWEEP_T, fmu_tol, *CLAMP.values())
+    reference = fmu_sampled(1e-12, t_eval)
+    scale = np.max(np.abs(reference))
+    fmu_err = np.max(np.abs(fmu_sampled(fmu_tol, t_eval) - reference)) / scale
     inside = 1e6 * c_steps / N_STEPS
     total = 1e6 * py_steps / N_STEPS
     print(f"doStep(1e-4 s) + getReal, {N_STEPS} steps")
     print(f"  through fmpy            {total:8.3f} us/step")
     print(f"  inside the FMU (C loop) {inside:8.3f} us/step")
     print(f"  fmpy overhead           {total - inside:8.3f} us/step   (FMU / overhead = {inside / (total - inside):.3f})")
-    print(f"40 s rig sweep, one doStep (rtol 1e-8; end-point error vs rtol 1e-12: {fmu_err:.2e} m)")
+    print(f"40 s rig sweep, 1 g, 5 N m clamp, one doStep (tolerance {fmu_tol:g}; max error of x over the sweep,"
+          f" relative to max |x|: {fmu_err:.1e})")
     print(f"  C side                  {1e3 * c_sweep / SWEEP_T:8.3f} ms per simulated second")
-    print(f"  scipy solve_ivp DOP853  {1e3 * sp_time / SWEEP_T:8.3f} ms per simulated second (rtol {rtol:g},"
-          f" end-point error {abs(x_sp - x_ref):.2e} m)")
-    print(f"  ratio scipy / FMU       {sp_time / c_sweep:8.0f} x")
+    for method in ("RK45", "DOP853"):
+        for rtol in (1e-8, 1e-9, 1e-10, 1e-11):
+            sp_time, x_sp = scipy_sweep(rtol, method, t_eval)
+            sp_err = np.max(np.abs(x_sp - reference)) / scale
+            if sp_err <= fmu_err:
+                break
+        print(f"  scipy solve_ivp {method:6s}  {1e3 * sp_time / SWEEP_T:8.3f} ms per simulated second (rtol {rtol:g},"
+              f" error {sp_err:.1e}); ratio scipy / FMU = {sp_time / c_sweep:.0f} x")
 
 
 if __name__ == "__main__":

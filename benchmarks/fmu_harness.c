@@ -1,7 +1,8 @@
 /*
  * A C harness that loads the ClampPipe FMI 2 binary and times it without Python:
  *   fmu_harness SO GUID steps N H      N x (doStep(H) + getReal(x))   -> seconds
- *   fmu_harness SO GUID sweep T TOL    one doStep over a T-second base sweep (1 g, 110 Hz up at 1 Hz/s)
+ *   fmu_harness SO GUID sweep T TOL [m k c b F_c v_eps]
+ *                                      one doStep over a T-second base sweep (1 g, 110 Hz up at 1 Hz/s)
  * Prints the wall time of the timed part in seconds.
  */
 #define _POSIX_C_SOURCE 199309L
@@ -67,6 +68,13 @@ int main(int argc, char **argv)
             fmi2SetInteger(c, &vr_exc, 1, &exc);
             p[0] = 1.0; p[1] = 110.0; p[2] = 150.0; p[3] = 1.0; p[4] = 9.8;
             fmi2SetReal(c, vr_p + 1, 5, p);
+            if (argc >= 12) {   /* an explicit cubic clamp with friction */
+                fmi2ValueReference vr_c[6] = {1, 2, 3, 4, 16, 17};
+                fmi2Real pc[6];
+                int j;
+                for (j = 0; j < 6; j++) pc[j] = atof(argv[6 + j]);
+                fmi2SetReal(c, vr_c, 6, pc);
+            }
             fmi2EnterInitializationMode(c);
             fmi2ExitInitializationMode(c);
             t0 = now();

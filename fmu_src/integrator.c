@@ -18,17 +18,19 @@ typedef struct {
     double y1[N];
 } Stage;
 
-/* One trial step of size h from (t, y, f0 = S->k[0]); fills y1, k[DOP_STAGES]; returns the error norm. */
+/* One trial step of size h from (t, y, f0 = S->k[0]); fills y1, k[DOP_STAGES]; returns the error norm.
+   The right-hand side depends on x and v only, so the stages need just those two; the
+   quadratures are summed once with the weights of the solution. */
 static double trial_step(const Model *M, double t, const double *y, double h, Stage *S)
 {
-    double z[N], e5[N_CONTROLLED], e3[N_CONTROLLED], sc, w, err5 = 0.0, err3 = 0.0, den;
+    double z[N], sc, w, err5 = 0.0, err3 = 0.0, den;
     int s, j, i;
+    memcpy(z, y, sizeof(z));
     for (s = 1; s < DOP_STAGES; s++) {
-        for (i = 0; i < N; i++) {
-            double acc = 0.0;
-            for (j = 0; j < s; j++) acc += DOP_A[s][j] * S->k[j][i];
-            z[i] = y[i] + h * acc;
-        }
+        double ax = 0.0, av = 0.0;
+        for (j = 0; j < s; j++) { ax += DOP_A[s][j] * S->k[j][S_X]; av += DOP_A[s][j] * S->k[j][S_V]; }
+        z[S_X] = y[S_X] + h * ax;
+        z[S_V] = y[S_V] + h * av;
         model_derivatives(M, t + DOP_C[s] * h, z, M->mode, S->k[s]);
     }
     for (i = 0; i < N; i++) {
@@ -37,17 +39,16 @@ static double trial_step(const Model *M, double t, const double *y, double h, St
         S->y1[i] = y[i] + h * acc;
     }
     model_derivatives(M, t + h, S->y1, M->mode, S->k[DOP_STAGES]);
-    /* absolute scale: a micrometre and the velocity it has at the natural frequency */
+    /* error scale: the larger of the value and the largest displacement so far (and the
+       velocity it has at the natural frequency), so that zero crossings are not over-resolved */
     w = sqrt(M->clamp.k / M->m);
     if (!(w > 1.0)) w = 1.0;
     for (i = 0; i < N_CONTROLLED; i++) {
         double a5 = 0.0, a3 = 0.0;
         for (j = 0; j <= DOP_STAGES; j++) { a5 += DOP_E5[j] * S->k[j][i]; a3 += DOP_E3[j] * S->k[j][i]; }
-        sc = M->rel_tol * ((i == 0 ? 1e-6 : 1e-6 * w) + fmax(fabs(y[i]), fabs(S->y1[i])));
-        e5[i] = a5 / sc;
-        e3[i] = a3 / sc;
-        err5 += e5[i] * e5[i];
-        err3 += e3[i] * e3[i];
+        sc = M->rel_tol * fmax(i == 0 ? M->x_scale : M->x_scale * w, fmax(fabs(y[i]), fabs(S->y1[i])));
+        err5 += (a5 / sc) * (a5 / sc);
+        err3 += (a3 / sc) * (a3 / sc);
     }
     den = err5 + 0.01 * err3;
     return den > 0.0 ? fabs(h) * err5 / sqrt(den * N_CONTROLLED) : 0.0;
@@ -123,6 +124,7 @@ static void accept(Model *M, double t_new, const Stage *S)
 {
     memcpy(M->s, S->y1, sizeof(M->s));
     M->time = t_new;
+    if (fabs(M->s[S_X]) > M->x_scale) M->x_scale = fabs(M->s[S_X]);
 }
 
 static double grow(double err)

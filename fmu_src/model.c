@@ -111,6 +111,7 @@ void model_reset_states(Model *M, double start_time)
     M->period = 0;
     M->amp_x = M->amp_a = M->amp_F = M->phase_x = 0.0;
     M->h_next = 0.0;
+    M->x_scale = 1e-6;
     M->escaped = 0;
     M->mode = 0;
 }
@@ -130,6 +131,9 @@ Status model_prepare(Model *M)
         C->x_escape = 0.0;
     }
     C->x_escape = (C->b < 0.0 && C->k > 0.0) ? sqrt(C->k / -C->b) : 0.0;
+    M->sweep_rate_signed = M->f_stop >= M->f_start ? M->sweep_rate : -M->sweep_rate;
+    M->sweep_duration = fabs(M->f_stop - M->f_start) / M->sweep_rate;
+    M->sweep_cycles = M->f_start * M->sweep_duration + 0.5 * M->sweep_rate_signed * M->sweep_duration * M->sweep_duration;
     if (M->spring == SPRING_CLEARANCE)
         M->mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
     return STATUS_OK;
@@ -144,32 +148,22 @@ int model_has_drive(const Model *M)
     return M->excitation == EXCITATION_HARMONIC_FORCE || M->excitation == EXCITATION_BASE_SWEEP;
 }
 
-/* signed sweep rate (Hz/s) and duration of the sweep (s) */
-static void sweep_shape(const Model *M, double *rate, double *duration)
-{
-    double df = M->f_stop - M->f_start;
-    *rate = df >= 0.0 ? M->sweep_rate : -M->sweep_rate;
-    *duration = fabs(df) / M->sweep_rate;
-}
-
 double model_drive_frequency(const Model *M, double t)
 {
-    double rate, T, tau = t - M->start_time;
+    double tau = t - M->start_time;
     if (M->excitation == EXCITATION_HARMONIC_FORCE) return M->f_exc;
     if (M->excitation != EXCITATION_BASE_SWEEP) return 0.0;
-    sweep_shape(M, &rate, &T);
     if (tau < 0.0) tau = 0.0;
-    return tau < T ? M->f_start + rate * tau : M->f_stop;
+    return tau < M->sweep_duration ? M->f_start + M->sweep_rate_signed * tau : M->f_stop;
 }
 
 /* number of drive cycles completed at time t (phase / 2 pi) */
 static double drive_cycles(const Model *M, double t)
 {
-    double rate, T, tau = t - M->start_time;
+    double tau = t - M->start_time;
     if (M->excitation == EXCITATION_HARMONIC_FORCE) return M->f_exc * tau;
-    sweep_shape(M, &rate, &T);
-    if (tau <= T) return M->f_start * tau + 0.5 * rate * tau * tau;
-    return M->f_start * T + 0.5 * rate * T * T + M->f_stop * (tau - T);
+    if (tau <= M->sweep_duration) return M->f_start * tau + 0.5 * M->sweep_rate_signed * tau * tau;
+    return M->sweep_cycles + M->f_stop * (tau - M->sweep_duration);
 }
 
 double model_drive_phase(const Model *M, double t)
@@ -179,14 +173,12 @@ double model_drive_phase(const Model *M, double t)
 
 double model_period_boundary(const Model *M, long n)
 {
-    double rate, T, cycles_T;
+    double rate = M->sweep_rate_signed;
     if (M->excitation == EXCITATION_HARMONIC_FORCE) return M->start_time + (double)n / M->f_exc;
-    sweep_shape(M, &rate, &T);
-    cycles_T = M->f_start * T + 0.5 * rate * T * T;
-    if ((double)n <= cycles_T) /* root of f_start tau + rate tau^2 / 2 = n, cancellation-free */
+    if ((double)n <= M->sweep_cycles) /* root of f_start tau + rate tau^2 / 2 = n, cancellation-free */
         return M->start_time + 2.0 * (double)n /
                (M->f_start + sqrt(M->f_start * M->f_start + 2.0 * rate * (double)n));
-    return M->start_time + T + ((double)n - cycles_T) / M->f_stop;
+    return M->start_time + M->sweep_duration + ((double)n - M->sweep_cycles) / M->f_stop;
 }
 
 double model_next_time_event(const Model *M)

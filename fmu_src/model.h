@@ -66,9 +66,13 @@ typedef struct {
     double amp_x, amp_a, amp_F, phase_x; /* latched from the last complete period */
     /* derived */
     Clamp clamp;
+    double sweep_rate_signed;   /* Hz/s, negative for a down-sweep */
+    double sweep_duration;      /* s, time to go from f_start to f_stop */
+    double sweep_cycles;        /* drive cycles completed during the sweep */
     int escaped;                /* 1 once a softening response has left the potential well */
     double rel_tol;             /* Co-Simulation integrator tolerance */
     double h_next;              /* Co-Simulation integrator: next trial step (s), 0 = choose */
+    double x_scale;             /* Co-Simulation integrator: largest |x| so far (m), the absolute error scale */
     /* life cycle and logging */
     LifePhase phase;
     unsigned log_mask;

@@ -106,16 +106,25 @@ def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None =
 
 
 def fmu_path(fmi_version: int = 2) -> Path:
-    """Path of the package's own FMU, built (or rebuilt after a source change) on first use."""
+    """Path of the package's own FMU, built (or rebuilt after a source change) on first use.
+
+    Safe to call from several processes at once: a file lock serialises the check and the build.
+    """
+    import fcntl
+
     if fmi_version not in FMI_VERSIONS:
         raise ValueError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
     cache = _cache_dir()
+    cache.mkdir(parents=True, exist_ok=True)
     stamp = cache / "sources.sha256"
     target = cache / f"ClampPipe-fmi{fmi_version}.fmu"
     digest = _sources_hash()
-    if not target.is_file() or not stamp.is_file() or stamp.read_text().strip() != digest:
-        build_fmus(cache)
-        stamp.write_text(digest + "\n")
+    with open(cache / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not target.is_file() or not stamp.is_file() or stamp.read_text().strip() != digest:
+            stamp.unlink(missing_ok=True)
+            build_fmus(cache)
+            stamp.write_text(digest + "\n")
     return target
 
 
