@@ -2,6 +2,7 @@
 
     clamp fmu build --out DIR        build ClampPipe-fmi2.fmu and ClampPipe-fmi3.fmu
     clamp simulate [--set NAME=VALUE ...] --stop-time T --step DT [--out CSV]
+    clamp paper [--out DIR]          regenerate docs/paper-reproduction.md and its figures
     clamp demo [--out DIR]           the main job
 
 Exit status 0 on success, 2 on bad input with a one-line reason (never a traceback for a
@@ -73,6 +74,14 @@ def cmd_simulate(args) -> int:
     return 0
 
 
+def cmd_paper(args) -> int:
+    from .physics.paper_report import write_report
+
+    path = write_report(args.out)
+    print(f"wrote {path} and its figures")
+    return 0
+
+
 def cmd_demo(args) -> int:
     from .demo import run_demo
 
@@ -99,6 +108,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--fmi", type=int, choices=(2, 3), default=2)
     s.add_argument("--out", help="CSV file to write")
     s.set_defaults(func=cmd_simulate)
+
+    r = sub.add_parser("paper", help="regenerate the paper-reproduction document and figures")
+    r.add_argument("--out", default="docs", help="output folder (default docs)")
+    r.set_defaults(func=cmd_paper)
 
     d = sub.add_parser("demo", help="the main job: the paper's rig protocol through the FMU")
     d.add_argument("--out", default="out/demo", help="output folder (default out/demo)")

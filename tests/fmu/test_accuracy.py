@@ -15,8 +15,14 @@ CASES = {
     "hardening": (dict(spring=1, k=7.947e4, b=1.736e11), 1e-6),
     "softening": (dict(spring=1, k=7.947e4, b=-1.736e11), 1e-6),
     "clearance": (dict(spring=2, k=1.129e5, gap=7.6e-5), 1e-4),
+    # the calibrated law's elements: softening cubic and regularised Coulomb friction
+    "friction": (dict(spring=1, k=1.178e5, b=-1.2e10, F_c=0.5, v_eps=0.01), 1e-6),
 }
 T_EVAL = np.linspace(0.0, 0.3, 3001)
+
+
+def friction_force(p, v):
+    return p.get("F_c", 0.0) * np.tanh(v / p.get("v_eps", 1e-3))
 
 
 def spring_force(p, x):
@@ -28,7 +34,8 @@ def spring_force(p, x):
 
 def reference(p):
     """solve_ivp, restarted at every clearance kink so that no step straddles one."""
-    rhs = lambda t, y: [y[1], (F0 * np.cos(2 * np.pi * F_EXC * t) - C * y[1] - spring_force(p, y[0])) / M]
+    rhs = lambda t, y: [y[1], (F0 * np.cos(2 * np.pi * F_EXC * t) - C * y[1] - spring_force(p, y[0])
+                                  - friction_force(p, y[1])) / M]
     events = []
     if p["spring"] == 2:
         for level in (p["gap"] / 2, -p["gap"] / 2):
