@@ -79,3 +79,21 @@ def test_trajectory_matches_scipy(any_fmu, interface, case, references):
 def test_clearance_kinks_are_crossed_in_the_run(references):
     """The clearance case really exercises the kinks (amplitude well beyond half the gap)."""
     assert np.max(np.abs(references["clearance"])) > 5 * CASES["clearance"][0]["gap"] / 2
+
+
+@pytest.mark.parametrize("case", ["softening", "clearance", "friction"])
+def test_any_communication_step(any_fmu, case, references):
+    """One doStep over the whole run lands where 3000 small ones do (and where scipy does)."""
+    from classifier.fmu import ClampPipe
+
+    version, path = any_fmu
+    params, tol = CASES[case]
+    start = dict(params, excitation=3, F0=F0, f_exc=F_EXC, m=M, c=C)
+    with ClampPipe(version, path) as fmu:
+        one = fmu.run(start, stop_time=0.3, output_interval=0.3, outputs=["x"], tolerance=1e-10)
+        many = fmu.run(start, stop_time=0.3, output_interval=1e-4, outputs=["x"], tolerance=1e-10)
+    x_ref = references[case] if case in references else None
+    scale = np.max(np.abs(many.values["x"]))
+    assert abs(one.values["x"][-1] - many.values["x"][-1]) <= tol * scale
+    if x_ref is not None:
+        assert abs(one.values["x"][-1] - x_ref[-1]) <= tol * scale
