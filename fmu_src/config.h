@@ -80,14 +80,14 @@ typedef enum {
 #define LAW_P_SEAT       1.0e4         /* N      preload at which half the liner is seated (fitted) */
 #define LAW_N_SEAT       4.0           /* -      exponent of the seating curve (chosen) */
 #define LAW_K_TIGHT      1.2074e5      /* N/m    support stiffness, fully seated (fitted) */
-#define LAW_K_LOOSE_DROP 2.6283e-2     /* -      stiffness fraction lost fully unseated (fitted) */
-#define LAW_C_TIGHT      5.5232        /* N s/m  viscous damping, fully seated (fitted) */
-#define LAW_C_LOOSE_DROP 0.15436       /* -      viscous damping fraction lost fully unseated (fitted) */
-#define LAW_B_TIGHT      -5.5314e9     /* N/m^3  residual softening, seated (fitted) */
-#define LAW_B_LOOSE      -6.8028e9     /* N/m^3  extra softening, fully unseated (fitted) */
+#define LAW_K_LOOSE_DROP 2.6281e-2     /* -      stiffness fraction lost fully unseated (fitted) */
+#define LAW_C_TIGHT      5.5257        /* N s/m  viscous damping, fully seated (fitted) */
+#define LAW_C_LOOSE_DROP 0.15582       /* -      viscous damping fraction lost fully unseated (fitted) */
+#define LAW_B_TIGHT      -5.5345e9     /* N/m^3  residual softening, seated (fitted) */
+#define LAW_B_LOOSE      -6.8069e9     /* N/m^3  extra softening, fully unseated (fitted) */
 #define LAW_MU_LINER     0.20          /* -      friction coefficient pipe/liner (literature) */
-#define LAW_N_LOOSE      0.72333       /* N      residual contact load on the unseated liner (fitted) */
-#define LAW_V_EPS        0.01          /* m/s    friction regularisation velocity (chosen) */
+#define LAW_N_LOOSE      0.73885       /* N      residual contact load on the unseated liner (fitted) */
+#define LAW_V_EPS        0.05          /* m/s    friction regularisation velocity (chosen; see docs) */
 #define LAW_S_LOOSE      1.7226666666666667e-4  /* m      clearance fully unseated: s(5) - s(10) = 7.6e-5 m (derived) */
 
 /* Co-Simulation integrator: relative tolerance when the importer gives none. */

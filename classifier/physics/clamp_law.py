@@ -71,31 +71,32 @@ M_PIPE = 0.162
 #: N/m, 1.2074e5. Support stiffness of the fully seated clamp (fitted; tight f_n = sqrt(k/m)/2pi = 137.40 Hz;
 #: Table 2's 1.129e5 N/m at 5 N m is a single-point identification at 136 Hz, 2 g).
 K_TIGHT = 1.2074e5
-#: -, 0.026283. Fraction of K_TIGHT lost when the liner is fully unseated (fitted; 1.3 % in f_n).
-K_LOOSE_DROP = 2.6283e-2
-#: N s/m, 5.5232. Viscous damping of the seated clamp (fitted; zeta_t = c/(2 sqrt(k m)) = 0.01975 vs Table 2's
+#: -, 0.026281. Fraction of K_TIGHT lost when the liner is fully unseated (fitted; 1.3 % in f_n).
+K_LOOSE_DROP = 2.6281e-2
+#: N s/m, 5.5257. Viscous damping of the seated clamp (fitted; zeta_t = c/(2 sqrt(k m)) = 0.01975 vs Table 2's
 #: 0.037, a single-point identification; the rig's peak transmissibility ~ 26 needs zeta_total ~ 0.019).
-C_TIGHT = 5.5232
-#: -, 0.15436. Fraction of the liner's viscous (material) damping lost when fully unseated (fitted; friction
+C_TIGHT = 5.5257
+#: -, 0.15582. Fraction of the liner's viscous (material) damping lost when fully unseated (fitted; friction
 #: takes over part of the dissipation, so friction's share of the damping grows as the clamp loosens).
-C_LOOSE_DROP = 0.15436
-#: N/m^3, -5.5314e9. Residual softening of the seated assembly (fitted; the paper's 10 N m rows still drop
+C_LOOSE_DROP = 0.15582
+#: N/m^3, -5.5345e9. Residual softening of the seated assembly (fitted; the paper's 10 N m rows still drop
 #: 2.1 Hz from 1 g to 2 g, which the paper attributes to rig uncertainty [9]; b/m = -3.41e10 m^-2 s^-2).
-B_TIGHT = -5.5314e9
-#: N/m^3, -6.8028e9. Extra softening of the fully unseated liner (separating contact arc), proportional to
+B_TIGHT = -5.5345e9
+#: N/m^3, -6.8069e9. Extra softening of the fully unseated liner (separating contact arc), proportional to
 #: the unseated fraction, i.e. to the clearance: db/ds = B_LOOSE / S_LOOSE (fitted with the prior
 #: |b(1)|/|b(10)| >= 2.9/2.1, the ratio of the paper's shifts at 1 and 10 N m; the fit sits on it).
-B_LOOSE = -6.8028e9
+B_LOOSE = -6.8069e9
 #: -, 0.20. Friction coefficient pipe / liner (literature: steel on metal felt / elastomer 0.15-0.3).
 MU_LINER = 0.20
-#: N, 0.72333. Residual contact load of the pipe on the unseated liner arc (fitted as F_c = MU_LINER N_LOOSE
+#: N, 0.73885. Residual contact load of the pipe on the unseated liner arc (fitted as F_c = MU_LINER N_LOOSE
 #: lam = 0.14467 N lam; about 46 % of the pipe weight m g = 1.59 N, the order of the load a loose pipe lays
 #: on its liner).
-N_LOOSE = 0.72333
-#: m/s, 0.01. Regularisation velocity of tanh friction (chosen: ~3 % of the 1 g resonance velocity
-#: amplitude 0.3 m/s, so the describing function is within 0.05 % of Coulomb's 4/pi, and the transition is
-#: resolvable by a fixed-step RK4 at dt = 1e-4 s).
-V_EPS = 0.01
+N_LOOSE = 0.73885
+#: m/s, 0.05. Regularisation velocity of tanh friction (chosen: 17 % of the 1 g and 8 % of the 2 g resonance
+#: velocity amplitude, 0.3 and 0.6 m/s; the describing function then sits a few % below Coulomb's, which the
+#: fitted N_LOOSE absorbs. 0.01 m/s fitted the rows as well but makes the FMU's integrator resolve a 5x
+#: sharper transition at every velocity reversal, about 1.6x the cost of a sweep; refitted for 0.05).
+V_EPS = 0.05
 #: m, 7.6e-5. Paper (Fig. 8): clearance at 5 N m relative to 10 N m.
 S_PAPER_5_MINUS_10 = 7.6e-5
 #: N m. Torque range over which the law was calibrated / is claimed valid.
