@@ -7,7 +7,6 @@
 #include "fmi2Functions.h"
 #include "model.h"
 #include "instance.h"
-#include "state_codec.h"
 #include "token.h"
 
 typedef struct {
@@ -116,13 +115,8 @@ fmi2Status fmi2Terminate(fmi2Component c)
 
 fmi2Status fmi2Reset(fmi2Component c)
 {
-    LogSink s; void *e; unsigned mask;
     if (!allowed(c, "fmi2Reset", ANY)) return fmi2Error;
-    s = INST->M.log_sink; e = INST->M.log_env; mask = INST->M.log_mask;
-    model_defaults(&INST->M);
-    INST->M.log_sink = s; INST->M.log_env = e; INST->M.log_mask = mask;
-    INST->M.instance_name = INST->name;
-    INST->M.phase = PHASE_INSTANTIATED;
+    instance_reset(&INST->M);
     return fmi2OK;
 }
 
@@ -202,36 +196,20 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
 /* ---- FMU state ---- */
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state)
 {
-    Model *copy;
     if (!allowed(c, "fmi2GetFMUstate", ANY & ~P(PHASE_ERROR))) return fmi2Error;
-    copy = *state ? (Model *)*state : (Model *)malloc(sizeof(Model));
-    if (!copy) {
-        model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "fmi2GetFMUstate: out of memory");
-        return fmi2Error;
-    }
-    *copy = INST->M;
-    *state = copy;
-    return fmi2OK;
+    return status2(instance_get_state(&INST->M, state));
 }
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
 {
-    LifePhase phase;
     if (!allowed(c, "fmi2SetFMUstate", ANY & ~P(PHASE_ERROR))) return fmi2Error;
-    if (!state) {
-        model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "fmi2SetFMUstate: the state is NULL");
-        return fmi2Error;
-    }
-    phase = INST->M.phase;
-    INST->M = *(Model *)state;
-    INST->M.phase = phase;
-    return fmi2OK;
+    return status2(instance_set_state(&INST->M, state));
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state)
 {
     if (!c) return fmi2Error;
-    if (state) { free(*state); *state = NULL; }
+    instance_free_state(state);
     return fmi2OK;
 }
 
@@ -239,34 +217,20 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_
 {
     (void)state;
     if (!c) return fmi2Error;
-    *size = state_size();
+    *size = instance_state_size();
     return fmi2OK;
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte bytes[], size_t size)
 {
     if (!c) return fmi2Error;
-    if (!state || size < state_size()) {
-        model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "fmi2SerializeFMUstate: NULL state or buffer too small");
-        return fmi2Error;
-    }
-    state_encode((const Model *)state, INSTANTIATION_TOKEN, (unsigned char *)bytes);
-    return fmi2OK;
+    return status2(instance_serialize(&INST->M, state, (unsigned char *)bytes, size));
 }
 
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size_t size, fmi2FMUstate *state)
 {
-    Model *copy;
     if (!c) return fmi2Error;
-    copy = *state ? (Model *)*state : (Model *)malloc(sizeof(Model));
-    if (!copy) return fmi2Error;
-    *copy = INST->M;
-    if (state_decode(copy, INSTANTIATION_TOKEN, (const unsigned char *)bytes, size) != STATUS_OK) {
-        if (!*state) free(copy);
-        return fmi2Error;
-    }
-    *state = copy;
-    return fmi2OK;
+    return status2(instance_deserialize(&INST->M, (const unsigned char *)bytes, size, state));
 }
 
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,

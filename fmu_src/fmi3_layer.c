@@ -10,7 +10,6 @@
 #include "fmi3Functions.h"
 #include "model.h"
 #include "instance.h"
-#include "state_codec.h"
 #include "token.h"
 
 typedef enum { TYPE_ME, TYPE_CS } InterfaceType;
@@ -172,13 +171,8 @@ fmi3Status fmi3Terminate(fmi3Instance instance)
 
 fmi3Status fmi3Reset(fmi3Instance instance)
 {
-    LogSink s; void *e; unsigned mask;
     if (!allowed(instance, "fmi3Reset", ANY)) return fmi3Error;
-    s = INST->M.log_sink; e = INST->M.log_env; mask = INST->M.log_mask;
-    model_defaults(&INST->M);
-    INST->M.log_sink = s; INST->M.log_env = e; INST->M.log_mask = mask;
-    INST->M.instance_name = INST->name;
-    INST->M.phase = PHASE_INSTANTIATED;
+    instance_reset(&INST->M);
     return fmi3OK;
 }
 
@@ -312,36 +306,20 @@ fmi3Status fmi3GetVariableDependencies(fmi3Instance instance, fmi3ValueReference
 /* ---- FMU state ---- */
 fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *state)
 {
-    Model *copy;
     if (!allowed(instance, "fmi3GetFMUState", ANY & ~P(PHASE_ERROR))) return fmi3Error;
-    copy = *state ? (Model *)*state : (Model *)malloc(sizeof(Model));
-    if (!copy) {
-        model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "fmi3GetFMUState: out of memory");
-        return fmi3Error;
-    }
-    *copy = INST->M;
-    *state = copy;
-    return fmi3OK;
+    return status3(instance_get_state(&INST->M, state));
 }
 
 fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState state)
 {
-    LifePhase phase;
     if (!allowed(instance, "fmi3SetFMUState", ANY & ~P(PHASE_ERROR))) return fmi3Error;
-    if (!state) {
-        model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "fmi3SetFMUState: the state is NULL");
-        return fmi3Error;
-    }
-    phase = INST->M.phase;
-    INST->M = *(Model *)state;
-    INST->M.phase = phase;
-    return fmi3OK;
+    return status3(instance_set_state(&INST->M, state));
 }
 
 fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *state)
 {
     if (!instance) return fmi3Error;
-    if (state) { free(*state); *state = NULL; }
+    instance_free_state(state);
     return fmi3OK;
 }
 
@@ -349,35 +327,20 @@ fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState state,
 {
     (void)state;
     if (!instance) return fmi3Error;
-    *size = state_size();
+    *size = instance_state_size();
     return fmi3OK;
 }
 
-fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState state, fmi3Byte serializedState[], size_t size)
+fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState state, fmi3Byte bytes[], size_t size)
 {
     if (!instance) return fmi3Error;
-    if (!state || size < state_size()) {
-        model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "fmi3SerializeFMUState: NULL state or buffer too small");
-        return fmi3Error;
-    }
-    state_encode((const Model *)state, INSTANTIATION_TOKEN, (unsigned char *)serializedState);
-    return fmi3OK;
+    return status3(instance_serialize(&INST->M, state, (unsigned char *)bytes, size));
 }
 
-fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,
-                                   fmi3FMUState *state)
+fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte bytes[], size_t size, fmi3FMUState *state)
 {
-    Model *copy;
     if (!instance) return fmi3Error;
-    copy = *state ? (Model *)*state : (Model *)malloc(sizeof(Model));
-    if (!copy) return fmi3Error;
-    *copy = INST->M;
-    if (state_decode(copy, INSTANTIATION_TOKEN, (const unsigned char *)serializedState, size) != STATUS_OK) {
-        if (!*state) free(copy);
-        return fmi3Error;
-    }
-    *state = copy;
-    return fmi3OK;
+    return status3(instance_deserialize(&INST->M, (const unsigned char *)bytes, size, state));
 }
 
 /* ---- derivatives ---- */

@@ -1,7 +1,10 @@
 /* ClampPipe: version-independent instance operations (see instance.h). */
 #include <math.h>
+#include <stdlib.h>
 #include "instance.h"
 #include "integrator.h"
+#include "state_codec.h"
+#include "token.h"
 
 void instance_enter_initialization(Model *M, double start_time, int tolerance_defined, double tolerance)
 {
@@ -155,4 +158,97 @@ Status instance_set_logging(Model *M, int on, size_t n, const char *const catego
     }
     if (on) M->log_mask |= mask; else M->log_mask &= ~mask;
     return STATUS_OK;
+}
+
+/* What belongs to the instance, not to its state: restored after a copy. */
+typedef struct {
+    LifePhase phase;
+    unsigned log_mask;
+    LogSink log_sink;
+    void *log_env;
+    const char *instance_name;
+} Identity;
+
+static Identity identity_of(const Model *M)
+{
+    Identity id;
+    id.phase = M->phase; id.log_mask = M->log_mask; id.log_sink = M->log_sink;
+    id.log_env = M->log_env; id.instance_name = M->instance_name;
+    return id;
+}
+
+static void restore_identity(Model *M, const Identity *id)
+{
+    M->phase = id->phase; M->log_mask = id->log_mask; M->log_sink = id->log_sink;
+    M->log_env = id->log_env; M->instance_name = id->instance_name;
+}
+
+Status instance_get_state(Model *M, void **state)
+{
+    Model *copy = *state ? (Model *)*state : (Model *)malloc(sizeof(Model));
+    if (!copy) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "getFMUState: out of memory");
+        return STATUS_ERROR;
+    }
+    *copy = *M;
+    *state = copy;
+    return STATUS_OK;
+}
+
+Status instance_set_state(Model *M, const void *state)
+{
+    Identity id;
+    if (!state) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "setFMUState: the state is NULL");
+        return STATUS_ERROR;
+    }
+    id = identity_of(M);
+    *M = *(const Model *)state;
+    restore_identity(M, &id);
+    return STATUS_OK;
+}
+
+void instance_free_state(void **state)
+{
+    if (state) { free(*state); *state = NULL; }
+}
+
+size_t instance_state_size(void)
+{
+    return state_size();
+}
+
+Status instance_serialize(Model *M, const void *state, unsigned char *bytes, size_t size)
+{
+    if (!state || !bytes || size < state_size()) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "serializeFMUState: NULL state or a buffer of %lu bytes (%lu needed)",
+                  (unsigned long)size, (unsigned long)state_size());
+        return STATUS_ERROR;
+    }
+    state_encode((const Model *)state, INSTANTIATION_TOKEN, bytes);
+    return STATUS_OK;
+}
+
+Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, void **state)
+{
+    Model *copy = *state ? (Model *)*state : (Model *)malloc(sizeof(Model));
+    if (!copy) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "deserializeFMUState: out of memory");
+        return STATUS_ERROR;
+    }
+    *copy = *M;
+    if (state_decode(copy, INSTANTIATION_TOKEN, bytes, size) != STATUS_OK) {
+        if (!*state) free(copy);
+        return STATUS_ERROR;
+    }
+    *state = copy;
+    return STATUS_OK;
+}
+
+void instance_reset(Model *M)
+{
+    Identity id = identity_of(M);
+    model_defaults(M);
+    restore_identity(M, &id);
+    M->phase = PHASE_INSTANTIATED;
 }

@@ -29,6 +29,17 @@ Status instance_adjoint(Model *M, const unsigned *unknowns, size_t n_unknowns,
                         const unsigned *knowns, size_t n_knowns,
                         const double *seed, double *out);
 
+/* FMU state: a copy of the model (get/set/free), and its serialized form (state_codec.h). */
+Status instance_get_state(Model *M, void **state);
+Status instance_set_state(Model *M, const void *state);
+void instance_free_state(void **state);
+size_t instance_state_size(void);
+Status instance_serialize(Model *M, const void *state, unsigned char *bytes, size_t size);
+Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, void **state);
+
+/* Back to the instantiated state with default values; logging is kept. */
+void instance_reset(Model *M);
+
 /* Log categories: enable/disable the named ones (all when n == 0). Returns 0 on an unknown name. */
 Status instance_set_logging(Model *M, int on, size_t n, const char *const categories[]);
 
