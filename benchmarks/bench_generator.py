@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
+import resource
 import sys
 import tempfile
 import time
@@ -39,14 +40,20 @@ def cut_spec(path: Path, samples: int, folder: Path) -> Path:
     return out
 
 
-def time_generator(spec: Path, workers: int, folder: Path) -> float:
-    """Wall seconds of one ``generate`` run (pool start-up included)."""
+def time_generator(spec: Path, workers: int, folder: Path) -> tuple[float, float]:
+    """Wall seconds of one ``generate`` run (pool start-up included), and CPU seconds of this process
+    and its workers."""
     out = folder / f"bench-{workers}.parquet"
-    t = time.perf_counter()
+
+    def cpu_now():
+        return time.process_time() + resource.getrusage(resource.RUSAGE_CHILDREN).ru_utime + \
+            resource.getrusage(resource.RUSAGE_CHILDREN).ru_stime
+
+    t, cpu = time.perf_counter(), cpu_now()
     generate(spec, out, workers=workers, progress=False)
-    seconds = time.perf_counter() - t
+    seconds, cpu = time.perf_counter() - t, cpu_now() - cpu
     out.unlink()
-    return seconds
+    return seconds, cpu
 
 
 def naive_curve(p: dict, level_g: float, g_n: float, freqs: np.ndarray, dwell: float) -> np.ndarray:
@@ -103,11 +110,16 @@ def main(argv=None) -> int:
         folder = Path(tmp)
         spec = cut_spec(Path(args.spec), args.samples, folder)
         generate(cut_spec(Path(args.spec), 2, folder), folder / "warm.parquet", workers=1, progress=False)
-        rate = {}
+        rate, cpu = {}, {}
         for workers in (1, 2):
-            rate[workers] = args.samples / time_generator(spec, workers, folder)
+            wall, cpu[workers] = time_generator(spec, workers, folder)
+            rate[workers] = args.samples / wall
             print(f"generator, {workers} worker{'s' if workers > 1 else ''}: {rate[workers]:.2f} samples/s "
-                  f"({args.samples} samples)")
+                  f"({args.samples} samples; CPU {cpu[workers] / args.samples * 1e3:.0f} ms per sample, "
+                  f"all processes)")
+        # CPU time does not depend on what else runs on the machine: with idle cores, wall = CPU / workers
+        print(f"CPU-bound estimate on idle cores: 1 -> 2 workers {2 * cpu[1] / cpu[2]:.2f}x; "
+              f"full spec at 2 workers {full.samples * cpu[2] / args.samples / 2 / 60:.1f} min")
         print(f"scaling 1 -> 2 workers: {rate[2] / rate[1]:.2f}x (target >= 1.8x)")
         eta = full.samples / rate[2]
         print(f"full spec ({full.samples} samples) at 2 workers: {eta / 60:.1f} min (target < 5 min)")

@@ -39,7 +39,7 @@ void model_clamp_law(double torque, Clamp *clamp)
 /* ---------------------------------------------------------------------------------------
  * Variables: one table gives name, range and storage of every real parameter and input.
  * ------------------------------------------------------------------------------------- */
-typedef enum { KIND_PARAMETER, KIND_INPUT } VarKind;
+typedef enum { KIND_PARAMETER, KIND_TUNABLE, KIND_INPUT } VarKind;
 
 typedef struct {
     unsigned vr;
@@ -57,12 +57,12 @@ static const RealVariable REALS[] = {
     {VR_B,          "b",          KIND_PARAMETER, -1e16, 1e16,       offsetof(Model, b)},
     {VR_GAP,        "gap",        KIND_PARAMETER, 0.0,   0.1,        offsetof(Model, gap)},
     {VR_TORQUE,     "torque",     KIND_PARAMETER, 0.5,   15.0,       offsetof(Model, torque)},
-    {VR_F0,         "F0",         KIND_PARAMETER, 0.0,   1e6,        offsetof(Model, F0)},
-    {VR_F_EXC,      "f_exc",      KIND_PARAMETER, 1e-3,  1e5,        offsetof(Model, f_exc)},
-    {VR_AMP_G,      "amp_g",      KIND_PARAMETER, 0.0,   1000.0,     offsetof(Model, amp_g)},
-    {VR_F_START,    "f_start",    KIND_PARAMETER, 1e-3,  1e5,        offsetof(Model, f_start)},
-    {VR_F_STOP,     "f_stop",     KIND_PARAMETER, 1e-3,  1e5,        offsetof(Model, f_stop)},
-    {VR_SWEEP_RATE, "sweep_rate", KIND_PARAMETER, 1e-6,  1e5,        offsetof(Model, sweep_rate)},
+    {VR_F0,         "F0",         KIND_TUNABLE  , 0.0,   1e6,        offsetof(Model, F0)},
+    {VR_F_EXC,      "f_exc",      KIND_TUNABLE  , 1e-3,  1e5,        offsetof(Model, f_exc)},
+    {VR_AMP_G,      "amp_g",      KIND_TUNABLE  , 0.0,   1000.0,     offsetof(Model, amp_g)},
+    {VR_F_START,    "f_start",    KIND_TUNABLE  , 1e-3,  1e5,        offsetof(Model, f_start)},
+    {VR_F_STOP,     "f_stop",     KIND_TUNABLE  , 1e-3,  1e5,        offsetof(Model, f_stop)},
+    {VR_SWEEP_RATE, "sweep_rate", KIND_TUNABLE  , 1e-6,  1e5,        offsetof(Model, sweep_rate)},
     {VR_G_N,        "g_n",        KIND_PARAMETER, 1.0,   100.0,      offsetof(Model, g_n)},
     {VR_F_C,        "F_c",        KIND_PARAMETER, 0.0,   1e6,        offsetof(Model, F_c)},
     {VR_V_EPS,      "v_eps",      KIND_PARAMETER, 1e-9,  10.0,       offsetof(Model, v_eps)},
@@ -108,6 +108,8 @@ void model_reset_states(Model *M, double start_time)
     memset(M->s, 0, sizeof(M->s));
     M->time = start_time;
     M->start_time = start_time;
+    M->drive_t0 = start_time;
+    M->drive_cycles0 = 0.0;
     M->period = 0;
     M->amp_x = M->amp_a = M->amp_F = M->phase_x = 0.0;
     M->h_next = 0.0;
@@ -150,7 +152,7 @@ int model_has_drive(const Model *M)
 
 double model_drive_frequency(const Model *M, double t)
 {
-    double tau = t - M->start_time;
+    double tau = t - M->drive_t0;
     if (M->excitation == EXCITATION_HARMONIC_FORCE) return M->f_exc;
     if (M->excitation != EXCITATION_BASE_SWEEP) return 0.0;
     if (tau < 0.0) tau = 0.0;
@@ -160,10 +162,11 @@ double model_drive_frequency(const Model *M, double t)
 /* number of drive cycles completed at time t (phase / 2 pi) */
 static double drive_cycles(const Model *M, double t)
 {
-    double tau = t - M->start_time;
-    if (M->excitation == EXCITATION_HARMONIC_FORCE) return M->f_exc * tau;
-    if (tau <= M->sweep_duration) return M->f_start * tau + 0.5 * M->sweep_rate_signed * tau * tau;
-    return M->sweep_cycles + M->f_stop * (tau - M->sweep_duration);
+    double tau = t - M->drive_t0;
+    if (M->excitation == EXCITATION_HARMONIC_FORCE) return M->drive_cycles0 + M->f_exc * tau;
+    if (tau <= M->sweep_duration)
+        return M->drive_cycles0 + M->f_start * tau + 0.5 * M->sweep_rate_signed * tau * tau;
+    return M->drive_cycles0 + M->sweep_cycles + M->f_stop * (tau - M->sweep_duration);
 }
 
 double model_drive_phase(const Model *M, double t)
@@ -173,12 +176,11 @@ double model_drive_phase(const Model *M, double t)
 
 double model_period_boundary(const Model *M, long n)
 {
-    double rate = M->sweep_rate_signed;
-    if (M->excitation == EXCITATION_HARMONIC_FORCE) return M->start_time + (double)n / M->f_exc;
-    if ((double)n <= M->sweep_cycles) /* root of f_start tau + rate tau^2 / 2 = n, cancellation-free */
-        return M->start_time + 2.0 * (double)n /
-               (M->f_start + sqrt(M->f_start * M->f_start + 2.0 * rate * (double)n));
-    return M->start_time + M->sweep_duration + ((double)n - M->sweep_cycles) / M->f_stop;
+    double rate = M->sweep_rate_signed, c = (double)n - M->drive_cycles0;   /* cycles into the segment */
+    if (M->excitation == EXCITATION_HARMONIC_FORCE) return M->drive_t0 + c / M->f_exc;
+    if (c <= M->sweep_cycles) /* root of f_start tau + rate tau^2 / 2 = c, cancellation-free */
+        return M->drive_t0 + 2.0 * c / (M->f_start + sqrt(M->f_start * M->f_start + 2.0 * rate * c));
+    return M->drive_t0 + M->sweep_duration + (c - M->sweep_cycles) / M->f_stop;
 }
 
 double model_next_time_event(const Model *M)
@@ -437,13 +439,24 @@ Status model_set_real(Model *M, unsigned vr, double value)
                   var->name);
         return STATUS_ERROR;
     }
+    if (var->kind == KIND_TUNABLE && !may_set_parameter(M)) {
+        if (M->phase != PHASE_STEP && M->phase != PHASE_EVENT) {
+            model_log(M, STATUS_ERROR, LOG_ERROR,
+                      "set: %s is a tunable parameter; during a run it may be set in step or event mode only",
+                      var->name);
+            return STATUS_ERROR;
+        }
+        /* a new drive segment from now on, with the phase carried over */
+        M->drive_cycles0 = drive_cycles(M, M->time);
+        M->drive_t0 = M->time;
+    }
     if (var->kind == KIND_INPUT && !may_set_input(M)) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "set: input %s cannot be set after the FMU terminated",
                   var->name);
         return STATUS_ERROR;
     }
     *real_slot(M, var) = value;
-    if (var->kind == KIND_PARAMETER) return model_prepare(M);
+    if (var->kind != KIND_INPUT) return model_prepare(M);
     return STATUS_OK;
 }
 

@@ -61,8 +61,11 @@ typedef struct {
     double s[N_STATES];
     /* discrete state: which piece of the clearance spring is active (-1, 0, +1) */
     int mode;
-    /* drive period bookkeeping */
-    long period;                /* index of the current drive period */
+    /* drive bookkeeping: the drive restarts from (drive_t0, drive_cycles0) whenever a tunable
+       drive parameter is changed during the run, so its phase stays continuous */
+    double drive_t0;            /* s, origin of the current drive segment */
+    double drive_cycles0;       /* drive cycles completed at drive_t0 */
+    long period;                /* number of completed drive periods */
     double amp_x, amp_a, amp_F, phase_x; /* latched from the last complete period */
     /* derived */
     Clamp clamp;

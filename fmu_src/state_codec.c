@@ -5,7 +5,7 @@
 
 #define TOKEN_BYTES 40
 #define HEADER_BYTES (12 + TOKEN_BYTES)
-#define N_DOUBLES (15 + 2 + 2 + N_STATES + 4 + 3)
+#define N_DOUBLES (15 + 2 + 2 + N_STATES + 4 + 3 + 2)
 #define N_INTS 6
 
 static uint32_t crc32(const unsigned char *p, size_t n)
@@ -70,6 +70,7 @@ static void field_pointers(Model *M, double *d[N_DOUBLES], int *n[N_INTS])
     for (j = 0; j < N_STATES; j++) d[i++] = &M->s[j];
     d[i++] = &M->amp_x; d[i++] = &M->amp_a; d[i++] = &M->amp_F; d[i++] = &M->phase_x;
     d[i++] = &M->rel_tol; d[i++] = &M->h_next; d[i++] = &M->x_scale;
+    d[i++] = &M->drive_t0; d[i++] = &M->drive_cycles0;
     n[0] = &M->spring; n[1] = &M->excitation; n[2] = &M->mode; n[3] = &M->escaped;
     n[4] = (int *)&M->phase; n[5] = NULL; /* period is a long: handled separately */
 }

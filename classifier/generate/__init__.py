@@ -1,1 +1,13 @@
-"""The dataset generator: clamps sampled from a spec, run through the FMU on the rig protocol."""
+"""The dataset generator: clamps sampled from a spec, run through the FMU on the rig protocol.
+
+Modules, one job each:
+
+- :mod:`.spec` reads and validates a spec (TOML, ``datasets/specs/README.md``);
+- :mod:`.sampling` draws one assembly per sample index (labels, preload and parameter scatter);
+- :mod:`.protocol` runs a sweep or a stepped sine through the FMU (the stepped sine retunes the
+  running FMU through its tunable drive frequency);
+- :mod:`.simulate` turns one sample into one row (curves on the grid, peaks, features, status);
+- :mod:`.execute` runs chunks of samples here, on local processes or on a Dask cluster;
+- :mod:`.storage` writes part files, merges them into one Parquet file with its metadata;
+- :mod:`.command` is ``clamp generate`` (:func:`.command.generate`, :func:`.command.add_generate_parser`).
+"""

@@ -4,6 +4,11 @@ A base sine sweep, linear in frequency (110-150 Hz at 1 Hz/s in the paper), at a
 acceleration amplitude given in g; the FMU latches the fundamental of the pipe's absolute
 acceleration over every drive period, so the transmissibility curve is read directly off
 its ``transmissibility`` output.
+
+A stepped sine (:func:`run_stepped`) holds the base sine at each frequency for a dwell of whole
+drive periods and reads the FMU's ``transmissibility`` (the fundamental over the last complete
+period) at its end; one FMU run for the whole staircase: the drive frequency is a tunable
+parameter, so setting it between steps carries the motion and the drive's phase over.
 """
 from __future__ import annotations
 
@@ -63,4 +68,86 @@ def run_sweep(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, direct
     keep = np.arange(len(f)) * dt > 3.0 / min(f0, f1)
     curve = TransmissibilityCurve(f[keep], T[keep], level_g, direction, source="fmu",
                                   meta={"rate_hz_per_s": protocol.rate, "g_n": protocol.g_n})
+    return curve, "ok", ""
+
+
+@dataclass(frozen=True)
+class SteppedSineProtocol:
+    """A stepped sine of the base.
+
+    f_low, f_high : Hz, the band; points every ``step`` Hz from the start end (the far end included).
+    step : Hz between points.
+    dwell : s at each point, rounded up to a whole number of drive periods (so the base
+        acceleration, A sin(2 pi f (t - t_k)), is continuous, zero, at every change of frequency).
+    g_n : m/s^2, the value of one g. tolerance : the FMU integrator's relative tolerance.
+    """
+
+    f_low: float = 110.0
+    f_high: float = 150.0
+    step: float = 0.1
+    dwell: float = 0.5
+    g_n: float = G_PAPER
+    tolerance: float = 3e-6
+
+    def frequencies(self, direction: str = "up") -> np.ndarray:
+        """The points in the order visited (Hz)."""
+        n = int(np.floor((self.f_high - self.f_low) / self.step + 1e-9))
+        f = self.f_low + self.step * np.arange(n + 1)
+        if f[-1] < self.f_high - 1e-9:
+            f = np.append(f, self.f_high)
+        return f if direction == "up" else f[::-1]
+
+
+def run_stepped(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, direction: str = "up",
+                protocol: SteppedSineProtocol = SteppedSineProtocol()
+                ) -> tuple[TransmissibilityCurve | None, str, str]:
+    """Run one stepped sine; return (curve or None, status, message), like :func:`run_sweep`.
+
+    Example
+    -------
+    >>> with ClampPipe() as fmu:                                                   # doctest: +SKIP
+    ...     curve, status, _ = run_stepped(fmu, {"spring": 1}, 1.0, "up",
+    ...                                    SteppedSineProtocol(125, 145, step=0.5, dwell=0.3))
+    """
+    from fmpy.fmi1 import FMICallException
+
+    if direction not in ("up", "down"):
+        raise ValueError(f"direction must be 'up' or 'down', not {direction!r}")
+    freqs = protocol.frequencies(direction)
+    params = dict(clamp)
+    params.update(excitation=4, amp_g=level_g, f_start=float(freqs[0]), f_stop=float(freqs[0]),
+                  sweep_rate=1.0, g_n=protocol.g_n)
+    s = fmu.slave
+    T = np.full(len(freqs), np.nan)
+    fmu.messages.clear()
+    try:
+        s.reset()  # from whatever state a previous run left
+        if fmu.fmi_version == 2:
+            s.setupExperiment(tolerance=protocol.tolerance, startTime=0.0)
+            fmu.set(params)
+            s.enterInitializationMode()
+        else:
+            fmu.set(params)
+            s.enterInitializationMode(tolerance=protocol.tolerance, startTime=0.0)
+        s.exitInitializationMode()
+        t = 0.0
+        for i, f in enumerate(freqs):
+            if i:
+                fmu.set({"f_start": float(f), "f_stop": float(f)})
+            periods = max(2, int(np.ceil(protocol.dwell * f - 1e-9)))
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=periods / f)
+            t += periods / f
+            T[i] = fmu.get(("transmissibility",))[0]
+    except FMICallException as exc:
+        status = "escape" if any("escaped" in m for _, _, m in fmu.messages) else "error"
+        message = fmu.messages[-1][2] if fmu.messages else str(exc)
+        return None, status, message
+    finally:
+        try:  # leave the instance as ClampPipe.run expects to find it: instantiated
+            s.terminate()
+        except FMICallException:
+            pass
+        s.reset()
+    curve = TransmissibilityCurve(freqs, T, level_g, direction, source="fmu",
+                                  meta={"dwell_s": protocol.dwell, "step_hz": protocol.step, "g_n": protocol.g_n})
     return curve, "ok", ""

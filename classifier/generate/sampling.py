@@ -1,0 +1,168 @@
+"""Draw one simulated clamp assembly per sample index: labels, preload scatter, parameter scatter.
+
+Every sample has its own random stream, ``SeedSequence(seed, spawn_key=(index,))`` (the ``index``-th
+child of ``SeedSequence(seed).spawn``), so a sample's draws depend only on the spec's seed and its
+index, never on workers, chunks or the order samples run in. Draw order within a sample: one uniform
+for the label (torque or clearance), seven standard normals for the scatter (``SCATTERED`` order,
+always drawn, used or not), then the sensor noise of each stored curve.
+
+The clamp law (``classifier.physics.clamp_law``) gives the nominal parameters at a preload and the
+assembly-to-assembly lognormal sigmas; torque-to-preload scatter is a lognormal nut factor K
+(T = K D P) passed to the law.
+
+Example
+-------
+>>> from classifier.generate.spec import load_spec
+>>> a, rng = draw_assembly(load_spec("datasets/specs/small.toml"), 3)     # doctest: +SKIP
+>>> a.severity, a.fmu_parameters()["spring"]                               # doctest: +SKIP
+('tight', 1)
+"""
+from __future__ import annotations
+
+import inspect
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .spec import SCATTERED, Spec, SpecError
+
+SEVERITY_RANK = {"tight": 0, "loose": 1, "severe": 2}
+
+
+def severity_of(torque: float) -> str:
+    """Severity class of a torque in N m (BRIEF Sec. 3): severe < 3 <= loose < 7.5 <= tight.
+
+    >>> severity_of(1.0), severity_of(3.0), severity_of(7.5)
+    ('severe', 'loose', 'tight')
+    """
+    if torque < 3.0:
+        return "severe"
+    if torque < 7.5:
+        return "loose"
+    return "tight"
+
+
+def sample_rng(seed: int, index: int) -> np.random.Generator:
+    """The random stream of sample ``index``: the ``index``-th spawned child of ``SeedSequence(seed)``."""
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
+
+
+@dataclass(frozen=True)
+class Assembly:
+    """One simulated clamp assembly (SI units): labels and the FMU parameters it runs with.
+
+    torque (N m), clearance (m), nut_factor (-), preload (N), unseated (-, the law's lam),
+    m (kg), k (N/m), c (N s/m), b (N/m^3, < 0 softening), F_c (N), v_eps (m/s).
+    """
+
+    index: int
+    torque: float
+    clearance: float
+    nut_factor: float
+    preload: float
+    unseated: float
+    m: float
+    k: float
+    c: float
+    b: float
+    F_c: float
+    v_eps: float
+
+    @property
+    def severity(self) -> str:
+        return severity_of(self.torque)
+
+    def fmu_parameters(self) -> dict:
+        """ClampPipe parameters: the cubic support (spring 1) with explicit, scattered values."""
+        return {"spring": 1, "m": self.m, "k": self.k, "c": self.c, "b": self.b, "F_c": self.F_c,
+                "v_eps": self.v_eps}
+
+    def as_dict(self) -> dict:
+        d = asdict(self)
+        d["severity"] = self.severity
+        return d
+
+
+def _law():
+    from ..physics import clamp_law
+
+    return clamp_law
+
+
+def nominal_nut_factor() -> float | None:
+    """The law's nominal nut factor (default of ``clamp_parameters(..., nut_factor=)``), or None if the
+    law does not expose torque-to-preload scatter."""
+    sig = inspect.signature(_law().clamp_parameters)
+    p = sig.parameters.get("nut_factor")
+    return None if p is None or p.default is inspect.Parameter.empty else float(p.default)
+
+
+def torque_for_clearance(clearance: float) -> float:
+    """Nominal torque (N m) whose law clearance is ``clearance`` (m), at the nominal nut factor.
+
+    The law's clearance falls monotonically with torque; solved on log(torque) in [1e-3, 1e3] N m.
+    Raises SpecError when no torque gives that clearance.
+    """
+    law = _law()
+
+    def gap(log_tau):
+        return float(law.clamp_parameters(math.exp(log_tau)).clearance) - clearance
+
+    lo, hi = math.log(1e-3), math.log(1e3)
+    if not gap(lo) > 0.0 > gap(hi):
+        s_max = float(law.clamp_parameters(1e-3).clearance)
+        raise SpecError(f"clearance {clearance:.6g} m: the clamp law gives clearances in "
+                        f"({float(law.clamp_parameters(1e3).clearance):.3g}, {s_max:.6g}) m only")
+    return math.exp(brentq(gap, lo, hi, xtol=1e-12, rtol=1e-12))
+
+
+def check_against_law(spec: Spec):
+    """Raise SpecError if the spec asks for what the clamp law cannot give (e.g. clearances beyond
+    the fully unseated liner)."""
+    if spec.by == "clearance":
+        d = spec.clearance
+        for s in (d.values if d.distribution == "choice" else (d.low, d.high)):
+            try:
+                torque_for_clearance(s)
+            except SpecError as exc:
+                raise SpecError(f"{spec.path}: clearance: {exc}") from None
+
+
+def draw_assembly(spec: Spec, index: int) -> tuple[Assembly, np.random.Generator]:
+    """Draw sample ``index`` of ``spec``; returns the assembly and its random stream (positioned for
+    the sensor noise)."""
+    law = _law()
+    rng = sample_rng(spec.seed, index)
+    if spec.by == "torque":
+        torque = spec.torque.sample(rng)
+        clearance_given = None
+    else:
+        clearance_given = spec.clearance.sample(rng)
+        torque = torque_for_clearance(clearance_given)
+    z = dict(zip(SCATTERED, rng.standard_normal(len(SCATTERED))))
+    law_sigma = law.scatter_parameters(torque)
+
+    def sigma(name):
+        v = spec.scatter[name]
+        if v == "law":
+            return float(getattr(law_sigma, name, 0.0)) * spec.scatter_scale
+        return float(v)
+
+    def scatter(name, value):
+        return float(value) * math.exp(sigma(name) * z[name])
+
+    k_nom = nominal_nut_factor()
+    if k_nom is not None and clearance_given is None:
+        nut = scatter("nut_factor", k_nom)
+        p = law.clamp_parameters(torque, nut_factor=nut)
+    else:  # a direct clearance sweep fixes the seating state: no preload scatter
+        nut = k_nom if k_nom is not None else math.nan
+        p = law.clamp_parameters(torque)
+    clearance = clearance_given if clearance_given is not None else scatter("clearance", p.clearance)
+    a = Assembly(index=index, torque=float(torque), clearance=float(clearance), nut_factor=float(nut),
+                 preload=float(p.preload), unseated=float(p.unseated),
+                 m=scatter("m", p.m), k=scatter("k", p.k), c=scatter("c", p.c), b=scatter("b", p.b),
+                 F_c=scatter("F_c", p.F_c), v_eps=float(p.v_eps))
+    return a, rng

@@ -1,0 +1,106 @@
+"""One sample: draw the assembly, run every level and direction of the spec through the FMU, and
+return its row (labels, parameters, curves on the spec's grid, peaks, features, status).
+
+A sample never raises: an escape from the potential well gives status ``escape``, any other
+failure ``failed``, with the reason in ``message``; the curves that did run are kept.
+
+Example
+-------
+>>> from classifier.fmu import ClampPipe
+>>> from classifier.generate.spec import load_spec
+>>> with ClampPipe() as fmu:                                                   # doctest: +SKIP
+...     row = simulate_sample(load_spec("datasets/specs/small.toml"), 0, fmu)
+>>> row["status"], len(row["T_up_1g"])                                           # doctest: +SKIP
+('ok', 91)
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..curves import TransmissibilityCurve
+from .protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
+from .sampling import SEVERITY_RANK, draw_assembly
+from .spec import Spec, curve_key
+
+ASSEMBLY_COLUMNS = ("torque", "severity", "severity_rank", "clearance", "nut_factor", "preload", "unseated",
+                    "m", "k", "c", "b", "F_c", "v_eps")
+
+
+def feature_names() -> list[str] | None:
+    """Names of the features of ``classifier.features`` (in its order), or None while that module is
+    unavailable (then rows carry curves and peaks only: the features hook is empty)."""
+    try:
+        from ..features import FEATURE_NAMES
+    except ImportError:
+        return None
+    return list(FEATURE_NAMES)
+
+
+def features_hook(curves: list[TransmissibilityCurve]) -> dict[str, float]:
+    """FEATURES HOOK: ``classifier.features.compute_features(curves)``; {} if the module is missing."""
+    try:
+        from ..features import compute_features
+    except ImportError:
+        return {}
+    return compute_features(curves)
+
+
+def _protocol(spec: Spec):
+    p = spec.protocol
+    if p.kind == "sweep":
+        return run_sweep, SweepProtocol(p.f_low, p.f_high, p.rate, p.resolution, spec.excitation.g_n, p.tolerance)
+    return run_stepped, SteppedSineProtocol(p.f_low, p.f_high, p.step, p.dwell, spec.excitation.g_n, p.tolerance)
+
+
+def simulate_sample(spec: Spec, index: int, fmu) -> dict:
+    """The row of sample ``index`` (see ``datasets/specs/README.md`` for the columns)."""
+    row: dict = {"sample": index, "status": "ok", "message": ""}
+    nan_grid = [math.nan] * len(spec.grid)
+    for key in spec.curve_keys():
+        row.update({f"T_{key}": nan_grid, f"f_res_{key}": math.nan, f"T_peak_{key}": math.nan,
+                    f"status_{key}": "not run"})
+    try:
+        assembly, rng = draw_assembly(spec, index)
+    except Exception as exc:  # noqa: BLE001 - recorded, never crashes the run
+        row.update(status="failed", message=f"drawing the assembly: {type(exc).__name__}: {exc}")
+        return row
+    d = assembly.as_dict()
+    row.update({name: d[name] for name in ASSEMBLY_COLUMNS if name in d})
+    row["severity_rank"] = SEVERITY_RANK[assembly.severity]
+    run, protocol = _protocol(spec)
+    curves, problems = [], []
+    for level in spec.excitation.levels_g:
+        for direction in spec.protocol.directions:
+            key = curve_key(direction, level)
+            noise = rng.standard_normal(len(spec.grid))  # drawn whatever happens: streams stay aligned
+            try:
+                curve, status, message = run(fmu, assembly.fmu_parameters(), level, direction, protocol)
+            except Exception as exc:  # noqa: BLE001
+                curve, status, message = None, "failed", f"{type(exc).__name__}: {exc}"
+            if curve is None:
+                row[f"status_{key}"] = "escape" if status == "escape" else "failed"
+                problems.append((row[f"status_{key}"], f"{key}: {message}"))
+                continue
+            T = curve.on_grid(spec.grid) * (1.0 + spec.noise_rel * noise)
+            order = slice(None) if direction == "up" else slice(None, None, -1)
+            stored = TransmissibilityCurve(spec.grid[order], T[order], level, direction, source="fmu",
+                                           meta={"g_n": spec.excitation.g_n})
+            curves.append(stored)
+            row[f"T_{key}"] = T.tolist()
+            row[f"status_{key}"] = "ok"
+            try:
+                row[f"f_res_{key}"], row[f"T_peak_{key}"] = stored.peak()
+            except ValueError as exc:
+                row[f"status_{key}"] = "failed"
+                problems.append(("failed", f"{key}: {exc}"))
+    if problems:
+        row["status"] = "escape" if any(s == "escape" for s, _ in problems) else "failed"
+        row["message"] = "; ".join(m for _, m in problems)
+        return row
+    try:
+        row.update({f"feat_{k}": float(v) for k, v in features_hook(curves).items()})
+    except Exception as exc:  # noqa: BLE001
+        row.update(status="failed", message=f"features: {type(exc).__name__}: {exc}")
+    return row

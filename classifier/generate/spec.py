@@ -1,0 +1,291 @@
+"""The dataset spec: a TOML file (``datasets/specs/*.toml``, fields in ``datasets/specs/README.md``).
+
+:func:`load_spec` reads and validates a spec; every mistake raises :class:`SpecError` with one line
+naming the file, the field and the value. Units: SI throughout (Hz, s, m, N m), except the base
+levels, given in g at the rig boundary (``levels_g``) with the value of one g in ``g_n`` (m/s^2).
+
+Example
+-------
+>>> spec = load_spec("datasets/specs/small.toml")                     # doctest: +SKIP
+>>> spec.samples, spec.excitation.levels_g, spec.curve_keys()         # doctest: +SKIP
+(12, (1.0, 2.0), ['up_1g', 'up_2g'])
+"""
+from __future__ import annotations
+
+import hashlib
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+SCATTERED = ("nut_factor", "k", "c", "b", "F_c", "m", "clearance")
+DISTRIBUTIONS = ("uniform", "log-uniform", "choice")
+PROTOCOLS = ("sweep", "stepped")
+DIRECTIONS = {"up": ("up",), "down": ("down",), "both": ("up", "down")}
+
+
+class SpecError(ValueError):
+    """A spec that cannot be used; the message is one line naming file, field and value."""
+
+
+@dataclass(frozen=True)
+class Draw:
+    """How one labelled quantity is drawn: ``uniform`` or ``log-uniform`` on [low, high], or
+    ``choice`` among ``values`` (equal probability)."""
+
+    distribution: str
+    low: float = math.nan
+    high: float = math.nan
+    values: tuple[float, ...] = ()
+
+    def sample(self, rng: np.random.Generator) -> float:
+        """One value. Always consumes exactly one uniform variate of ``rng`` (keeps streams aligned)."""
+        u = rng.random()
+        if self.distribution == "uniform":
+            return self.low + (self.high - self.low) * u
+        if self.distribution == "log-uniform":
+            return math.exp(math.log(self.low) + (math.log(self.high) - math.log(self.low)) * u)
+        return self.values[min(int(u * len(self.values)), len(self.values) - 1)]
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """The rig protocol. kind ``sweep``: linear sine sweep at ``rate`` (Hz/s); kind ``stepped``:
+    stepped sine, ``step`` (Hz) between points, ``dwell`` (s) at each, state carried over.
+    ``resolution`` (Hz) is the spacing of the raw sweep record before it is put on the grid."""
+
+    kind: str
+    f_low: float
+    f_high: float
+    directions: tuple[str, ...]
+    rate: float
+    step: float
+    dwell: float
+    resolution: float
+    tolerance: float
+
+
+@dataclass(frozen=True)
+class Excitation:
+    levels_g: tuple[float, ...]  # base acceleration amplitudes, g
+    g_n: float                   # m/s^2 per g
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A validated spec. ``text`` is the file's exact content (hashed into the dataset's metadata)."""
+
+    path: str
+    text: str
+    name: str
+    samples: int
+    seed: int
+    by: str                      # "torque" or "clearance": which label is drawn
+    torque: Draw | None          # N m
+    clearance: Draw | None       # m
+    scatter: dict                # parameter -> "law" or a lognormal sigma (float >= 0)
+    scatter_scale: float         # multiplies every "law" sigma
+    excitation: Excitation
+    protocol: Protocol
+    grid: np.ndarray             # Hz, increasing
+    noise_rel: float             # relative sensor noise on stored transmissibility (1 sigma)
+
+    @property
+    def sha256(self) -> str:
+        return hashlib.sha256(self.text.encode()).hexdigest()
+
+    def curve_keys(self) -> list[str]:
+        """Names of the stored curves, one per (direction, level), e.g. ``up_1g``."""
+        return [curve_key(d, lv) for lv in self.excitation.levels_g for d in self.protocol.directions]
+
+
+def curve_key(direction: str, level_g: float) -> str:
+    """``curve_key("up", 1.0) == "up_1g"``; ``curve_key("down", 1.5) == "down_1.5g"``."""
+    return f"{direction}_{level_g:g}g"
+
+
+class _Reader:
+    """Typed access to a TOML table with errors naming file and dotted field."""
+
+    def __init__(self, path: str, data: dict, prefix: str = ""):
+        self.path, self.data, self.prefix = path, data, prefix
+        self.used: set[str] = set()
+
+    def fail(self, key: str, why: str):
+        raise SpecError(f"{self.path}: {self.prefix}{key}: {why}")
+
+    def table(self, key: str, required: bool = True) -> "_Reader | None":
+        self.used.add(key)
+        if key not in self.data:
+            if required:
+                self.fail(key, "missing table")
+            return None
+        if not isinstance(self.data[key], dict):
+            self.fail(key, f"expected a table [{self.prefix}{key}], got {self.data[key]!r}")
+        return _Reader(self.path, self.data[key], f"{self.prefix}{key}.")
+
+    def get(self, key: str, kind, default=None, required: bool = False):
+        self.used.add(key)
+        if key not in self.data:
+            if required:
+                self.fail(key, "missing")
+            return default
+        v = self.data[key]
+        if kind is float and isinstance(v, int) and not isinstance(v, bool):
+            v = float(v)
+        if kind is int and isinstance(v, bool) or not isinstance(v, kind):
+            self.fail(key, f"expected {getattr(kind, '__name__', kind)}, got {v!r}")
+        return v
+
+    def number(self, key, default=None, required=False, low=None, high=None, low_open=False):
+        v = self.get(key, float, default, required)
+        if v is None:
+            return v
+        if not math.isfinite(v):
+            self.fail(key, f"{v!r} is not finite")
+        if low is not None and (v < low or (low_open and v == low)):
+            self.fail(key, f"{v!r} must be {'>' if low_open else '>='} {low}")
+        if high is not None and v > high:
+            self.fail(key, f"{v!r} must be <= {high}")
+        return v
+
+    def choice(self, key, options, default=None, required=False):
+        v = self.get(key, str, default, required)
+        if v is not None and v not in options:
+            self.fail(key, f"{v!r} is not one of {', '.join(map(repr, options))}")
+        return v
+
+    def finish(self):
+        extra = sorted(set(self.data) - self.used)
+        if extra:
+            self.fail(extra[0], "unknown field (see datasets/specs/README.md)")
+
+
+def _draw(r: _Reader, low_limit: float, high_limit: float, unit: str) -> Draw:
+    dist = r.choice("distribution", DISTRIBUTIONS, required=True)
+    if dist == "choice":
+        values = r.get("values", list, required=True)
+        if not values:
+            r.fail("values", "empty list")
+        out = []
+        for v in values:
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (low_limit < v <= high_limit):
+                r.fail("values", f"{v!r} is not a number in ({low_limit:g}, {high_limit:g}] {unit}")
+            out.append(float(v))
+        r.finish()
+        return Draw(dist, values=tuple(out))
+    low = r.number("min", required=True, low=low_limit, low_open=True, high=high_limit)
+    high = r.number("max", required=True, low=low_limit, low_open=True, high=high_limit)
+    if not high > low:
+        r.fail("max", f"{high!r} must exceed min = {low!r}")
+    r.finish()
+    return Draw(dist, low, high)
+
+
+def _scatter(r: _Reader | None) -> tuple[dict, float]:
+    out = {name: "law" for name in SCATTERED}
+    if r is None:
+        return out, 1.0
+    scale = r.number("scale", 1.0, low=0.0)
+    for name in SCATTERED:
+        v = r.get(name, (str, int, float), "law")
+        if isinstance(v, bool):
+            r.fail(name, f"expected \"law\" or a sigma >= 0, got {v!r}")
+        if isinstance(v, str):
+            if v != "law":
+                r.fail(name, f"expected \"law\" or a sigma >= 0, got {v!r}")
+        elif not (math.isfinite(v) and 0.0 <= v <= 3.0):
+            r.fail(name, f"sigma {v!r} must be in [0, 3]")
+        out[name] = v if isinstance(v, str) else float(v)
+    r.finish()
+    return out, scale
+
+
+def parse_spec(text: str, path: str = "<spec>") -> Spec:
+    """Validate spec ``text`` (TOML); ``path`` names it in error messages."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError(f"{path}: not valid TOML: {exc}") from None
+    top = _Reader(path, data)
+
+    ds = top.table("dataset")
+    name = ds.get("name", str, Path(path).stem)
+    samples = ds.get("samples", int, required=True)
+    if samples < 1:
+        ds.fail("samples", f"{samples!r} must be >= 1")
+    seed = ds.get("seed", int, required=True)
+    if seed < 0:
+        ds.fail("seed", f"{seed!r} must be >= 0")
+    by = ds.choice("by", ("torque", "clearance"), "torque")
+    ds.finish()
+
+    t = top.table("torque", required=by == "torque")
+    torque = _draw(t, 0.0, 15.0, "N m") if t is not None else None
+    c = top.table("clearance", required=by == "clearance")
+    clearance = _draw(c, 0.0, 1e-2, "m") if c is not None else None
+    scatter, scale = _scatter(top.table("scatter", required=False))
+
+    ex = top.table("excitation")
+    levels = ex.get("levels_g", list, [1.0, 2.0])
+    if not levels:
+        ex.fail("levels_g", "empty list")
+    for v in levels:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (0.0 < v <= 50.0):
+            ex.fail("levels_g", f"{v!r} is not a level in (0, 50] g")
+    if len(set(levels)) != len(levels):
+        ex.fail("levels_g", f"{levels!r} repeats a level")
+    g_n = ex.number("g_n", 9.8, low=1.0, high=100.0)
+    ex.finish()
+
+    pr = top.table("protocol")
+    kind = pr.choice("kind", PROTOCOLS, "sweep")
+    f_low = pr.number("f_low", 110.0, low=1.0, high=1e4)
+    f_high = pr.number("f_high", 150.0, low=1.0, high=1e4)
+    if not f_high > f_low:
+        pr.fail("f_high", f"{f_high!r} must exceed f_low = {f_low!r}")
+    direction = pr.choice("direction", tuple(DIRECTIONS), "up")
+    rate = pr.number("rate", 1.0, low=0.0, low_open=True, high=100.0)
+    step = pr.number("step", 0.1, low=0.0, low_open=True, high=f_high - f_low)
+    dwell = pr.number("dwell", 0.5, low=0.0, low_open=True, high=100.0)
+    resolution = pr.number("resolution", 0.05, low=0.0, low_open=True, high=f_high - f_low)
+    tolerance = pr.number("tolerance", 3e-6, low=1e-12, high=1e-3)
+    pr.finish()
+    protocol = Protocol(kind, f_low, f_high, DIRECTIONS[direction], rate, step, dwell, resolution, tolerance)
+
+    gr = top.table("grid")
+    g_lo = gr.number("f_min", required=True)
+    g_hi = gr.number("f_max", required=True)
+    g_step = gr.number("step", required=True, low=0.0, low_open=True)
+    if not (f_low <= g_lo < g_hi <= f_high):
+        gr.fail("f_min", f"the grid [{g_lo:g}, {g_hi:g}] Hz must lie inside the protocol band "
+                         f"[{f_low:g}, {f_high:g}] Hz with f_min < f_max")
+    n = int(round((g_hi - g_lo) / g_step)) + 1
+    if n < 5 or n > 100_000:
+        gr.fail("step", f"{g_step!r} Hz gives {n} grid points; need 5..100000")
+    if kind == "sweep" and g_step < resolution * 0.999:
+        gr.fail("step", f"{g_step!r} Hz is finer than protocol.resolution = {resolution!r} Hz")
+    gr.finish()
+    grid = np.round(g_lo + g_step * np.arange(n), 9)
+    grid = grid[grid <= g_hi + 1e-9]
+
+    no = top.table("noise", required=False)
+    noise_rel = 0.0
+    if no is not None:
+        noise_rel = no.number("transmissibility_rel", 0.0, low=0.0, high=0.5)
+        no.finish()
+    top.finish()
+    return Spec(path, text, name, samples, seed, by, torque, clearance, scatter, scale,
+                Excitation(tuple(float(v) for v in levels), g_n), protocol, grid, noise_rel)
+
+
+def load_spec(path: str | Path) -> Spec:
+    """Read and validate a spec file; raises :class:`SpecError` (one line) on any mistake."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise SpecError(f"{p}: cannot read the spec: {exc.strerror or exc}") from None
+    return parse_spec(text, str(p))
