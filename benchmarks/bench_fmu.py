@@ -103,32 +103,39 @@ def main():
     unzipdir = extract(path)
     so = str(Path(unzipdir) / "binaries" / "linux64" / "ClampPipe.so")
     t_eval = np.linspace(0.0, SWEEP_T, int(SWEEP_T / 1e-3) + 1)
+    fmu_tols = (1e-6, 1e-8, 1e-10)
     with tempfile.TemporaryDirectory() as tmp:
         exe = build_harness(Path(tmp))
         c_steps, _ = harness(exe, so, md.guid, "steps", N_STEPS, H)
         py_steps = fmpy_loop(unzipdir, md)
-        fmu_tol = 1e-8
-        c_sweep, _ = harness(exe, so, md.guid, "sweep", SWEEP_T, fmu_tol, *CLAMP.values())
-    reference = fmu_sampled(1e-12, t_eval)
+        c_sweep = {tol: harness(exe, so, md.guid, "sweep", SWEEP_T, tol, *CLAMP.values())[0] for tol in fmu_tols}
+    reference = fmu_sampled(1e-13, t_eval)
     scale = np.max(np.abs(reference))
-    fmu_err = np.max(np.abs(fmu_sampled(fmu_tol, t_eval) - reference)) / scale
     inside = 1e6 * c_steps / N_STEPS
     total = 1e6 * py_steps / N_STEPS
     print(f"doStep(1e-4 s) + getReal, {N_STEPS} steps")
     print(f"  through fmpy            {total:8.3f} us/step")
     print(f"  inside the FMU (C loop) {inside:8.3f} us/step")
     print(f"  fmpy overhead           {total - inside:8.3f} us/step   (FMU / overhead = {inside / (total - inside):.3f})")
-    print(f"40 s rig sweep, 1 g, 5 N m clamp, one doStep (tolerance {fmu_tol:g}; max error of x over the sweep,"
-          f" relative to max |x|: {fmu_err:.1e})")
-    print(f"  C side                  {1e3 * c_sweep / SWEEP_T:8.3f} ms per simulated second")
-    for method in ("RK45", "DOP853"):
-        for rtol in (1e-8, 1e-9, 1e-10, 1e-11):
-            sp_time, x_sp = scipy_sweep(rtol, method, t_eval)
-            sp_err = np.max(np.abs(x_sp - reference)) / scale
-            if sp_err <= fmu_err:
-                break
-        print(f"  scipy solve_ivp {method:6s}  {1e3 * sp_time / SWEEP_T:8.3f} ms per simulated second (rtol {rtol:g},"
-              f" error {sp_err:.1e}); ratio scipy / FMU = {sp_time / c_sweep:.0f} x")
+    print(f"40 s rig sweep, 1 g, 5 N m clamp (friction), one doStep; error = max |x - x_ref| / max |x_ref| over the"
+          f" sweep, x_ref at tolerance 1e-13")
+    print(f"  {'FMU tol':>8s} {'error':>8s} {'C ms/s':>8s} | {'method':6s} {'rtol':>6s} {'error':>8s} {'ms/s':>8s} {'ratio':>7s}")
+    scipy_runs = {}
+    for tol in fmu_tols:
+        fmu_err = np.max(np.abs(fmu_sampled(tol, t_eval) - reference)) / scale
+        c_ms = 1e3 * c_sweep[tol] / SWEEP_T
+        for method in ("RK45", "DOP853"):
+            for rtol in (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
+                if (method, rtol) not in scipy_runs:
+                    sp_time, x_sp = scipy_sweep(rtol, method, t_eval)
+                    scipy_runs[(method, rtol)] = (sp_time, np.max(np.abs(x_sp - reference)) / scale)
+                sp_time, sp_err = scipy_runs[(method, rtol)]
+                if sp_err <= fmu_err:
+                    break
+            print(f"  {tol:8.0e} {fmu_err:8.1e} {c_ms:8.3f} | {method:6s} {rtol:6.0e} {sp_err:8.1e} "
+                  f"{1e3 * sp_time / SWEEP_T:8.2f} {sp_time / c_sweep[tol]:6.0f}x")
+    print("ratio = scipy time / FMU C-side time for the same sweep, scipy at the loosest rtol that is at least as"
+          " accurate as the FMU")
 
 
 if __name__ == "__main__":
