@@ -1,0 +1,197 @@
+"""Training data: Parquet files written by the dataset generator, one row per simulated assembly.
+
+File contract (the generator writes it, :func:`load_dataset` checks it)
+-----------------------------------------------------------------------
+Columns (either spelling; the generator's, ``datasets/specs/README.md``, first)
+    features: ``feat_<name>`` or ``<name>`` for every name of :data:`classifier.features.FEATURE_NAMES`
+    (float64; NaN where a feature is unavailable; absent columns are taken as NaN);
+    ``torque`` or ``torque_nm`` (float64, N m, the clamp's tightening torque);
+    ``severity`` (string, one of ``severe`` < 3 N m <= ``loose`` < 7.5 N m <= ``tight``; recomputed from the
+    torque if absent, checked against it if present; the generator's ``severity_rank`` is ignored);
+    ``group`` (the simulated assembly; rows of one group never straddle a CV split; default: the sample);
+    ``sample`` or ``sample_id`` (unique per row); ``status`` (``"ok"`` rows are used, others, e.g.
+    ``"escape"`` or ``"failed"``, are counted and dropped).
+    Other columns (drawn parameters, curves) are kept in the frame and ignored by the models.
+    After loading, the frame has the canonical names: FEATURE_NAMES, ``torque_nm``, ``severity``, ``group``,
+    ``sample_id``, ``status``.
+Parquet key-value metadata (all optional, bytes): ``spec_sha256``, ``spec``, ``seed``, ``package_version``,
+    ``fmu_guid``, with or without the generator's ``clamp.`` prefix; read with
+    ``pyarrow.parquet.read_metadata(path).metadata``.
+
+Example
+-------
+>>> severity_of([1.0, 5.0, 10.0]).tolist()
+['severe', 'loose', 'tight']
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+from ..features import FEATURE_NAMES
+
+#: Ordered severity classes (ordinal: rank 0 worst).
+SEVERITIES: tuple[str, ...] = ("severe", "loose", "tight")
+#: N m. Class boundaries: severe < 3 <= loose < 7.5 <= tight (brief, Sec. 3).
+SEVERITY_THRESHOLDS_NM: tuple[float, float] = (3.0, 7.5)
+LABEL_COLUMNS = ("torque_nm", "severity", "group", "sample_id", "status")
+METADATA_KEYS = ("spec_sha256", "spec", "seed", "package_version", "fmu_guid")
+
+
+def severity_of(torque_nm) -> np.ndarray:
+    """Severity names for torques in N m (array of str)."""
+    t = np.asarray(torque_nm, dtype=float)
+    idx = np.searchsorted(np.asarray(SEVERITY_THRESHOLDS_NM), t, side="right")
+    return np.asarray(SEVERITIES, dtype=object)[idx]
+
+
+def severity_rank(names) -> np.ndarray:
+    """Ranks 0 (severe) .. 2 (tight) of severity names; ValueError for an unknown name."""
+    lookup = {s: i for i, s in enumerate(SEVERITIES)}
+    try:
+        return np.array([lookup[str(n)] for n in names], dtype=int)
+    except KeyError as exc:
+        raise ValueError(f"unknown severity {exc.args[0]!r}; expected one of {', '.join(SEVERITIES)}") from None
+
+
+@dataclass
+class Dataset:
+    """Rows usable for training.
+
+    frame : the ``status == "ok"`` rows (all columns).
+    dropped : number of rows dropped per status (e.g. {"escape": 3}).
+    sources : per file: path, sha256 of the file, rows, and its Parquet metadata (decoded str).
+    """
+
+    frame: pd.DataFrame
+    dropped: dict[str, int] = field(default_factory=dict)
+    sources: list[dict] = field(default_factory=list)
+
+    @property
+    def groups(self) -> np.ndarray:
+        return self.frame["group"].astype(str).to_numpy()
+
+    @property
+    def torque(self) -> np.ndarray:
+        return self.frame["torque_nm"].to_numpy(dtype=float)
+
+    @property
+    def rank(self) -> np.ndarray:
+        return severity_rank(self.frame["severity"])
+
+    def spec_hashes(self) -> list[str]:
+        """Distinct ``spec_sha256`` values of the source files ('' where a file has none)."""
+        return sorted({s["metadata"].get("spec_sha256", "") for s in self.sources})
+
+
+def file_metadata(path: str | os.PathLike) -> dict[str, str]:
+    """The Parquet key-value metadata of ``path`` as str -> str (pandas' own schema key left out)."""
+    import pyarrow.parquet as pq
+
+    raw = pq.read_metadata(path).metadata or {}
+    out = {}
+    for k, v in raw.items():
+        key = k.decode("utf-8", "replace")
+        if key in ("pandas", "ARROW:schema"):
+            continue
+        out[key[len("clamp."):] if key.startswith("clamp.") else key] = v.decode("utf-8", "replace")
+    return out
+
+
+def _canonical(df: pd.DataFrame, name: str) -> pd.DataFrame:
+    """Rename the generator's spellings to the canonical ones (feat_X -> X, torque -> torque_nm, ...)."""
+    ren = {f"feat_{n}": n for n in FEATURE_NAMES if f"feat_{n}" in df.columns}
+    clash = [n for n in ren.values() if n in df.columns]
+    df = df.drop(columns=clash).rename(columns=ren)
+    if "torque_nm" not in df.columns and "torque" in df.columns:
+        df = df.rename(columns={"torque": "torque_nm"})
+    if "sample_id" not in df.columns:
+        df["sample_id"] = (df["sample"].astype(str) if "sample" in df.columns
+                           else pd.Series([f"{name}:{i}" for i in range(len(df))], index=df.index))
+    if "group" not in df.columns:
+        df["group"] = df["sample_id"].astype(str)
+    return df
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def load_dataset(paths: Sequence[str | os.PathLike] | str | os.PathLike) -> Dataset:
+    """Read and check generator Parquet files.
+
+    Parameters
+    ----------
+    paths : one or more Parquet files following the contract above.
+
+    Raises
+    ------
+    FileNotFoundError for a missing file; ValueError (one line) for a file that breaks the contract
+    (missing columns, unknown severity, severity inconsistent with torque, no usable rows).
+    """
+    import pyarrow.parquet as pq
+
+    if isinstance(paths, (str, os.PathLike)):
+        paths = [paths]
+    frames, sources = [], []
+    for p in map(Path, paths):
+        if not p.is_file():
+            raise FileNotFoundError(f"no such data file: {p}")
+        try:
+            df = pq.read_table(p).to_pandas()
+        except Exception as exc:  # pyarrow raises several types for a non-Parquet file
+            raise ValueError(f"{p}: not a readable Parquet file ({type(exc).__name__})") from None
+        df = _canonical(df, p.name)
+        missing = [c for c in ("torque_nm", "status") if c not in df.columns]
+        if missing:
+            raise ValueError(f"{p}: missing column(s) {', '.join(missing)} (see classifier.model.dataset)")
+        absent = [n for n in FEATURE_NAMES if n not in df.columns]
+        if len(absent) == len(FEATURE_NAMES):
+            raise ValueError(f"{p}: none of the feature columns (classifier.features.FEATURE_NAMES) is present")
+        for n in absent:
+            df[n] = np.nan
+        df["group"] = p.name + ":" + df["group"].astype(str)  # groups of different files never merge
+        df["source_file"] = p.name
+        sources.append({"path": str(p), "sha256": _sha256(p), "rows": int(len(df)), "metadata": file_metadata(p)})
+        frames.append(df)
+    df = pd.concat(frames, ignore_index=True)
+    status = df["status"].astype(str)
+    dropped = status[status != "ok"].value_counts().to_dict()
+    df = df[status == "ok"].reset_index(drop=True)
+    if df.empty:
+        raise ValueError("no rows with status 'ok' in the data")
+    expected = severity_of(df["torque_nm"])
+    if "severity" in df.columns:
+        severity_rank(df["severity"])  # raises on unknown names
+        bad = int((df["severity"].astype(str).to_numpy() != expected).sum())
+        if bad:
+            raise ValueError(f"{bad} row(s) have a severity inconsistent with torque_nm and the thresholds "
+                             f"{SEVERITY_THRESHOLDS_NM} N m")
+    else:
+        df["severity"] = expected
+    df["group"] = df["group"].astype(str)
+    return Dataset(df, {str(k): int(v) for k, v in dropped.items()}, sources)
+
+
+def dataset_from_frame(frame: pd.DataFrame) -> Dataset:
+    """A :class:`Dataset` from an in-memory frame with the same columns (no files, no metadata)."""
+    df = _canonical(frame.copy(), "frame")
+    for n in FEATURE_NAMES:
+        if n not in df.columns:
+            df[n] = np.nan
+    if "status" in df.columns:
+        df = df[df["status"].astype(str) == "ok"].reset_index(drop=True)
+    if "severity" not in df.columns:
+        df["severity"] = severity_of(df["torque_nm"])
+    df["group"] = df["group"].astype(str)
+    return Dataset(df)

@@ -1,0 +1,99 @@
+"""Out-of-domain guard: is a feature vector like the ones the model was trained on?
+
+Two checks, both fitted on the training features of one feature set:
+
+* per feature: the value must lie within the training range [q(0.1 %), q(99.9 %)] widened by ``tolerance``
+  robust standard deviations (IQR / 1.349) on each side;
+* jointly: the Mahalanobis distance (Ledoit-Wolf covariance of robustly standardised features) must not
+  exceed ``joint_factor`` times the training distances' 99.5 % quantile (catches combinations the
+  simulation never produces, e.g. a resonance shift without the matching transmissibility rise).
+
+A flagged vector comes with reasons naming the features and how far out they are.
+
+Example
+-------
+>>> import numpy as np
+>>> rng = np.random.default_rng(0); X = rng.normal(size=(500, 2))
+>>> g = DomainGuard().fit(X, ["a_hz", "b"], units={"a_hz": "Hz", "b": "-"})
+>>> g.check(np.array([0.1, -0.2]))
+[]
+>>> g.check(np.array([9.0, 0.0]))[0].startswith("a_hz = 9 Hz is above the training range")
+True
+"""
+from __future__ import annotations
+
+import numpy as np
+from sklearn.base import BaseEstimator
+from sklearn.covariance import LedoitWolf
+
+
+class DomainGuard(BaseEstimator):
+    """Training-domain check for feature vectors.
+
+    Parameters
+    ----------
+    tolerance : robust standard deviations allowed beyond the training range per feature.
+    joint_factor : multiple of the training Mahalanobis distances' 99.5 % quantile allowed.
+    quantile : tail probability defining the per-feature training range (0.001: the 0.1 % - 99.9 % range).
+    """
+
+    def __init__(self, tolerance: float = 1.0, joint_factor: float = 1.5, quantile: float = 0.001):
+        self.tolerance = tolerance
+        self.joint_factor = joint_factor
+        self.quantile = quantile
+
+    def fit(self, X, feature_names, units=None):
+        """Fit on training features X (n, p), names and optional units {name: unit}."""
+        X = np.asarray(X, dtype=float)
+        self.feature_names_ = list(feature_names)
+        self.units_ = [str((units or {}).get(n, "")) for n in self.feature_names_]
+        self.center_ = np.median(X, axis=0)
+        q25, q75 = np.quantile(X, [0.25, 0.75], axis=0)
+        scale = (q75 - q25) / 1.349
+        std = X.std(axis=0)
+        self.scale_ = np.where(scale > 0, scale, np.where(std > 0, std, 1.0))
+        self.low_, self.high_ = np.quantile(X, [self.quantile, 1 - self.quantile], axis=0)
+        Z = (X - self.center_) / self.scale_
+        cov = LedoitWolf().fit(Z)
+        self.mean_z_ = cov.location_
+        self.precision_ = cov.precision_
+        d = np.sqrt(self._d2(Z))
+        self.joint_limit_ = float(self.joint_factor * np.quantile(d, 0.995))
+        return self
+
+    def _d2(self, Z):
+        D = Z - self.mean_z_
+        return np.einsum("ij,jk,ik->i", D, self.precision_, D)
+
+    def distances(self, X) -> np.ndarray:
+        """Mahalanobis distances of rows of X (robustly standardised units)."""
+        Z = (np.atleast_2d(np.asarray(X, dtype=float)) - self.center_) / self.scale_
+        return np.sqrt(self._d2(Z))
+
+    def check(self, x) -> list[str]:
+        """Reasons (one line each) why the feature vector x (p,) is out of domain; [] when in domain."""
+        x = np.asarray(x, dtype=float).ravel()
+        reasons = []
+        for i, name in enumerate(self.feature_names_):
+            v, u = x[i], self.units_[i]
+            unit = f" {u}" if u and u != "-" else ""
+            lo = self.low_[i] - self.tolerance * self.scale_[i]
+            hi = self.high_[i] + self.tolerance * self.scale_[i]
+            if not np.isfinite(v):
+                reasons.append(f"{name} is not finite")
+            elif v < lo or v > hi:
+                side, edge = ("below", self.low_[i]) if v < lo else ("above", self.high_[i])
+                far = abs(v - edge)
+                reasons.append(f"{name} = {v:.4g}{unit} is {side} the training range "
+                               f"[{self.low_[i]:.4g}, {self.high_[i]:.4g}]{unit} by {far:.3g}{unit} "
+                               f"({far / self.scale_[i]:.1f} robust sd)")
+        if not reasons:
+            z = (x - self.center_) / self.scale_ - self.mean_z_
+            contrib = z * (self.precision_ @ z)
+            d = float(np.sqrt(max(contrib.sum(), 0.0)))
+            if d > self.joint_limit_:
+                top = np.argsort(contrib)[::-1][:3]
+                names = ", ".join(f"{self.feature_names_[j]} ({contrib[j] / d ** 2:.0%})" for j in top)
+                reasons.append(f"unusual combination of features: Mahalanobis distance {d:.2f} > {self.joint_limit_:.2f}"
+                               f" ({self.joint_factor:g} x the training 99.5 % quantile); largest shares: {names}")
+        return reasons

@@ -1,0 +1,221 @@
+"""Training report: metrics JSON and figures (confusion matrix, calibration, permutation importance,
+features against torque), written to a directory.
+
+Files written by :func:`write_report`::
+
+    metrics.json                 provenance, chosen families, grouped-CV metrics per feature set, held-out
+                                 metrics (if test data were given), the paper's Tables 3-5 classified
+    confusion_<set>.png          grouped-CV (out-of-fold) confusion matrix of the richest feature set
+    calibration_<set>.png        reliability curves, one per class (out-of-fold probabilities)
+    importance_<set>.png         permutation importance (drop in balanced accuracy) on the out-of-fold folds
+    features_vs_torque.png       the most important features against torque, coloured by severity
+
+Example
+-------
+>>> write_report(model, "report/", test=load_dataset("test.parquet"))      # doctest: +SKIP
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..features import FEATURE_UNITS, features_of_peak_table
+from .dataset import SEVERITIES, Dataset, severity_of
+from .evaluate import evaluate_model
+from .ordinal import OrdinalClassifier
+
+_COLORS = {"severe": "tab:red", "loose": "tab:orange", "tight": "tab:green"}
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def paper_predictions(model) -> list[dict]:
+    """The paper's Tables 3-5 (1, 5, 10 N m; peaks at 1 g and 2 g, g = 9.8 m/s^2) through ``model``."""
+    from ..paper_data import rig_tables
+
+    out = []
+    for torque, x in features_of_peak_table(rig_tables(), g_n=9.8).items():
+        p = model.predict(x)
+        d = p.to_dict()
+        d["torque_true_nm"] = torque
+        d["severity_true"] = str(severity_of([torque])[0])
+        out.append(d)
+    return out
+
+
+def plot_confusion(confusion, title: str, path: Path) -> None:
+    """Confusion matrix (rows true, columns predicted) with counts and row fractions."""
+    plt = _plt()
+    c = np.asarray(confusion, dtype=float)
+    frac = c / np.maximum(c.sum(axis=1, keepdims=True), 1)
+    fig, ax = plt.subplots(figsize=(4.6, 4.0))
+    ax.imshow(frac, cmap="Blues", vmin=0, vmax=1)
+    for i in range(c.shape[0]):
+        for j in range(c.shape[1]):
+            ax.text(j, i, f"{int(c[i, j])}\n{frac[i, j]:.0%}", ha="center", va="center",
+                    color="white" if frac[i, j] > 0.5 else "black", fontsize=9)
+    ax.set_xticks(range(3), SEVERITIES)
+    ax.set_yticks(range(3), SEVERITIES)
+    ax.set_xlabel("predicted")
+    ax.set_ylabel("true")
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def reliability(y, p, weight=None, n_bins: int = 8):
+    """Weighted reliability curve: per quantile bin of p, (mean p, weighted frequency of y == 1)."""
+    y, p = np.asarray(y, float), np.asarray(p, float)
+    w = np.ones_like(p) if weight is None else np.asarray(weight, float)
+    edges = np.unique(np.quantile(p, np.linspace(0, 1, n_bins + 1)))
+    idx = np.clip(np.searchsorted(edges, p, side="right") - 1, 0, len(edges) - 2)
+    mean, freq = [], []
+    for b in range(len(edges) - 1):
+        sel = idx == b
+        if sel.any():
+            mean.append(np.average(p[sel], weights=w[sel]))
+            freq.append(np.average(y[sel], weights=w[sel]))
+    return np.array(mean), np.array(freq)
+
+
+def plot_calibration(rank, proba, title: str, path: Path, class_weight=None, n_bins: int = 8) -> None:
+    """Reliability diagram per class (one vs rest), quantile bins. ``class_weight`` (per rank) re-weights the
+    rows, e.g. 1 / training prior for probabilities stated for equal class frequencies."""
+    plt = _plt()
+    rank = np.asarray(rank)
+    w = None if class_weight is None else np.asarray(class_weight, float)[rank]
+    fig, ax = plt.subplots(figsize=(4.6, 4.2))
+    ax.plot([0, 1], [0, 1], "k:", lw=1, label="perfect")
+    for k, name in enumerate(SEVERITIES):
+        yk = (rank == k).astype(int)
+        if yk.min() == yk.max():
+            continue
+        mean, frac = reliability(yk, proba[:, k], w, n_bins)
+        ax.plot(mean, frac, "o-", color=_COLORS[name], label=name)
+    ax.set_xlabel("predicted probability")
+    ax.set_ylabel("observed frequency" + (" (classes weighted equal)" if w is not None else ""))
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def permutation_importance_oof(set_model, oof, n_repeats: int = 3, random_state: int = 0) -> dict[str, float]:
+    """Mean drop of balanced accuracy when one feature is permuted, over the CV folds (a model of the chosen
+    family refitted and calibrated per fold, scored on that fold's held-out assemblies)."""
+    from sklearn.inspection import permutation_importance
+    from sklearn.metrics import balanced_accuracy_score, make_scorer
+
+    X, rank, groups = oof["X"], oof["rank"], oof["groups"]
+    base = set_model.classifier
+    drops = np.zeros(X.shape[1])
+    for tr, te in oof["folds"]:
+        clf = OrdinalClassifier(base.estimator, calibration=base.calibration, cv=base.cv,
+                                n_classes=base.n_classes, prior=base.prior).fit(X[tr], rank[tr], groups[tr])
+        r = permutation_importance(clf, X[te], rank[te], scoring=make_scorer(balanced_accuracy_score),
+                                   n_repeats=n_repeats, random_state=random_state)
+        drops += r.importances_mean
+    return {n: float(d / len(oof["folds"])) for n, d in zip(set_model.features, drops)}
+
+
+def plot_importance(importance: dict[str, float], title: str, path: Path) -> None:
+    plt = _plt()
+    items = sorted(importance.items(), key=lambda kv: kv[1])
+    fig, ax = plt.subplots(figsize=(5.5, 0.22 * len(items) + 1.2))
+    ax.barh([f"{n} [{FEATURE_UNITS[n]}]" for n, _ in items], [v for _, v in items], color="tab:blue")
+    ax.set_xlabel("drop in balanced accuracy when permuted")
+    ax.set_title(title, fontsize=9)
+    ax.tick_params(axis="y", labelsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_features_vs_torque(frame, features: list[str], path: Path, paper: dict | None = None) -> None:
+    """Scatter of each feature against torque, coloured by severity; the paper's values as black stars."""
+    plt = _plt()
+    n = len(features)
+    cols = 3
+    rows = int(np.ceil(n / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(4.0 * cols, 3.0 * rows), squeeze=False)
+    for ax, name in zip(axes.ravel(), features):
+        for sev in SEVERITIES:
+            sel = frame["severity"] == sev
+            ax.scatter(frame.loc[sel, "torque_nm"], frame.loc[sel, name], s=5, alpha=0.5, color=_COLORS[sev],
+                       label=sev)
+        if paper:
+            t = list(paper)
+            v = [paper[k].get(name, np.nan) for k in t]
+            ax.scatter(t, v, marker="*", s=90, color="black", label="paper (Tables 3-5)", zorder=3)
+        ax.set_xlabel("torque (N m)")
+        ax.set_ylabel(f"{name} [{FEATURE_UNITS[name]}]", fontsize=8)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    axes[0, 0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def write_report(model, out_dir: str | os.PathLike, train_data: Dataset | None = None,
+                 test: Dataset | None = None, importance_repeats: int = 3) -> dict:
+    """Write metrics.json and the figures for ``model`` (trained with ``keep_oof``) into ``out_dir``.
+
+    Parameters
+    ----------
+    model : TrainedModel from :func:`~classifier.model.train.train` (needs ``model.oof``).
+    out_dir : directory (created).
+    train_data : the training Dataset (for the features-vs-torque plot); optional.
+    test : held-out Dataset; its metrics go into ``metrics.json["held_out"]``.
+    importance_repeats : permutation repeats per fold.
+
+    Returns the metrics dict written.
+    """
+    from ..paper_data import rig_tables
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    oof = getattr(model, "oof", None)
+    metrics = {"info": model.info, "feature_sets": model.feature_sets}
+    if test is not None:
+        held, frame = evaluate_model(model, test)
+        metrics["held_out"] = held
+        frame.to_csv(out / "held_out_predictions.csv", index=False)
+        plot_confusion(held["confusion"], f"held-out ({held['n']} assemblies), "
+                       f"balanced accuracy {held['balanced_accuracy']:.3f}", out / "confusion_held_out.png")
+    metrics["paper_tables"] = paper_predictions(model)
+    top_set = model.set_models[0]
+    if oof and top_set.name in oof:
+        o = oof[top_set.name]
+        cv = top_set.cv["cv"] if "cv" in top_set.cv else top_set.cv
+        plot_confusion(cv["confusion"], f"{top_set.name}: grouped CV, {top_set.classifier_family}, "
+                       f"bal. acc. {cv['balanced_accuracy']:.3f}", out / f"confusion_{top_set.name}.png")
+        clf = top_set.classifier
+        weight = 1.0 / clf.class_prior_ if getattr(clf, "prior", "training") == "uniform" else None
+        plot_calibration(o["rank"], o["proba"], f"{top_set.name}: out-of-fold calibration",
+                         out / f"calibration_{top_set.name}.png", class_weight=weight)
+        imp = permutation_importance_oof(top_set, o, n_repeats=importance_repeats)
+        metrics["permutation_importance"] = {top_set.name: imp}
+        plot_importance(imp, f"{top_set.name}: permutation importance (grouped CV)",
+                        out / f"importance_{top_set.name}.png")
+        top = [n for n, _ in sorted(imp.items(), key=lambda kv: -kv[1])[:9]]
+    else:
+        top = top_set.features[:9]
+    if train_data is not None:
+        paper = features_of_peak_table(rig_tables(), g_n=9.8)
+        plot_features_vs_torque(train_data.frame, top, out / "features_vs_torque.png", paper)
+    with open(out / "metrics.json", "w") as f:
+        json.dump(metrics, f, indent=1, default=lambda o: o.item() if hasattr(o, "item") else str(o))
+    return metrics
