@@ -1,0 +1,72 @@
+"""Identification of the clamp model from transmissibility curves, and the calibrated FMU.
+
+    m x'' + c v + k x + b x^3 + F_c tanh(v / v_eps) = -m a_b,    T = |a_abs fundamental| / (level_g g_n)
+
+From curves at two or more base levels: f_n, zeta, b (alpha = b/m), F_c with standard errors and goodness of
+fit (:func:`identify`: HB1 fit, refined on FMU sweeps), the best-fitting torque of the calibrated clamp law
+(:func:`fit_torque`), and a ClampPipe FMU whose defaults are the identified clamp (:func:`export_fmu`).
+
+Modules: :mod:`.describing` (describing functions), :mod:`.hb1_friction` (HB1 with friction, branch
+following), :mod:`.model` (parameters), :mod:`.fmu_sweep` (the data's sweeps through the FMU), :mod:`.fit`,
+:mod:`.torque`, :mod:`.export` + :mod:`.rebuild` (calibrated FMU), :mod:`.curves_io` (curve-table CSV),
+:mod:`.plot`, :mod:`.command` (``clamp identify``).
+
+Example
+-------
+>>> from classifier.identify import identify, fit_torque, export_fmu        # doctest: +SKIP
+>>> ident = identify(curves, mass=0.162)                                    # doctest: +SKIP
+>>> export_fmu(ident, "calibrated.fmu", fmi_version=3)                      # doctest: +SKIP
+"""
+from __future__ import annotations
+
+import os
+from typing import Sequence
+
+import numpy as np
+
+from .curves_io import CurveTableError, is_curve_table, read_curve_csv, write_curve_csv
+from .export import export_fmu, read_identification
+from .fit import Estimate, Identification, identify
+from .hb1_friction import hb1_sweep
+from .model import ClampModel
+from .torque import TorqueFit, fit_torque, law_model, severity
+
+__all__ = ["ClampModel", "CurveTableError", "Estimate", "Identification", "TorqueFit", "export_fmu", "fit_torque",
+           "hb1_sweep", "identify", "identify_files", "law_model", "load_curve_files", "read_curve_csv",
+           "read_identification", "severity", "write_curve_csv"]
+
+
+def load_curve_files(paths: Sequence[str | os.PathLike]) -> list:
+    """Curves of the files: curve tables read here, anything else through ``classifier.rig.load_curves``.
+
+    A rig curve's ``meta["sweep_rate_hz_s"]`` is taken as its sweep rate. Raises ValueError (a
+    :class:`CurveTableError` or the rig's ``RigDataError``) naming the file.
+    """
+    curves = []
+    for path in paths:
+        path = os.fspath(path)
+        if not os.path.isfile(path):
+            raise CurveTableError(f"{path}: no such file")
+        if is_curve_table(path):
+            curves.extend(read_curve_csv(path))
+            continue
+        try:
+            from ..rig import load_curves
+        except ImportError:
+            raise CurveTableError(f"{path}: not a curve table (frequency_hz, transmissibility, level_g) and "
+                                  "the rig readers (classifier.rig) are not available") from None
+        for c in load_curves(path):
+            rate = (c.meta or {}).get("sweep_rate_hz_s")
+            if rate is not None and np.isfinite(rate) and rate > 0:
+                c.meta.setdefault("rate_hz_per_s", float(rate))
+            curves.append(c)
+    return curves
+
+
+def identify_files(paths: Sequence[str | os.PathLike], **kwargs) -> tuple[Identification, list]:
+    """:func:`identify` on the curves of files (curve tables or rig recordings); returns (result, curves).
+
+    >>> ident, curves = identify_files(["sweep_1g.csv", "sweep_2g.csv"], mass=0.162)   # doctest: +SKIP
+    """
+    curves = load_curve_files(paths)
+    return identify(curves, **kwargs), curves

@@ -1,0 +1,443 @@
+"""Fit the clamp model to transmissibility curves at two or more levels.
+
+Estimated (modal form, m and v_eps fixed): f_n (Hz), zeta (-), alpha = b/m (1/(m^2 s^2)), F_c (N).
+
+1. **HB1 fit** (:func:`fit_hb1`): relative residuals ``(T_model - T_data) / T_data`` of the steady-state
+   single-harmonic balance (:mod:`.hb1_friction`) along every curve, minimised by
+   ``scipy.optimize.least_squares`` (trust region, F_c >= 0, zeta > 0) from a closed-form start (peak shift
+   between levels -> alpha; peak height at two levels -> viscous and Coulomb share) and from a
+   friction-free start; the better one is kept.
+2. **FMU refinement** (:func:`refine_fmu`): a few trust-region Gauss-Newton steps (dogbox) on the residual
+   of the ClampPipe FMU run along the data's own sweeps, which corrects HB1's missing sweep lag and
+   start transient. Variables are whitened by the HB1 standard errors, so the finite-difference steps
+   are ~5 % of a standard error.
+
+Uncertainty: ``cov = s^2 (J^T J)^-1`` with J the Jacobian of the residual at the solution and
+``s^2 = SSR / (N - 4)``; derived k, c, b by the delta method. Goodness: RMS relative residual and
+``R^2 = 1 - SSR_abs / SST_abs`` of T.
+
+Example
+-------
+>>> ident = identify(curves, mass=0.162)                                   # doctest: +SKIP
+>>> ident.estimates["f_n"].value, ident.linear, ident.method               # doctest: +SKIP
+(135.6..., False, 'fmu')
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from ..curves import TransmissibilityCurve
+from .fmu_sweep import RATE_DEFAULT, FmuSweeper, sweep_setup
+from .hb1_friction import EPS_HB1_MAX, hb1_sweep, nonlinearity_eps
+from .model import G_N, M_DEFAULT, V_EPS_DEFAULT, ClampModel
+
+__all__ = ["PARAMETERS", "UNITS", "Estimate", "FitStage", "Identification", "check_curves", "initial_guess",
+           "fit_hb1", "refine_fmu", "identify", "model_of"]
+
+PARAMETERS = ("f_n", "zeta", "alpha", "F_c")
+UNITS = {"f_n": "Hz", "zeta": "-", "alpha": "1/(m^2 s^2)", "F_c": "N", "k": "N/m", "c": "N s/m",
+         "b": "N/m^3", "m": "kg", "v_eps": "m/s"}
+_SCALE = np.array([1.0, 1e-3, 1e9, 1e-2])        # typical magnitudes of the four parameters
+_SIGMA_FLOOR = np.array([2e-3, 2e-5, 1e8, 2e-4])  # whitening floor for the FMU stage
+_SIGMA_CAP = np.array([1.0, 5e-3, 5e10, 0.1])     # whitening cap for the FMU stage
+_ZETA_MIN = 1e-5
+#: s, start of each sweep left out of the residual (start transient from rest).
+SETTLE_S = 0.5
+#: finite-difference step of the FMU stage, in HB1 standard errors.
+FD_STEP = 0.05
+#: finite-difference step of the HB1 stage, in units of _SCALE (1e-4 Hz, 1e-7, 1e5 m^-2 s^-2, 1e-6 N).
+HB1_STEP = 1e-4
+#: standard errors; the FMU stage has converged when the Gauss-Newton step left is smaller.
+GN_REMAINING = 0.3
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A value with its standard error (same unit)."""
+
+    value: float
+    sigma: float
+    unit: str = ""
+
+    def as_dict(self) -> dict:
+        return {"value": self.value, "sigma": self.sigma, "unit": self.unit}
+
+
+@dataclass
+class FitStage:
+    """One fit: method (``"hb1"`` or ``"fmu"``), theta = (f_n, zeta, alpha, F_c), covariance, goodness."""
+
+    method: str
+    theta: np.ndarray
+    cov: np.ndarray
+    rms_relative: float
+    r2: float
+    per_curve_rms: list
+    n_points: int
+    n_evaluations: int
+    success: bool
+    message: str = ""
+
+
+@dataclass
+class Identification:
+    """Result of :func:`identify`.
+
+    model : the identified :class:`ClampModel` (the final stage's).
+    method : ``"fmu"`` (HB1 start refined on FMU sweeps) or ``"hb1"``.
+    estimates : name -> :class:`Estimate` for f_n, zeta, alpha, F_c, k, c, b (and m, v_eps fixed, sigma 0).
+    covariance : 4x4 of (f_n, zeta, alpha, F_c).
+    rms_relative, r2 : goodness of the final stage. fmu_rms_relative : FMU-vs-data RMS relative residual.
+    hb1 : the HB1 stage; fmu : the FMU stage (None if not run).
+    eps_max : largest |b/m| a^2 / w_n^2 along the data (HB1 amplitudes); hb1_valid : eps_max <= 0.3.
+    linear : |b| < 2 sigma_b and F_c < 2 sigma_F. messages : plain-language findings.
+    """
+
+    model: ClampModel
+    method: str
+    estimates: dict
+    covariance: np.ndarray
+    rms_relative: float
+    r2: float
+    fmu_rms_relative: float
+    hb1: FitStage
+    fmu: FitStage | None
+    eps_max: float
+    hb1_valid: bool
+    linear: bool
+    messages: list = field(default_factory=list)
+    curves: list = field(default_factory=list)
+
+    def as_dict(self) -> dict:
+        """JSON-ready summary."""
+        def stage(s):
+            if s is None:
+                return None
+            return {"method": s.method, "theta": dict(zip(PARAMETERS, map(float, s.theta))),
+                    "rms_relative": s.rms_relative, "r2": s.r2, "per_curve_rms": s.per_curve_rms,
+                    "n_points": s.n_points, "n_evaluations": s.n_evaluations, "success": s.success,
+                    "message": s.message}
+        return {
+            "method": self.method,
+            "parameters": {k: v.as_dict() for k, v in self.estimates.items()},
+            "covariance": {"names": list(PARAMETERS), "matrix": self.covariance.tolist()},
+            "rms_relative": self.rms_relative, "r2": self.r2, "fmu_rms_relative": self.fmu_rms_relative,
+            "eps_max": self.eps_max, "hb1_valid": self.hb1_valid, "linear": self.linear,
+            "messages": list(self.messages), "curves": list(self.curves),
+            "stages": {"hb1": stage(self.hb1), "fmu": stage(self.fmu)},
+        }
+
+
+def model_of(theta, mass: float, v_eps: float) -> ClampModel:
+    """:class:`ClampModel` of theta = (f_n Hz, zeta, alpha 1/(m^2 s^2), F_c N) at mass (kg), v_eps (m/s)."""
+    f_n, zeta, alpha, F_c = map(float, theta)
+    return ClampModel.from_modal(f_n, zeta, alpha, max(F_c, 0.0), m=mass, v_eps=v_eps)
+
+
+def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2) -> list[TransmissibilityCurve]:
+    """Validate curves for identification; raises ValueError naming the problem.
+
+    Needs >= ``min_levels`` distinct levels, >= 8 finite positive points per curve, finite positive level_g.
+    Non-finite or non-positive points are dropped, and so are the points of the first SETTLE_S = 0.5 s of
+    the sweep (its start transient, ~7 time constants at zeta = 0.017); the sweep start and stop are kept
+    in ``meta["f_start_hz"]``, ``meta["f_stop_hz"]`` so the FMU re-runs the whole sweep from rest.
+    Returns copies (``meta["trimmed"] = True``); a curve already trimmed passes through.
+    """
+    out = []
+    for i, c in enumerate(curves):
+        name = c.source or f"curve {i}"
+        if c.meta.get("trimmed"):
+            out.append(c)
+            continue
+        if not (np.isfinite(c.level_g) and c.level_g > 0):
+            raise ValueError(f"{name}: level_g must be a positive number of g, got {c.level_g!r}")
+        ok = np.isfinite(c.frequency) & np.isfinite(c.transmissibility) & (c.transmissibility > 0) & (c.frequency > 0)
+        f, T = c.frequency[ok], c.transmissibility[ok]
+        meta = dict(c.meta or {})
+        if f.size:
+            start = float(f.min() if c.direction == "up" else f.max())
+            meta.setdefault("f_start_hz", start)
+            meta.setdefault("f_stop_hz", float(f.max() if c.direction == "up" else f.min()))
+            settle = SETTLE_S * float(meta.get("rate_hz_per_s", RATE_DEFAULT))
+            keep = np.abs(f - float(meta["f_start_hz"])) > settle
+            f, T = f[keep], T[keep]
+        if f.size < 8:
+            raise ValueError(f"{name}: needs at least 8 finite positive points after the first {SETTLE_S} s "
+                             f"of the sweep, has {int(f.size)}")
+        meta["trimmed"] = True
+        out.append(TransmissibilityCurve(f, T, float(c.level_g), c.direction, c.source, meta))
+    levels = sorted({round(c.level_g, 9) for c in out})
+    if len(levels) < min_levels:
+        raise ValueError(f"identification needs curves at two or more base levels, got {levels} g")
+    return out
+
+
+def initial_guess(curves, mass: float = M_DEFAULT, g_n: float = G_N) -> np.ndarray:
+    """Closed-form start theta = (f_n, zeta, alpha, F_c) from the peaks of the lowest and highest level.
+
+    Peak amplitude ``a_i ~ T_i A_i / W_i^2``; backbone ``W_i^2 = w_n^2 + 3/4 alpha a_i^2``; equivalent
+    damping ``c_i = 2 m w_n / (2 sqrt(T_i^2 - 1)) = c + (4/pi) F_c / (a_i W_i)`` at both levels.
+    """
+    by_level = sorted(curves, key=lambda c: (c.level_g, c.direction != "up"))
+    pts = []
+    for c in (by_level[0], by_level[-1]):
+        fp, Tp = c.peak()
+        W = 2 * np.pi * fp
+        A = c.level_g * float((c.meta or {}).get("g_n", g_n))
+        pts.append((W, Tp, Tp * A / W**2))
+    (W1, T1, a1), (W2, T2, a2) = pts
+    if abs(a1**2 - a2**2) > 1e-30:
+        alpha = (W1**2 - W2**2) / (0.75 * (a1**2 - a2**2))
+    else:
+        alpha = 0.0
+    wn2 = W1**2 - 0.75 * alpha * a1**2
+    if not wn2 > 0:
+        alpha, wn2 = 0.0, W1**2
+    w_n = np.sqrt(wn2)
+    ce = [mass * w_n / np.sqrt(max(T * T - 1.0, 1.0)) for T in (T1, T2)]
+    d = (4 / np.pi) * (1 / (a1 * W1) - 1 / (a2 * W2))
+    F = (ce[0] - ce[1]) / d if abs(d) > 0 else 0.0
+    c = ce[0] - (4 / np.pi) * F / (a1 * W1)
+    if F < 0 or c <= 0.1 * min(ce):
+        F, c = max(F, 0.0), min(ce) if F < 0 else 0.1 * min(ce)
+        if F > 0:
+            F = (ce[0] - c) * a1 * W1 / (4 / np.pi)
+    zeta = max(c / (2 * mass * w_n), 10 * _ZETA_MIN)
+    return np.array([w_n / (2 * np.pi), zeta, alpha, F])
+
+
+def _relative(models: list[np.ndarray], curves) -> np.ndarray:
+    r = np.concatenate([(Tm - c.transmissibility) / c.transmissibility for Tm, c in zip(models, curves)])
+    return np.where(np.isfinite(r), r, -1.0)
+
+
+def _goodness(models: list[np.ndarray], curves) -> tuple[float, float, list]:
+    rel = _relative(models, curves)
+    T = np.concatenate([c.transmissibility for c in curves])
+    Tm = np.concatenate(models)
+    Tm = np.where(np.isfinite(Tm), Tm, 0.0)
+    r2 = 1.0 - float(np.sum((Tm - T) ** 2) / np.sum((T - T.mean()) ** 2))
+    per = [float(np.sqrt(np.mean(_relative([m], [c]) ** 2))) for m, c in zip(models, curves)]
+    return float(np.sqrt(np.mean(rel**2))), r2, per
+
+
+def _covariance(jac_u: np.ndarray, residual: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """s^2 (J^T J)^-1 in the well-scaled variables u = theta / scale, returned for theta."""
+    n, p = jac_u.shape
+    s2 = float(residual @ residual) / max(n - p, 1)
+    cov_u = s2 * np.linalg.pinv(jac_u.T @ jac_u, rcond=1e-12)
+    return cov_u * np.outer(scale, scale)
+
+
+def _hb1_curves(theta, curves, mass, v_eps, g_n):
+    p = model_of(theta, mass, v_eps)
+    return [hb1_sweep(c.frequency, c.level_g, c.direction, p, float((c.meta or {}).get("g_n", g_n)))[0]
+            for c in curves]
+
+
+def fit_hb1(curves, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT, g_n: float = G_N,
+            theta0=None) -> FitStage:
+    """Least-squares HB1 fit of theta = (f_n, zeta, alpha, F_c) to ``curves`` (see module doc)."""
+    curves = check_curves(curves)
+    fmin = min(float(c.frequency.min()) for c in curves)
+    fmax = max(float(c.frequency.max()) for c in curves)
+    lb = np.array([0.5 * fmin, _ZETA_MIN, -np.inf, 0.0]) / _SCALE
+    ub = np.array([2.0 * fmax, 0.5, np.inf, np.inf]) / _SCALE
+
+    def fun(u):
+        return _relative(_hb1_curves(u * _SCALE, curves, mass, v_eps, g_n), curves)
+
+    def jac(u):  # forward differences with absolute steps (a relative step vanishes at F_c = 0)
+        f0 = fun(u)
+        J = np.empty((f0.size, 4))
+        for j in range(4):
+            h = HB1_STEP if u[j] + HB1_STEP <= ub[j] else -HB1_STEP
+            du = np.zeros(4)
+            du[j] = h
+            J[:, j] = (fun(u + du) - f0) / h
+        return J
+
+    g0 = np.asarray(theta0, float) if theta0 is not None else initial_guess(curves, mass, g_n)
+    starts = [g0, np.array([g0[0], max(g0[1], 1e-4), g0[2], 0.0])]
+    best, nfev = None, 0
+    for s in starts:
+        u0 = np.clip(s / _SCALE, lb, ub)
+        res = least_squares(fun, u0, jac=jac, bounds=(lb, ub), x_scale="jac", method="trf",
+                            xtol=1e-8, ftol=1e-9, max_nfev=100)
+        nfev += res.nfev
+        if best is None or res.cost < best.cost:
+            best = res
+    theta = best.x * _SCALE
+    cov = _covariance(best.jac, best.fun, _SCALE)
+    rms, r2, per = _goodness(_hb1_curves(theta, curves, mass, v_eps, g_n), curves)
+    return FitStage("hb1", theta, cov, rms, r2, per, int(best.fun.size), nfev, bool(best.success), best.message)
+
+
+def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT,
+               fmi_version: int = 2, max_iterations: int = 10, sweeper: FmuSweeper | None = None,
+               rate: float | None = None, g_n: float | None = None) -> FitStage:
+    """Trust-region Gauss-Newton steps on the FMU sweep residual from an HB1 stage (see module doc).
+
+    Converged (``success``) when the Gauss-Newton step still to go is below GN_REMAINING = 0.3 standard
+    errors in every free parameter; up to 3 restarts of ``max_iterations`` steps each (2 x in total).
+    """
+    curves = check_curves(curves)
+    setups = [sweep_setup(c, rate=rate, g_n=g_n) for c in curves]
+    sig = np.sqrt(np.clip(np.diag(start.cov), 0, None))
+    D = np.clip(np.where(np.isfinite(sig), sig, _SIGMA_CAP), _SIGMA_FLOOR, _SIGMA_CAP)
+    theta0 = np.asarray(start.theta, float).copy()
+    theta0[3] = max(theta0[3], D[3])  # start F_c inside its bound: a bound start stalls the trust region
+    lb = (np.array([0.5 * theta0[0], _ZETA_MIN, -np.inf, 0.0]) - theta0) / D
+    ub = (np.array([2.0 * theta0[0], 0.5, np.inf, np.inf]) - theta0) / D
+    own = sweeper is None
+    sim = FmuSweeper(fmi_version) if own else sweeper
+    cache = {}
+
+    def curves_at(u):
+        key = tuple(np.round(u, 12))
+        if key not in cache:
+            cache[key] = sim.transmissibility(model_of(theta0 + D * u, mass, v_eps), curves, setups)
+        return cache[key]
+
+    def fun(u):
+        return _relative(curves_at(u), curves)
+
+    def jac(u):  # forward differences of FD_STEP standard errors (absolute, in whitened units)
+        f0 = fun(u)
+        J = np.empty((f0.size, 4))
+        for j in range(4):
+            h = FD_STEP if u[j] + FD_STEP <= ub[j] else -FD_STEP
+            du = np.zeros(4)
+            du[j] = h
+            J[:, j] = (fun(u + du) - f0) / h
+        return J
+
+    def remaining_step(res, cov):  # Gauss-Newton step still to go, in standard errors (free parameters)
+        free = (res.active_mask == 0) & ~((res.x <= lb + 1e-9) & (res.jac.T @ res.fun > 0))
+        if not free.any():
+            return 0.0
+        step = -np.linalg.lstsq(res.jac[:, free], res.fun, rcond=None)[0] * D[free]
+        sd = np.sqrt(np.clip(np.diag(cov)[free], 1e-300, None))
+        return float(np.max(np.abs(step / sd)))
+
+    try:
+        u, nfev = np.zeros(4), 0
+        for _ in range(3):  # restarts renew the trust region
+            res = least_squares(fun, u, jac=jac, bounds=(lb, ub), method="dogbox", x_scale=1.0,
+                                xtol=1e-4, ftol=1e-8, max_nfev=max_iterations)
+            nfev += res.nfev
+            cov = _covariance(res.jac, res.fun, D)
+            remaining = remaining_step(res, cov)
+            u = res.x
+            if remaining < GN_REMAINING or nfev >= 2 * max_iterations:
+                break
+        theta = theta0 + D * res.x
+        rms, r2, per = _goodness(curves_at(res.x), curves)
+    finally:
+        if own:
+            sim.close()
+    ok = remaining < GN_REMAINING
+    msg = f"{res.message} ({nfev} steps; Gauss-Newton step left: {remaining:.2f} standard errors)"
+    return FitStage("fmu", theta, cov, rms, r2, per, int(res.fun.size), nfev, ok, msg)
+
+
+def _estimates(theta, cov, mass, v_eps) -> dict:
+    f_n, zeta, alpha, F_c = map(float, theta)
+    sd = np.sqrt(np.clip(np.diag(cov), 0, None))
+    w_n = 2 * np.pi * f_n
+    k = mass * w_n**2
+    c = 2 * zeta * mass * w_n
+    # delta method: rows = d(k, c, b)/d(theta)
+    J = np.array([[2 * k / f_n, 0, 0, 0], [2 * zeta * mass * 2 * np.pi, 2 * mass * w_n, 0, 0], [0, 0, mass, 0]])
+    sd_kcb = np.sqrt(np.clip(np.diag(J @ cov @ J.T), 0, None))
+    e = {n: Estimate(v, float(s), UNITS[n]) for n, v, s in zip(PARAMETERS, (f_n, zeta, alpha, F_c), sd)}
+    e["k"] = Estimate(k, float(sd_kcb[0]), UNITS["k"])
+    e["c"] = Estimate(c, float(sd_kcb[1]), UNITS["c"])
+    e["b"] = Estimate(alpha * mass, float(sd_kcb[2]), UNITS["b"])
+    e["m"] = Estimate(float(mass), 0.0, UNITS["m"])
+    e["v_eps"] = Estimate(float(v_eps), 0.0, UNITS["v_eps"])
+    return e
+
+
+def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT,
+             method: str = "fmu", fmi_version: int = 2, g_n: float | None = None,
+             rate: float | None = None) -> Identification:
+    """Identify the clamp model from transmissibility curves at two or more levels.
+
+    Parameters
+    ----------
+    curves : TransmissibilityCurve list (>= 2 distinct level_g; any directions).
+    mass : kg, fixed modal mass (default 0.162, Table 2).
+    v_eps : m/s, fixed friction regularisation velocity (default 0.05, the calibrated law's).
+    method : ``"fmu"`` (HB1 fit, then refined on FMU sweeps; final numbers from the FMU) or ``"hb1"``
+        (HB1 numbers; the FMU is still run once to confirm them).
+    fmi_version : FMU used for refinement / confirmation.
+    g_n : m/s^2 per g if the curves' meta does not say (default 9.80665).
+    rate : Hz/s sweep rate if the curves' meta does not say (default 1 Hz/s).
+
+    Returns
+    -------
+    Identification
+    """
+    if method not in ("fmu", "hb1"):
+        raise ValueError(f"method must be 'fmu' or 'hb1', not {method!r}")
+    if not (np.isfinite(mass) and mass > 0):
+        raise ValueError(f"mass must be a positive number of kg, got {mass!r}")
+    if not (np.isfinite(v_eps) and v_eps > 0):
+        raise ValueError(f"v_eps must be a positive velocity in m/s, got {v_eps!r}")
+    gn = G_N if g_n is None else float(g_n)
+    given = []
+    for c in curves:
+        meta = dict(c.meta or {})
+        if g_n is not None:
+            meta.setdefault("g_n", gn)
+        if rate is not None:
+            meta.setdefault("rate_hz_per_s", float(rate))
+        given.append(TransmissibilityCurve(c.frequency, c.transmissibility, c.level_g, c.direction, c.source, meta))
+    curves = check_curves(given)
+    hb1 = fit_hb1(curves, mass, v_eps, gn)
+    with FmuSweeper(fmi_version) as sim:
+        fmu_stage = refine_fmu(curves, hb1, mass, v_eps, sweeper=sim) if method == "fmu" else None
+        final = fmu_stage or hb1
+        if fmu_stage is not None:
+            fmu_rms = fmu_stage.rms_relative
+        else:
+            fmu_rms = _goodness(sim.transmissibility(model_of(hb1.theta, mass, v_eps), curves), curves)[0]
+    model = model_of(final.theta, mass, v_eps)
+    est = _estimates(final.theta, final.cov, mass, v_eps)
+    eps_max = 0.0
+    for c in curves:
+        _, a = hb1_sweep(c.frequency, c.level_g, c.direction, model, float(c.meta.get("g_n", gn)))
+        eps_max = max(eps_max, float(np.nanmax(nonlinearity_eps(a, model))))
+    b, F = est["b"], est["F_c"]
+    b_zero = abs(b.value) < 2 * b.sigma
+    F_zero = F.value < 2 * F.sigma
+    msgs = []
+    if b_zero and F_zero:
+        msgs.append(f"linear clamp: b = {b.value:.3g} +- {b.sigma:.2g} N/m^3 and F_c = {F.value:.3g} +- "
+                    f"{F.sigma:.2g} N are consistent with zero (< 2 sigma)")
+    elif b_zero:
+        msgs.append(f"no measurable cubic stiffness: b = {b.value:.3g} +- {b.sigma:.2g} N/m^3 is consistent with zero")
+    elif F_zero:
+        msgs.append(f"no measurable friction: F_c = {F.value:.3g} +- {F.sigma:.2g} N is consistent with zero")
+    if b.value < 0 and not b_zero:
+        msgs.append("softening (b < 0): the resonance falls as the level rises")
+    elif b.value > 0 and not b_zero:
+        msgs.append("hardening (b > 0): the resonance rises with the level")
+    if eps_max > EPS_HB1_MAX:
+        msgs.append(f"eps = |b/m| a^2 / w_n^2 reaches {eps_max:.2f} > {EPS_HB1_MAX}: HB1 is outside its range "
+                    "(the FMU-refined numbers do not rely on it)")
+    if not final.success:
+        msgs.append(f"the {final.method} fit did not converge: {final.message}")
+    info = []
+    for c in curves:
+        s = sweep_setup(c)
+        info.append({"source": c.source, "level_g": c.level_g, "direction": c.direction,
+                     "n_points": int(c.frequency.size), "f_low_hz": s.f_low, "f_high_hz": s.f_high,
+                     "rate_hz_per_s": s.rate, "g_n": s.g_n, "resolution_hz": s.resolution})
+    return Identification(model, final.method, est, final.cov, final.rms_relative, final.r2, float(fmu_rms), hb1,
+                          fmu_stage, eps_max, eps_max <= EPS_HB1_MAX, bool(b_zero and F_zero), msgs, info)

@@ -1,0 +1,110 @@
+"""Transmissibility of a clamp model along the data's own sweeps, simulated with the ClampPipe FMU.
+
+Each data curve is re-run as the rig ran it: same direction, same band (the curve's frequency range, or
+``meta["f_start_hz"]`` / ``meta["f_stop_hz"]`` when the reader recorded a wider sweep), same rate
+(``meta["rate_hz_per_s"]``, else the default 1 Hz/s of the paper), same g_n (``meta["g_n"]``, else
+9.80665 m/s^2); the FMU curve is interpolated (linearly, 0.02-0.05 Hz apart) at the data's frequencies.
+This keeps the sweep-rate lag and the jumps that steady-state HB1 lacks.
+
+Example
+-------
+>>> from classifier.identify.model import ClampModel
+>>> with FmuSweeper() as sim:                                           # doctest: +SKIP
+...     T = sim.transmissibility(ClampModel(0.162, 1.2e5, 5.0), curves)
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from ..curves import TransmissibilityCurve
+from .model import G_N, ClampModel
+
+__all__ = ["FmuSweeper", "SweepSetup", "sweep_setup", "RATE_DEFAULT"]
+
+#: Hz/s, sweep rate assumed when a curve does not record one (the paper's protocol).
+RATE_DEFAULT = 1.0
+
+
+@dataclass(frozen=True)
+class SweepSetup:
+    """How one curve was swept: band (Hz), direction, rate (Hz/s), level (g), g_n (m/s^2), output step (Hz)."""
+
+    f_low: float
+    f_high: float
+    direction: str
+    rate: float
+    level_g: float
+    g_n: float
+    resolution: float
+
+    @property
+    def duration(self) -> float:
+        """Sweep duration, s."""
+        return (self.f_high - self.f_low) / self.rate
+
+
+def sweep_setup(curve: TransmissibilityCurve, rate: float | None = None, g_n: float | None = None) -> SweepSetup:
+    """The sweep that produced ``curve`` (explicit ``rate``/``g_n`` override the curve's meta)."""
+    meta = curve.meta or {}
+    f = curve.frequency
+    lo, hi = float(np.min(f)), float(np.max(f))
+    fs, fe = meta.get("f_start_hz"), meta.get("f_stop_hz")
+    if fs is not None and fe is not None:
+        lo, hi = min(lo, float(fs), float(fe)), max(hi, float(fs), float(fe))
+    r = float(rate if rate is not None else meta.get("rate_hz_per_s", RATE_DEFAULT))
+    gn = float(g_n if g_n is not None else meta.get("g_n", G_N))
+    spacing = float(np.median(np.abs(np.diff(np.sort(f))))) if f.size > 1 else 0.05
+    res = float(np.clip(spacing / 2.0, 0.02, 0.05))
+    return SweepSetup(lo, hi, curve.direction, r, float(curve.level_g), gn, res)
+
+
+class FmuSweeper:
+    """One ClampPipe FMU instance that re-runs data sweeps for trial parameters.
+
+    fmi_version : 2 or 3. tolerance : the FMU integrator's relative tolerance.
+    ``n_runs`` counts the sweeps run (for reports).
+    """
+
+    def __init__(self, fmi_version: int = 2, tolerance: float = 1e-7, path=None):
+        from ..fmu import ClampPipe
+
+        self._fmu = ClampPipe(fmi_version, path=path)
+        self.tolerance = tolerance
+        self.n_runs = 0
+        self.last_status: list[tuple[str, str]] = []
+
+    def close(self):
+        self._fmu.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def run(self, model: ClampModel, setup: SweepSetup) -> tuple[TransmissibilityCurve | None, str, str]:
+        """One FMU sweep (curve in visit order, status, message)."""
+        from ..generate.protocol import SweepProtocol, run_sweep
+
+        proto = SweepProtocol(setup.f_low, setup.f_high, setup.rate, setup.resolution, setup.g_n, self.tolerance)
+        self.n_runs += 1
+        return run_sweep(self._fmu, model.fmu_parameters(), setup.level_g, setup.direction, proto)
+
+    def transmissibility(self, model: ClampModel, curves: Sequence[TransmissibilityCurve],
+                         setups: Sequence[SweepSetup] | None = None) -> list[np.ndarray]:
+        """FMU transmissibility at each curve's frequencies (NaN for a curve whose run failed)."""
+        setups = setups or [sweep_setup(c) for c in curves]
+        out = []
+        self.last_status = []
+        for c, s in zip(curves, setups):
+            sim, status, message = self.run(model, s)
+            self.last_status.append((status, message))
+            if sim is None:
+                out.append(np.full(c.frequency.shape, np.nan))
+                continue
+            order = np.argsort(sim.frequency)
+            out.append(np.interp(c.frequency, sim.frequency[order], sim.transmissibility[order]))
+        return out

@@ -1,0 +1,69 @@
+"""Build a ClampPipe FMU whose compiled-in defaults are given values.
+
+The package's FMU binary takes its initial parameter values from ``fmu_src/config.h`` (``DEFAULT_*``), not
+from ``modelDescription.xml``: an importer that sets nothing (``fmpy.simulate_fmu(path)``) runs those.
+A calibrated FMU whose start values are to be its real defaults is therefore compiled from a copy of
+``fmu_src/`` with those ``#define DEFAULT_*`` lines replaced (the model equations untouched). The build's
+instantiation token is a hash of the sources, so it differs from the package FMU's, and the binary and
+its modelDescription.xml agree on it.
+
+Example
+-------
+>>> path = build_with_defaults({"K": 1.2e5, "SPRING": "SPRING_CUBIC"}, 2, "/tmp/work")   # doctest: +SKIP
+"""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+__all__ = ["build_with_defaults", "CONFIG_DEFAULTS"]
+
+#: config.h macro suffix (DEFAULT_<name>) for each FMU parameter this package sets.
+CONFIG_DEFAULTS = {"m": "M", "k": "K", "c": "C", "b": "B", "F_c": "F_C", "v_eps": "V_EPS", "spring": "SPRING",
+                   "excitation": "EXCITATION", "amp_g": "AMP_G", "f_start": "F_START", "f_stop": "F_STOP",
+                   "sweep_rate": "SWEEP_RATE", "g_n": "G_N"}
+
+
+def _patch(config: str, defaults: dict) -> str:
+    for name, value in defaults.items():
+        text = value if isinstance(value, str) else repr(float(value))
+        pattern = re.compile(rf"^(#define\s+DEFAULT_{re.escape(name)}\s+)(\S+)", re.MULTILINE)
+        config, n = pattern.subn(lambda m, t=text: m.group(1) + t, config)
+        if n != 1:
+            raise ValueError(f"config.h has {n} definitions of DEFAULT_{name}, expected 1")
+    return config
+
+
+def build_with_defaults(defaults: dict, fmi_version: int, workdir: str | os.PathLike) -> Path:
+    """Compile the ClampPipe FMU with ``DEFAULT_<NAME>`` set to ``defaults[NAME]``; return the FMU's path.
+
+    defaults : config.h suffix -> float (written with full precision) or a C expression string.
+    workdir : scratch folder (sources, CMake build and the FMU go under it).
+    Raises :class:`classifier.fmu.FmuBuildError` if the build fails.
+    """
+    from ..fmu.build import FmuBuildError, _cmake, _fmi_headers, source_dir
+
+    work = Path(workdir).resolve()
+    src = work / "fmu_src"
+    if src.exists():
+        shutil.rmtree(src)
+    shutil.copytree(source_dir(), src)
+    cfg = src / "config.h"
+    cfg.write_text(_patch(cfg.read_text(), defaults))
+    out = work / "out"
+    cmake = _cmake()
+    configure = [cmake, "-S", str(src), "-B", str(work / "build"), "-DCMAKE_BUILD_TYPE=Release",
+                 f"-DFMI_HEADERS_DIR={_fmi_headers()}", f"-DCLAMP_FMU_OUT={out}",
+                 f"-DPython3_EXECUTABLE={sys.executable}"]
+    for command in (configure, [cmake, "--build", str(work / "build"), "-j", "2"]):
+        proc = subprocess.run(command, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise FmuBuildError(f"calibrated FMU build failed: {(proc.stdout + proc.stderr)[-2000:]}")
+    path = out / f"ClampPipe-fmi{fmi_version}.fmu"
+    if not path.is_file():
+        raise FmuBuildError(f"the build did not produce {path}")
+    return path

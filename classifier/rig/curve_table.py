@@ -1,0 +1,99 @@
+"""Already processed transmissibility curves as a CSV table: reader and writer.
+
+Layout::
+
+    # any comment lines
+    frequency_hz,transmissibility,level_g,direction
+    110.0,1.21,1.0,up
+    ...
+
+``direction`` is optional (default ``up``); other columns are ignored. Rows with the same level and direction
+form one curve, in the order of the file (the sweep order).
+
+Example
+-------
+>>> import numpy as np, tempfile, os
+>>> from classifier.curves import TransmissibilityCurve
+>>> f = np.linspace(130, 140, 11); c = TransmissibilityCurve(f, 1 + f / 100, 1.0, "down")
+>>> path = os.path.join(tempfile.mkdtemp(), "curves.csv"); write_curve_table([c], path)
+>>> [(x.level_g, x.direction, x.frequency.size) for x in read_curve_table(path)]
+[(1.0, 'down', 11)]
+"""
+from __future__ import annotations
+
+import os
+from typing import Iterable
+
+import numpy as np
+import pandas as pd
+
+from ..curves import TransmissibilityCurve
+from .errors import RigDataError
+
+COLUMNS = ("frequency_hz", "transmissibility", "level_g")
+
+
+def is_curve_header(header: str) -> bool:
+    """True when a CSV header line names the curve-table columns."""
+    h = header.lower()
+    return all(c in h for c in COLUMNS)
+
+
+def read_curve_table(path) -> list[TransmissibilityCurve]:
+    """Curves of a curve-table CSV, one per (level, direction), in the order of first appearance."""
+    path = os.fspath(path)
+    df, meta, _ = read_table_any(path)
+    missing = [c for c in COLUMNS if c not in df.columns]
+    if missing:
+        raise RigDataError(path, f"curve table lacks column(s) {', '.join(missing)} (found: {', '.join(df.columns)})")
+    if "direction" in df.columns:
+        d = df["direction"].astype(str).str.strip().str.lower()
+        bad = ~d.isin(["up", "down"])
+        if bad.any():
+            raise RigDataError(path, f"direction must be 'up' or 'down' (row {int(np.flatnonzero(bad)[0]) + 1}: "
+                                     f"{df['direction'].iloc[int(np.flatnonzero(bad)[0])]!r})")
+        df["direction"] = d
+    else:
+        df["direction"] = "up"
+    for c in COLUMNS:
+        v = pd.to_numeric(df[c], errors="coerce")
+        if v.isna().any():
+            i = int(np.flatnonzero(v.isna().to_numpy())[0])
+            raise RigDataError(path, f"column {c!r} has a missing or non-numeric value in data row {i + 1}")
+        df[c] = v
+    if (df["frequency_hz"] <= 0).any() or (df["transmissibility"] < 0).any() or (df["level_g"] <= 0).any():
+        raise RigDataError(path, "frequency_hz and level_g must be positive and transmissibility not negative")
+    curves = []
+    for (level, direction), g in df.groupby(["level_g", "direction"], sort=False):
+        if len(g) < 3:
+            raise RigDataError(path, f"the curve at {level:g} g ({direction}) has {len(g)} rows; a curve needs 3")
+        curves.append(TransmissibilityCurve(g["frequency_hz"].to_numpy(), g["transmissibility"].to_numpy(),
+                                            float(level), direction, os.path.basename(path),
+                                            {"file": path, "format": "curve_table", **meta}))
+    return curves
+
+
+def read_table_any(path):
+    """Like :func:`classifier.rig.csv_io.read_table` but keeping text columns (direction)."""
+    from .textfile import delimiter_of, parse_meta, split_header
+
+    comments, header, line_no = split_header(path)
+    sep = delimiter_of(header)
+    try:
+        df = pd.read_csv(path, sep=sep if sep else r"\s+", comment="#", skiprows=line_no, skipinitialspace=True,
+                         engine="c" if sep else "python")
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError, ValueError) as exc:
+        raise RigDataError(path, f"not a readable table: {str(exc).splitlines()[0] if str(exc) else 'empty'}") from None
+    df.columns = [str(c).strip().lower() for c in df.columns]
+    if df.empty:
+        raise RigDataError(path, "no data rows under the header")
+    return df, parse_meta(comments), comments
+
+
+def write_curve_table(curves: Iterable[TransmissibilityCurve], path) -> None:
+    """Write curves in the layout of this module (one block of rows per curve)."""
+    rows = [pd.DataFrame({"frequency_hz": c.frequency, "transmissibility": c.transmissibility,
+                          "level_g": c.level_g, "direction": c.direction}) for c in curves]
+    with open(path, "w", newline="") as fh:
+        fh.write("# transmissibility curves (classifier.rig.curve_table)\n")
+        pd.concat(rows).to_csv(fh, index=False, float_format="%.8g")

@@ -1,0 +1,87 @@
+"""Shared helpers for text files: binary detection, ``# key: value`` metadata lines, delimiters.
+
+Example
+-------
+>>> parse_meta(["# sample_rate_hz: 10000", "# units: base=g, response=m/s^2", "# a note"])
+{'sample_rate_hz': '10000', 'units': 'base=g, response=m/s^2'}
+>>> parse_units("base=g, response=m/s^2"), parse_units("g")
+({'base': 'g', 'response': 'm/s^2'}, 'g')
+"""
+from __future__ import annotations
+
+import os
+
+from .errors import RigDataError
+
+
+def read_head(path, nbytes: int = 65536) -> bytes:
+    """The first bytes of a file; RigDataError for a missing or empty file."""
+    if not os.path.exists(path):
+        raise RigDataError(path, "no such file")
+    if os.path.isdir(path):
+        raise RigDataError(path, "is a folder, not a file")
+    if os.path.getsize(path) == 0:
+        raise RigDataError(path, "empty file")
+    with open(path, "rb") as fh:
+        return fh.read(nbytes)
+
+
+def looks_binary(head: bytes) -> bool:
+    """True if the bytes are not text (NUL bytes, or not UTF-8/Latin-1 printable)."""
+    if b"\x00" in head:
+        return True
+    text = head.decode("utf-8", errors="replace")
+    bad = sum(1 for ch in text if ch == "\ufffd" or (ord(ch) < 32 and ch not in "\r\n\t\f"))
+    return bad > max(2, 0.01 * len(text))
+
+
+def split_header(path) -> tuple[list[str], str, int]:
+    """Comment lines (starting with ``#``) before the header, the header line and its line number (0-based)."""
+    head = read_head(path)
+    if looks_binary(head):
+        raise RigDataError(path, "binary data, not a text (CSV) file")
+    comments = []
+    with open(path, "r", encoding="utf-8", errors="replace") as fh:
+        for number, line in enumerate(fh):
+            s = line.strip()
+            if not s:
+                continue
+            if s.startswith("#"):
+                comments.append(s)
+                continue
+            return comments, s, number
+    raise RigDataError(path, "no header line and no data (only comments or blank lines)")
+
+
+def parse_meta(comments: list[str]) -> dict[str, str]:
+    """``# key: value`` (or ``# key = value``) comment lines as a dict, keys lower-cased."""
+    meta = {}
+    for c in comments:
+        body = c.lstrip("#").strip()
+        for sep in (":", "="):
+            if sep in body:
+                key, value = body.split(sep, 1)
+                key = key.strip().lower().replace(" ", "_")
+                if key and " " not in key.strip("_") and key.replace("_", "").isalnum():
+                    meta[key] = value.strip()
+                break
+    return meta
+
+
+def parse_units(text: str):
+    """``"base=g, response=m/s^2"`` -> dict; a single unit (``"g"``) -> that string."""
+    if "=" not in text:
+        return text.strip()
+    out = {}
+    for part in text.replace(";", ",").split(","):
+        if "=" in part:
+            k, v = part.split("=", 1)
+            out[k.strip().lower()] = v.strip()
+    return out
+
+
+def delimiter_of(header: str) -> str | None:
+    """``','``, ``';'``, tab, or None (whitespace) for a header line."""
+    counts = {d: header.count(d) for d in (",", ";", "\t")}
+    d = max(counts, key=counts.get)
+    return d if counts[d] else None
