@@ -2,6 +2,10 @@
 
     clamp fmu build --out DIR        build ClampPipe-fmi2.fmu and ClampPipe-fmi3.fmu
     clamp simulate [--set NAME=VALUE ...] --stop-time T --step DT [--out CSV]
+    clamp generate --spec SPEC --out FILE [--workers N] [--scheduler ADDRESS] [--resume]
+    clamp train --data FILE... --out MODEL [--report DIR]
+    clamp predict FILE... [--model MODEL] [--json] [--plot PNG]
+    clamp identify FILE... [--out FMU] [--plot PNG] [--json]
     clamp paper [--out DIR]          regenerate docs/paper-reproduction.md and its figures
     clamp demo [--out DIR]           the main job
 
@@ -108,6 +112,16 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--fmi", type=int, choices=(2, 3), default=2)
     s.add_argument("--out", help="CSV file to write")
     s.set_defaults(func=cmd_simulate)
+
+    from .generate.command import add_generate_parser
+    from .model.command import add_train_parser
+    from .identify.command import add_identify_parser
+    from .predict import add_predict_parser
+
+    add_generate_parser(sub)
+    add_train_parser(sub)
+    add_predict_parser(sub)
+    add_identify_parser(sub)
 
     r = sub.add_parser("paper", help="regenerate the paper-reproduction document and figures")
     r.add_argument("--out", default="docs", help="output folder (default docs)")

@@ -1,54 +1,65 @@
-"""``clamp demo``: the main job.
+"""``clamp demo [--out DIR]``: the main job, end to end.
 
-Builds the FMU (if needed), runs the paper's rig protocol (base sine sweep 110-150 Hz at
-1 Hz/s, 1 g and 2 g, up) through it with the calibrated clamp law at 1, 5 and 10 N m,
-compares the resonances and peak transmissibilities with the paper's Tables 3-5, and
-leaves pictures and a summary in the output folder.
+1. builds (or finds) the ClampPipe FMU;
+2. runs the paper's rig protocol through it (base sine up-sweep 110-150 Hz at 1 Hz/s, 1 g and
+   2 g, g = 9.8 m/s^2) with the calibrated clamp law at 1, 5 and 10 N m, beside Tables 3-5;
+3. the backbone: resonance against response amplitude from sweeps at five levels, beside HB1's;
+4. generates a small dataset (``datasets/specs/demo.toml``) and trains a model on it;
+5. writes sample rig recordings (CSV, 5 kHz, with sensor noise and offsets) of three clamps at
+   1 g and 2 g, and predicts their severity from the files, as ``clamp predict`` does;
+6. leaves the pictures and a summary (``summary.md``, ``summary.json``) in DIR.
 """
 from __future__ import annotations
 
 import json
+import shutil
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
+TORQUES = (1.0, 5.0, 10.0)
+BACKBONE_LEVELS_G = (0.5, 1.0, 1.5, 2.0, 2.5)
+DEMO_SPEC = Path(__file__).resolve().parents[1] / "datasets" / "specs" / "demo.toml"
 
-def run_demo(out: Path) -> int:
-    import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from tqdm import tqdm
+class _Stages:
+    """Prints each stage with its duration."""
 
-    from .fmu import ClampPipe, fmu_identity, fmu_path
+    def __init__(self):
+        self.t0 = time.time()
+        self.times = {}
+
+    def start(self, name: str):
+        self.name, self.t = name, time.time()
+        print(f"[{time.time() - self.t0:6.1f} s] {name} ...", flush=True)
+
+    def done(self):
+        self.times[self.name] = round(time.time() - self.t, 1)
+
+
+def _rig_protocol(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
     from .generate.protocol import SweepProtocol, run_sweep
     from .paper_data import rig_tables
 
-    out.mkdir(parents=True, exist_ok=True)
-    t0 = time.time()
-    print("building / locating the ClampPipe FMU ...", flush=True)
-    path = fmu_path(2)
+    stages.start("rig protocol at 1, 5, 10 N m, 1 g and 2 g (Tables 3-5)")
     table = rig_tables()
-    protocol = SweepProtocol()
     rows, curves = [], {}
-    with ClampPipe(2, path) as fmu:
-        for _, row in tqdm(list(table.iterrows()), desc="rig protocol", unit="sweep",
-                           disable=not sys.stderr.isatty()):
-            torque, level = float(row.torque_nm), float(row.level_g)
-            curve, status, message = run_sweep(fmu, {"spring": 3, "torque": torque}, level, "up", protocol)
-            if curve is None:
-                rows.append(dict(torque_nm=torque, level_g=level, status=status, message=message))
-                continue
-            f, T = curve.peak()
-            curves[(torque, level)] = curve
-            rows.append(dict(torque_nm=torque, level_g=level, status=status,
-                             frequency_hz=round(f, 2), paper_frequency_hz=float(row.frequency_hz),
-                             transmissibility=round(T, 2), paper_transmissibility=float(row.transmissibility)))
-
+    for _, row in table.iterrows():
+        torque, level = float(row.torque_nm), float(row.level_g)
+        curve, status, message = run_sweep(fmu, {"spring": 3, "torque": torque}, level, "up",
+                                           SweepProtocol(tolerance=1e-7))
+        if curve is None:
+            rows.append(dict(torque_nm=torque, level_g=level, status=status, message=message))
+            continue
+        f, T = curve.peak()
+        curves[(torque, level)] = curve
+        rows.append(dict(torque_nm=torque, level_g=level, status=status, frequency_hz=round(f, 2),
+                         paper_frequency_hz=float(row.frequency_hz), transmissibility=round(T, 2),
+                         paper_transmissibility=float(row.transmissibility)))
     fig, axes = plt.subplots(1, 3, figsize=(13, 4), sharey=True)
-    for ax, torque in zip(axes, (1.0, 5.0, 10.0)):
+    for ax, torque in zip(axes, TORQUES):
         for level, style in ((1.0, "-"), (2.0, "--")):
             c = curves.get((torque, level))
             if c is not None:
@@ -61,23 +72,165 @@ def run_demo(out: Path) -> int:
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("transmissibility (-)")
     axes[0].legend()
+    fig.suptitle("Rig protocol (110-150 Hz up-sweep at 1 Hz/s) through the ClampPipe FMU, calibrated clamp law")
     fig.tight_layout()
     fig.savefig(out / "transmissibility_per_torque.png", dpi=120)
     plt.close(fig)
+    stages.done()
+    return rows
 
-    summary = {"fmu": fmu_identity(path), "protocol": protocol.__dict__, "rows": rows,
-               "seconds": round(time.time() - t0, 1)}
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
-    lines = ["| torque (N m) | level | f FMU (Hz) | f paper | T FMU | T paper |", "|---|---|---|---|---|---|"]
+
+def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
+    """Resonance frequency against the displacement amplitude at resonance, FMU sweeps and HB1."""
+    from .generate.protocol import SweepProtocol, run_sweep
+    from .physics.clamp_law import clamp_parameters
+    from .physics.harmonic_balance import hb1_backbone
+
+    stages.start("backbone: sweeps at 0.5-2.5 g")
+    points = []
+    fig, ax = plt.subplots(figsize=(7, 5))
+    for torque, color in zip(TORQUES, ("C3", "C1", "C0")):
+        law = clamp_parameters(torque)
+        m, k, b = float(law.m), float(law.k), float(law.b)
+        f_res, amp = [], []
+        for level in BACKBONE_LEVELS_G:
+            curve, status, _ = run_sweep(fmu, {"spring": 3, "torque": torque}, level, "up",
+                                         SweepProtocol(f_low=120.0, f_high=145.0, tolerance=1e-6))
+            if curve is None:
+                continue
+            f, T = curve.peak()
+            w = 2 * np.pi * f
+            # relative displacement amplitude at resonance from the transmissibility: |x| ~ T A / w^2
+            a = T * level * 9.8 / w ** 2
+            f_res.append(f)
+            amp.append(a)
+            points.append(dict(torque_nm=torque, level_g=level, resonance_hz=round(f, 3), amplitude_m=a))
+        ax.plot(np.array(amp) * 1e3, f_res, "o", color=color, label=f"{torque:g} N m, FMU sweeps")
+        a_line = np.linspace(0.0, max(amp) * 1.1, 50)
+        W = hb1_backbone(a_line, np.sqrt(k / m), b / m)
+        ax.plot(a_line * 1e3, W / (2 * np.pi), "-", color=color, lw=1, label=f"{torque:g} N m, HB1 backbone")
+    ax.set_xlabel("displacement amplitude at resonance (mm)")
+    ax.set_ylabel("resonance frequency (Hz)")
+    ax.set_title("Softening backbone of the calibrated clamp law")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "backbone.png", dpi=120)
+    plt.close(fig)
+    stages.done()
+    return points
+
+
+def _train(out: Path, stages: _Stages) -> tuple[Path, dict]:
+    from .generate.command import generate
+    from .model import train
+    from .model.persistence import save_model
+    from .model.report import write_report
+
+    stages.start(f"generating the demo dataset ({DEMO_SPEC.name})")
+    data = out / "train.parquet"
+    if data.exists():
+        data.unlink()
+    shutil.rmtree(out / "train.parquet.parts", ignore_errors=True)
+    gen = generate(str(DEMO_SPEC), str(data))
+    stages.done()
+    stages.start("training (families compared by cross-validation grouped by assembly)")
+    model = train([str(data)])
+    model_path = out / "demo.clamp-model"
+    save_model(model, model_path)
+    write_report(model, out / "report")
+    stages.done()
+    for png in sorted((out / "report").glob("confusion_*.png"))[:1]:
+        shutil.copy(png, out / "confusion_matrix.png")
+    metrics = json.loads((out / "report" / "metrics.json").read_text()) if (out / "report" / "metrics.json").exists() else {}
+    return model_path, {"generate": gen, "metrics": metrics}
+
+
+def _recordings_and_predictions(out: Path, model_path: Path, stages: _Stages) -> list[dict]:
+    from .fmu import ClampPipe
+    from .predict import predict_files
+    from .rig.csv_io import write_csv
+    from .rig.synthesize import synthesize_recording
+
+    stages.start("sample rig recordings (CSV, 5 kHz, noise and offsets) and their prediction")
+    rec_dir = out / "recordings"
+    rec_dir.mkdir(exist_ok=True)
+    results = []
+    with ClampPipe(2) as fmu:
+        for torque in TORQUES:
+            files = []
+            for level in (1.0, 2.0):
+                rec = synthesize_recording({"spring": 3, "torque": torque}, level, "up", sample_rate=5000.0,
+                                           noise=0.002, dc_offset=(0.01, -0.02), seed=int(10 * torque + level),
+                                           fmu=fmu)
+                path = rec_dir / f"clamp_{torque:g}Nm_{level:g}g_up.csv"
+                write_csv(rec, path)
+                files.append(path)
+            r = predict_files(files, model_path)
+            r["true_torque_nm"] = torque
+            results.append(r)
+    stages.done()
+    return results
+
+
+def _summary(out: Path, rows, backbone, training, predictions, stages: _Stages) -> str:
+    from .fmu import fmu_identity, fmu_path
+
+    lines = ["# clamp demo", "", "## The rig protocol through the FMU (calibrated clamp law) beside Tables 3-5", "",
+             "| torque (N m) | level | f FMU (Hz) | f paper | T FMU | T paper |", "|---|---|---|---|---|---|"]
     for r in rows:
         if r["status"] == "ok":
             lines.append(f"| {r['torque_nm']:g} | {r['level_g']:g} g | {r['frequency_hz']:.2f} | "
                          f"{r['paper_frequency_hz']:.1f} | {r['transmissibility']:.2f} | {r['paper_transmissibility']:.2f} |")
         else:
             lines.append(f"| {r['torque_nm']:g} | {r['level_g']:g} g | {r['status']}: {r['message']} | | | |")
+    lines += ["", "![curves](transmissibility_per_torque.png) ![backbone](backbone.png)", "",
+              "## Predictions from the sample recordings (model trained on the demo dataset)", "",
+              "| clamp | severity | probabilities (severe/loose/tight) | torque (N m) | interval | in domain |",
+              "|---|---|---|---|---|---|"]
+    for p in predictions:
+        pr = p["probabilities"]
+        lo, hi = p["torque_interval_nm"]
+        lines.append(f"| {p['true_torque_nm']:g} N m | {p['severity'] or 'not given (' + p['best_guess'] + '?)'} | "
+                     f"{pr.get('severe', 0):.2f} / {pr.get('loose', 0):.2f} / {pr.get('tight', 0):.2f} | "
+                     f"{p['torque_nm']} | {lo} - {hi} | {'yes' if p['in_training_domain'] else 'no'} |")
+    m = training.get("metrics", {})
+    lines += ["", "## Training", "", f"dataset: {training['generate'].get('samples')} samples "
+              f"({training['generate'].get('status_counts')}) in {training['generate'].get('seconds', 0):.0f} s; "
+              f"report and metrics in `report/`; confusion matrix: ![confusion](confusion_matrix.png)", "",
+              "```", json.dumps(m.get("summary", m), indent=1)[:1500], "```", "",
+              "Stage times (s): " + ", ".join(f"{k}: {v}" for k, v in stages.times.items()), ""]
     text = "\n".join(lines)
-    (out / "summary.md").write_text("# clamp demo\n\nRig protocol through the ClampPipe FMU (calibrated clamp law):\n\n"
-                                    + text + "\n")
-    print(text)
-    print(f"pictures and summary in {out}/ ({summary['seconds']} s)")
-    return 0
+    (out / "summary.md").write_text(text)
+    (out / "summary.json").write_text(json.dumps(
+        {"fmu": fmu_identity(fmu_path(2)), "rig_protocol": rows, "backbone": backbone,
+         "predictions": predictions, "training": training, "stage_seconds": stages.times}, indent=2, default=str))
+    return text
+
+
+def run_demo(out: Path) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .fmu import ClampPipe, fmu_path
+
+    out.mkdir(parents=True, exist_ok=True)
+    stages = _Stages()
+    stages.start("building / locating the ClampPipe FMU")
+    path = fmu_path(2)
+    stages.done()
+    with ClampPipe(2, path) as fmu:
+        rows = _rig_protocol(fmu, out, stages, plt)
+        backbone = _backbone(fmu, out, stages, plt)
+    model_path, training = _train(out, stages)
+    predictions = _recordings_and_predictions(out, model_path, stages)
+    text = _summary(out, rows, backbone, training, predictions, stages)
+    print(text.split("## Training")[0])
+    print(f"pictures and summary in {out}/ ({time.time() - stages.t0:.0f} s)")
+    return 0 if all(r["status"] == "ok" for r in rows) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(run_demo(Path(sys.argv[1] if len(sys.argv) > 1 else "out/demo")))

@@ -1,0 +1,42 @@
+"""The model ``clamp predict`` uses when none is given.
+
+A model trained on the default spec ships with the package (``classifier/shipped/``). If it is
+missing (a trimmed install), it is made on first use from ``datasets/specs/default.toml``
+(generate, then train, with progress shown) and cached in ``$CLAMP_CACHE`` (default
+``~/.cache/clamp``).
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+SHIPPED = Path(__file__).resolve().parent / "shipped" / "default.clamp-model"
+DEFAULT_SPEC = Path(__file__).resolve().parents[1] / "datasets" / "specs" / "default.toml"
+
+
+def cache_dir() -> Path:
+    return Path(os.environ.get("CLAMP_CACHE", Path.home() / ".cache" / "clamp"))
+
+
+def default_model_path(build: bool = True) -> Path:
+    """Path of the default model file; trains and caches it first if it ships nowhere and ``build``."""
+    if SHIPPED.is_file():
+        return SHIPPED
+    cached = cache_dir() / "default.clamp-model"
+    if cached.is_file() or not build:
+        return cached
+    return _train_default(cached)
+
+
+def _train_default(target: Path) -> Path:
+    from .generate.command import generate
+    from .model import train
+    from .model.persistence import save_model
+
+    target.parent.mkdir(parents=True, exist_ok=True)
+    data = target.with_name("default-train.parquet")
+    print(f"no default model yet: generating {DEFAULT_SPEC.name} into {data} and training (once) ...", flush=True)
+    generate(str(DEFAULT_SPEC), str(data), resume=data.with_name(data.name + ".parts").exists())
+    model = train([str(data)])
+    save_model(model, target)
+    return target

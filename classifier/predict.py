@@ -1,0 +1,177 @@
+"""``clamp predict FILE... [--model MODEL] [--json] [--plot PNG]``: how loose is this clamp?
+
+The files are the recordings of one clamp (one sweep per file, two or more levels; one level is
+allowed with a warning and fewer features) or processed curve tables. Each is turned into a
+transmissibility curve by :mod:`classifier.rig`, the curves into features by
+:mod:`classifier.features`, and the features into a severity, class probabilities and a torque
+with its interval by the model; a feature vector outside the training domain is reported as such
+and given no confident class.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+
+def predict_files(paths, model_path=None, **overrides) -> dict:
+    """Predict one clamp from its rig files; returns a JSON-ready dict.
+
+    Parameters
+    ----------
+    paths : rig recordings (CSV, TDMS, UFF 58, MAT) or curve tables of one clamp.
+    model_path : a model file (default: :func:`classifier.default_model.default_model_path`).
+    overrides : reader options (``base_channel``, ``response_channel``, ``units``).
+
+    Raises
+    ------
+    classifier.rig.errors.RigDataError for unreadable or unusable files;
+    classifier.model.persistence.ModelFileError for a bad model file.
+    """
+    from .default_model import default_model_path
+    from .features import compute_features, feature_set
+    from .model.persistence import load_model
+    from .rig.dispatch import load_curves
+
+    curves = []
+    for p in paths:
+        curves.extend(load_curves(p, **overrides))
+    model_file = Path(model_path) if model_path else default_model_path()
+    model = load_model(model_file)
+    features = compute_features(curves)
+    fs = feature_set(curves)
+    p = model.predict(features)
+    levels = sorted({round(c.level_g, 3) for c in curves})
+    used = {n: features[n] for n in model.set_models[0].features if n in features}
+    for s in model.set_models:
+        if s.name == p.feature_set:
+            used = {n: features[n] for n in s.features}
+    return {
+        "files": [str(x) for x in paths],
+        "curves": [{"source": c.source, "level_g": round(float(c.level_g), 4), "direction": c.direction,
+                    "resonance_hz": round(c.peak()[0], 3), "peak_transmissibility": round(c.peak()[1], 3)}
+                   for c in curves],
+        "levels_g": levels,
+        "single_level": len(levels) < 2,
+        "severity": p.severity,
+        "best_guess": p.best_guess,
+        "probabilities": {k: round(v, 4) for k, v in p.probabilities.items()},
+        "torque_nm": _r(p.torque_nm),
+        "torque_interval_nm": [_r(p.torque_interval_nm[0]), _r(p.torque_interval_nm[1])],
+        "interval_level": p.interval_level,
+        "in_training_domain": not p.ood,
+        "out_of_domain_reasons": list(p.reasons),
+        "confident": p.confident,
+        "feature_set": p.feature_set,
+        "curves_support": fs.name,
+        "features": {k: _r(v) for k, v in used.items()},
+        "feature_units": {k: model.feature_units().get(k, "") for k in used},
+        "model": str(model_file),
+    }
+
+
+def _r(v, digits=4):
+    v = float(v)
+    return None if not math.isfinite(v) else round(v, digits)
+
+
+def _text(result: dict) -> str:
+    lines = ["clamp: " + ", ".join(f"{c['source']} ({c['level_g']:g} g, {c['direction']}: "
+                                   f"{c['resonance_hz']:.2f} Hz, T {c['peak_transmissibility']:.2f})"
+                                   for c in result["curves"])]
+    probs = ", ".join(f"{k} {v:.2f}" for k, v in result["probabilities"].items())
+    if result["severity"] is None:
+        lines.append(f"severity: not given (outside the training domain; most probable {result['best_guess']})")
+    else:
+        conf = "" if result["confident"] else " (not confident)"
+        lines.append(f"severity: {result['severity']}{conf}")
+    lines.append(f"probabilities: {probs}")
+    lo, hi = result["torque_interval_nm"]
+    if result["torque_nm"] is not None:
+        lines.append(f"torque: {result['torque_nm']:.2f} N m ({100 * result['interval_level']:.0f} % interval "
+                     f"{lo:.2f} - {hi:.2f} N m)")
+    lines.append("in training domain: " + ("yes" if result["in_training_domain"] else
+                                           "no: " + "; ".join(result["out_of_domain_reasons"])))
+    lines.append(f"features ({result['feature_set']}):")
+    for k, v in result["features"].items():
+        unit = result["feature_units"].get(k, "")
+        lines.append(f"  {k:28s} {v if v is not None else float('nan'):>12.5g} {unit}")
+    return "\n".join(lines)
+
+
+def _plot(result: dict, paths, png: Path, overrides) -> None:
+    """The measured curves over the calibrated law's curves at the estimated torque and its interval ends."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .fmu import ClampPipe
+    from .generate.protocol import SweepProtocol, run_sweep
+    from .rig.dispatch import load_curves
+
+    fig, ax = plt.subplots(figsize=(8, 5))
+    curves = [c for p in paths for c in load_curves(p, **overrides)]
+    for c in curves:
+        ax.plot(c.frequency, c.transmissibility, lw=2, label=f"measured {c.level_g:g} g ({c.source})")
+    torques = [t for t in [result["torque_interval_nm"][0], result["torque_nm"], result["torque_interval_nm"][1]]
+               if t is not None]
+    f_lo = min(float(c.frequency.min()) for c in curves)
+    f_hi = max(float(c.frequency.max()) for c in curves)
+    with ClampPipe(2) as fmu:
+        for torque in torques:
+            torque = min(max(torque, 0.5), 12.0)
+            for c in curves:
+                ref, status, _ = run_sweep(fmu, {"spring": 3, "torque": torque}, c.level_g, c.direction,
+                                           SweepProtocol(f_low=f_lo, f_high=f_hi, tolerance=3e-6))
+                if ref is not None:
+                    ax.plot(ref.frequency, ref.transmissibility, "--", lw=1,
+                            label=f"clamp law {torque:.1f} N m, {c.level_g:g} g")
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("transmissibility (-)")
+    ax.set_title(f"severity {result['severity'] or 'not given'}, torque {result['torque_nm']} N m")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    tmp = png.with_name(png.name + ".part.png")
+    fig.savefig(tmp, dpi=120)
+    plt.close(fig)
+    tmp.replace(png)
+
+
+def cmd_predict(args) -> int:
+    from .cli import UserError
+    from .model.persistence import ModelFileError
+    from .rig.errors import RigDataError
+
+    overrides = {k: v for k, v in (("base_channel", args.base_channel), ("response_channel", args.response_channel),
+                                   ("units", args.units)) if v is not None}
+    if args.model and not Path(args.model).is_file():
+        raise UserError(f"{args.model}: no such model file")
+    try:
+        result = predict_files(args.files, args.model, **overrides)
+    except (RigDataError, ModelFileError) as exc:
+        raise UserError(str(exc).splitlines()[0]) from None
+    if result["single_level"]:
+        print("clamp predict: warning: only one excitation level; the level-to-level features are missing and "
+              "the prediction rests on fewer features", file=sys.stderr)
+    if args.plot:
+        _plot(result, args.files, Path(args.plot), overrides)
+    print(json.dumps(result, indent=2) if args.json else _text(result))
+    return 0
+
+
+def add_predict_parser(subparsers):
+    p = subparsers.add_parser("predict", help="severity and torque of a clamp from its rig recordings",
+                              description="Predict the loosening of one clamp from its recordings (two or more "
+                                          "levels) or curve tables; formats: datasets/rig_samples/README.md.")
+    p.add_argument("files", nargs="+", metavar="FILE")
+    p.add_argument("--model", help="model file (default: the one shipped with the package)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="PNG", help="draw the measured curves over the clamp law's")
+    p.add_argument("--base-channel", help="name of the base (shaker control) channel")
+    p.add_argument("--response-channel", help="name of the response channel")
+    p.add_argument("--units", choices=("g", "m/s2"), help="units of both channels, if the file does not say")
+    p.set_defaults(func=cmd_predict)
+    return p
