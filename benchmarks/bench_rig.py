@@ -63,6 +63,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fmu", action="store_true", help="make the recordings with the FMU instead of an SDOF")
     ap.add_argument("--repeat", type=int, default=3, help="timed repetitions (best is reported)")
+    ap.add_argument("--model", help="a model file: also time features + model load + predict (the rest of"
+                                    " clamp predict; default: the shipped model if there is one)")
     args = ap.parse_args(argv)
     tmp = Path(tempfile.mkdtemp(prefix="bench_rig_"))
     recs = [make(level, args.fmu) for level in (1.0, 2.0)]
@@ -97,6 +99,32 @@ def main(argv=None) -> int:
         print(f"  {k:<6} {v * 1e3:8.1f} ms   ({v / 2 * 1e3:.1f} ms per recording)")
     print(f"  total  {total * 1e3:8.1f} ms   (target < 1000 ms)")
     print(f"  read CSV instead of TDMS: {t_csv * 1e3:.1f} ms for both")
+    model_path = args.model
+    if model_path is None:
+        from classifier.default_model import default_model_path
+
+        shipped = default_model_path(build=False)
+        model_path = str(shipped) if shipped.is_file() else None
+    if model_path:
+        from classifier.features import compute_features
+        from classifier.model.persistence import load_model
+
+        t0 = time.perf_counter()
+        features = compute_features(curves)
+        t_feat = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        model = load_model(model_path)
+        t_load = time.perf_counter() - t0
+        from threadpoolctl import threadpool_limits
+
+        t0 = time.perf_counter()
+        with threadpool_limits(1):      # as clamp predict does
+            pred = model.predict(features)
+        t_pred = time.perf_counter() - t0
+        print(f"  features {t_feat * 1e3:6.1f} ms, model load {t_load * 1e3:6.1f} ms, predict {t_pred * 1e3:6.1f} ms"
+              f" -> severity {pred.severity}, torque {pred.torque_nm:.2f} N m")
+        print(f"  after start-up (model loaded): {(total + t_feat + t_pred) * 1e3:.1f} ms (target < 1000 ms);"
+              f" with the model load {(total + t_feat + t_load + t_pred) * 1e3:.1f} ms")
     for c in curves:
         f, T = c.peak()
         print(f"  {c.level_g:g} g: peak {f:.3f} Hz, T {T:.3f}, {c.frequency.size} points, window {c.meta['window_s'] * 1e3:.1f} ms")

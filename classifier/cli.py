@@ -15,6 +15,7 @@ user's mistake).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -144,6 +145,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("clamp: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:          # output piped into head & co.
+        sys.stdout = open(os.devnull, "w")
+        return 0
 
 
 if __name__ == "__main__":

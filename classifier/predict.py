@@ -15,13 +15,28 @@ import sys
 from pathlib import Path
 
 
-def predict_files(paths, model_path=None, **overrides) -> dict:
+def physics_estimate(curves, classifier_interval) -> dict:
+    """The calibrated clamp law's best-fitting torque (FMU sweeps, :func:`classifier.identify.torque.fit_torque`)
+    and whether it disagrees with the classifier beyond both intervals."""
+    from .identify.torque import fit_torque
+
+    fit = fit_torque(curves, method="fmu")
+    lo, hi = (float(v) for v in fit.interval)
+    c_lo, c_hi = classifier_interval
+    disagree = c_lo is not None and c_hi is not None and (hi < c_lo or lo > c_hi)
+    return {"torque_nm": round(fit.torque, 3), "interval_nm": [round(lo, 3), round(hi, 3)],
+            "interval_level": 0.95, "severity": fit.severity, "rms_relative": round(fit.rms_relative, 5),
+            "method": "law fitted by FMU sweeps", "disagrees_with_classifier": bool(disagree)}
+
+
+def predict_files(paths, model_path=None, physics=True, **overrides) -> dict:
     """Predict one clamp from its rig files; returns a JSON-ready dict.
 
     Parameters
     ----------
     paths : rig recordings (CSV, TDMS, UFF 58, MAT) or curve tables of one clamp.
     model_path : a model file (default: :func:`classifier.default_model.default_model_path`).
+    physics : also fit the calibrated clamp law's torque to the curves (two or more levels; a few s).
     overrides : reader options (``base_channel``, ``response_channel``, ``units``).
 
     Raises
@@ -41,13 +56,16 @@ def predict_files(paths, model_path=None, **overrides) -> dict:
     model = load_model(model_file)
     features = compute_features(curves)
     fs = feature_set(curves)
-    p = model.predict(features)
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(1):          # one sample: threads only add start-up cost
+        p = model.predict(features)
     levels = sorted({round(c.level_g, 3) for c in curves})
     used = {n: features[n] for n in model.set_models[0].features if n in features}
     for s in model.set_models:
         if s.name == p.feature_set:
             used = {n: features[n] for n in s.features}
-    return {
+    result = {
         "files": [str(x) for x in paths],
         "curves": [{"source": c.source, "level_g": round(float(c.level_g), 4), "direction": c.direction,
                     "resonance_hz": round(c.peak()[0], 3), "peak_transmissibility": round(c.peak()[1], 3)}
@@ -69,6 +87,9 @@ def predict_files(paths, model_path=None, **overrides) -> dict:
         "feature_units": {k: model.feature_units().get(k, "") for k in used},
         "model": str(model_file),
     }
+    if physics and len(levels) >= 2:
+        result["physics"] = physics_estimate(curves, result["torque_interval_nm"])
+    return result
 
 
 def _r(v, digits=4):
@@ -91,6 +112,12 @@ def _text(result: dict) -> str:
     if result["torque_nm"] is not None:
         lines.append(f"torque: {result['torque_nm']:.2f} N m ({100 * result['interval_level']:.0f} % interval "
                      f"{lo:.2f} - {hi:.2f} N m)")
+    ph = result.get("physics")
+    if ph:
+        lines.append(f"physics (clamp law fitted by FMU sweeps): {ph['torque_nm']:.2f} N m "
+                     f"(95 % interval {ph['interval_nm'][0]:.2f} - {ph['interval_nm'][1]:.2f} N m), {ph['severity']}"
+                     + ("; DISAGREES with the classifier beyond both intervals" if ph["disagrees_with_classifier"]
+                        else "; consistent with the classifier"))
     lines.append("in training domain: " + ("yes" if result["in_training_domain"] else
                                            "no: " + "; ".join(result["out_of_domain_reasons"])))
     lines.append(f"features ({result['feature_set']}):")
@@ -150,7 +177,7 @@ def cmd_predict(args) -> int:
     if args.model and not Path(args.model).is_file():
         raise UserError(f"{args.model}: no such model file")
     try:
-        result = predict_files(args.files, args.model, **overrides)
+        result = predict_files(args.files, args.model, physics=not args.no_physics, **overrides)
     except (RigDataError, ModelFileError) as exc:
         raise UserError(str(exc).splitlines()[0]) from None
     if result["single_level"]:
@@ -170,6 +197,8 @@ def add_predict_parser(subparsers):
     p.add_argument("--model", help="model file (default: the one shipped with the package)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="PNG", help="draw the measured curves over the clamp law's")
+    p.add_argument("--no-physics", action="store_true",
+                   help="skip the physics-based torque estimate (the clamp law fitted by FMU sweeps)")
     p.add_argument("--base-channel", help="name of the base (shaker control) channel")
     p.add_argument("--response-channel", help="name of the response channel")
     p.add_argument("--units", choices=("g", "m/s2"), help="units of both channels, if the file does not say")

@@ -31,6 +31,9 @@ def test_json_result_for_two_levels(model_file, capsys):
     code, out, err = run(capsys, "predict", *TWO_LEVELS, "--model", model_file, "--json")
     assert code == 0, err
     r = json.loads(out)
+    ph = r["physics"]                 # the clamp law's own torque fit, beside the classifier's
+    assert 0.5 <= ph["interval_nm"][0] <= ph["torque_nm"] <= ph["interval_nm"][1] <= 12.0
+    assert isinstance(ph["disagrees_with_classifier"], bool)
     assert r["levels_g"] == [1.0, 2.0] and not r["single_level"]
     assert r["feature_set"].startswith("two_level")
     assert set(r["probabilities"]) == {"severe", "loose", "tight"}
@@ -45,14 +48,14 @@ def test_json_result_for_two_levels(model_file, capsys):
 
 def test_text_output_and_plot(model_file, capsys, tmp_path):
     png = tmp_path / "p.png"
-    code, out, err = run(capsys, "predict", *TWO_LEVELS, "--model", model_file, "--plot", str(png))
+    code, out, err = run(capsys, "predict", *TWO_LEVELS, "--model", model_file, "--plot", str(png), "--no-physics")
     assert code == 0, err
     assert "severity:" in out and "torque:" in out and "in training domain:" in out
     assert png.is_file() and png.stat().st_size > 10_000
 
 
 def test_single_level_is_allowed_with_a_warning(model_file, capsys):
-    code, out, err = run(capsys, "predict", TWO_LEVELS[0], "--model", model_file, "--json")
+    code, out, err = run(capsys, "predict", TWO_LEVELS[0], "--model", model_file, "--json", "--no-physics")
     assert code == 0
     assert "warning" in err and "one excitation level" in err
     assert json.loads(out)["single_level"]
