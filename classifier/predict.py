@@ -127,37 +127,82 @@ def _text(result: dict) -> str:
     return "\n".join(lines)
 
 
+def _training_curves(model_file: Path, torque: float, curves, n: int = 5):
+    """Stored curves of the training assemblies nearest in torque, per measured (level, direction):
+    {(level, direction): [(torque, frequency, transmissibility), ...]}; empty if the data are not here."""
+    import json as _json
+
+    import numpy as np
+    import pyarrow.parquet as pq
+
+    from .model.persistence import read_manifest
+
+    try:
+        sources = read_manifest(model_file).get("info", {}).get("data", {}).get("sources", [])
+    except Exception:
+        return {}
+    out = {}
+    for entry in sources:
+        src = entry.get("path") if isinstance(entry, dict) else entry
+        if not src or not Path(src).is_file():
+            continue
+        meta = pq.read_metadata(src).metadata or {}
+        grid = np.asarray(_json.loads(meta.get(b"clamp.frequency_grid_hz", b"[]")), float)
+        if grid.size == 0:
+            continue
+        for c in curves:
+            col = f"T_{c.direction}_{c.level_g:g}g"
+            try:
+                frame = pq.read_table(src, columns=["torque", "status", col]).to_pandas()
+            except Exception:
+                continue
+            frame = frame[frame.status == "ok"]
+            near = frame.iloc[np.argsort(np.abs(np.log(frame.torque.to_numpy() / torque)))[:n]]
+            out[(c.level_g, c.direction)] = [(float(tq), grid, np.asarray(T, float))
+                                             for tq, T in zip(near["torque"], near[col])]
+        if out:
+            return out
+    return out
+
+
 def _plot(result: dict, paths, png: Path, overrides) -> None:
-    """The measured curves over the calibrated law's curves at the estimated torque and its interval ends."""
+    """The measured curves over the training data's curves for the nearest torques (or, when the
+    training data are not at hand, the calibrated law's curves at the estimate and its interval ends)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .fmu import ClampPipe
-    from .generate.protocol import SweepProtocol, run_sweep
     from .rig.dispatch import load_curves
 
     fig, ax = plt.subplots(figsize=(8, 5))
     curves = [c for p in paths for c in load_curves(p, **overrides)]
-    for c in curves:
-        ax.plot(c.frequency, c.transmissibility, lw=2, label=f"measured {c.level_g:g} g ({c.source})")
-    torques = [t for t in [result["torque_interval_nm"][0], result["torque_nm"], result["torque_interval_nm"][1]]
-               if t is not None]
-    f_lo = min(float(c.frequency.min()) for c in curves)
-    f_hi = max(float(c.frequency.max()) for c in curves)
-    with ClampPipe(2) as fmu:
-        for torque in torques:
-            torque = min(max(torque, 0.5), 12.0)
+    torque = result["torque_nm"] if result["torque_nm"] is not None else 5.0
+    torque = min(max(torque, 0.5), 12.0)
+    training = _training_curves(Path(result["model"]), torque, curves)
+    for i, c in enumerate(curves):
+        color = f"C{i}"
+        for j, (tq, f, T) in enumerate(training.get((c.level_g, c.direction), [])):
+            ax.plot(f, T, "-", color=color, lw=0.6, alpha=0.5,
+                    label=f"training, {c.level_g:g} g, nearest torques" if j == 0 else None)
+        ax.plot(c.frequency, c.transmissibility, lw=2.2, color=color, label=f"measured {c.level_g:g} g ({c.source})")
+    if not training:
+        from .fmu import ClampPipe
+        from .generate.protocol import SweepProtocol, run_sweep
+
+        f_lo = min(float(c.frequency.min()) for c in curves)
+        f_hi = max(float(c.frequency.max()) for c in curves)
+        with ClampPipe(2) as fmu:
             for c in curves:
-                ref, status, _ = run_sweep(fmu, {"spring": 3, "torque": torque}, c.level_g, c.direction,
-                                           SweepProtocol(f_low=f_lo, f_high=f_hi, tolerance=3e-6))
+                ref, _, _ = run_sweep(fmu, {"spring": 3, "torque": torque}, c.level_g, c.direction,
+                                      SweepProtocol(f_low=f_lo, f_high=f_hi, tolerance=3e-6))
                 if ref is not None:
                     ax.plot(ref.frequency, ref.transmissibility, "--", lw=1,
-                            label=f"clamp law {torque:.1f} N m, {c.level_g:g} g")
+                            label=f"clamp law at {torque:.1f} N m, {c.level_g:g} g (training data not found)")
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("transmissibility (-)")
-    ax.set_title(f"severity {result['severity'] or 'not given'}, torque {result['torque_nm']} N m")
+    est = "n/a" if result["torque_nm"] is None else f"{result['torque_nm']:.2f}"
+    ax.set_title(f"severity {result['severity'] or 'not given'}, torque {est} N m")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
