@@ -186,14 +186,18 @@ def _summary(out: Path, rows, backbone, training, predictions, stages: _Stages) 
             lines.append(f"| {r['torque_nm']:g} | {r['level_g']:g} g | {r['status']}: {r['message']} | | | |")
     lines += ["", "![curves](transmissibility_per_torque.png) ![backbone](backbone.png)", "",
               "## Predictions from the sample recordings (model trained on the demo dataset)", "",
-              "| clamp | severity | probabilities (severe/loose/tight) | torque (N m) | interval | in domain |",
-              "|---|---|---|---|---|---|"]
+              "| clamp | severity | probabilities (severe/loose/tight) | torque (N m) | interval | in domain |"
+              " physics torque (law fitted by FMU sweeps) |",
+              "|---|---|---|---|---|---|---|"]
     for p in predictions:
         pr = p["probabilities"]
         lo, hi = p["torque_interval_nm"]
+        ph = p.get("physics") or {}
+        phys = (f"{ph['torque_nm']:.2f} ({ph['interval_nm'][0]:.2f} - {ph['interval_nm'][1]:.2f}), {ph['severity']}"
+                if ph else "-")
         lines.append(f"| {p['true_torque_nm']:g} N m | {p['severity'] or 'not given (' + p['best_guess'] + '?)'} | "
                      f"{pr.get('severe', 0):.2f} / {pr.get('loose', 0):.2f} / {pr.get('tight', 0):.2f} | "
-                     f"{p['torque_nm']} | {lo} - {hi} | {'yes' if p['in_training_domain'] else 'no'} |")
+                     f"{p['torque_nm']:.2f} | {lo:.2f} - {hi:.2f} | {'yes' if p['in_training_domain'] else 'no'} | {phys} |")
     m = training.get("metrics", {})
     lines += ["", "## Training", "", f"dataset: {training['generate'].get('samples')} samples "
               f"({training['generate'].get('status_counts')}) in {training['generate'].get('seconds', 0):.0f} s; "
