@@ -8,8 +8,12 @@
 #include "integrator.h"
 #include "dop853_tableau.h"
 
-#define N N_STATES
-#define N_CONTROLLED 2                 /* error control on x and v; the quadratures follow them */
+/* The integrated vector: the model's states, then the drive's (cos theta, sin theta), which are
+   set exactly at the start of every step and integrated along it (c' = -w s, s' = w c). */
+#define N (N_STATES + 2)
+#define I_COS N_STATES
+#define I_SIN (N_STATES + 1)
+#define N_CONTROLLED 2                 /* error control on x and v (+ the drive pair); quadratures follow */
 #define MAX_STEPS_PER_CALL 100000000L
 #define TWO_PI 6.283185307179586476925287
 
@@ -18,27 +22,51 @@ typedef struct {
     double y1[N];
 } Stage;
 
+static void rhs(const Model *M, double t, const double *y, double *dy)
+{
+    double w = TWO_PI * model_drive_frequency(M, t);
+    model_derivatives_drive(M, t, y, M->mode, y[I_COS], y[I_SIN], dy);
+    dy[I_COS] = -w * y[I_SIN];
+    dy[I_SIN] = w * y[I_COS];
+}
+
+/* y0 for a step from M's state at its time: the states and the exact drive pair. */
+static void start_vector(const Model *M, double *y)
+{
+    double theta = model_drive_phase(M, M->time);
+    int drive = model_has_drive(M);
+    memcpy(y, M->s, sizeof(M->s));
+    y[I_COS] = drive ? cos(theta) : 1.0;
+    y[I_SIN] = drive ? sin(theta) : 0.0;
+}
+
 /* One trial step of size h from (t, y, f0 = S->k[0]); fills y1, k[DOP_STAGES]; returns the error norm.
-   The right-hand side depends on x and v only, so the stages need just those two; the
-   quadratures are summed once with the weights of the solution. */
+   The right-hand side depends on x, v and the drive pair only, so the stages need just those;
+   the quadratures are summed once with the weights of the solution. */
 static double trial_step(const Model *M, double t, const double *y, double h, Stage *S)
 {
     double z[N], sc, w, err5 = 0.0, err3 = 0.0, den;
     int s, j, i;
     memcpy(z, y, sizeof(z));
     for (s = 1; s < DOP_STAGES; s++) {
-        double ax = 0.0, av = 0.0;
-        for (j = 0; j < s; j++) { ax += DOP_A[s][j] * S->k[j][S_X]; av += DOP_A[s][j] * S->k[j][S_V]; }
+        double ax = 0.0, av = 0.0, ac = 0.0, as = 0.0;
+        for (j = 0; j < s; j++) {
+            double a = DOP_A[s][j];
+            ax += a * S->k[j][S_X]; av += a * S->k[j][S_V];
+            ac += a * S->k[j][I_COS]; as += a * S->k[j][I_SIN];
+        }
         z[S_X] = y[S_X] + h * ax;
         z[S_V] = y[S_V] + h * av;
-        model_derivatives(M, t + DOP_C[s] * h, z, M->mode, S->k[s]);
+        z[I_COS] = y[I_COS] + h * ac;
+        z[I_SIN] = y[I_SIN] + h * as;
+        rhs(M, t + DOP_C[s] * h, z, S->k[s]);
     }
     for (i = 0; i < N; i++) {
         double acc = 0.0;
         for (j = 0; j < DOP_STAGES; j++) acc += DOP_B[j] * S->k[j][i];
         S->y1[i] = y[i] + h * acc;
     }
-    model_derivatives(M, t + h, S->y1, M->mode, S->k[DOP_STAGES]);
+    rhs(M, t + h, S->y1, S->k[DOP_STAGES]);
     /* error scale: the larger of the value and the largest displacement so far (and the
        velocity it has at the natural frequency), so that zero crossings are not over-resolved */
     w = sqrt(M->clamp.k / M->m);
@@ -50,8 +78,15 @@ static double trial_step(const Model *M, double t, const double *y, double h, St
         err5 += (a5 / sc) * (a5 / sc);
         err3 += (a3 / sc) * (a3 / sc);
     }
+    for (i = I_COS; i <= I_SIN; i++) {   /* the drive pair, of unit size */
+        double a5 = 0.0, a3 = 0.0;
+        for (j = 0; j <= DOP_STAGES; j++) { a5 += DOP_E5[j] * S->k[j][i]; a3 += DOP_E3[j] * S->k[j][i]; }
+        sc = M->rel_tol;
+        err5 += (a5 / sc) * (a5 / sc);
+        err3 += (a3 / sc) * (a3 / sc);
+    }
     den = err5 + 0.01 * err3;
-    return den > 0.0 ? fabs(h) * err5 / sqrt(den * N_CONTROLLED) : 0.0;
+    return den > 0.0 ? fabs(h) * err5 / sqrt(den * (N_CONTROLLED + 2)) : 0.0;
 }
 
 /* Cubic Hermite interpolant of x over the step, s in [0, 1]. */
@@ -122,7 +157,7 @@ static void land_on_kink(const Model *M, double t, const double *y0, double h, d
 
 static void accept(Model *M, double t_new, const Stage *S)
 {
-    memcpy(M->s, S->y1, sizeof(M->s));
+    memcpy(M->s, S->y1, sizeof(M->s));      /* the states; the drive pair is set anew each step */
     M->time = t_new;
     if (fabs(M->s[S_X]) > M->x_scale) M->x_scale = fabs(M->s[S_X]);
 }
@@ -144,7 +179,8 @@ Status integrator_advance(Model *M, double t_end)
     if (model_has_drive(M)) w = fmax(w, TWO_PI * model_drive_frequency(M, M->time));
     if (!(w > 0.0)) w = 1.0;
     h_prop = M->h_next > 0.0 ? M->h_next : 0.05 / w;
-    model_derivatives(M, M->time, M->s, M->mode, S.k[0]);
+    start_vector(M, y0);
+    rhs(M, M->time, y0, S.k[0]);
 
     while (M->time < t_end) {
         t = M->time;
@@ -167,7 +203,7 @@ Status integrator_advance(Model *M, double t_end)
                       MAX_STEPS_PER_CALL, t);
             return STATUS_ERROR;
         }
-        memcpy(y0, M->s, sizeof(y0));
+        start_vector(M, y0);
         err = trial_step(M, t, y0, h, &S);
         if (!isfinite(err)) err = 1e10;
         if (err > 1.0) {                        /* reject and retry smaller */
@@ -182,7 +218,8 @@ Status integrator_advance(Model *M, double t_end)
             M->mode = which == 0 ? (M->s[S_V] > 0.0 ? 1 : 0) : (M->s[S_V] < 0.0 ? -1 : 0);
             model_log(M, STATUS_OK, LOG_EVENTS, "clearance kink at t = %.12g s, x = %.9g m, mode %d",
                       M->time, M->s[S_X], M->mode);
-            model_derivatives(M, M->time, M->s, M->mode, S.k[0]);
+            start_vector(M, y0);
+            rhs(M, M->time, y0, S.k[0]);
         } else {
             accept(M, clipped ? t_stop : t + h, &S);
             memcpy(S.k[0], S.k[DOP_STAGES], sizeof(S.k[0]));   /* first same as last */

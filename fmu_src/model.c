@@ -222,20 +222,21 @@ static double friction_slope(const Clamp *C, double v)
     return C->F_c / C->v_eps * (1.0 - th * th);
 }
 
-void model_point(const Model *M, double t, const double *s, int mode, Point *p)
+/* Everything at one point, given the drive's angular frequency and (cos, sin) of its phase. */
+static void point_with_drive(const Model *M, const double *s, int mode, double omega, double cos_theta,
+                             double sin_theta, Point *p)
 {
     double x = s[S_X], v = s[S_V];
-    p->theta = model_drive_phase(M, t);
-    p->omega = TWO_PI * model_drive_frequency(M, t);
-    p->cos_theta = p->omega > 0.0 ? cos(p->theta) : 1.0;
-    p->sin_theta = p->omega > 0.0 ? sin(p->theta) : 0.0;
+    p->omega = omega;
+    p->cos_theta = cos_theta;
+    p->sin_theta = sin_theta;
     p->F_ext = 0.0;
     p->a_base = 0.0;
     switch (M->excitation) {
     case EXCITATION_FORCE_INPUT: p->F_ext = M->F_in; break;
     case EXCITATION_BASE_INPUT: p->a_base = M->a_base_in; break;
-    case EXCITATION_HARMONIC_FORCE: p->F_ext = M->F0 * p->cos_theta; break;
-    case EXCITATION_BASE_SWEEP: p->a_base = M->amp_g * M->g_n * p->sin_theta; break;
+    case EXCITATION_HARMONIC_FORCE: p->F_ext = M->F0 * cos_theta; break;
+    case EXCITATION_BASE_SWEEP: p->a_base = M->amp_g * M->g_n * sin_theta; break;
     default: break;
     }
     p->f_spring = spring_force(M, x, mode);
@@ -244,11 +245,20 @@ void model_point(const Model *M, double t, const double *s, int mode, Point *p)
     p->a_abs = (p->F_ext - p->F_support) / M->m;
 }
 
-void model_derivatives(const Model *M, double t, const double *s, int mode, double *ds)
+void model_point(const Model *M, double t, const double *s, int mode, Point *p)
+{
+    double omega = TWO_PI * model_drive_frequency(M, t);
+    double theta = model_drive_phase(M, t);
+    point_with_drive(M, s, mode, omega, omega > 0.0 ? cos(theta) : 1.0, omega > 0.0 ? sin(theta) : 0.0, p);
+    p->theta = theta;
+}
+
+void model_derivatives_drive(const Model *M, double t, const double *s, int mode, double cos_theta,
+                             double sin_theta, double *ds)
 {
     Point p;
     double wc, ws;
-    model_point(M, t, s, mode, &p);
+    point_with_drive(M, s, mode, TWO_PI * model_drive_frequency(M, t), cos_theta, sin_theta, &p);
     ds[S_X] = s[S_V];
     ds[S_V] = p.a_abs - p.a_base;
     if (p.omega > 0.0) {
@@ -260,6 +270,13 @@ void model_derivatives(const Model *M, double t, const double *s, int mode, doub
     } else {
         ds[S_QXC] = ds[S_QXS] = ds[S_QAC] = ds[S_QAS] = ds[S_QFC] = ds[S_QFS] = 0.0;
     }
+}
+
+void model_derivatives(const Model *M, double t, const double *s, int mode, double *ds)
+{
+    double theta = model_drive_phase(M, t);
+    int drive = model_has_drive(M);
+    model_derivatives_drive(M, t, s, mode, drive ? cos(theta) : 1.0, drive ? sin(theta) : 0.0, ds);
 }
 
 /* ---------------------------------------------------------------------------------------
