@@ -41,6 +41,8 @@ def cmd_fmu_build(args) -> int:
         paths = build_fmus(args.out, quiet=not args.verbose)
     except FmuBuildError as exc:
         raise UserError(str(exc).splitlines()[0]) from None
+    except OSError as exc:
+        raise UserError(f"--out {args.out}: {exc.strerror or exc}") from None
     for v, p in paths.items():
         print(f"FMI {v}.0: {p}")
     return 0
@@ -67,8 +69,12 @@ def cmd_simulate(args) -> int:
     if args.out:
         out = Path(args.out)
         tmp = out.with_name(out.name + ".part")
-        np.savetxt(tmp, table, delimiter=",", header=header, comments="")
-        tmp.replace(out)
+        try:
+            np.savetxt(tmp, table, delimiter=",", header=header, comments="")
+            tmp.replace(out)
+        except OSError as exc:
+            tmp.unlink(missing_ok=True) if tmp.parent.is_dir() else None
+            raise UserError(f"--out {args.out}: {exc.strerror or exc}") from None
         print(f"wrote {len(r.time)} rows to {out}")
     else:
         for name in args.outputs:
