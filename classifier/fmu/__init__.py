@@ -9,6 +9,7 @@ Example
 0.000644...
 """
 from .build import FmuBuildError, build_fmus, fmu_path, fmu_identity, source_dir
-from .runner import ClampPipe, RunResult
+from .runner import ClampPipe, FmuCallError, RunResult
 
-__all__ = ["FmuBuildError", "build_fmus", "fmu_path", "fmu_identity", "source_dir", "ClampPipe", "RunResult"]
+__all__ = ["FmuBuildError", "build_fmus", "fmu_path", "fmu_identity", "source_dir", "ClampPipe", "FmuCallError",
+           "RunResult"]

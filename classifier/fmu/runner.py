@@ -18,6 +18,9 @@ from fmpy.fmi1 import FMICallException
 
 from .build import fmu_path
 
+#: An FMI call that returned Error or Discard (raised by the slave's methods, caught by ClampPipe.run).
+FmuCallError = FMICallException
+
 DEFAULT_OUTPUTS = ("x", "v", "a_abs", "F_support", "f_drive")
 ENUMERATIONS = ("spring", "excitation")
 

@@ -109,7 +109,7 @@ def run_stepped(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, dire
     ...     curve, status, _ = run_stepped(fmu, {"spring": 1}, 1.0, "up",
     ...                                    SteppedSineProtocol(125, 145, step=0.5, dwell=0.3))
     """
-    from fmpy.fmi1 import FMICallException
+    from ..fmu import FmuCallError as FMICallException
 
     if direction not in ("up", "down"):
         raise ValueError(f"direction must be 'up' or 'down', not {direction!r}")
