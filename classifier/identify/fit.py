@@ -239,6 +239,19 @@ def _hb1_curves(theta, curves, mass, v_eps, g_n):
             for c in curves]
 
 
+
+def _forward_jacobian(fun, u, ub, step):
+    """Jacobian of ``fun`` at ``u`` by forward differences of absolute size ``step`` (backward where
+    the step would cross the upper bound ``ub``)."""
+    f0 = fun(u)
+    J = np.empty((f0.size, u.size))
+    for j in range(u.size):
+        h = step if u[j] + step <= ub[j] else -step
+        du = np.zeros(u.size)
+        du[j] = h
+        J[:, j] = (fun(u + du) - f0) / h
+    return J
+
 def fit_hb1(curves, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT, g_n: float = G_N,
             theta0=None) -> FitStage:
     """Least-squares HB1 fit of theta = (f_n, zeta, alpha, F_c) to ``curves`` (see module doc)."""
@@ -252,14 +265,7 @@ def fit_hb1(curves, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT, g_n: 
         return _relative(_hb1_curves(u * _SCALE, curves, mass, v_eps, g_n), curves)
 
     def jac(u):  # forward differences with absolute steps (a relative step vanishes at F_c = 0)
-        f0 = fun(u)
-        J = np.empty((f0.size, 4))
-        for j in range(4):
-            h = HB1_STEP if u[j] + HB1_STEP <= ub[j] else -HB1_STEP
-            du = np.zeros(4)
-            du[j] = h
-            J[:, j] = (fun(u + du) - f0) / h
-        return J
+        return _forward_jacobian(fun, u, ub, HB1_STEP)
 
     g0 = np.asarray(theta0, float) if theta0 is not None else initial_guess(curves, mass, g_n)
     starts = [g0, np.array([g0[0], max(g0[1], 1e-4), g0[2], 0.0])]
@@ -307,14 +313,7 @@ def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = 
         return _relative(curves_at(u), curves)
 
     def jac(u):  # forward differences of FD_STEP standard errors (absolute, in whitened units)
-        f0 = fun(u)
-        J = np.empty((f0.size, 4))
-        for j in range(4):
-            h = FD_STEP if u[j] + FD_STEP <= ub[j] else -FD_STEP
-            du = np.zeros(4)
-            du[j] = h
-            J[:, j] = (fun(u + du) - f0) / h
-        return J
+        return _forward_jacobian(fun, u, ub, FD_STEP)
 
     def remaining_step(res, cov):  # Gauss-Newton step still to go, in standard errors (free parameters)
         free = (res.active_mask == 0) & ~((res.x <= lb + 1e-9) & (res.jac.T @ res.fun > 0))
