@@ -141,6 +141,9 @@ def _training_curves(model_file: Path, torque: float, curves, n: int = 5):
         sources = read_manifest(model_file).get("info", {}).get("data", {}).get("sources", [])
     except Exception:
         return {}
+    # a sample of the training curves may ship beside the model (<model>.curves.parquet)
+    beside = model_file.with_name(model_file.name.split(".")[0] + ".curves.parquet")
+    sources = list(sources) + ([{"path": str(beside)}] if beside.is_file() else [])
     out = {}
     for entry in sources:
         src = entry.get("path") if isinstance(entry, dict) else entry
