@@ -209,16 +209,24 @@ static double spring_stiffness(const Model *M, double x, int mode)
     return mode != 0 ? C->k : 0.0;
 }
 
+/* tanh(u) through one exp: glibc's tanh goes through expm1 and costs about twice as much in the
+   integrator's hot path; the absolute error stays below 1e-15, far below what the friction
+   force F_c tanh(v / v_eps) can feel. exp overflows to inf for large u, which gives exactly 1. */
+static double smooth_sign(double u)
+{
+    return 1.0 - 2.0 / (1.0 + exp(2.0 * u));
+}
+
 static double friction_force(const Clamp *C, double v)
 {
-    return C->F_c > 0.0 ? C->F_c * tanh(v / C->v_eps) : 0.0;
+    return C->F_c > 0.0 ? C->F_c * smooth_sign(v / C->v_eps) : 0.0;
 }
 
 static double friction_slope(const Clamp *C, double v)
 {
     double th;
     if (C->F_c <= 0.0) return 0.0;
-    th = tanh(v / C->v_eps);
+    th = smooth_sign(v / C->v_eps);
     return C->F_c / C->v_eps * (1.0 - th * th);
 }
 
