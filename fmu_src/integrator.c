@@ -25,7 +25,7 @@ typedef struct {
 static void rhs(const Model *M, double t, const double *y, double *dy)
 {
     double w = TWO_PI * model_drive_frequency(M, t);
-    model_derivatives_drive(M, t, y, M->mode, y[I_COS], y[I_SIN], dy);
+    model_derivatives_drive(M, y, M->mode, w, y[I_COS], y[I_SIN], dy);
     dy[I_COS] = -w * y[I_SIN];
     dy[I_SIN] = w * y[I_COS];
 }

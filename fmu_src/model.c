@@ -261,12 +261,12 @@ void model_point(const Model *M, double t, const double *s, int mode, Point *p)
     p->theta = theta;
 }
 
-void model_derivatives_drive(const Model *M, double t, const double *s, int mode, double cos_theta,
+void model_derivatives_drive(const Model *M, const double *s, int mode, double omega, double cos_theta,
                              double sin_theta, double *ds)
 {
     Point p;
     double wc, ws;
-    point_with_drive(M, s, mode, TWO_PI * model_drive_frequency(M, t), cos_theta, sin_theta, &p);
+    point_with_drive(M, s, mode, omega, cos_theta, sin_theta, &p);
     ds[S_X] = s[S_V];
     ds[S_V] = p.a_abs - p.a_base;
     if (p.omega > 0.0) {
@@ -284,7 +284,8 @@ void model_derivatives(const Model *M, double t, const double *s, int mode, doub
 {
     double theta = model_drive_phase(M, t);
     int drive = model_has_drive(M);
-    model_derivatives_drive(M, t, s, mode, drive ? cos(theta) : 1.0, drive ? sin(theta) : 0.0, ds);
+    model_derivatives_drive(M, s, mode, TWO_PI * model_drive_frequency(M, t), drive ? cos(theta) : 1.0,
+                            drive ? sin(theta) : 0.0, ds);
 }
 
 /* ---------------------------------------------------------------------------------------

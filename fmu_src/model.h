@@ -116,9 +116,10 @@ typedef struct {
 void model_clamp_law(double torque, Clamp *clamp);   /* spring = 3 */
 void model_point(const Model *M, double t, const double *s, int mode, Point *p);
 void model_derivatives(const Model *M, double t, const double *s, int mode, double *ds);
-/* The same with the drive's (cos theta, sin theta) given: the Co-Simulation integrator carries
-   them as two integrated components rather than calling cos and sin at every stage. */
-void model_derivatives_drive(const Model *M, double t, const double *s, int mode, double cos_theta,
+/* The same with the drive given (angular frequency omega, 0 without a drive, and cos, sin of its
+   phase): the Co-Simulation integrator carries (cos, sin) as two integrated components rather than
+   calling cos and sin at every stage. */
+void model_derivatives_drive(const Model *M, const double *s, int mode, double omega, double cos_theta,
                              double sin_theta, double *ds);
 void model_event_indicators(const Model *M, const double *s, double *z);
 int model_mode_for(const Model *M, double x, double v);
