@@ -175,6 +175,16 @@ def _validity_checks():
 
 
 # ----------------------------------------------------------------------------- figures
+
+def _save(fig, fig_dir: Path, names: list, name: str) -> None:
+    """Lay out, write ``fig_dir/name`` (PNG, 120 dpi), record the name and close the figure."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(fig_dir / name, dpi=120)
+    names.append(name)
+    plt.close(fig)
+
 def _figures(fig_dir: Path, eq32_fits, soft):
     import matplotlib
 
@@ -208,10 +218,7 @@ def _figures(fig_dir: Path, eq32_fits, soft):
     ax[1].text(well.x_barrier * 1e3, 0, " barrier", fontsize=8)
     ax[1].legend(fontsize=8)
     ax[1].grid(alpha=0.3)
-    fig.tight_layout()
-    names.append("eq31_cubic_fit.png")
-    fig.savefig(fig_dir / names[-1], dpi=120)
-    plt.close(fig)
+    _save(fig, fig_dir, names, "eq31_cubic_fit.png")
 
     # Fig. 11: frequency response with Eq. 34's coefficients, MS (Eq. 35) and HB1
     wn = np.sqrt(PAPER_EQ34["k_m"])
@@ -249,10 +256,7 @@ def _figures(fig_dir: Path, eq32_fits, soft):
     eps_pk = float(nonlinearity_eps(f / (2 * mu * wn), wn, PAPER_EQ34["b_m"]))
     fig.suptitle(f"Paper Fig. 11 recomputed (eps = |b/m| a^2/w_n^2 reaches {eps_pk:.2f}: "
                  "both methods outside their range)", fontsize=9)
-    fig.tight_layout()
-    names.append("frequency_response_eq34.png")
-    fig.savefig(fig_dir / names[-1], dpi=120)
-    plt.close(fig)
+    _save(fig, fig_dir, names, "frequency_response_eq34.png")
 
     # weak softening, base excitation: transmissibility at 1 g and 2 g
     fig, ax = plt.subplots(figsize=(6.5, 4))
@@ -264,10 +268,7 @@ def _figures(fig_dir: Path, eq32_fits, soft):
     ax.set_xlim(128, 140)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    names.append("transmissibility_softening.png")
-    fig.savefig(fig_dir / names[-1], dpi=120)
-    plt.close(fig)
+    _save(fig, fig_dir, names, "transmissibility_softening.png")
 
     # backbones
     eps = np.linspace(0.0, 2.0, 201)
@@ -284,10 +285,7 @@ def _figures(fig_dir: Path, eq32_fits, soft):
     ax.set(xlabel="eps = |b/m| a^2 / w_n^2", ylabel="W_backbone / w_n", title="Backbone curves")
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    names.append("backbone.png")
-    fig.savefig(fig_dir / names[-1], dpi=120)
-    plt.close(fig)
+    _save(fig, fig_dir, names, "backbone.png")
     return names
 
 
