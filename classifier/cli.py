@@ -1,6 +1,6 @@
 """The ``clamp`` command line.
 
-    clamp fmu build --out DIR        build ClampPipe-fmi2.fmu and ClampPipe-fmi3.fmu
+    clamp fmu build --out DIR        build ClampPipe-fmi2/-fmi3.fmu and EngineCasing-fmi2/-fmi3.fmu
     clamp simulate [--set NAME=VALUE ...] --stop-time T --step DT [--out CSV]
     clamp generate --spec SPEC --out FILE [--workers N] [--scheduler ADDRESS] [--resume]
     clamp train --data FILE... --out MODEL [--report DIR]
@@ -45,6 +45,9 @@ def cmd_fmu_build(args) -> int:
         raise UserError(f"--out {args.out}: {exc.strerror or exc}") from None
     for v, p in paths.items():
         print(f"FMI {v}.0: {p}")
+    for v, p in paths.items():
+        casing = p.with_name(f"EngineCasing-fmi{v}.fmu")
+        print(f"FMI {v}.0: {casing} (engine-casing excitation)")
     return 0
 
 
@@ -103,9 +106,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="clamp", description="ClampPipe FMU, dataset generator and clamp-loosening classifier")
     sub = p.add_subparsers(dest="command", required=True)
 
-    fmu = sub.add_parser("fmu", help="build the ClampPipe FMUs")
+    fmu = sub.add_parser("fmu", help="build the ClampPipe and EngineCasing FMUs")
     fsub = fmu.add_subparsers(dest="fmu_command", required=True)
-    b = fsub.add_parser("build", help="build ClampPipe-fmi2.fmu and ClampPipe-fmi3.fmu")
+    b = fsub.add_parser("build", help="build ClampPipe-fmi2.fmu, ClampPipe-fmi3.fmu and the engine-casing "
+                                      "excitation EngineCasing-fmi2.fmu, EngineCasing-fmi3.fmu")
     b.add_argument("--out", required=True, help="output folder")
     b.add_argument("--verbose", action="store_true", help="show the compiler's output")
     b.set_defaults(func=cmd_fmu_build)

@@ -1,5 +1,6 @@
 # ClampPipe FMU: builds the FMI 2.0 and FMI 3.0 binaries from one model source and packs
-# each into an FMU (Model Exchange + Co-Simulation, binary and sources).
+# each into an FMU (Model Exchange + Co-Simulation, binary and sources). The EngineCasing
+# excitation FMU (EngineCasing/) is built and packed into CLAMP_FMU_OUT alongside.
 #
 #   cmake -S fmu_src -B build/fmu -DFMI_HEADERS_DIR=<fmpy>/c-code -DCLAMP_FMU_OUT=build/fmus
 #   cmake --build build/fmu
@@ -91,3 +92,6 @@ foreach(v 2 3)
     COMMENT "Packing ${fmu}")
   add_custom_target(fmu${v} ALL DEPENDS "${fmu}")
 endforeach()
+
+# The engine-casing vibration source that drives ClampPipe's a_base_in in co-simulations.
+add_subdirectory(EngineCasing)

@@ -1,5 +1,8 @@
 """Build, find and run the ClampPipe FMU. This subpackage is the one place that calls fmpy.
 
+The same build makes the EngineCasing FMU (the engine-casing vibration source that drives
+ClampPipe's ``a_base_in`` in co-simulations): :func:`casing_fmu_path`.
+
 Example
 -------
 >>> from classifier.fmu import ClampPipe
@@ -8,8 +11,8 @@ Example
 >>> r.values["x"].max()                                           # doctest: +SKIP
 0.000644...
 """
-from .build import FmuBuildError, build_fmus, fmu_path, fmu_identity, source_dir
+from .build import FmuBuildError, build_fmus, casing_fmu_path, fmu_path, fmu_identity, source_dir
 from .runner import ClampPipe, FmuCallError, RunResult
 
-__all__ = ["FmuBuildError", "build_fmus", "fmu_path", "fmu_identity", "source_dir", "ClampPipe", "FmuCallError",
-           "RunResult"]
+__all__ = ["FmuBuildError", "build_fmus", "casing_fmu_path", "fmu_path", "fmu_identity", "source_dir", "ClampPipe",
+           "FmuCallError", "RunResult"]

@@ -1,8 +1,10 @@
-"""Build the ClampPipe FMUs from ``fmu_src/`` with CMake, and find them for the package's own use.
+"""Build the FMUs from ``fmu_src/`` with CMake, and find them for the package's own use.
 
-The FMUs are built into a cache folder (``$CLAMP_FMU_DIR``, else ``build/fmus`` of the
-source checkout) and rebuilt whenever a source file changes (a hash of ``fmu_src/`` is kept
-beside them).
+One CMake build makes four FMUs: ClampPipe (the clamp-pipe model, ``fmu_src/``) and
+EngineCasing (the engine-casing vibration source that drives it in co-simulations,
+``fmu_src/EngineCasing/``), each as FMI 2.0 and FMI 3.0. They are built into a cache folder
+(``$CLAMP_FMU_DIR``, else ``build/fmus`` of the source checkout) and rebuilt whenever a source
+file changes (a hash of everything under ``fmu_src/``, subfolders included, is kept beside them).
 """
 from __future__ import annotations
 
@@ -16,6 +18,8 @@ from pathlib import Path
 from xml.etree import ElementTree
 
 FMI_VERSIONS = (2, 3)
+#: The models one build produces; ``fmu_path(model=...)`` takes one of these.
+MODELS = ("ClampPipe", "EngineCasing")
 
 
 class FmuBuildError(RuntimeError):
@@ -38,11 +42,14 @@ def _cache_dir() -> Path:
 
 
 def _sources_hash() -> str:
+    """SHA-256 over every file under ``fmu_src/`` (subfolders too), by relative path and content."""
+    root = source_dir()
     h = hashlib.sha256()
-    for f in sorted(source_dir().iterdir()):
-        if f.is_file():
-            h.update(f.name.encode())
-            h.update(f.read_bytes())
+    files = (f for f in root.rglob("*") if f.is_file() and "__pycache__" not in f.parts)
+    for f in sorted(files, key=lambda f: f.relative_to(root).as_posix()):
+        h.update(f.relative_to(root).as_posix().encode())
+        h.update(b"\0")
+        h.update(f.read_bytes())
     return h.hexdigest()
 
 
@@ -69,17 +76,19 @@ def _fmi_headers() -> Path:
 
 def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None = None,
                quiet: bool = True) -> dict[int, Path]:
-    """Configure and build both FMUs with CMake.
+    """Configure and build all four FMUs with CMake.
 
     Parameters
     ----------
-    out_dir : folder that receives ``ClampPipe-fmi2.fmu`` and ``ClampPipe-fmi3.fmu``.
+    out_dir : folder that receives ``ClampPipe-fmi2.fmu``, ``ClampPipe-fmi3.fmu``,
+        ``EngineCasing-fmi2.fmu`` and ``EngineCasing-fmi3.fmu``.
     build_dir : CMake build folder (default: ``<out_dir>/.cmake``).
     quiet : hide the compiler's output unless the build fails.
 
     Returns
     -------
-    dict mapping FMI major version (2, 3) to the path of the FMU.
+    dict mapping FMI major version (2, 3) to the path of the ClampPipe FMU (the EngineCasing
+    FMUs lie beside them: :func:`casing_fmu_path`).
 
     Example
     -------
@@ -99,14 +108,18 @@ def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None =
             detail = (proc.stdout or "") + (proc.stderr or "")
             raise FmuBuildError(f"FMU build failed: {' '.join(command[:3])} ...\n{detail[-4000:]}")
     paths = {v: out / f"ClampPipe-fmi{v}.fmu" for v in FMI_VERSIONS}
-    missing = [str(p) for p in paths.values() if not p.is_file()]
+    missing = [str(out / f"{m}-fmi{v}.fmu") for m in MODELS for v in FMI_VERSIONS
+               if not (out / f"{m}-fmi{v}.fmu").is_file()]
     if missing:
         raise FmuBuildError(f"the build did not produce {', '.join(missing)}")
     return paths
 
 
-def fmu_path(fmi_version: int = 2) -> Path:
-    """Path of the package's own FMU, built (or rebuilt after a source change) on first use.
+def fmu_path(fmi_version: int = 2, model: str = "ClampPipe") -> Path:
+    """Path of one of the package's own FMUs, built (or rebuilt after a source change) on first use.
+
+    fmi_version : 2 or 3.
+    model : ``"ClampPipe"`` (default) or ``"EngineCasing"``.
 
     Safe to call from several processes at once: a file lock serialises the check and the build.
     """
@@ -114,10 +127,12 @@ def fmu_path(fmi_version: int = 2) -> Path:
 
     if fmi_version not in FMI_VERSIONS:
         raise ValueError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {', '.join(MODELS)}, not {model!r}")
     cache = _cache_dir()
     cache.mkdir(parents=True, exist_ok=True)
     stamp = cache / "sources.sha256"
-    target = cache / f"ClampPipe-fmi{fmi_version}.fmu"
+    target = cache / f"{model}-fmi{fmi_version}.fmu"
     digest = _sources_hash()
     with open(cache / ".lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
@@ -126,6 +141,20 @@ def fmu_path(fmi_version: int = 2) -> Path:
             build_fmus(cache)
             stamp.write_text(digest + "\n")
     return target
+
+
+def casing_fmu_path(fmi_version: int = 2) -> Path:
+    """Path of the package's EngineCasing FMU (the engine-casing vibration source), built on first use.
+
+    The same cache and rebuild rule as :func:`fmu_path`; ``casing_fmu_path(v)`` is
+    ``fmu_path(v, model="EngineCasing")``.
+
+    Example
+    -------
+    >>> casing_fmu_path(3).name                              # doctest: +SKIP
+    'EngineCasing-fmi3.fmu'
+    """
+    return fmu_path(fmi_version, model="EngineCasing")
 
 
 def fmu_identity(path: str | os.PathLike) -> dict:

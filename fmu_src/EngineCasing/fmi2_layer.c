@@ -1,0 +1,430 @@
+/*
+ * EngineCasing: the FMI 2.0 layer (Model Exchange and Co-Simulation).
+ * It checks the calling sequence and translates to the model; the logic is in instance.c.
+ * Memory comes from the importer's allocateMemory/freeMemory callbacks.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "fmi2Functions.h"
+#include "model.h"
+#include "instance.h"
+#include "token.h"
+
+typedef struct {
+    Model M;
+    fmi2Type type;
+    fmi2CallbackFunctions cb;
+    char name[128];
+    double last_successful_time;
+} Instance;
+
+#define INST ((Instance *)c)
+
+static void sink(void *env, int status, const char *category, const char *message)
+{
+    Instance *I = (Instance *)env;
+    if (I->cb.logger) I->cb.logger(I->cb.componentEnvironment, I->name, (fmi2Status)status, category, message);
+}
+
+/* the importer's memory functions, or the C library's when it gives none */
+static void *mem_alloc(void *env, size_t n, size_t size)
+{
+    const fmi2CallbackFunctions *cb = (const fmi2CallbackFunctions *)env;
+    return (cb->allocateMemory && cb->freeMemory) ? cb->allocateMemory(n, size) : calloc(n, size);
+}
+
+static void mem_free(void *env, void *p)
+{
+    const fmi2CallbackFunctions *cb = (const fmi2CallbackFunctions *)env;
+    if (cb->allocateMemory && cb->freeMemory) cb->freeMemory(p); else free(p);
+}
+
+static fmi2Status status2(Status s) { return (fmi2Status)s; }
+
+/* life-cycle guard: returns nonzero if c is usable in one of the allowed phases */
+static int allowed(fmi2Component c, const char *fn, unsigned phases)
+{
+    if (!c) return 0;
+    if (!(phases & (1u << INST->M.phase))) {
+        model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "%s: not allowed in the current state", fn);
+        return 0;
+    }
+    return 1;
+}
+#define P(x) (1u << (x))
+#define ANY (P(PHASE_INSTANTIATED) | P(PHASE_INITIALIZATION) | P(PHASE_STEP) | P(PHASE_EVENT) | \
+             P(PHASE_CONTINUOUS) | P(PHASE_TERMINATED) | P(PHASE_ERROR))
+#define RUNNING (P(PHASE_STEP) | P(PHASE_EVENT) | P(PHASE_CONTINUOUS))
+#define EVALUABLE (P(PHASE_INITIALIZATION) | RUNNING | P(PHASE_TERMINATED))
+
+static fmi2Status no_variables(fmi2Component c, const char *fn, size_t nvr, const fmi2ValueReference vr[])
+{
+    if (!c) return fmi2Error;
+    if (nvr == 0) return fmi2OK;
+    model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "%s: the model has no variable of this type (value reference %u)",
+              fn, vr ? vr[0] : 0u);
+    return fmi2Error;
+}
+
+static fmi2Status unsupported(fmi2Component c, const char *fn)
+{
+    if (!c) return fmi2Error;
+    model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "%s: not supported by this FMU", fn);
+    return fmi2Error;
+}
+
+const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+const char *fmi2GetVersion(void) { return fmi2Version; }
+
+fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn, size_t n, const fmi2String categories[])
+{
+    if (!allowed(c, "fmi2SetDebugLogging", ANY)) return fmi2Error;
+    return status2(instance_set_logging(&INST->M, loggingOn, n, categories));
+}
+
+fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
+                              fmi2Boolean visible, fmi2Boolean loggingOn)
+{
+    Instance *I;
+    (void)fmuResourceLocation; (void)visible;
+    if (!functions || !instanceName || !*instanceName) return NULL;
+    if (!fmuGUID || strcmp(fmuGUID, INSTANTIATION_TOKEN) != 0) {
+        if (functions->logger)
+            functions->logger(functions->componentEnvironment, instanceName, fmi2Error, "logStatusError",
+                              "fmi2Instantiate: the GUID does not match this binary (" INSTANTIATION_TOKEN ")");
+        return NULL;
+    }
+    if (fmuType != fmi2ModelExchange && fmuType != fmi2CoSimulation) {
+        if (functions->logger)
+            functions->logger(functions->componentEnvironment, instanceName, fmi2Error, "logStatusError",
+                              "fmi2Instantiate: unknown fmuType");
+        return NULL;
+    }
+    I = (Instance *)mem_alloc((void *)functions, 1, sizeof(Instance));
+    if (!I) return NULL;
+    memset(I, 0, sizeof(*I));
+    I->type = fmuType;
+    I->cb = *functions;
+    strncpy(I->name, instanceName, sizeof(I->name) - 1);
+    model_defaults(&I->M);
+    I->M.alloc = mem_alloc;
+    I->M.dealloc = mem_free;
+    I->M.mem_env = &I->cb;
+    I->M.log_sink = sink;
+    I->M.log_env = I;
+    I->M.instance_name = I->name;
+    I->M.log_mask = loggingOn ? LOG_ALL : (LOG_ERROR | LOG_DISCARD | LOG_WARNING | LOG_FATAL);
+    I->M.phase = PHASE_INSTANTIATED;
+    return I;
+}
+
+void fmi2FreeInstance(fmi2Component c)
+{
+    fmi2CallbackFunctions cb;
+    if (!c) return;
+    model_release(&INST->M);
+    cb = INST->cb;
+    mem_free(&cb, c);
+}
+
+fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
+                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
+{
+    (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
+    if (!allowed(c, "fmi2SetupExperiment", P(PHASE_INSTANTIATED))) return fmi2Error;
+    if (!isfinite(startTime)) {
+        model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "fmi2SetupExperiment: startTime = %g is not finite", startTime);
+        return fmi2Error;
+    }
+    INST->M.start_time = startTime;
+    INST->M.time = startTime;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterInitializationMode(fmi2Component c)
+{
+    if (!allowed(c, "fmi2EnterInitializationMode", P(PHASE_INSTANTIATED))) return fmi2Error;
+    instance_enter_initialization(&INST->M, INST->M.start_time);
+    return fmi2OK;
+}
+
+fmi2Status fmi2ExitInitializationMode(fmi2Component c)
+{
+    if (!allowed(c, "fmi2ExitInitializationMode", P(PHASE_INITIALIZATION))) return fmi2Error;
+    INST->last_successful_time = INST->M.time;
+    return status2(instance_exit_initialization(&INST->M, INST->type == fmi2CoSimulation ? PHASE_STEP : PHASE_EVENT));
+}
+
+fmi2Status fmi2Terminate(fmi2Component c)
+{
+    if (!allowed(c, "fmi2Terminate", RUNNING | P(PHASE_ERROR))) return fmi2Error;
+    INST->M.phase = PHASE_TERMINATED;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Reset(fmi2Component c)
+{
+    if (!allowed(c, "fmi2Reset", ANY)) return fmi2Error;
+    instance_reset(&INST->M);
+    INST->last_successful_time = 0.0;
+    return fmi2OK;
+}
+
+/* ---- variables ---- */
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
+{
+    size_t i;
+    if (!allowed(c, "fmi2GetReal", ANY)) return fmi2Error;
+    for (i = 0; i < nvr; i++)
+        if (model_get_real(&INST->M, vr[i], &value[i]) != STATUS_OK) return fmi2Error;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[])
+{
+    size_t i;
+    if (!allowed(c, "fmi2GetInteger", ANY)) return fmi2Error;
+    for (i = 0; i < nvr; i++)
+        if (model_get_int(&INST->M, vr[i], &value[i]) != STATUS_OK) return fmi2Error;
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[])
+{
+    (void)value;
+    return no_variables(c, "fmi2GetBoolean", nvr, vr);
+}
+
+fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[])
+{
+    (void)value;
+    return no_variables(c, "fmi2GetString", nvr, vr);
+}
+
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[])
+{
+    size_t i;
+    if (!allowed(c, "fmi2SetReal", P(PHASE_INSTANTIATED) | P(PHASE_INITIALIZATION) | RUNNING)) return fmi2Error;
+    for (i = 0; i < nvr; i++)
+        if (model_set_real(&INST->M, vr[i], value[i]) != STATUS_OK) return fmi2Error;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[])
+{
+    size_t i;
+    if (!allowed(c, "fmi2SetInteger", P(PHASE_INSTANTIATED) | P(PHASE_INITIALIZATION) | RUNNING)) return fmi2Error;
+    for (i = 0; i < nvr; i++)
+        if (model_set_int(&INST->M, vr[i], value[i]) != STATUS_OK) return fmi2Error;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[])
+{
+    (void)value;
+    return no_variables(c, "fmi2SetBoolean", nvr, vr);
+}
+
+fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[])
+{
+    (void)value;
+    return no_variables(c, "fmi2SetString", nvr, vr);
+}
+
+/* ---- FMU state ---- */
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state)
+{
+    if (!allowed(c, "fmi2GetFMUstate", ANY & ~P(PHASE_ERROR))) return fmi2Error;
+    return status2(instance_get_state(&INST->M, state));
+}
+
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
+{
+    if (!allowed(c, "fmi2SetFMUstate", ANY & ~P(PHASE_ERROR))) return fmi2Error;
+    return status2(instance_set_state(&INST->M, state));
+}
+
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state)
+{
+    if (!c) return fmi2Error;
+    instance_free_state(&INST->M, state);
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t *size)
+{
+    (void)state;
+    if (!c) return fmi2Error;
+    *size = instance_state_size();
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte bytes[], size_t size)
+{
+    if (!c) return fmi2Error;
+    return status2(instance_serialize(&INST->M, state, (unsigned char *)bytes, size));
+}
+
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size_t size, fmi2FMUstate *state)
+{
+    if (!c) return fmi2Error;
+    return status2(instance_deserialize(&INST->M, (const unsigned char *)bytes, size, state));
+}
+
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
+                                        const fmi2ValueReference vKnown_ref[], size_t nKnown,
+                                        const fmi2Real dvKnown[], fmi2Real dvUnknown[])
+{
+    (void)vUnknown_ref; (void)nUnknown; (void)vKnown_ref; (void)nKnown; (void)dvKnown; (void)dvUnknown;
+    return unsupported(c, "fmi2GetDirectionalDerivative (providesDirectionalDerivative = false: "
+                          "the model has no inputs or continuous states)");
+}
+
+/* ---- Model Exchange: no continuous states, no events ---- */
+fmi2Status fmi2EnterEventMode(fmi2Component c)
+{
+    if (!allowed(c, "fmi2EnterEventMode", P(PHASE_CONTINUOUS) | P(PHASE_EVENT))) return fmi2Error;
+    INST->M.phase = PHASE_EVENT;
+    return fmi2OK;
+}
+
+fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info)
+{
+    if (!allowed(c, "fmi2NewDiscreteStates", P(PHASE_EVENT))) return fmi2Error;
+    info->newDiscreteStatesNeeded = fmi2False;
+    info->terminateSimulation = fmi2False;
+    info->nominalsOfContinuousStatesChanged = fmi2False;
+    info->valuesOfContinuousStatesChanged = fmi2False;
+    info->nextEventTimeDefined = fmi2False;
+    info->nextEventTime = 0.0;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
+{
+    if (!allowed(c, "fmi2EnterContinuousTimeMode", P(PHASE_EVENT))) return fmi2Error;
+    INST->M.phase = PHASE_CONTINUOUS;
+    return fmi2OK;
+}
+
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                       fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation)
+{
+    (void)noSetFMUStatePriorToCurrentPoint;
+    if (!allowed(c, "fmi2CompletedIntegratorStep", P(PHASE_CONTINUOUS))) return fmi2Error;
+    *enterEventMode = fmi2False;
+    *terminateSimulation = fmi2False;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time)
+{
+    if (!allowed(c, "fmi2SetTime", P(PHASE_EVENT) | P(PHASE_CONTINUOUS))) return fmi2Error;
+    return status2(instance_set_time(&INST->M, time));
+}
+
+fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx)
+{
+    (void)x;
+    if (!allowed(c, "fmi2SetContinuousStates", P(PHASE_CONTINUOUS) | P(PHASE_EVENT))) return fmi2Error;
+    return status2(instance_check_states(&INST->M, "fmi2SetContinuousStates", nx));
+}
+
+fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real derivatives[], size_t nx)
+{
+    (void)derivatives;
+    if (!allowed(c, "fmi2GetDerivatives", EVALUABLE)) return fmi2Error;
+    return status2(instance_check_states(&INST->M, "fmi2GetDerivatives", nx));
+}
+
+fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real eventIndicators[], size_t ni)
+{
+    (void)eventIndicators;
+    if (!allowed(c, "fmi2GetEventIndicators", EVALUABLE)) return fmi2Error;
+    if (ni == N_EVENT_INDICATORS) return fmi2OK;
+    model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "fmi2GetEventIndicators: ni = %lu, the model has %d",
+              (unsigned long)ni, N_EVENT_INDICATORS);
+    return fmi2Error;
+}
+
+fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx)
+{
+    (void)x;
+    if (!allowed(c, "fmi2GetContinuousStates", EVALUABLE)) return fmi2Error;
+    return status2(instance_check_states(&INST->M, "fmi2GetContinuousStates", nx));
+}
+
+fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx)
+{
+    (void)x_nominal;
+    if (!allowed(c, "fmi2GetNominalsOfContinuousStates", ANY)) return fmi2Error;
+    return status2(instance_check_states(&INST->M, "fmi2GetNominalsOfContinuousStates", nx));
+}
+
+/* ---- Co-Simulation ---- */
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                       const fmi2Integer order[], const fmi2Real value[])
+{
+    (void)order; (void)value;
+    return no_variables(c, "fmi2SetRealInputDerivatives (the model has no inputs)", nvr, vr);
+}
+
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                        const fmi2Integer order[], fmi2Real value[])
+{
+    (void)vr; (void)order; (void)value; (void)nvr;
+    return unsupported(c, "fmi2GetRealOutputDerivatives (maxOutputDerivativeOrder = 0)");
+}
+
+fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
+                      fmi2Boolean noSetFMUStatePriorToCurrentPoint)
+{
+    (void)noSetFMUStatePriorToCurrentPoint;
+    if (!c) return fmi2Error;
+    if (INST->type != fmi2CoSimulation) {
+        model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "fmi2DoStep: the instance is Model Exchange");
+        return fmi2Error;
+    }
+    return status2(instance_do_step(&INST->M, currentCommunicationPoint, communicationStepSize,
+                                    &INST->last_successful_time));
+}
+
+fmi2Status fmi2CancelStep(fmi2Component c)
+{
+    return unsupported(c, "fmi2CancelStep (doStep is synchronous; nothing to cancel)");
+}
+
+fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value)
+{
+    if (!c) return fmi2Error;
+    if (s == fmi2DoStepStatus) { *value = fmi2OK; return fmi2OK; }
+    return fmi2Discard;
+}
+
+fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value)
+{
+    if (!c) return fmi2Error;
+    if (s == fmi2LastSuccessfulTime) { *value = INST->last_successful_time; return fmi2OK; }
+    return fmi2Discard;
+}
+
+fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value)
+{
+    (void)s; (void)value;
+    return c ? fmi2Discard : fmi2Error;
+}
+
+fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value)
+{
+    if (!c) return fmi2Error;
+    if (s == fmi2Terminated) { *value = fmi2False; return fmi2OK; }
+    return fmi2Discard;
+}
+
+fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value)
+{
+    (void)s; (void)value;
+    return c ? fmi2Discard : fmi2Error;
+}
