@@ -1,0 +1,268 @@
+"""A co-simulation master written with fmpy: the EngineCasing FMU drives the ClampPipe FMU.
+
+The coupling is one-way: the casing's ``a_casing`` output is the clamp's ``a_base_in`` input.
+At each communication step from t_i to t_{i+1} the casing is stepped first (it does not
+depend on the clamp), then the clamp, with its input held constant over the step at
+
+* ``hold="zoh"``:     a(t_i), the value at the start of the step (what a plain master
+  that steps every FMU in parallel does). Global error O(h).
+* ``hold="average"``: (a(t_i) + a(t_{i+1})) / 2, the trapezoidal mean over the step,
+  available because the casing has already reached t_{i+1}. Global error O(h^2).
+
+Three ways to choose the communication points: :meth:`CoSimMaster.run_fixed` (a fixed
+step), :meth:`CoSimMaster.run_points` (any increasing points: variable steps) and
+:meth:`CoSimMaster.run_adaptive` (step-size control by step doubling, which rolls both
+FMUs back with get/set FMU state when a step is rejected).
+
+Example
+-------
+>>> from classifier.fmu import fmu_path, casing_fmu_path
+>>> master = CoSimMaster(fmu_path(2), casing_fmu_path(3), torque=5.0)      # doctest: +SKIP
+>>> r = master.run_fixed(t_end=1.0, step=1e-4)                              # doctest: +SKIP
+>>> r.values["x"].shape                                                      # doctest: +SKIP
+(10001,)
+"""
+from __future__ import annotations
+
+import os
+import time as _time
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import numpy as np
+from fmpy.fmi1 import FMICallException
+
+from ..fmu.slave import Slave
+
+#: ClampPipe outputs recorded by default.
+CLAMP_OUTPUTS = ("x", "v", "a_abs", "F_support")
+#: ClampPipe start values for a casing-driven clamp: calibrated law, base-acceleration input.
+CLAMP_COUPLED = {"spring": 3, "excitation": 2}
+HOLDS = ("zoh", "average")
+
+
+@dataclass
+class CoSimResult:
+    """What a co-simulation run returns.
+
+    time : communication points reached (s).
+    values : ClampPipe output name -> array over ``time``.
+    a_base : the casing acceleration at ``time`` (m/s^2).
+    theta_shaft, f_shaft : the casing's shaft angle (rad) and frequency (Hz) at ``time``.
+    steps : accepted communication steps; rejected : steps rolled back (adaptive master),
+    rejected_at : the times (s) from which each rolled-back step had started.
+    wall_time : seconds spent in the stepping loop.
+    status : "ok", or "error" with the FMU's ``message``.
+    """
+
+    time: np.ndarray
+    values: dict[str, np.ndarray]
+    a_base: np.ndarray
+    theta_shaft: np.ndarray
+    f_shaft: np.ndarray
+    steps: int
+    rejected: int = 0
+    rejected_at: list = field(default_factory=list)
+    wall_time: float = 0.0
+    status: str = "ok"
+    message: str = ""
+    settings: dict = field(default_factory=dict)
+
+
+class CoSimMaster:
+    """Couples an EngineCasing FMU to a ClampPipe FMU (either FMI version, Co-Simulation).
+
+    Parameters
+    ----------
+    clamp_fmu, casing_fmu : paths of the two FMUs (FMI 2.0 or 3.0, mixed as you like).
+    torque : clamp tightening torque (N m) for the calibrated clamp law (``spring = 3``).
+    clamp_start : further ClampPipe start values (override ``spring``, ``excitation``, ...).
+    casing_start : EngineCasing start values (run-up range and rate, order amplitudes, noise).
+    outputs : ClampPipe outputs to record.
+    tolerance : relative tolerance of the clamp FMU's internal integrator (None: its default).
+    """
+
+    def __init__(self, clamp_fmu: str | os.PathLike, casing_fmu: str | os.PathLike, torque: float = 5.0,
+                 clamp_start: Mapping[str, float] | None = None,
+                 casing_start: Mapping[str, float] | None = None,
+                 outputs: Sequence[str] = CLAMP_OUTPUTS, tolerance: float | None = None):
+        self.clamp_fmu, self.casing_fmu = str(clamp_fmu), str(casing_fmu)
+        self.clamp_start = {**CLAMP_COUPLED, "torque": float(torque), **dict(clamp_start or {})}
+        self.casing_start = dict(casing_start or {})
+        self.outputs = tuple(outputs)
+        self.tolerance = tolerance
+
+    # -- set-up --------------------------------------------------------------------------------
+    def _open(self, t0: float) -> tuple[Slave, Slave]:
+        casing = Slave(self.casing_fmu, "casing")
+        try:
+            clamp = Slave(self.clamp_fmu, "clamp")
+        except Exception:
+            casing.close()
+            raise
+        casing.initialize(self.casing_start, start_time=t0)
+        clamp.initialize(self.clamp_start, start_time=t0, tolerance=self.tolerance)
+        return casing, clamp
+
+    # -- fixed and variable steps -------------------------------------------------------------
+    def run_fixed(self, t_end: float, step: float, hold: str = "average", t0: float = 0.0) -> CoSimResult:
+        """Fixed communication step ``step`` (s) from ``t0`` to ``t_end`` (s)."""
+        if not (step > 0 and t_end > t0):
+            raise ValueError(f"need step > 0 and t_end > t0, got step={step}, t0={t0}, t_end={t_end}")
+        n = int(round((t_end - t0) / step))
+        if abs(n * step - (t_end - t0)) > 1e-9 * max(1.0, t_end):
+            raise ValueError(f"t_end - t0 = {t_end - t0} s is not a whole number of steps of {step} s")
+        return self.run_points(t0 + step * np.arange(n + 1), hold)
+
+    def run_points(self, points: Sequence[float], hold: str = "average") -> CoSimResult:
+        """Communication steps between the given increasing points (s): variable steps."""
+        if hold not in HOLDS:
+            raise ValueError(f"hold must be one of {HOLDS}, not {hold!r}")
+        pts = np.asarray(points, dtype=float)
+        if pts.ndim != 1 or pts.size < 2 or not np.all(np.diff(pts) > 0):
+            raise ValueError("points must be at least two strictly increasing times")
+        casing, clamp = self._open(pts[0])
+        try:
+            out = np.full((pts.size, len(self.outputs)), np.nan)
+            cas = np.full((pts.size, 3), np.nan)
+            vr_out = [clamp.vr(n) for n in self.outputs]
+            vr_cas = [casing.vr(n) for n in ("a_casing", "theta_shaft", "f_shaft")]
+            vr_in = [clamp.vr("a_base_in")]
+            cas[0] = casing.get_vr(vr_cas)
+            clamp.set_vr(vr_in, [cas[0, 0]])
+            out[0] = clamp.get_vr(vr_out)
+            average = hold == "average"
+            status, message, done = "ok", "", 0
+            t_start = _time.perf_counter()
+            try:
+                for i in range(pts.size - 1):
+                    t, h = pts[i], pts[i + 1] - pts[i]
+                    a_now = cas[i, 0]
+                    casing.do_step(t, h)
+                    cas[i + 1] = casing.get_vr(vr_cas)
+                    u = 0.5 * (a_now + cas[i + 1, 0]) if average else a_now
+                    clamp.set_vr(vr_in, [u])
+                    clamp.do_step(t, h)
+                    out[i + 1] = clamp.get_vr(vr_out)
+                    done = i + 1
+            except FMICallException as exc:
+                status, message = "error", clamp.last_message() or casing.last_message() or str(exc)
+            wall = _time.perf_counter() - t_start
+        finally:
+            clamp.close()
+            casing.close()
+        keep = done + 1
+        return CoSimResult(pts[:keep], {n: out[:keep, j] for j, n in enumerate(self.outputs)},
+                           cas[:keep, 0], cas[:keep, 1], cas[:keep, 2], steps=done, wall_time=wall,
+                           status=status, message=message,
+                           settings={"hold": hold, "kind": "points", **self._settings()})
+
+    # -- step-size control with rollback -------------------------------------------------------
+    def run_adaptive(self, t_end: float, rtol: float = 1e-3, h_init: float = 1e-4, h_min: float = 1e-6,
+                     h_max: float = 1e-3, hold: str = "average", t0: float = 0.0) -> CoSimResult:
+        """Step-size control by step doubling; a rejected step is undone with set FMU state.
+
+        Each trial from t takes one step of h and, after restoring both FMUs, two steps of h/2;
+        the difference of the clamp's x and v estimates the local error (scaled by ``rtol``
+        times the largest |x| and |v| seen so far). An accepted trial keeps the two half steps;
+        a rejected one restores the state saved at t and retries with a smaller h. The next h
+        follows the usual controller for a method of order 2 (average hold) or 1 (zoh).
+
+        Parameters
+        ----------
+        t_end : end time (s).   rtol : relative error per step (-).
+        h_init, h_min, h_max : first, smallest and largest communication step (s).
+        """
+        if hold not in HOLDS:
+            raise ValueError(f"hold must be one of {HOLDS}, not {hold!r}")
+        if not (0 < h_min <= h_init <= h_max) or not (t_end > t0) or not (rtol > 0):
+            raise ValueError("need 0 < h_min <= h_init <= h_max, t_end > t0 and rtol > 0")
+        order = 2 if hold == "average" else 1
+        casing, clamp = self._open(t0)
+        try:
+            vr_out = [clamp.vr(n) for n in self.outputs]
+            vr_xv = [clamp.vr("x"), clamp.vr("v")]
+            vr_cas = [casing.vr(n) for n in ("a_casing", "theta_shaft", "f_shaft")]
+            vr_in = [clamp.vr("a_base_in")]
+            cas = list(casing.get_vr(vr_cas))
+            clamp.set_vr(vr_in, [cas[0]])
+            times, outs, cass = [t0], [list(clamp.get_vr(vr_out))], [cas]
+            scale = np.array([1e-12, 1e-9])            # m, m/s: floors of the error scale
+            t, h, rejected, status, message = t0, h_init, 0, "ok", ""
+            just_rejected = False          # no growth in the step after a rejection
+            rejected_at: list[float] = []
+
+            def substep(t_a, h_a, a_start):
+                casing.do_step(t_a, h_a, may_roll_back=True)
+                c_new = list(casing.get_vr(vr_cas))
+                u = 0.5 * (a_start + c_new[0]) if hold == "average" else a_start
+                clamp.set_vr(vr_in, [u])
+                clamp.do_step(t_a, h_a, may_roll_back=True)
+                return c_new
+
+            t_start = _time.perf_counter()
+            try:
+                while t < t_end - 1e-12 * max(1.0, t_end):
+                    h = min(h, t_end - t)
+                    s_clamp, s_casing = clamp.get_state(), casing.get_state()
+                    a0 = cass[-1][0]
+                    substep(t, h, a0)
+                    y_full = np.array(clamp.get_vr(vr_xv))
+                    clamp.set_state(s_clamp, t)
+                    casing.set_state(s_casing, t)
+                    c_mid = substep(t, 0.5 * h, a0)
+                    c_end = substep(t + 0.5 * h, 0.5 * h, c_mid[0])
+                    y_half = np.array(clamp.get_vr(vr_xv))
+                    scale = np.maximum(scale, np.abs(y_half))
+                    err = float(np.max(np.abs(y_half - y_full) / (rtol * scale)))
+                    if err <= 1.0 or h <= h_min * (1 + 1e-9):
+                        t += h
+                        times.append(t)
+                        outs.append(list(clamp.get_vr(vr_out)))
+                        cass.append(c_end)
+                        clamp.free_state(s_clamp)
+                        casing.free_state(s_casing)
+                        grow = 1.5 if err == 0 else min(1.5, 0.8 * err ** (-1.0 / (order + 1)))
+                        h = min(h_max, h * (min(1.0, grow) if just_rejected else grow))
+                        just_rejected = False
+                    else:
+                        rejected += 1
+                        rejected_at.append(t)
+                        clamp.set_state(s_clamp, t)
+                        casing.set_state(s_casing, t)
+                        clamp.free_state(s_clamp)
+                        casing.free_state(s_casing)
+                        h = max(h_min, h * max(0.2, 0.8 * err ** (-1.0 / (order + 1))))
+                        just_rejected = True
+            except FMICallException as exc:
+                status, message = "error", clamp.last_message() or casing.last_message() or str(exc)
+            wall = _time.perf_counter() - t_start
+        finally:
+            clamp.close()
+            casing.close()
+        out = np.array(outs)
+        cas_arr = np.array(cass)
+        return CoSimResult(np.array(times), {n: out[:, j] for j, n in enumerate(self.outputs)},
+                           cas_arr[:, 0], cas_arr[:, 1], cas_arr[:, 2], steps=len(times) - 1,
+                           rejected=rejected, rejected_at=rejected_at, wall_time=wall, status=status, message=message,
+                           settings={"hold": hold, "kind": "adaptive", "rtol": rtol, "h_min": h_min,
+                                     "h_max": h_max, **self._settings()})
+
+    def _settings(self) -> dict:
+        return {"clamp_fmu": os.path.basename(self.clamp_fmu), "casing_fmu": os.path.basename(self.casing_fmu),
+                "clamp_start": dict(self.clamp_start), "casing_start": dict(self.casing_start)}
+
+
+def relative_error(result_values: np.ndarray, reference_values: np.ndarray) -> float:
+    """max |a - b| / max |b| over the samples: the agreement measure used throughout (-)."""
+    ref = np.asarray(reference_values, dtype=float)
+    return float(np.max(np.abs(np.asarray(result_values, dtype=float) - ref)) / np.max(np.abs(ref)))
+
+
+def convergence_order(steps: Sequence[float], errors: Sequence[float]) -> float:
+    """Slope of log(error) against log(step) by least squares: the observed order."""
+    slope, _ = np.polyfit(np.log(np.asarray(steps, float)), np.log(np.asarray(errors, float)), 1)
+    return float(slope)
+
+
+__all__ = ["CoSimMaster", "CoSimResult", "relative_error", "convergence_order", "CLAMP_OUTPUTS", "HOLDS"]

@@ -1,0 +1,67 @@
+"""A master that rolls back with get/set FMU state: exact restores and step-size control."""
+import numpy as np
+import pytest
+
+from classifier.cosim.master import CoSimMaster, relative_error
+from classifier.cosim.studies import CONVERGENCE_CASING
+from classifier.fmu.slave import Slave
+
+from .conftest import T_END, TORQUE
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_restored_state_reruns_identically(fmus, fmi):
+    casing, clamp = Slave(fmus["casing", fmi], "casing"), Slave(fmus["clamp", fmi], "clamp")
+    try:
+        casing.initialize(CONVERGENCE_CASING)
+        clamp.initialize({"spring": 3, "excitation": 2, "torque": TORQUE})
+
+        def advance(t, n, h=1e-4):
+            xs = []
+            for i in range(n):
+                casing.do_step(t + i * h, h, may_roll_back=True)
+                clamp.set({"a_base_in": casing.get(["a_casing"])[0]})
+                clamp.do_step(t + i * h, h, may_roll_back=True)
+                xs.append(clamp.get(["x", "v", "a_abs"]))
+            return np.array(xs)
+
+        advance(0.0, 3000)                                    # into the resonance crossing
+        saved = clamp.get_state(), casing.get_state()
+        first = advance(0.3, 500)
+        clamp.set_state(saved[0], 0.3)
+        casing.set_state(saved[1], 0.3)
+        again = advance(0.3, 500)
+        clamp.free_state(saved[0])
+        casing.free_state(saved[1])
+        assert np.array_equal(first, again) and np.ptp(first[:, 0]) > 0
+    finally:
+        clamp.close()
+        casing.close()
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_step_doubling_master_rejects_and_rolls_back(fmus, reference, fmi):
+    m = CoSimMaster(fmus["clamp", fmi], fmus["casing", fmi], torque=TORQUE, casing_start=CONVERGENCE_CASING)
+    errors = []
+    for rtol in (1e-2, 1e-3, 1e-4):
+        r = m.run_adaptive(T_END, rtol=rtol, h_init=1e-4, h_min=1e-6, h_max=5e-4)
+        assert r.status == "ok" and r.time[-1] == pytest.approx(T_END)
+        assert r.rejected == len(r.rejected_at) > 0
+        errors.append(relative_error(r.values["x"], reference(r.time)["x"]))
+        if rtol == 1e-4:
+            h = np.diff(r.time)
+            assert h.max() / h.min() > 5                      # the step size really varies
+    assert errors[0] > errors[1] > errors[2] and errors[2] < 0.005
+
+
+def test_adaptive_runs_are_reproducible(fmus):
+    m = CoSimMaster(fmus["clamp", 3], fmus["casing", 2], torque=TORQUE, casing_start=CONVERGENCE_CASING)
+    a = m.run_adaptive(0.3, rtol=1e-3)
+    b = m.run_adaptive(0.3, rtol=1e-3)
+    assert np.array_equal(a.time, b.time) and np.array_equal(a.values["x"], b.values["x"]) and a.rejected > 0
+
+
+def test_adaptive_bad_arguments(fmus):
+    m = CoSimMaster(fmus["clamp", 2], fmus["casing", 2])
+    with pytest.raises(ValueError, match="h_min"):
+        m.run_adaptive(1.0, h_init=1e-7, h_min=1e-6)
