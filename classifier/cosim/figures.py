@@ -37,8 +37,8 @@ def run_up_response(study: dict, path) -> Path:
     axes = np.atleast_1d(axes)
     for ax, tq in zip(axes, torques):
         r = study[tq]["cosim"]
-        ax.plot(r.f_shaft, r.a_base, color="0.7", lw=0.3, label="casing a_casing")
         ax.plot(r.f_shaft, r.values["a_abs"], color="C0", lw=0.3, label="pipe a_abs")
+        ax.plot(r.f_shaft, r.a_base, color="C1", lw=0.3, alpha=0.8, label="casing a_casing (input)")
         ax.set_ylabel("acceleration (m/s$^2$)")
         ax.set_title(f"{tq:g} N m", loc="left", fontsize=10)
         for f_cross, label in ((135.0 / 2, "2x at 135 Hz"), (135.0, "1x at 135 Hz")):
