@@ -17,6 +17,12 @@
 /* Event indicators: the two kinks of the clearance spring (x = +gap/2, x = -gap/2). */
 #define N_EVENT_INDICATORS 2
 
+/* Capabilities, for the shared FMI layers (common/model_interface.h); as in the templates. */
+#define PROVIDES_DIRECTIONAL_DERIVATIVE 1
+#define PROVIDES_ADJOINT_DERIVATIVE 1
+#define FMI2_USES_MEMORY_CALLBACKS 0   /* canNotUseMemoryManagementFunctions = "true" */
+#define FMI3_INTEGER_BITS 64           /* the enumerations spring and excitation are Int64 in FMI 3 */
+
 /* Value references. Keep in step with modelDescription_fmi2.xml.in / _fmi3.xml.in. */
 typedef enum {
     VR_TIME = 0,

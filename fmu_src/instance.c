@@ -1,10 +1,23 @@
-/* ClampPipe: version-independent instance operations (see instance.h). */
+/* ClampPipe: version-independent instance operations (common/model_interface.h). */
 #include <math.h>
 #include <stdlib.h>
 #include "instance.h"
+#include "fmu_instance.h"
 #include "integrator.h"
 #include "state_codec.h"
 #include "token.h"
+
+/* The memory functions are not used: canNotUseMemoryManagementFunctions = "true". */
+void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env)
+{
+    (void)alloc; (void)dealloc; (void)mem_env;
+    model_defaults(M);
+}
+
+void instance_release(Model *M)
+{
+    (void)M;
+}
 
 void instance_enter_initialization(Model *M, double start_time, int tolerance_defined, double tolerance)
 {
@@ -14,39 +27,26 @@ void instance_enter_initialization(Model *M, double start_time, int tolerance_de
     M->phase = PHASE_INITIALIZATION;
 }
 
-Status instance_exit_initialization(Model *M)
+Status instance_exit_initialization(Model *M, LifePhase next_phase)
 {
-    Status s = model_prepare(M);
+    Status s;
+    M->phase = next_phase;
+    s = model_prepare(M);
     M->mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
     return s;
 }
 
 Status instance_do_step(Model *M, double current_time, double step, double *last_time)
 {
-    double tol = 1e-9 * fmax(1.0, fabs(M->time));
     Status s;
     *last_time = M->time;
-    if (M->phase != PHASE_STEP) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "doStep: not in step mode (call exitInitializationMode first)");
-        return STATUS_ERROR;
-    }
-    if (M->escaped) {
+    if (M->phase == PHASE_STEP && M->escaped) {
         model_log(M, STATUS_ERROR, LOG_ERROR,
                   "doStep: the simulation ended at t = %.9g s when the response escaped; reset the FMU",
                   M->time);
         return STATUS_ERROR;
     }
-    if (!isfinite(step) || step <= 0.0) {
-        model_log(M, STATUS_ERROR, LOG_ERROR,
-                  "doStep: communicationStepSize = %g s; it must be a positive finite number", step);
-        return STATUS_ERROR;
-    }
-    if (!isfinite(current_time) || fabs(current_time - M->time) > tol) {
-        model_log(M, STATUS_ERROR, LOG_ERROR,
-                  "doStep: currentCommunicationPoint = %.12g s does not match the FMU's time %.12g s",
-                  current_time, M->time);
-        return STATUS_ERROR;
-    }
+    if (fmu_check_step(M, current_time, step) != STATUS_OK) return STATUS_ERROR;
     s = integrator_advance(M, current_time + step);
     if (s == STATUS_OK) M->time = current_time + step;   /* exact communication point */
     *last_time = M->time;
@@ -72,24 +72,16 @@ void instance_update_discrete(Model *M, int *states_changed, int *next_defined, 
     *next_time = *next_defined ? model_next_time_event(M) : 0.0;
 }
 
-Status instance_set_time(Model *M, double t)
+Status instance_get_states(Model *M, double *x, size_t n)
 {
-    if (!isfinite(t)) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "setTime: time = %g is not finite", t);
-        return STATUS_ERROR;
-    }
-    M->time = t;
+    size_t i;
+    for (i = 0; i < n; i++) x[i] = M->s[i];
     return STATUS_OK;
 }
 
 Status instance_set_states(Model *M, const double *x, size_t n)
 {
     size_t i;
-    if (n != N_STATES) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "setContinuousStates: %lu states given, the model has %d",
-                  (unsigned long)n, N_STATES);
-        return STATUS_ERROR;
-    }
     for (i = 0; i < n; i++) {
         if (!isfinite(x[i])) {
             model_log(M, STATUS_ERROR, LOG_ERROR, "setContinuousStates: state %lu = %g is not finite",
@@ -101,11 +93,30 @@ Status instance_set_states(Model *M, const double *x, size_t n)
     return STATUS_OK;
 }
 
+Status instance_get_derivatives(Model *M, double *dx, size_t n)
+{
+    (void)n;
+    model_derivatives(M, M->time, M->s, M->mode, dx);
+    return STATUS_OK;
+}
+
+Status instance_get_event_indicators(Model *M, double *z, size_t n)
+{
+    (void)n;
+    model_event_indicators(M, M->s, z);
+    return STATUS_OK;
+}
+
 Status instance_completed_step(Model *M, int *terminate)
 {
     Status s = model_check_escape(M);
     *terminate = s != STATUS_OK;
     return s;
+}
+
+int instance_terminated(const Model *M)
+{
+    return M->escaped;
 }
 
 Status instance_directional(Model *M, const unsigned *unknowns, size_t n_unknowns,
@@ -137,26 +148,6 @@ Status instance_adjoint(Model *M, const unsigned *unknowns, size_t n_unknowns,
             out[j] += p * seed[i];
         }
     }
-    return STATUS_OK;
-}
-
-Status instance_set_logging(Model *M, int on, size_t n, const char *const categories[])
-{
-    size_t i;
-    unsigned bit, mask = 0;
-    if (n == 0) {
-        M->log_mask = on ? LOG_ALL : 0;
-        return STATUS_OK;
-    }
-    for (i = 0; i < n; i++) {
-        if (!model_log_category(categories[i], &bit)) {
-            model_log(M, STATUS_ERROR, LOG_ERROR, "setDebugLogging: unknown log category '%s'",
-                      categories[i] ? categories[i] : "(null)");
-            return STATUS_ERROR;
-        }
-        mask |= bit;
-    }
-    if (on) M->log_mask |= mask; else M->log_mask &= ~mask;
     return STATUS_OK;
 }
 
@@ -208,25 +199,10 @@ Status instance_set_state(Model *M, const void *state)
     return STATUS_OK;
 }
 
-void instance_free_state(void **state)
+void instance_free_state(Model *M, void **state)
 {
+    (void)M;
     if (state) { free(*state); *state = NULL; }
-}
-
-size_t instance_state_size(void)
-{
-    return state_size();
-}
-
-Status instance_serialize(Model *M, const void *state, unsigned char *bytes, size_t size)
-{
-    if (!state || !bytes || size < state_size()) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "serializeFMUState: NULL state or a buffer of %lu bytes (%lu needed)",
-                  (unsigned long)size, (unsigned long)state_size());
-        return STATUS_ERROR;
-    }
-    state_encode((const Model *)state, INSTANTIATION_TOKEN, bytes);
-    return STATUS_OK;
 }
 
 Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, void **state)

@@ -21,23 +21,7 @@
 
 #include <stddef.h>
 #include "config.h"
-
-typedef enum { STATUS_OK = 0, STATUS_WARNING = 1, STATUS_DISCARD = 2, STATUS_ERROR = 3 } Status;
-
-/* Log categories (bit flags). */
-typedef enum {
-    LOG_EVENTS = 1, LOG_WARNING = 2, LOG_DISCARD = 4, LOG_ERROR = 8, LOG_FATAL = 16, LOG_CALLS = 32
-} LogCategory;
-#define LOG_ALL (LOG_EVENTS | LOG_WARNING | LOG_DISCARD | LOG_ERROR | LOG_FATAL | LOG_CALLS)
-
-/* Where the instance is in the FMI life cycle (both versions map onto this). */
-typedef enum {
-    PHASE_INSTANTIATED, PHASE_INITIALIZATION, PHASE_STEP, PHASE_EVENT, PHASE_CONTINUOUS,
-    PHASE_TERMINATED, PHASE_ERROR
-} LifePhase;
-
-/* A message sink supplied by the FMI layer. */
-typedef void (*LogSink)(void *env, int status, const char *category, const char *message);
+#include "fmu_common.h"   /* Status, LogCategory, LifePhase, LogSink (common/) */
 
 /* The parameters of the clamp as the equations use them (after the spring law). */
 typedef struct {

@@ -1,13 +1,9 @@
 /*
- * ClampPipe: serialized FMU state.
- *
- * Layout (all integers little-endian, doubles as IEEE 754 binary64 little-endian):
- *   bytes 0-3    magic "CPST"
- *   bytes 4-7    format version (uint32), STATE_FORMAT_VERSION
- *   bytes 8-11   total size in bytes (uint32), including the checksum
- *   bytes 12-51  instantiation token, NUL padded (40 bytes)
- *   ...          the fields below, in this order
- *   last 4       CRC-32 (IEEE 802.3) of everything before it
+ * ClampPipe: serialized FMU state, inside the frame of common/state_frame.h (magic "CPST",
+ * format version, size, instantiation token, ..., CRC-32). The fields, in this order:
+ *   the 15 Float64 parameters, F_in, a_base_in, time, start_time, the N_STATES states,
+ *   amp_x, amp_a, amp_F, phase_x, rel_tol, h_next, x_scale, drive_t0, drive_cycles0 (binary64),
+ *   then spring, excitation, mode, escaped, phase and period (uint32).
  * No pointers are stored; derived quantities (the clamp) are recomputed on restore.
  */
 #ifndef CLAMPPIPE_STATE_CODEC_H
@@ -19,8 +15,8 @@
 #define STATE_FORMAT_VERSION 1u
 
 size_t state_size(void);
-/* Write the state of M into buf (state_size() bytes). */
-void state_encode(const Model *M, const char *token, unsigned char *buf);
+/* Write the state (a Model) into buf (state_size() bytes). */
+void state_encode(const void *state, const char *token, unsigned char *buf);
 /* Restore M from buf; on failure nothing is changed and a message is logged. */
 Status state_decode(Model *M, const char *token, const unsigned char *buf, size_t size);
 

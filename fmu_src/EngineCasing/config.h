@@ -15,6 +15,13 @@
 #define N_STATES 0
 #define N_EVENT_INDICATORS 0
 
+/* Capabilities, for the shared FMI layers (common/model_interface.h); as in the templates.
+   No derivatives: the model has no inputs or continuous states. */
+#define PROVIDES_DIRECTIONAL_DERIVATIVE 0
+#define PROVIDES_ADJOINT_DERIVATIVE 0
+#define FMI2_USES_MEMORY_CALLBACKS 1   /* the multisine table and the FMU states */
+#define FMI3_INTEGER_BITS 32           /* noise_components and seed are Int32 in FMI 3 */
+
 /* Value references. Keep in step with modelDescription_fmi2.xml.in / _fmi3.xml.in. */
 typedef enum {
     VR_TIME = 0,

@@ -1,11 +1,27 @@
-/* EngineCasing: version-independent instance operations (see instance.h). */
-#include <math.h>
+/* EngineCasing: version-independent instance operations (common/model_interface.h). */
 #include "instance.h"
+#include "fmu_instance.h"
 #include "state_codec.h"
 #include "token.h"
 
-void instance_enter_initialization(Model *M, double start_time)
+/* The multisine table and the FMU states come from alloc/dealloc (the importer's under FMI 2). */
+void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env)
 {
+    model_defaults(M);
+    M->alloc = alloc;
+    M->dealloc = dealloc;
+    M->mem_env = mem_env;
+}
+
+void instance_release(Model *M)
+{
+    model_release(M);
+}
+
+/* The outputs are a function of time: the tolerance is not used. */
+void instance_enter_initialization(Model *M, double start_time, int tolerance_defined, double tolerance)
+{
+    (void)tolerance_defined; (void)tolerance;
     M->start_time = start_time;
     M->time = start_time;
     M->cache_ok = 0;
@@ -33,65 +49,34 @@ Status instance_exit_initialization(Model *M, LifePhase next_phase)
 
 Status instance_do_step(Model *M, double current_time, double step, double *last_time)
 {
-    double tol = 1e-9 * fmax(1.0, fabs(M->time));
     *last_time = M->time;
-    if (M->phase != PHASE_STEP) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "doStep: not in step mode (call exitInitializationMode first)");
-        return STATUS_ERROR;
-    }
-    if (!isfinite(step) || step <= 0.0) {
-        model_log(M, STATUS_ERROR, LOG_ERROR,
-                  "doStep: communicationStepSize = %g s; it must be a positive finite number", step);
-        return STATUS_ERROR;
-    }
-    if (!isfinite(current_time) || fabs(current_time - M->time) > tol) {
-        model_log(M, STATUS_ERROR, LOG_ERROR,
-                  "doStep: currentCommunicationPoint = %.12g s does not match the FMU's time %.12g s",
-                  current_time, M->time);
-        return STATUS_ERROR;
-    }
+    if (fmu_check_step(M, current_time, step) != STATUS_OK) return STATUS_ERROR;
     M->time = current_time + step;   /* exact: the outputs are a function of time */
     *last_time = M->time;
     model_log(M, STATUS_OK, LOG_CALLS, "doStep: %.17g s + %.17g s", current_time, step);
     return STATUS_OK;
 }
 
-Status instance_set_time(Model *M, double t)
+/* ---- Model Exchange: no states, no events, the simulation never has to end ---- */
+void instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time)
 {
-    if (!isfinite(t)) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "setTime: time = %g is not finite", t);
-        return STATUS_ERROR;
-    }
-    M->time = t;
+    (void)M;
+    *states_changed = 0;
+    *next_defined = 0;
+    *next_time = 0.0;
+}
+
+Status instance_completed_step(Model *M, int *terminate)
+{
+    (void)M;
+    *terminate = 0;
     return STATUS_OK;
 }
 
-Status instance_check_states(Model *M, const char *fn, size_t n)
+int instance_terminated(const Model *M)
 {
-    if (n == N_STATES) return STATUS_OK;
-    model_log(M, STATUS_ERROR, LOG_ERROR, "%s: %lu values given, the model has %d continuous states",
-              fn, (unsigned long)n, N_STATES);
-    return STATUS_ERROR;
-}
-
-Status instance_set_logging(Model *M, int on, size_t n, const char *const categories[])
-{
-    size_t i;
-    unsigned bit, mask = 0;
-    if (n == 0) {
-        M->log_mask = on ? LOG_ALL : 0;
-        return STATUS_OK;
-    }
-    for (i = 0; i < n; i++) {
-        if (!model_log_category(categories[i], &bit)) {
-            model_log(M, STATUS_ERROR, LOG_ERROR, "setDebugLogging: unknown log category '%s'",
-                      categories[i] ? categories[i] : "(null)");
-            return STATUS_ERROR;
-        }
-        mask |= bit;
-    }
-    if (on) M->log_mask |= mask; else M->log_mask &= ~mask;
-    return STATUS_OK;
+    (void)M;
+    return 0;
 }
 
 /* ---- FMU state ---- */
@@ -137,22 +122,6 @@ void instance_free_state(Model *M, void **state)
 {
     if (state && *state) M->dealloc(M->mem_env, *state);
     if (state) *state = NULL;
-}
-
-size_t instance_state_size(void)
-{
-    return state_size();
-}
-
-Status instance_serialize(Model *M, const void *state, unsigned char *bytes, size_t size)
-{
-    if (!state || !bytes || size < state_size()) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "serializeFMUState: NULL state or a buffer of %lu bytes (%lu needed)",
-                  (unsigned long)size, (unsigned long)state_size());
-        return STATUS_ERROR;
-    }
-    state_encode((const Snapshot *)state, INSTANTIATION_TOKEN, bytes);
-    return STATUS_OK;
 }
 
 Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, void **state)

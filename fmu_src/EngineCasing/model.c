@@ -4,8 +4,6 @@
  */
 #include <math.h>
 #include <stdarg.h>
-#include <stdio.h>
-#include <string.h>
 #include "model.h"
 
 #define TWO_PI 6.283185307179586476925287
@@ -313,33 +311,12 @@ Status model_set_int(Model *M, unsigned vr, int value)
 }
 
 /* ---------------------------------------------------------------------------------------
- * Logging
+ * Logging (categories and formatting: common/fmu_log.c)
  * ------------------------------------------------------------------------------------- */
-static const struct { const char *name; unsigned bit; } CATEGORIES[] = {
-    {"logEvents", LOG_EVENTS}, {"logStatusWarning", LOG_WARNING}, {"logStatusDiscard", LOG_DISCARD},
-    {"logStatusError", LOG_ERROR}, {"logStatusFatal", LOG_FATAL}, {"logCalls", LOG_CALLS},
-    {"logAll", LOG_ALL},
-};
-
-int model_log_category(const char *name, unsigned *bit)
-{
-    size_t i;
-    for (i = 0; i < sizeof(CATEGORIES) / sizeof(CATEGORIES[0]); i++)
-        if (name && strcmp(name, CATEGORIES[i].name) == 0) { *bit = CATEGORIES[i].bit; return 1; }
-    return 0;
-}
-
 void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...)
 {
-    char message[1024];
-    const char *name = "logAll";
-    size_t i;
     va_list args;
-    if (!M->log_sink || !(M->log_mask & category)) return;
-    for (i = 0; i < sizeof(CATEGORIES) / sizeof(CATEGORIES[0]); i++)
-        if (CATEGORIES[i].bit == category) { name = CATEGORIES[i].name; break; }
     va_start(args, fmt);
-    vsnprintf(message, sizeof(message), fmt, args);
+    fmu_vlog(M->log_sink, M->log_env, M->log_mask, status, category, fmt, args);
     va_end(args);
-    M->log_sink(M->log_env, (int)status, name, message);
 }

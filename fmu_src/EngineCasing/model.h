@@ -20,25 +20,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "config.h"
-
-typedef enum { STATUS_OK = 0, STATUS_WARNING = 1, STATUS_DISCARD = 2, STATUS_ERROR = 3 } Status;
-
-/* Log categories (bit flags). */
-typedef enum {
-    LOG_EVENTS = 1, LOG_WARNING = 2, LOG_DISCARD = 4, LOG_ERROR = 8, LOG_FATAL = 16, LOG_CALLS = 32
-} LogCategory;
-#define LOG_ALL (LOG_EVENTS | LOG_WARNING | LOG_DISCARD | LOG_ERROR | LOG_FATAL | LOG_CALLS)
-
-/* Where the instance is in the FMI life cycle (both versions map onto this). */
-typedef enum {
-    PHASE_INSTANTIATED, PHASE_INITIALIZATION, PHASE_STEP, PHASE_EVENT, PHASE_CONTINUOUS,
-    PHASE_TERMINATED, PHASE_ERROR
-} LifePhase;
-
-/* Hooks supplied by the FMI layer: a message sink and calloc/free-like memory functions. */
-typedef void (*LogSink)(void *env, int status, const char *category, const char *message);
-typedef void *(*AllocFn)(void *env, size_t n, size_t size);
-typedef void (*FreeFn)(void *env, void *p);
+#include "fmu_common.h"   /* Status, LogCategory, LifePhase, LogSink, AllocFn, FreeFn (common/) */
 
 /* The parameters: everything the FMU state has to carry besides time. */
 typedef struct {
@@ -102,8 +84,7 @@ Status model_set_real(Model *M, unsigned vr, double value);
 Status model_get_int(Model *M, unsigned vr, int *value);
 Status model_set_int(Model *M, unsigned vr, int value);
 
-/* Logging */
+/* Logging (fmu_vlog on the members above) */
 void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...);
-int model_log_category(const char *name, unsigned *bit);
 
 #endif

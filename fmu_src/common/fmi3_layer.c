@@ -1,14 +1,18 @@
 /*
- * EngineCasing: the FMI 3.0 layer (Model Exchange and Co-Simulation).
- * It checks the calling sequence and translates to the model; the logic is in instance.c.
+ * The FMI 3.0 layer (Model Exchange and Co-Simulation), one for every model: compiled once per
+ * model, on the model's config.h, model.h and instance.h (model_interface.h).
+ * It checks the calling sequence and translates types and status codes; the logic is in the
+ * model's instance.c and in fmu_instance.c. Variables: Float64, and the model's integers as
+ * Int64 or Int32 (FMI3_INTEGER_BITS in config.h).
  * The functions are exported without a prefix (FMI3_FUNCTION_PREFIX is not defined), as a
- * binary FMU needs. Variables: Float64 (time, parameters, outputs) and Int32 (noise_components, seed).
+ * binary FMU needs; a source build may define FMI3_FUNCTION_PREFIX or
+ * FMI3_OVERRIDE_FUNCTION_PREFIX as the headers allow.
  */
 #include <stdlib.h>
 #include <string.h>
 #include "fmi3Functions.h"
-#include "model.h"
 #include "instance.h"
+#include "fmu_instance.h"
 #include "token.h"
 
 typedef enum { TYPE_ME, TYPE_CS } InterfaceType;
@@ -22,12 +26,6 @@ typedef struct {
 } Instance;
 
 #define INST ((Instance *)instance)
-#define P(x) (1u << (x))
-#define ANY (P(PHASE_INSTANTIATED) | P(PHASE_INITIALIZATION) | P(PHASE_STEP) | P(PHASE_EVENT) | \
-             P(PHASE_CONTINUOUS) | P(PHASE_TERMINATED) | P(PHASE_ERROR))
-#define RUNNING (P(PHASE_STEP) | P(PHASE_EVENT) | P(PHASE_CONTINUOUS))
-#define EVALUABLE (P(PHASE_INITIALIZATION) | RUNNING | P(PHASE_TERMINATED))
-#define SETTABLE (P(PHASE_INSTANTIATED) | P(PHASE_INITIALIZATION) | RUNNING)
 
 static void sink(void *env, int status, const char *category, const char *message)
 {
@@ -42,28 +40,17 @@ static fmi3Status status3(Status s) { return (fmi3Status)s; }
 
 static int allowed(fmi3Instance instance, const char *fn, unsigned phases)
 {
-    if (!instance) return 0;
-    if (!(phases & (1u << INST->M.phase))) {
-        model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "%s: not allowed in the current state", fn);
-        return 0;
-    }
-    return 1;
+    return instance && fmu_allowed(&INST->M, fn, phases);
 }
 
 static fmi3Status no_variables(fmi3Instance instance, const char *fn, size_t n, const fmi3ValueReference vr[])
 {
-    if (!instance) return fmi3Error;
-    if (n == 0) return fmi3OK;
-    model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "%s: the model has no variable of this type (value reference %u)",
-              fn, vr ? vr[0] : 0u);
-    return fmi3Error;
+    return instance ? status3(fmu_no_variables(&INST->M, fn, n, vr)) : fmi3Error;
 }
 
 static fmi3Status unsupported(fmi3Instance instance, const char *fn)
 {
-    if (!instance) return fmi3Error;
-    model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "%s: not supported by this FMU", fn);
-    return fmi3Error;
+    return instance ? status3(fmu_unsupported(&INST->M, fn)) : fmi3Error;
 }
 
 const char *fmi3GetVersion(void) { return fmi3Version; }
@@ -71,8 +58,8 @@ const char *fmi3GetVersion(void) { return fmi3Version; }
 fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, size_t nCategories,
                                const fmi3String categories[])
 {
-    if (!allowed(instance, "fmi3SetDebugLogging", ANY)) return fmi3Error;
-    return status3(instance_set_logging(&INST->M, loggingOn, nCategories, categories));
+    if (!allowed(instance, "fmi3SetDebugLogging", ANY_PHASE)) return fmi3Error;
+    return status3(fmu_set_logging(&INST->M, loggingOn, nCategories, categories));
 }
 
 static fmi3Instance instantiate(fmi3String instanceName, fmi3String token, fmi3Boolean loggingOn,
@@ -91,15 +78,8 @@ static fmi3Instance instantiate(fmi3String instanceName, fmi3String token, fmi3B
     I->env = env;
     I->log = log;
     strncpy(I->name, instanceName, sizeof(I->name) - 1);
-    model_defaults(&I->M);
-    I->M.alloc = mem_alloc;
-    I->M.dealloc = mem_free;
-    I->M.mem_env = NULL;
-    I->M.log_sink = sink;
-    I->M.log_env = I;
-    I->M.instance_name = I->name;
-    I->M.log_mask = loggingOn ? LOG_ALL : (LOG_ERROR | LOG_DISCARD | LOG_WARNING | LOG_FATAL);
-    I->M.phase = PHASE_INSTANTIATED;
+    instance_init(&I->M, mem_alloc, mem_free, NULL);
+    fmu_attach(&I->M, I->name, sink, I, loggingOn);
     return I;
 }
 
@@ -148,54 +128,60 @@ fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3Stri
 void fmi3FreeInstance(fmi3Instance instance)
 {
     if (!instance) return;
-    model_release(&INST->M);
+    instance_release(&INST->M);
     free(instance);
 }
 
 fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
                                        fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime)
 {
-    (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
-    if (!allowed(instance, "fmi3EnterInitializationMode", P(PHASE_INSTANTIATED))) return fmi3Error;
-    if (instance_set_time(&INST->M, startTime) != STATUS_OK) return fmi3Error;
-    instance_enter_initialization(&INST->M, startTime);
+    (void)stopTimeDefined; (void)stopTime;
+    if (!allowed(instance, "fmi3EnterInitializationMode", IN_PHASE(PHASE_INSTANTIATED))) return fmi3Error;
+    if (fmu_check_start_time(&INST->M, "fmi3EnterInitializationMode", startTime) != STATUS_OK) return fmi3Error;
+    instance_enter_initialization(&INST->M, startTime, toleranceDefined, tolerance);
     return fmi3OK;
 }
 
 fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
 {
-    if (!allowed(instance, "fmi3ExitInitializationMode", P(PHASE_INITIALIZATION))) return fmi3Error;
+    if (!allowed(instance, "fmi3ExitInitializationMode", IN_PHASE(PHASE_INITIALIZATION))) return fmi3Error;
     return status3(instance_exit_initialization(&INST->M, INST->type == TYPE_CS ? PHASE_STEP : PHASE_EVENT));
 }
 
 fmi3Status fmi3EnterEventMode(fmi3Instance instance)
 {
-    if (!allowed(instance, "fmi3EnterEventMode", P(PHASE_CONTINUOUS) | P(PHASE_EVENT))) return fmi3Error;
+    if (!allowed(instance, "fmi3EnterEventMode", IN_PHASE(PHASE_CONTINUOUS) | IN_PHASE(PHASE_EVENT))) return fmi3Error;
     INST->M.phase = PHASE_EVENT;
     return fmi3OK;
 }
 
 fmi3Status fmi3Terminate(fmi3Instance instance)
 {
-    if (!allowed(instance, "fmi3Terminate", RUNNING | P(PHASE_ERROR))) return fmi3Error;
+    if (!allowed(instance, "fmi3Terminate", RUNNING_PHASES | IN_PHASE(PHASE_ERROR))) return fmi3Error;
     INST->M.phase = PHASE_TERMINATED;
     return fmi3OK;
 }
 
 fmi3Status fmi3Reset(fmi3Instance instance)
 {
-    if (!allowed(instance, "fmi3Reset", ANY)) return fmi3Error;
+    if (!allowed(instance, "fmi3Reset", ANY_PHASE)) return fmi3Error;
     instance_reset(&INST->M);
     return fmi3OK;
 }
 
 /* ---- variables ---- */
+static fmi3Status no_arrays(fmi3Instance instance, const char *fn)
+{
+    model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "%s (arrays): not supported by this FMU", fn);
+    return fmi3Error;
+}
+
 fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
                           fmi3Float64 values[], size_t nValues)
 {
     size_t i;
-    if (!allowed(instance, "fmi3GetFloat64", ANY)) return fmi3Error;
-    if (nValues < nvr) return unsupported(instance, "fmi3GetFloat64 (arrays)");
+    if (!allowed(instance, "fmi3GetFloat64", ANY_PHASE)) return fmi3Error;
+    if (nValues < nvr) return no_arrays(instance, "fmi3GetFloat64");
     for (i = 0; i < nvr; i++)
         if (model_get_real(&INST->M, vr[i], &values[i]) != STATUS_OK) return fmi3Error;
     return fmi3OK;
@@ -205,35 +191,41 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
                           const fmi3Float64 values[], size_t nValues)
 {
     size_t i;
-    if (!allowed(instance, "fmi3SetFloat64", SETTABLE)) return fmi3Error;
-    if (nValues < nvr) return unsupported(instance, "fmi3SetFloat64 (arrays)");
+    if (!allowed(instance, "fmi3SetFloat64", SETTABLE_PHASES)) return fmi3Error;
+    if (nValues < nvr) return no_arrays(instance, "fmi3SetFloat64");
     for (i = 0; i < nvr; i++)
         if (model_set_real(&INST->M, vr[i], values[i]) != STATUS_OK) return fmi3Error;
     return fmi3OK;
 }
 
-fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
-                        fmi3Int32 values[], size_t nValues)
+/* The model's integers are int; FMI 3 carries them as Int64 or Int32 (one of v64, v32 is given). */
+static fmi3Status get_integers(fmi3Instance instance, const char *fn, const fmi3ValueReference vr[], size_t nvr,
+                               fmi3Int64 v64[], fmi3Int32 v32[], size_t nValues)
 {
     size_t i;
     int v;
-    if (!allowed(instance, "fmi3GetInt32", ANY)) return fmi3Error;
-    if (nValues < nvr) return unsupported(instance, "fmi3GetInt32 (arrays)");
+    if (!allowed(instance, fn, ANY_PHASE)) return fmi3Error;
+    if (nValues < nvr) return no_arrays(instance, fn);
     for (i = 0; i < nvr; i++) {
         if (model_get_int(&INST->M, vr[i], &v) != STATUS_OK) return fmi3Error;
-        values[i] = (fmi3Int32)v;
+        if (v64) v64[i] = v; else v32[i] = (fmi3Int32)v;
     }
     return fmi3OK;
 }
 
-fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
-                        const fmi3Int32 values[], size_t nValues)
+static fmi3Status set_integers(fmi3Instance instance, const char *fn, const fmi3ValueReference vr[], size_t nvr,
+                               const fmi3Int64 v64[], const fmi3Int32 v32[], size_t nValues)
 {
     size_t i;
-    if (!allowed(instance, "fmi3SetInt32", SETTABLE)) return fmi3Error;
-    if (nValues < nvr) return unsupported(instance, "fmi3SetInt32 (arrays)");
-    for (i = 0; i < nvr; i++)
-        if (model_set_int(&INST->M, vr[i], (int)values[i]) != STATUS_OK) return fmi3Error;
+    if (!allowed(instance, fn, SETTABLE_PHASES)) return fmi3Error;
+    if (nValues < nvr) return no_arrays(instance, fn);
+    for (i = 0; i < nvr; i++) {
+        if (v64 && (v64[i] < -2147483647LL || v64[i] > 2147483647LL)) {
+            model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "%s: value out of range for vr %u", fn, vr[i]);
+            return fmi3Error;
+        }
+        if (model_set_int(&INST->M, vr[i], v64 ? (int)v64[i] : (int)v32[i]) != STATUS_OK) return fmi3Error;
+    }
     return fmi3OK;
 }
 
@@ -244,13 +236,34 @@ fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference vr[], si
     fmi3Status NAME(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr, const T values[], size_t nValues) \
     { (void)values; (void)nValues; return no_variables(instance, #NAME, nvr, vr); }
 
+#if FMI3_INTEGER_BITS == 64
+fmi3Status fmi3GetInt64(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
+                        fmi3Int64 values[], size_t nValues)
+{ return get_integers(instance, "fmi3GetInt64", vr, nvr, values, NULL, nValues); }
+fmi3Status fmi3SetInt64(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
+                        const fmi3Int64 values[], size_t nValues)
+{ return set_integers(instance, "fmi3SetInt64", vr, nvr, values, NULL, nValues); }
+NO_GET(fmi3GetInt32, fmi3Int32)
+NO_SET(fmi3SetInt32, fmi3Int32)
+#elif FMI3_INTEGER_BITS == 32
+fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
+                        fmi3Int32 values[], size_t nValues)
+{ return get_integers(instance, "fmi3GetInt32", vr, nvr, NULL, values, nValues); }
+fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
+                        const fmi3Int32 values[], size_t nValues)
+{ return set_integers(instance, "fmi3SetInt32", vr, nvr, NULL, values, nValues); }
+NO_GET(fmi3GetInt64, fmi3Int64)
+NO_SET(fmi3SetInt64, fmi3Int64)
+#else
+#error "FMI3_INTEGER_BITS (config.h) must be 64 or 32"
+#endif
+
 NO_GET(fmi3GetFloat32, fmi3Float32)
 NO_GET(fmi3GetInt8, fmi3Int8)
 NO_GET(fmi3GetUInt8, fmi3UInt8)
 NO_GET(fmi3GetInt16, fmi3Int16)
 NO_GET(fmi3GetUInt16, fmi3UInt16)
 NO_GET(fmi3GetUInt32, fmi3UInt32)
-NO_GET(fmi3GetInt64, fmi3Int64)
 NO_GET(fmi3GetUInt64, fmi3UInt64)
 NO_GET(fmi3GetBoolean, fmi3Boolean)
 NO_GET(fmi3GetString, fmi3String)
@@ -260,7 +273,6 @@ NO_SET(fmi3SetUInt8, fmi3UInt8)
 NO_SET(fmi3SetInt16, fmi3Int16)
 NO_SET(fmi3SetUInt16, fmi3UInt16)
 NO_SET(fmi3SetUInt32, fmi3UInt32)
-NO_SET(fmi3SetInt64, fmi3Int64)
 NO_SET(fmi3SetUInt64, fmi3UInt64)
 NO_SET(fmi3SetBoolean, fmi3Boolean)
 NO_SET(fmi3SetString, fmi3String)
@@ -311,13 +323,13 @@ fmi3Status fmi3GetVariableDependencies(fmi3Instance instance, fmi3ValueReference
 /* ---- FMU state ---- */
 fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *state)
 {
-    if (!allowed(instance, "fmi3GetFMUState", ANY & ~P(PHASE_ERROR))) return fmi3Error;
+    if (!allowed(instance, "fmi3GetFMUState", ANY_PHASE & ~IN_PHASE(PHASE_ERROR))) return fmi3Error;
     return status3(instance_get_state(&INST->M, state));
 }
 
 fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState state)
 {
-    if (!allowed(instance, "fmi3SetFMUState", ANY & ~P(PHASE_ERROR))) return fmi3Error;
+    if (!allowed(instance, "fmi3SetFMUState", ANY_PHASE & ~IN_PHASE(PHASE_ERROR))) return fmi3Error;
     return status3(instance_set_state(&INST->M, state));
 }
 
@@ -332,14 +344,14 @@ fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState state,
 {
     (void)state;
     if (!instance) return fmi3Error;
-    *size = instance_state_size();
+    *size = state_size();
     return fmi3OK;
 }
 
 fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState state, fmi3Byte bytes[], size_t size)
 {
     if (!instance) return fmi3Error;
-    return status3(instance_serialize(&INST->M, state, (unsigned char *)bytes, size));
+    return status3(fmu_serialize(&INST->M, state, (unsigned char *)bytes, size));
 }
 
 fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte bytes[], size_t size, fmi3FMUState *state)
@@ -348,16 +360,22 @@ fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte bytes[]
     return status3(instance_deserialize(&INST->M, (const unsigned char *)bytes, size, state));
 }
 
-/* ---- derivatives: not provided (no inputs, no continuous states) ---- */
+/* ---- derivatives ---- */
 fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns,
                                         const fmi3ValueReference knowns[], size_t nKnowns,
                                         const fmi3Float64 seed[], size_t nSeed,
                                         fmi3Float64 sensitivity[], size_t nSensitivity)
 {
+#if PROVIDES_DIRECTIONAL_DERIVATIVE
+    if (!allowed(instance, "fmi3GetDirectionalDerivative", IN_PHASE(PHASE_INITIALIZATION) | RUNNING_PHASES))
+        return fmi3Error;
+    if (nSeed != nKnowns || nSensitivity != nUnknowns) return no_arrays(instance, "fmi3GetDirectionalDerivative");
+    return status3(instance_directional(&INST->M, unknowns, nUnknowns, knowns, nKnowns, seed, sensitivity));
+#else
     (void)unknowns; (void)nUnknowns; (void)knowns; (void)nKnowns; (void)seed; (void)nSeed; (void)sensitivity;
     (void)nSensitivity;
-    return unsupported(instance, "fmi3GetDirectionalDerivative (providesDirectionalDerivatives = false: "
-                                 "the model has no inputs or continuous states)");
+    return unsupported(instance, "fmi3GetDirectionalDerivative (providesDirectionalDerivatives = false)");
+#endif
 }
 
 fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns,
@@ -365,13 +383,19 @@ fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance, const fmi3ValueRefere
                                     const fmi3Float64 seed[], size_t nSeed,
                                     fmi3Float64 sensitivity[], size_t nSensitivity)
 {
+#if PROVIDES_ADJOINT_DERIVATIVE
+    if (!allowed(instance, "fmi3GetAdjointDerivative", IN_PHASE(PHASE_INITIALIZATION) | RUNNING_PHASES))
+        return fmi3Error;
+    if (nSeed != nUnknowns || nSensitivity != nKnowns) return no_arrays(instance, "fmi3GetAdjointDerivative");
+    return status3(instance_adjoint(&INST->M, unknowns, nUnknowns, knowns, nKnowns, seed, sensitivity));
+#else
     (void)unknowns; (void)nUnknowns; (void)knowns; (void)nKnowns; (void)seed; (void)nSeed; (void)sensitivity;
     (void)nSensitivity;
-    return unsupported(instance, "fmi3GetAdjointDerivative (providesAdjointDerivatives = false: "
-                                 "the model has no inputs or continuous states)");
+    return unsupported(instance, "fmi3GetAdjointDerivative (providesAdjointDerivatives = false)");
+#endif
 }
 
-/* ---- configuration mode and clocks: not used by this model ---- */
+/* ---- configuration mode and clocks: not used ---- */
 fmi3Status fmi3EnterConfigurationMode(fmi3Instance instance) { return unsupported(instance, "fmi3EnterConfigurationMode"); }
 fmi3Status fmi3ExitConfigurationMode(fmi3Instance instance) { return unsupported(instance, "fmi3ExitConfigurationMode"); }
 
@@ -401,25 +425,28 @@ fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance instance) { return instance ?
 fmi3Status fmi3ActivateModelPartition(fmi3Instance instance, fmi3ValueReference clockReference, fmi3Float64 activationTime)
 { (void)clockReference; (void)activationTime; return unsupported(instance, "fmi3ActivateModelPartition"); }
 
-/* ---- Model Exchange: no continuous states, no events ---- */
+/* ---- Model Exchange ---- */
 fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discreteStatesNeedUpdate,
                                     fmi3Boolean *terminateSimulation, fmi3Boolean *nominalsOfContinuousStatesChanged,
                                     fmi3Boolean *valuesOfContinuousStatesChanged, fmi3Boolean *nextEventTimeDefined,
                                     fmi3Float64 *nextEventTime)
 {
-    if (!allowed(instance, "fmi3UpdateDiscreteStates", P(PHASE_EVENT))) return fmi3Error;
+    int changed, defined;
+    double next;
+    if (!allowed(instance, "fmi3UpdateDiscreteStates", IN_PHASE(PHASE_EVENT))) return fmi3Error;
+    instance_update_discrete(&INST->M, &changed, &defined, &next);
     *discreteStatesNeedUpdate = fmi3False;
-    *terminateSimulation = fmi3False;
+    *terminateSimulation = instance_terminated(&INST->M) ? fmi3True : fmi3False;
     *nominalsOfContinuousStatesChanged = fmi3False;
-    *valuesOfContinuousStatesChanged = fmi3False;
-    *nextEventTimeDefined = fmi3False;
-    *nextEventTime = 0.0;
+    *valuesOfContinuousStatesChanged = changed ? fmi3True : fmi3False;
+    *nextEventTimeDefined = defined ? fmi3True : fmi3False;
+    *nextEventTime = next;
     return fmi3OK;
 }
 
 fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance)
 {
-    if (!allowed(instance, "fmi3EnterContinuousTimeMode", P(PHASE_EVENT))) return fmi3Error;
+    if (!allowed(instance, "fmi3EnterContinuousTimeMode", IN_PHASE(PHASE_EVENT))) return fmi3Error;
     INST->M.phase = PHASE_CONTINUOUS;
     return fmi3OK;
 }
@@ -427,55 +454,58 @@ fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance)
 fmi3Status fmi3CompletedIntegratorStep(fmi3Instance instance, fmi3Boolean noSetFMUStatePriorToCurrentPoint,
                                        fmi3Boolean *enterEventMode, fmi3Boolean *terminateSimulation)
 {
+    int terminate;
+    Status s;
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (!allowed(instance, "fmi3CompletedIntegratorStep", P(PHASE_CONTINUOUS))) return fmi3Error;
+    if (!allowed(instance, "fmi3CompletedIntegratorStep", IN_PHASE(PHASE_CONTINUOUS))) return fmi3Error;
+    s = instance_completed_step(&INST->M, &terminate);
     *enterEventMode = fmi3False;
-    *terminateSimulation = fmi3False;
-    return fmi3OK;
+    *terminateSimulation = terminate ? fmi3True : fmi3False;
+    return status3(s);
 }
 
 fmi3Status fmi3SetTime(fmi3Instance instance, fmi3Float64 time)
 {
-    if (!allowed(instance, "fmi3SetTime", P(PHASE_EVENT) | P(PHASE_CONTINUOUS))) return fmi3Error;
-    return status3(instance_set_time(&INST->M, time));
+    if (!allowed(instance, "fmi3SetTime", IN_PHASE(PHASE_EVENT) | IN_PHASE(PHASE_CONTINUOUS))) return fmi3Error;
+    return status3(fmu_set_time(&INST->M, time));
 }
 
 fmi3Status fmi3SetContinuousStates(fmi3Instance instance, const fmi3Float64 x[], size_t nx)
 {
-    (void)x;
-    if (!allowed(instance, "fmi3SetContinuousStates", P(PHASE_CONTINUOUS) | P(PHASE_EVENT))) return fmi3Error;
-    return status3(instance_check_states(&INST->M, "fmi3SetContinuousStates", nx));
+    if (!allowed(instance, "fmi3SetContinuousStates", IN_PHASE(PHASE_CONTINUOUS) | IN_PHASE(PHASE_EVENT)))
+        return fmi3Error;
+    if (fmu_check_states(&INST->M, "fmi3SetContinuousStates", nx) != STATUS_OK) return fmi3Error;
+    return status3(instance_set_states(&INST->M, x, nx));
 }
 
 fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance instance, fmi3Float64 derivatives[], size_t nx)
 {
-    (void)derivatives;
-    if (!allowed(instance, "fmi3GetContinuousStateDerivatives", EVALUABLE)) return fmi3Error;
-    return status3(instance_check_states(&INST->M, "fmi3GetContinuousStateDerivatives", nx));
+    if (!allowed(instance, "fmi3GetContinuousStateDerivatives", EVALUABLE_PHASES)) return fmi3Error;
+    if (fmu_check_states(&INST->M, "fmi3GetContinuousStateDerivatives", nx) != STATUS_OK) return fmi3Error;
+    return status3(instance_get_derivatives(&INST->M, derivatives, nx));
 }
 
 fmi3Status fmi3GetEventIndicators(fmi3Instance instance, fmi3Float64 eventIndicators[], size_t ni)
 {
-    (void)eventIndicators;
-    if (!allowed(instance, "fmi3GetEventIndicators", EVALUABLE)) return fmi3Error;
-    if (ni == N_EVENT_INDICATORS) return fmi3OK;
-    model_log(&INST->M, STATUS_ERROR, LOG_ERROR, "fmi3GetEventIndicators: ni = %lu, the model has %d",
-              (unsigned long)ni, N_EVENT_INDICATORS);
-    return fmi3Error;
+    if (!allowed(instance, "fmi3GetEventIndicators", EVALUABLE_PHASES)) return fmi3Error;
+    if (fmu_check_indicators(&INST->M, "fmi3GetEventIndicators", ni) != STATUS_OK) return fmi3Error;
+    return status3(instance_get_event_indicators(&INST->M, eventIndicators, ni));
 }
 
 fmi3Status fmi3GetContinuousStates(fmi3Instance instance, fmi3Float64 x[], size_t nx)
 {
-    (void)x;
-    if (!allowed(instance, "fmi3GetContinuousStates", EVALUABLE)) return fmi3Error;
-    return status3(instance_check_states(&INST->M, "fmi3GetContinuousStates", nx));
+    if (!allowed(instance, "fmi3GetContinuousStates", EVALUABLE_PHASES)) return fmi3Error;
+    if (fmu_check_states(&INST->M, "fmi3GetContinuousStates", nx) != STATUS_OK) return fmi3Error;
+    return status3(instance_get_states(&INST->M, x, nx));
 }
 
 fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance instance, fmi3Float64 nominals[], size_t nx)
 {
-    (void)nominals;
-    if (!allowed(instance, "fmi3GetNominalsOfContinuousStates", ANY)) return fmi3Error;
-    return status3(instance_check_states(&INST->M, "fmi3GetNominalsOfContinuousStates", nx));
+    size_t i;
+    if (!allowed(instance, "fmi3GetNominalsOfContinuousStates", ANY_PHASE)) return fmi3Error;
+    if (fmu_check_states(&INST->M, "fmi3GetNominalsOfContinuousStates", nx) != STATUS_OK) return fmi3Error;
+    for (i = 0; i < nx; i++) nominals[i] = 1.0;
+    return fmi3OK;
 }
 
 fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance instance, size_t *nEventIndicators)
@@ -519,7 +549,7 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoi
     }
     s = instance_do_step(&INST->M, currentCommunicationPoint, communicationStepSize, &last);
     *eventHandlingNeeded = fmi3False;
-    *terminateSimulation = fmi3False;
+    *terminateSimulation = instance_terminated(&INST->M) ? fmi3True : fmi3False;
     *earlyReturn = fmi3False;
     *lastSuccessfulTime = last;
     return status3(s);

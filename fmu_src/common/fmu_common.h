@@ -1,0 +1,40 @@
+/*
+ * What every model and the shared FMI layers have in common, independent of the model and of
+ * the FMI version: status codes, the life-cycle phases, the log categories and the log and
+ * memory hooks the FMI layer hands to a model. Each model's model.h includes this header.
+ */
+#ifndef FMU_COMMON_H
+#define FMU_COMMON_H
+
+#include <stdarg.h>
+#include <stddef.h>
+
+/* The values are those of fmi2Status and fmi3Status (OK, Warning, Discard, Error). */
+typedef enum { STATUS_OK = 0, STATUS_WARNING = 1, STATUS_DISCARD = 2, STATUS_ERROR = 3 } Status;
+
+/* Log categories (bit flags); their names (fmu_log.c) are the modelDescription's LogCategories. */
+typedef enum {
+    LOG_EVENTS = 1, LOG_WARNING = 2, LOG_DISCARD = 4, LOG_ERROR = 8, LOG_FATAL = 16, LOG_CALLS = 32
+} LogCategory;
+#define LOG_ALL (LOG_EVENTS | LOG_WARNING | LOG_DISCARD | LOG_ERROR | LOG_FATAL | LOG_CALLS)
+
+/* Where the instance is in the FMI life cycle (both versions map onto this). */
+typedef enum {
+    PHASE_INSTANTIATED, PHASE_INITIALIZATION, PHASE_STEP, PHASE_EVENT, PHASE_CONTINUOUS,
+    PHASE_TERMINATED, PHASE_ERROR
+} LifePhase;
+
+/* Hooks supplied by the FMI layer: a message sink and calloc/free-like memory functions. */
+typedef void (*LogSink)(void *env, int status, const char *category, const char *message);
+typedef void *(*AllocFn)(void *env, size_t n, size_t size);
+typedef void (*FreeFn)(void *env, void *p);
+
+/* The category bit of a category name ("logEvents", ..., "logAll"); 0 for an unknown name. */
+int fmu_log_category(const char *name, unsigned *bit);
+
+/* Format a message and hand it to sink with its category's name, if the category is in mask
+   (a model's model_log is this, on its own log members). */
+void fmu_vlog(LogSink sink, void *env, unsigned mask, Status status, unsigned category,
+              const char *fmt, va_list args);
+
+#endif

@@ -1,0 +1,132 @@
+/* The instance steps every model takes the same way (see fmu_instance.h). */
+#include <math.h>
+#include "fmu_instance.h"
+#include "token.h"
+
+void fmu_attach(Model *M, const char *name, LogSink sink, void *env, int logging_on)
+{
+    M->log_sink = sink;
+    M->log_env = env;
+    M->instance_name = name;
+    M->log_mask = logging_on ? LOG_ALL : (LOG_ERROR | LOG_DISCARD | LOG_WARNING | LOG_FATAL);
+    M->phase = PHASE_INSTANTIATED;
+}
+
+int fmu_allowed(Model *M, const char *fn, unsigned phases)
+{
+    if (phases & IN_PHASE(M->phase)) return 1;
+    model_log(M, STATUS_ERROR, LOG_ERROR, "%s: not allowed in the current state", fn);
+    return 0;
+}
+
+Status fmu_unsupported(Model *M, const char *fn)
+{
+    model_log(M, STATUS_ERROR, LOG_ERROR, "%s: not supported by this FMU", fn);
+    return STATUS_ERROR;
+}
+
+Status fmu_no_variables(Model *M, const char *fn, size_t n, const unsigned vr[])
+{
+    if (n == 0) return STATUS_OK;
+    model_log(M, STATUS_ERROR, LOG_ERROR, "%s: the model has no variable of this type (value reference %u)",
+              fn, vr ? vr[0] : 0u);
+    return STATUS_ERROR;
+}
+
+static Status check_count(Model *M, const char *fn, size_t n, int expected, const char *what)
+{
+    if (n == (size_t)expected) return STATUS_OK;
+    model_log(M, STATUS_ERROR, LOG_ERROR, "%s: %lu values given, the model has %d %s",
+              fn, (unsigned long)n, expected, what);
+    return STATUS_ERROR;
+}
+
+Status fmu_check_states(Model *M, const char *fn, size_t n)
+{
+    return check_count(M, fn, n, N_STATES, "continuous states");
+}
+
+Status fmu_check_indicators(Model *M, const char *fn, size_t n)
+{
+    return check_count(M, fn, n, N_EVENT_INDICATORS, "event indicators");
+}
+
+Status fmu_check_start_time(Model *M, const char *fn, double start_time)
+{
+    if (isfinite(start_time)) return STATUS_OK;
+    model_log(M, STATUS_ERROR, LOG_ERROR, "%s: startTime = %g is not finite", fn, start_time);
+    return STATUS_ERROR;
+}
+
+Status fmu_check_step(Model *M, double current_time, double step)
+{
+    double tol = 1e-9 * fmax(1.0, fabs(M->time));
+    if (M->phase != PHASE_STEP) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "doStep: not in step mode (call exitInitializationMode first)");
+        return STATUS_ERROR;
+    }
+    if (!isfinite(step) || step <= 0.0) {
+        model_log(M, STATUS_ERROR, LOG_ERROR,
+                  "doStep: communicationStepSize = %g s; it must be a positive finite number", step);
+        return STATUS_ERROR;
+    }
+    if (!isfinite(current_time) || fabs(current_time - M->time) > tol) {
+        model_log(M, STATUS_ERROR, LOG_ERROR,
+                  "doStep: currentCommunicationPoint = %.12g s does not match the FMU's time %.12g s",
+                  current_time, M->time);
+        return STATUS_ERROR;
+    }
+    return STATUS_OK;
+}
+
+Status fmu_set_logging(Model *M, int on, size_t n, const char *const categories[])
+{
+    size_t i;
+    unsigned bit, mask = 0;
+    if (n == 0) {
+        M->log_mask = on ? LOG_ALL : 0;
+        return STATUS_OK;
+    }
+    for (i = 0; i < n; i++) {
+        if (!fmu_log_category(categories[i], &bit)) {
+            model_log(M, STATUS_ERROR, LOG_ERROR, "setDebugLogging: unknown log category '%s'",
+                      categories[i] ? categories[i] : "(null)");
+            return STATUS_ERROR;
+        }
+        mask |= bit;
+    }
+    if (on) M->log_mask |= mask; else M->log_mask &= ~mask;
+    return STATUS_OK;
+}
+
+Status fmu_set_time(Model *M, double t)
+{
+    if (!isfinite(t)) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "setTime: time = %g is not finite", t);
+        return STATUS_ERROR;
+    }
+    M->time = t;
+    return STATUS_OK;
+}
+
+Status fmu_serialize(Model *M, const void *state, unsigned char *bytes, size_t size)
+{
+    if (!state || !bytes || size < state_size()) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "serializeFMUState: NULL state or a buffer of %lu bytes (%lu needed)",
+                  (unsigned long)size, (unsigned long)state_size());
+        return STATUS_ERROR;
+    }
+    state_encode(state, INSTANTIATION_TOKEN, bytes);
+    return STATUS_OK;
+}
+
+/* A model without continuous states or event indicators has nothing to get or set: the layers
+   have checked that n is 0. */
+#if N_STATES == 0
+Status instance_get_states(Model *M, double *x, size_t n) { (void)M; (void)x; (void)n; return STATUS_OK; }
+Status instance_set_states(Model *M, const double *x, size_t n) { (void)M; (void)x; (void)n; return STATUS_OK; }
+Status instance_get_derivatives(Model *M, double *dx, size_t n) { (void)M; (void)dx; (void)n; return STATUS_OK; }
+#endif
+#if N_EVENT_INDICATORS == 0
+Status instance_get_event_indicators(Model *M, double *z, size_t n) { (void)M; (void)z; (void)n; return STATUS_OK; }
+#endif

@@ -1,0 +1,132 @@
+/*
+ * The interface every model implements for the shared code in common/: one FMI layer per FMI
+ * version (fmi2_layer.c, fmi3_layer.c) and the steps all models take alike (fmu_instance.c),
+ * in the layout of the Modelica Reference-FMUs. Each common source is compiled once per model
+ * with the model's folder first on the include path, so "config.h", "model.h", "instance.h" and
+ * "token.h" are that model's own (in an FMU's sources/ folder all files lie side by side).
+ *
+ * A model's folder holds
+ *   config.h        the model identifier, value references, defaults and the capabilities below
+ *   model.h/.c      the struct Model and the equations; model.h includes fmu_common.h
+ *   instance.h/.c   the instance_* functions below; instance.h includes this header
+ *   state_codec.c   state_size, state_encode and the model's decoder, inside state_frame.h's frame
+ *   modelDescription_fmi2.xml.in, modelDescription_fmi3.xml.in, CMakeLists.txt (add_fmu)
+ *
+ * Capabilities (config.h), each matching the modelDescription templates:
+ *   MODEL_IDENTIFIER_STRING          the modelIdentifier, as a string
+ *   N_STATES, N_EVENT_INDICATORS     numbers of continuous states and event indicators (0 allowed)
+ *   PROVIDES_DIRECTIONAL_DERIVATIVE  1: the model has instance_directional;
+ *                                    0: the layers answer that the FMU does not support it
+ *   PROVIDES_ADJOINT_DERIVATIVE      the same for instance_adjoint (FMI 3)
+ *   FMI2_USES_MEMORY_CALLBACKS       1: under FMI 2, memory comes from the importer's allocateMemory
+ *                                    and freeMemory; 0: from calloc/free (canNotUseMemoryManagementFunctions)
+ *   FMI3_INTEGER_BITS                64 or 32: the FMI 3 type (Int64, Int32) of the model's integers
+ *
+ * The struct Model has these members, which the shared code reads and writes:
+ *   LifePhase phase; double time, start_time;
+ *   unsigned log_mask; LogSink log_sink; void *log_env; const char *instance_name;
+ *
+ * Every model's instance.c includes this header (through instance.h), so the compiler checks that
+ * the model's definitions have these signatures.
+ */
+#ifndef FMU_MODEL_INTERFACE_H
+#define FMU_MODEL_INTERFACE_H
+
+#include <stddef.h>
+#include "model.h"
+
+/* ---- from model.c ---- */
+
+/* Every variable by value reference; integers (enumerations, counts) are int. Error with a message
+   for an unknown reference, a value out of range or a variable that may not be set now. */
+Status model_get_real(Model *M, unsigned vr, double *value);
+Status model_set_real(Model *M, unsigned vr, double value);
+Status model_get_int(Model *M, unsigned vr, int *value);
+Status model_set_int(Model *M, unsigned vr, int value);
+
+/* A printf-like message in a category (LOG_*), through M->log_sink if the category is in
+   M->log_mask (fmu_vlog does the work). */
+void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...);
+
+/* ---- from state_codec.c ---- */
+
+/* Size of a serialized FMU state, in bytes (the same for every state of the model). */
+size_t state_size(void);
+
+/* Write an FMU state made by instance_get_state into buf (state_size() bytes), with token. */
+void state_encode(const void *state, const char *token, unsigned char *buf);
+
+/* ---- from instance.c: life cycle ---- */
+
+/* Once, right after the instance is allocated (zeroed): the default values; alloc/dealloc/env are
+   the memory functions for allocations of the model's own (the model may keep them or ignore them). */
+void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env);
+
+/* Once, before the instance is freed: free what the model allocated. */
+void instance_release(Model *M);
+
+/* Enter initialization at start_time (finite: checked by the layer); the tolerance is the
+   importer's relative tolerance, to be used when tolerance_defined. Sets M->phase. */
+void instance_enter_initialization(Model *M, double start_time, int tolerance_defined, double tolerance);
+
+/* Leave initialization for next_phase (PHASE_STEP for Co-Simulation, PHASE_EVENT for Model
+   Exchange): check and prepare the parameters. Sets M->phase (PHASE_ERROR if the model says so). */
+Status instance_exit_initialization(Model *M, LifePhase next_phase);
+
+/* Back to the instantiated phase with default values; logging and memory are kept. */
+void instance_reset(Model *M);
+
+/* Nonzero once the model has ended the simulation (terminateSimulation, fmi2Terminated). */
+int instance_terminated(const Model *M);
+
+/* ---- Co-Simulation ---- */
+
+/* One step from current_time over step; *last_time receives the last time reached (also on an
+   error). fmu_check_step does the checks every model makes. */
+Status instance_do_step(Model *M, double current_time, double step, double *last_time);
+
+/* ---- Model Exchange ---- */
+
+/* Event mode: handle the events due at M->time; *states_changed when the continuous states
+   were changed, *next_defined and *next_time for the next time event. */
+void instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time);
+
+/* After an accepted integrator step: *terminate, and a Discard with a message, when the
+   simulation cannot go on. */
+Status instance_completed_step(Model *M, int *terminate);
+
+/* Continuous states, their derivatives and the event indicators; the layers have checked that
+   n is N_STATES (N_EVENT_INDICATORS). When N_STATES (N_EVENT_INDICATORS) is 0, fmu_instance.c
+   provides these and the model does not. */
+Status instance_get_states(Model *M, double *x, size_t n);
+Status instance_set_states(Model *M, const double *x, size_t n);      /* Error on a non-finite value */
+Status instance_get_derivatives(Model *M, double *dx, size_t n);
+Status instance_get_event_indicators(Model *M, double *z, size_t n);
+
+/* ---- derivatives (only when PROVIDES_DIRECTIONAL_DERIVATIVE / PROVIDES_ADJOINT_DERIVATIVE) ---- */
+
+/* out = J seed (n_unknowns values) and out = J^T seed (n_knowns values), J the partial derivatives
+   of the unknowns with respect to the knowns at the current point. */
+Status instance_directional(Model *M, const unsigned *unknowns, size_t n_unknowns,
+                            const unsigned *knowns, size_t n_knowns,
+                            const double *seed, double *out);
+Status instance_adjoint(Model *M, const unsigned *unknowns, size_t n_unknowns,
+                        const unsigned *knowns, size_t n_knowns,
+                        const double *seed, double *out);
+
+/* ---- FMU state ---- */
+
+/* Copy M's state into *state (allocated when *state is NULL, else reused). */
+Status instance_get_state(Model *M, void **state);
+
+/* Restore M from a state made by instance_get_state; nothing changes on an Error. */
+Status instance_set_state(Model *M, const void *state);
+
+/* Free a state from instance_get_state or instance_deserialize; *state becomes NULL. */
+void instance_free_state(Model *M, void **state);
+
+/* Decode size bytes from state_encode into *state (allocated when NULL); on an Error (with a
+   message) *state is unchanged. */
+Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, void **state);
+
+#endif
