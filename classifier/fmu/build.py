@@ -1,6 +1,6 @@
 """Build the FMUs from ``fmu_src/`` with CMake, and find them for the package's own use.
 
-One CMake build makes four FMUs: ClampPipe (the clamp-pipe model, ``fmu_src/``) and
+One CMake build makes four FMUs: ClampPipe (the clamp-pipe model, ``fmu_src/ClampPipe/``) and
 EngineCasing (the engine-casing vibration source that drives it in co-simulations,
 ``fmu_src/EngineCasing/``), each as FMI 2.0 and FMI 3.0. They are built into a cache folder
 (``$CLAMP_FMU_DIR``, else ``build/fmus`` of the source checkout) and rebuilt whenever a source

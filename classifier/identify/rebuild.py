@@ -1,6 +1,6 @@
 """Build a ClampPipe FMU whose compiled-in defaults are given values.
 
-The package's FMU binary takes its initial parameter values from ``fmu_src/config.h`` (``DEFAULT_*``), not
+The package's FMU binary takes its initial parameter values from ``fmu_src/ClampPipe/config.h`` (``DEFAULT_*``), not
 from ``modelDescription.xml``: an importer that sets nothing (``fmpy.simulate_fmu(path)``) runs those.
 A calibrated FMU whose start values are to be its real defaults is therefore compiled from a copy of
 ``fmu_src/`` with those ``#define DEFAULT_*`` lines replaced (the model equations untouched). The build's
@@ -52,7 +52,7 @@ def build_with_defaults(defaults: dict, fmi_version: int, workdir: str | os.Path
     if src.exists():
         shutil.rmtree(src)
     shutil.copytree(source_dir(), src)
-    cfg = src / "config.h"
+    cfg = src / "ClampPipe" / "config.h"
     cfg.write_text(_patch(cfg.read_text(), defaults))
     out = work / "out"
     cmake = _cmake()
