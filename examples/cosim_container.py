@@ -23,12 +23,13 @@ def main():
     ap.add_argument("--fmi", type=int, choices=(2, 3), default=2, help="FMI version of the FMUs and the container")
     ap.add_argument("--step", type=float, default=CONTAINER_STEP, help="the container's internal step (s)")
     ap.add_argument("--torque", type=float, default=5.0, help="clamp torque (N m)")
+    ap.add_argument("--t-end", type=float, default=1.0, help="length of the run (s)")
     args = ap.parse_args()
     casing = CONVERGENCE_CASING
     fmu = build_container(args.out, fmu_path(args.fmi), casing_fmu_path(args.fmi), torque=args.torque,
                           step=args.step, fmi_version=args.fmi, casing_start=casing)
     print(f"built {fmu}")
-    res = simulate_container(fmu, t_end=1.0, output_interval=1e-4)
+    res = simulate_container(fmu, t_end=args.t_end, output_interval=1e-4)
     ref = solve_reference(clamp_coefficients(args.torque), casing, res["time"])
     for name in ("x", "a_abs"):
         print(f"container (step {args.step:g} s) vs reference, {name}: relative max error "

@@ -21,10 +21,11 @@ def main():
     ap.add_argument("--rtol", type=float, default=1e-3, help="local error per step (-)")
     ap.add_argument("--fmi", type=int, choices=(2, 3), default=3, help="FMI version of both FMUs")
     ap.add_argument("--torque", type=float, default=5.0, help="clamp torque (N m)")
+    ap.add_argument("--t-end", type=float, default=1.0, help="length of the run (s)")
     args = ap.parse_args()
     casing = CONVERGENCE_CASING
     master = CoSimMaster(fmu_path(args.fmi), casing_fmu_path(args.fmi), torque=args.torque, casing_start=casing)
-    r = master.run_adaptive(t_end=1.0, rtol=args.rtol, h_init=1e-4, h_min=1e-6, h_max=1e-3)
+    r = master.run_adaptive(t_end=args.t_end, rtol=args.rtol, h_init=1e-4, h_min=1e-6, h_max=1e-3)
     ref = solve_reference(clamp_coefficients(args.torque), casing, r.time)
     h = np.diff(r.time)
     print(f"{r.steps} accepted and {r.rejected} rolled-back steps in {r.wall_time:.2f} s; "
