@@ -3,8 +3,13 @@
 Prints, in one run:
 1. microseconds per doStep + getReal through fmpy for 1e5 steps of 1e-4 s, split into the
    time inside the FMU (a C harness calling the same binary, same loop) and fmpy's overhead;
-2. the C-side cost per simulated second of the 40 s rig sweep (one long doStep);
-3. the same sweep with scipy's solve_ivp at equal accuracy, as a ratio (the baseline).
+   the C timings are medians of 5 runs, fmpy's of 3;
+2. the C-side cost per simulated second of the 40 s rig sweep (one long doStep), and of the
+   same sweep in doSteps of 1 ms, the run whose error is measured (every communication point
+   ends an integrator step, so that run takes more, shorter steps than the one long doStep);
+3. the same sweep with scipy's solve_ivp at equal accuracy (x sampled at the same 1 ms points
+   from its dense output), as a ratio (the baseline) against the FMU run in 1 ms doSteps: time
+   and error of one and the same run on each side.
 """
 from __future__ import annotations
 
@@ -36,9 +41,14 @@ def build_harness(tmp: Path) -> Path:
     return exe
 
 
-def harness(exe, so, guid, *args) -> tuple[float, str]:
-    p = subprocess.run([str(exe), so, guid, *map(str, args)], capture_output=True, text=True, check=True)
-    return float(p.stdout.strip()), p.stderr.strip()
+def harness(exe, so, guid, *args, repeat: int = 5) -> float:
+    """Seconds of the harness's timed part: the median of ``repeat`` runs, since one run of 10-70 ms
+    on a shared machine is now and then slowed several-fold by the other jobs."""
+    times = []
+    for _ in range(repeat):
+        p = subprocess.run([str(exe), so, guid, *map(str, args)], capture_output=True, text=True, check=True)
+        times.append(float(p.stdout.strip()))
+    return float(np.median(times))
 
 
 def fmpy_loop(unzipdir, md) -> float:
@@ -106,9 +116,11 @@ def main():
     fmu_tols = (1e-6, 1e-8, 1e-10)
     with tempfile.TemporaryDirectory() as tmp:
         exe = build_harness(Path(tmp))
-        c_steps, _ = harness(exe, so, md.guid, "steps", N_STEPS, H)
-        py_steps = fmpy_loop(unzipdir, md)
-        c_sweep = {tol: harness(exe, so, md.guid, "sweep", SWEEP_T, tol, *CLAMP.values())[0] for tol in fmu_tols}
+        c_steps = harness(exe, so, md.guid, "steps", N_STEPS, H)
+        py_steps = float(np.median([fmpy_loop(unzipdir, md) for _ in range(3)]))
+        c_sweep = {tol: harness(exe, so, md.guid, "sweep", SWEEP_T, tol, *CLAMP.values()) for tol in fmu_tols}
+        c_sampled = {tol: harness(exe, so, md.guid, "sweep", SWEEP_T, tol, *CLAMP.values(), t_eval[1])
+                     for tol in fmu_tols}
     reference = fmu_sampled(1e-13, t_eval)
     scale = np.max(np.abs(reference))
     inside = 1e6 * c_steps / N_STEPS
@@ -119,11 +131,13 @@ def main():
     print(f"  fmpy overhead           {total - inside:8.3f} us/step   (FMU / overhead = {inside / (total - inside):.3f})")
     print(f"40 s rig sweep, 1 g, 5 N m clamp (friction), one doStep; error = max |x - x_ref| / max |x_ref| over the"
           f" sweep, x_ref at tolerance 1e-13")
-    print(f"  {'FMU tol':>8s} {'error':>8s} {'C ms/s':>8s} | {'method':6s} {'rtol':>6s} {'error':>8s} {'ms/s':>8s} {'ratio':>7s}")
+    print(f"  {'FMU tol':>8s} {'error':>8s} {'C ms/s':>8s} {'(1 ms)':>8s} | {'method':6s} {'rtol':>6s} {'error':>8s}"
+          f" {'ms/s':>8s} {'ratio':>7s}")
     scipy_runs = {}
     for tol in fmu_tols:
         fmu_err = np.max(np.abs(fmu_sampled(tol, t_eval) - reference)) / scale
         c_ms = 1e3 * c_sweep[tol] / SWEEP_T
+        c_ms_sampled = 1e3 * c_sampled[tol] / SWEEP_T
         for method in ("RK45", "DOP853"):
             for rtol in (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
                 if (method, rtol) not in scipy_runs:
@@ -132,10 +146,11 @@ def main():
                 sp_time, sp_err = scipy_runs[(method, rtol)]
                 if sp_err <= fmu_err:
                     break
-            print(f"  {tol:8.0e} {fmu_err:8.1e} {c_ms:8.3f} | {method:6s} {rtol:6.0e} {sp_err:8.1e} "
-                  f"{1e3 * sp_time / SWEEP_T:8.2f} {sp_time / c_sweep[tol]:6.0f}x")
-    print("ratio = scipy time / FMU C-side time for the same sweep, scipy at the loosest rtol that is at least as"
-          " accurate as the FMU")
+            print(f"  {tol:8.0e} {fmu_err:8.1e} {c_ms:8.3f} {c_ms_sampled:8.3f} | {method:6s} {rtol:6.0e} {sp_err:8.1e} "
+                  f"{1e3 * sp_time / SWEEP_T:8.2f} {sp_time / c_sampled[tol]:6.0f}x")
+    print("ratio = scipy time / FMU C-side time of the run in 1 ms doSteps (the (1 ms) column), whose x the FMU's"
+          " error is taken from; scipy at the loosest rtol that is at least as accurate. C ms/s: the same sweep in"
+          " one long doStep (no error measured: only its end point is seen)")
 
 
 if __name__ == "__main__":

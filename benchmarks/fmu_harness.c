@@ -1,8 +1,9 @@
 /*
  * A C harness that loads the ClampPipe FMI 2 binary and times it without Python:
  *   fmu_harness SO GUID steps N H      N x (doStep(H) + getReal(x))   -> seconds
- *   fmu_harness SO GUID sweep T TOL [m k c b F_c v_eps]
- *                                      one doStep over a T-second base sweep (1 g, 110 Hz up at 1 Hz/s)
+ *   fmu_harness SO GUID sweep T TOL [m k c b F_c v_eps [H]]
+ *                                      one doStep over a T-second base sweep (1 g, 110 Hz up at 1 Hz/s),
+ *                                      or doSteps of H s (+ getReal(x)) if H is given
  * Prints the wall time of the timed part in seconds.
  */
 #define _POSIX_C_SOURCE 199309L
@@ -77,8 +78,18 @@ int main(int argc, char **argv)
             }
             fmi2EnterInitializationMode(c);
             fmi2ExitInitializationMode(c);
-            t0 = now();
-            if (fmi2DoStep(c, 0.0, T, fmi2True) != fmi2OK) return 3;
+            if (argc >= 13) {   /* communication steps of H, as a sampled run makes them */
+                double h = atof(argv[12]);
+                n = (long)(T / h + 0.5);
+                t0 = now();
+                for (i = 0; i < n; i++) {
+                    if (fmi2DoStep(c, i * h, h, fmi2True) != fmi2OK) return 3;
+                    fmi2GetReal(c, &vr_x, 1, &value);
+                }
+            } else {
+                t0 = now();
+                if (fmi2DoStep(c, 0.0, T, fmi2True) != fmi2OK) return 3;
+            }
             printf("%.9f\n", now() - t0);
             fmi2GetReal(c, &vr_x, 1, &value);
             fprintf(stderr, "x(T) = %.9e\n", value);

@@ -50,6 +50,7 @@ static const double DOP_B[12] = {
     2.013654008040303422522043774734e-01,
     4.471061572777258741329120539376e-02
 };
+/* E3 = B - BHH of dop853.f: it differs from B only at stages 0, 8 and 11 (the integrator uses that) */
 static const double DOP_E3[13] = {
     -1.898007540724076236404727069385e-01,
     0.000000000000000000000000000000e+00,

@@ -1,100 +1,158 @@
 /*
  * ClampPipe: DOP853 integrator with kink location (see integrator.h).
+ *
  * Step-size control as in Hairer's dop853: error norm from the 5th- and 3rd-order
  * estimators, h_new = h * clamp(0.9 err^(-1/8), 0.2, 10).
+ *
+ * Where the time goes: a step is twelve evaluations of the right-hand side, and each stage
+ * needs the previous stage's v' before it can start, so a step costs about twelve times the
+ * latency of one stage, which is mostly the friction's exp and division (about 16 of some
+ * 19 ns here), rather than its arithmetic. Hence: the right-hand side inline (model_forces
+ * and its exp in model.h, no call and no register spills), the stages written out for the
+ * four components they need (x, v and the drive pair) with only the tableau's nonzero
+ * coefficients, each stage's newest term added last with h folded into its coefficient, the
+ * friction's argument formed in parallel with v, the six quadratures summed from the stages
+ * that the solution weights, and no pow() between one step and the next.
  */
 #include <math.h>
 #include <string.h>
 #include "integrator.h"
 #include "dop853_tableau.h"
 
-/* The integrated vector: the model's states, then the drive's (cos theta, sin theta), which are
-   set exactly at the start of every step and integrated along it (c' = -w s, s' = w c). */
-#define N (N_STATES + 2)
-#define I_COS N_STATES
-#define I_SIN (N_STATES + 1)
-#define N_CONTROLLED 2                 /* error control on x and v (+ the drive pair); quadratures follow */
 #define MAX_STEPS_PER_CALL 100000000L
 #define TWO_PI 6.283185307179586476925287
+#define N_Q 6                       /* the quadratures, states S_QXC .. S_QFS */
+
+/* fmax without the call (libm's fmax is not inlined unless NaNs are ruled out): b when a is
+   NaN, a when b is */
+static inline double max2(double a, double b)
+{
+    return (a > b || b != b) ? a : b;
+}
+
+/* The components the stages integrate: x, v and the drive's (cos theta, sin theta), which are
+   set exactly at the start of every step and integrated along it (c' = -w s, s' = w c). */
+enum { Y_X, Y_V, Y_C, Y_S, NY };
 
 typedef struct {
-    double k[DOP_STAGES + 1][N];     /* stage derivatives; k[DOP_STAGES] = f at the step's end */
-    double y1[N];
+    double y0[NY];                  /* the step's start: x, v and the exact drive pair */
+    double k[DOP_STAGES + 1][NY];   /* stage derivatives; k[DOP_STAGES] = f at the step's end */
+    double q[DOP_STAGES + 1][N_Q];  /* the quadratures' integrands at the stages that weigh in */
+    double y1[NY];                  /* the step's end (drive pair as integrated) */
+    double q1[N_Q];                 /* the quadratures at the step's end */
 } Stage;
 
-static void rhs(const Model *M, double t, const double *y, double *dy)
+/* The right-hand side at one stage point z (time t, friction argument u = 2 z_v / v_eps): fills k
+   and, if q is given, the six quadrature integrands y (w cos, w sin) for y = x, a_abs, F_support. */
+static inline void stage_rhs(const Model *M, double t, const double *z, double u, double *k, double *q)
 {
+    Forces f;
     double w = TWO_PI * model_drive_frequency(M, t);
-    model_derivatives_drive(M, y, M->mode, w, y[I_COS], y[I_SIN], dy);
-    dy[I_COS] = -w * y[I_SIN];
-    dy[I_SIN] = w * y[I_COS];
+    model_forces(M, z[Y_X], z[Y_V], u, M->mode, z[Y_C], z[Y_S], &f);
+    k[Y_X] = z[Y_V];
+    k[Y_V] = f.dv;
+    k[Y_C] = -w * z[Y_S];
+    k[Y_S] = w * z[Y_C];
+    if (q) {
+        double wc = w * z[Y_C], ws = w * z[Y_S];
+        q[0] = z[Y_X] * wc; q[1] = z[Y_X] * ws;
+        q[2] = f.a_abs * wc; q[3] = f.a_abs * ws;
+        q[4] = f.F_support * wc; q[5] = f.F_support * ws;
+    }
 }
 
-/* y0 for a step from M's state at its time: the states and the exact drive pair. */
+/* The start of a step from M's state at its time: x, v and the exact drive pair. */
 static void start_vector(const Model *M, double *y)
 {
-    double theta = model_drive_phase(M, M->time);
-    int drive = model_has_drive(M);
-    memcpy(y, M->s, sizeof(M->s));
-    y[I_COS] = drive ? cos(theta) : 1.0;
-    y[I_SIN] = drive ? sin(theta) : 0.0;
+    y[Y_X] = M->s[S_X];
+    y[Y_V] = M->s[S_V];
+    if (model_has_drive(M)) {
+        double theta = model_drive_phase(M, M->time);
+        y[Y_C] = cos(theta);
+        y[Y_S] = sin(theta);
+    } else {
+        y[Y_C] = 1.0;
+        y[Y_S] = 0.0;
+    }
 }
 
-/* One trial step of size h from (t, y, f0 = S->k[0]); fills y1, k[DOP_STAGES]; returns the error norm.
-   The right-hand side depends on x, v and the drive pair only, so the stages need just those;
-   the quadratures are summed once with the weights of the solution. */
-static double trial_step(const Model *M, double t, const double *y, double h, Stage *S)
+/* f at the start of a step (when there is no first-same-as-last value to take over). */
+static void start_rhs(const Model *M, Stage *S)
 {
-    double z[N], sc, w, err5 = 0.0, err3 = 0.0, den;
-    int s, j, i;
-    memcpy(z, y, sizeof(z));
-    for (s = 1; s < DOP_STAGES; s++) {
-        double ax = 0.0, av = 0.0, ac = 0.0, as = 0.0;
-        for (j = 0; j < s; j++) {
-            double a = DOP_A[s][j];
-            ax += a * S->k[j][S_X]; av += a * S->k[j][S_V];
-            ac += a * S->k[j][I_COS]; as += a * S->k[j][I_SIN];
-        }
-        z[S_X] = y[S_X] + h * ax;
-        z[S_V] = y[S_V] + h * av;
-        z[I_COS] = y[I_COS] + h * ac;
-        z[I_SIN] = y[I_SIN] + h * as;
-        rhs(M, t + DOP_C[s] * h, z, S->k[s]);
-    }
-    for (i = 0; i < N; i++) {
-        double acc = 0.0;
-        for (j = 0; j < DOP_STAGES; j++) acc += DOP_B[j] * S->k[j][i];
-        S->y1[i] = y[i] + h * acc;
-    }
-    rhs(M, t + h, S->y1, S->k[DOP_STAGES]);
+    start_vector(M, S->y0);
+    stage_rhs(M, M->time, S->y0, S->y0[Y_V] * M->two_over_v_eps, S->k[0], S->q[0]);
+}
+
+/* The stages, written out as in Hairer's dop853.f, over the components i = x, v, cos, sin:
+   z = y + h (a_s0 k_0 + ...), the stage's older terms first and its newest one last, with h
+   folded into that coefficient, since the newest k is what the stage waits for. The friction's
+   argument 2 z_v / v_eps is formed the same way, in parallel with z_v rather than after it. */
+#define K(j) S->k[j][i]
+#define STAGE(s, older)                                                                   \
+    do {                                                                                 \
+        double hl = h * DOP_A[s][(s) - 1], u;                                            \
+        for (i = 0; i < NY; i++) z[i] = (y[i] + h * (older)) + hl * S->k[(s) - 1][i];    \
+        i = Y_V;                                                                         \
+        u = (y[i] + h * (older)) * tv + (hl * tv) * S->k[(s) - 1][i];                    \
+        stage_rhs(M, t + DOP_C[s] * h, z, u, S->k[s], DOP_B[s] != 0.0 ? S->q[s] : NULL); \
+    } while (0)
+/* sums over the stages that B, E5 and E3 weigh (the same ones: 0 and 5-11) */
+#define WEIGHED(W, K) (W[0] * K(0) + W[5] * K(5) + W[6] * K(6) + W[7] * K(7) + W[8] * K(8) + \
+                       W[9] * K(9) + W[10] * K(10) + W[11] * K(11))
+#define Q(j) S->q[j][i]
+
+/* One trial step of size h from (t, S->y0, f0 = S->k[0], q[0]) and the quadratures Q0; fills
+   y1, q1, k[DOP_STAGES]; returns the error norm. */
+static double trial_step(const Model *M, double t, const double *Q0, double h, Stage *S)
+{
+    const double *y = S->y0, tv = M->two_over_v_eps;
+    double z[NY], bk[NY], sc[NY], w, err5 = 0.0, err3 = 0.0, den;
+    int i;
+    STAGE(1, 0.0);
+    STAGE(2, DOP_A[2][0] * K(0));
+    STAGE(3, DOP_A[3][0] * K(0));
+    STAGE(4, DOP_A[4][0] * K(0) + DOP_A[4][2] * K(2));
+    STAGE(5, DOP_A[5][0] * K(0) + DOP_A[5][3] * K(3));
+    STAGE(6, DOP_A[6][0] * K(0) + DOP_A[6][3] * K(3) + DOP_A[6][4] * K(4));
+    STAGE(7, DOP_A[7][0] * K(0) + DOP_A[7][3] * K(3) + DOP_A[7][4] * K(4) + DOP_A[7][5] * K(5));
+    STAGE(8, DOP_A[8][0] * K(0) + DOP_A[8][3] * K(3) + DOP_A[8][4] * K(4) + DOP_A[8][5] * K(5) +
+             DOP_A[8][6] * K(6));
+    STAGE(9, DOP_A[9][0] * K(0) + DOP_A[9][3] * K(3) + DOP_A[9][4] * K(4) + DOP_A[9][5] * K(5) +
+             DOP_A[9][6] * K(6) + DOP_A[9][7] * K(7));
+    STAGE(10, DOP_A[10][0] * K(0) + DOP_A[10][3] * K(3) + DOP_A[10][4] * K(4) + DOP_A[10][5] * K(5) +
+              DOP_A[10][6] * K(6) + DOP_A[10][7] * K(7) + DOP_A[10][8] * K(8));
+    STAGE(11, DOP_A[11][0] * K(0) + DOP_A[11][3] * K(3) + DOP_A[11][4] * K(4) + DOP_A[11][5] * K(5) +
+              DOP_A[11][6] * K(6) + DOP_A[11][7] * K(7) + DOP_A[11][8] * K(8) + DOP_A[11][9] * K(9));
+    for (i = 0; i < NY; i++) { bk[i] = WEIGHED(DOP_B, K); S->y1[i] = y[i] + h * bk[i]; }
+    for (i = 0; i < N_Q; i++) S->q1[i] = Q0[i] + h * WEIGHED(DOP_B, Q);
+    /* f at the end, the next step's first stage (first same as last) */
+    stage_rhs(M, t + h, S->y1, S->y1[Y_V] * M->two_over_v_eps, S->k[DOP_STAGES], S->q[DOP_STAGES]);
     /* error scale: the larger of the value and the largest displacement so far (and the
-       velocity it has at the natural frequency), so that zero crossings are not over-resolved */
-    w = sqrt(M->clamp.k / M->m);
+       velocity it has at the natural frequency), so that zero crossings are not over-resolved;
+       the drive pair is of unit size */
+    w = sqrt(M->clamp.k * M->inv_m);
     if (!(w > 1.0)) w = 1.0;
-    for (i = 0; i < N_CONTROLLED; i++) {
-        double a5 = 0.0, a3 = 0.0;
-        for (j = 0; j <= DOP_STAGES; j++) { a5 += DOP_E5[j] * S->k[j][i]; a3 += DOP_E3[j] * S->k[j][i]; }
-        sc = M->rel_tol * fmax(i == 0 ? M->x_scale : M->x_scale * w, fmax(fabs(y[i]), fabs(S->y1[i])));
-        err5 += (a5 / sc) * (a5 / sc);
-        err3 += (a3 / sc) * (a3 / sc);
-    }
-    for (i = I_COS; i <= I_SIN; i++) {   /* the drive pair, of unit size */
-        double a5 = 0.0, a3 = 0.0;
-        for (j = 0; j <= DOP_STAGES; j++) { a5 += DOP_E5[j] * S->k[j][i]; a3 += DOP_E3[j] * S->k[j][i]; }
-        sc = M->rel_tol;
-        err5 += (a5 / sc) * (a5 / sc);
-        err3 += (a3 / sc) * (a3 / sc);
+    sc[Y_X] = M->rel_tol * max2(M->x_scale, max2(fabs(y[Y_X]), fabs(S->y1[Y_X])));
+    sc[Y_V] = M->rel_tol * max2(M->x_scale * w, max2(fabs(y[Y_V]), fabs(S->y1[Y_V])));
+    sc[Y_C] = sc[Y_S] = M->rel_tol;
+    /* E3 differs from B only at stages 0, 8 and 11 (E3 = B - BHH in dop853.f), so the 3rd-order
+       estimate comes from the solution's sum (y1 - y0) / h and three terms */
+    for (i = 0; i < NY; i++) {
+        double a5 = WEIGHED(DOP_E5, K) / sc[i];
+        double a3 = (bk[i] - ((DOP_B[0] - DOP_E3[0]) * K(0) + (DOP_B[8] - DOP_E3[8]) * K(8) +
+                              (DOP_B[11] - DOP_E3[11]) * K(11))) / sc[i];
+        err5 += a5 * a5;
+        err3 += a3 * a3;
     }
     den = err5 + 0.01 * err3;
-    return den > 0.0 ? fabs(h) * err5 / sqrt(den * (N_CONTROLLED + 2)) : 0.0;
+    return den > 0.0 ? fabs(h) * err5 / sqrt(den * NY) : 0.0;
 }
 
 /* Cubic Hermite interpolant of x over the step, s in [0, 1]. */
-static double hermite_x(const double *y0, const double *f0, const double *y1, const double *f1, double h, double s)
+static double hermite_x(double x0, double f0, double x1, double f1, double h, double s)
 {
     double s2 = s * s, s3 = s2 * s;
-    return (2 * s3 - 3 * s2 + 1) * y0[S_X] + (s3 - 2 * s2 + s) * h * f0[S_X] +
-           (-2 * s3 + 3 * s2) * y1[S_X] + (s3 - s2) * h * f1[S_X];
+    return (2 * s3 - 3 * s2 + 1) * x0 + (s3 - 2 * s2 + s) * h * f0 + (-2 * s3 + 3 * s2) * x1 + (s3 - s2) * h * f1;
 }
 
 /* The kink the step runs into, judged by where it ends against the active piece of the
@@ -102,7 +160,7 @@ static double hermite_x(const double *y0, const double *f0, const double *y1, co
    1 lower, -1 none; *level is the kink's x. */
 static int crossed_kink(const Model *M, const double *y1, double *level)
 {
-    double d = 0.5 * M->clamp.gap, x = y1[S_X];
+    double d = 0.5 * M->clamp.gap, x = y1[Y_X];
     if (M->spring != SPRING_CLEARANCE || d <= 0.0) return -1;
     if (M->mode == 0) {
         if (x > d) { *level = d; return 0; }
@@ -115,17 +173,18 @@ static int crossed_kink(const Model *M, const double *y1, double *level)
 }
 
 /* Land on the kink: secant iteration on real steps from (t, y0), started from the Hermite root.
-   On return S->y1 holds the state at t + *h_ev, on the kink to rounding. */
-static void land_on_kink(const Model *M, double t, const double *y0, double h, double level, Stage *S, double *h_ev)
+   On return S->y1, S->q1 hold the state at t + *h_ev, on the kink to rounding. */
+static void land_on_kink(const Model *M, double t, const double *Q0, double h, double level, Stage *S,
+                         double *h_ev)
 {
-    double f0[N], f1[N], y1[N], lo = 0.0, hi = 1.0, glo = y0[S_X] - level, ghi, s = 0.5, g;
+    double k0[NY], q0[N_Q], x0 = S->y0[Y_X], f0 = S->k[0][Y_X], x1 = S->y1[Y_X], f1 = S->k[DOP_STAGES][Y_X];
+    double lo = 0.0, hi = 1.0, glo = x0 - level, ghi = x1 - level, s = 0.5, g;
     int it;
-    memcpy(f0, S->k[0], sizeof(f0));
-    memcpy(f1, S->k[DOP_STAGES], sizeof(f1));
-    memcpy(y1, S->y1, sizeof(y1));
-    ghi = y1[S_X] - level;
+    memcpy(k0, S->k[0], sizeof(k0));
+    memcpy(q0, S->q[0], sizeof(q0));
     if ((glo > 0.0) == (ghi > 0.0)) {   /* the step starts on the kink (to rounding): no step */
-        memcpy(S->y1, y0, sizeof(S->y1));
+        memcpy(S->y1, S->y0, sizeof(S->y1));
+        memcpy(S->q1, Q0, sizeof(S->q1));
         *h_ev = 0.0;
         return;
     }
@@ -133,17 +192,18 @@ static void land_on_kink(const Model *M, double t, const double *y0, double h, d
     for (it = 0; it < 60; it++) {
         s = (lo * ghi - hi * glo) / (ghi - glo);
         if (!(s > lo && s < hi)) s = 0.5 * (lo + hi);
-        g = hermite_x(y0, f0, y1, f1, h, s) - level;
+        g = hermite_x(x0, f0, x1, f1, h, s) - level;
         if ((g > 0.0) == (glo > 0.0)) { lo = s; glo = g; ghi *= 0.5; } else { hi = s; ghi = g; glo *= 0.5; }
         if (hi - lo < 1e-14) break;
     }
     /* secant on real steps */
     {
-        double sa = 0.0, ga = y0[S_X] - level, sb = s, gb;
+        double sa = 0.0, ga = x0 - level, sb = s, gb;
         for (it = 0; it < 8; it++) {
-            memcpy(S->k[0], f0, sizeof(f0));
-            trial_step(M, t, y0, sb * h, S);
-            gb = S->y1[S_X] - level;
+            memcpy(S->k[0], k0, sizeof(k0));
+            memcpy(S->q[0], q0, sizeof(q0));
+            trial_step(M, t, Q0, sb * h, S);
+            gb = S->y1[Y_X] - level;
             if (fabs(gb) <= 1e-13 * fabs(level) || gb == ga) break;
             {
                 double sn = sb - gb * (sb - sa) / (gb - ga);
@@ -157,20 +217,28 @@ static void land_on_kink(const Model *M, double t, const double *y0, double h, d
 
 static void accept(Model *M, double t_new, const Stage *S)
 {
-    memcpy(M->s, S->y1, sizeof(M->s));      /* the states; the drive pair is set anew each step */
+    M->s[S_X] = S->y1[Y_X];
+    M->s[S_V] = S->y1[Y_V];                 /* the drive pair is set anew each step */
+    memcpy(M->s + S_QXC, S->q1, sizeof(S->q1));
     M->time = t_new;
     if (fabs(M->s[S_X]) > M->x_scale) M->x_scale = fabs(M->s[S_X]);
 }
 
-static double grow(double err)
+/* 0.9 err^(-1/8), held to [0.2, 10]: the factor for the next step. err^(1/8) by three square
+   roots rather than pow(), which costs some 200 instructions: the next step cannot start
+   before its size is known, so this is on the critical path too. */
+static double step_factor(double err)
 {
-    return err > 0.0 ? fmin(10.0, fmax(0.2, 0.9 * pow(err, -1.0 / 8.0))) : 10.0;
+    double f;
+    if (!(err > 0.0)) return 10.0;
+    f = 0.9 / sqrt(sqrt(sqrt(err)));
+    return f < 0.2 ? 0.2 : (f > 10.0 ? 10.0 : f);
 }
 
 Status integrator_advance(Model *M, double t_end)
 {
     Stage S;
-    double h, h_prop, t, t_stop, t_event, y0[N], err, w, tiny, level;
+    double h, h_prop, t, t_stop, t_event, err, w, tiny, level;
     long steps = 0;
     int clipped, which;
     Status status;
@@ -179,16 +247,15 @@ Status integrator_advance(Model *M, double t_end)
     if (model_has_drive(M)) w = fmax(w, TWO_PI * model_drive_frequency(M, M->time));
     if (!(w > 0.0)) w = 1.0;
     h_prop = M->h_next > 0.0 ? M->h_next : 0.05 / w;
-    start_vector(M, y0);
-    rhs(M, M->time, y0, S.k[0]);
+    start_rhs(M, &S);
+    t_event = model_next_time_event(M);        /* anew after each latch, the only thing that moves it */
 
     while (M->time < t_end) {
         t = M->time;
-        tiny = 1e-13 * fmax(1.0, fabs(t));
-        t_event = model_next_time_event(M);
+        tiny = 1e-13 * max2(1.0, fabs(t));
         t_stop = t_event < t_end ? t_event : t_end;
         if (t_stop - t <= tiny) {              /* reached up to rounding */
-            if (t_stop == t_event) model_latch_period(M);
+            if (t_stop == t_event) { model_latch_period(M); t_event = model_next_time_event(M); }
             if (t_stop == t_end) { M->time = t_end; break; }
             continue;
         }
@@ -203,28 +270,28 @@ Status integrator_advance(Model *M, double t_end)
                       MAX_STEPS_PER_CALL, t);
             return STATUS_ERROR;
         }
-        start_vector(M, y0);
-        err = trial_step(M, t, y0, h, &S);
+        start_vector(M, S.y0);
+        err = trial_step(M, t, M->s + S_QXC, h, &S);
         if (!isfinite(err)) err = 1e10;
         if (err > 1.0) {                        /* reject and retry smaller */
-            h_prop = h * fmax(0.2, 0.9 * pow(err, -1.0 / 8.0));
+            h_prop = h * step_factor(err);          /* < 0.9 for err > 1 */
             continue;
         }
         which = crossed_kink(M, S.y1, &level);
         if (which >= 0) {                       /* go only as far as the kink, then switch the piece */
             double h_ev;
-            land_on_kink(M, t, y0, h, level, &S, &h_ev);
+            land_on_kink(M, t, M->s + S_QXC, h, level, &S, &h_ev);
             if (h_ev > 0.0) accept(M, t + h_ev, &S);
             M->mode = which == 0 ? (M->s[S_V] > 0.0 ? 1 : 0) : (M->s[S_V] < 0.0 ? -1 : 0);
             model_log(M, STATUS_OK, LOG_EVENTS, "clearance kink at t = %.12g s, x = %.9g m, mode %d",
                       M->time, M->s[S_X], M->mode);
-            start_vector(M, y0);
-            rhs(M, M->time, y0, S.k[0]);
+            start_rhs(M, &S);
         } else {
             accept(M, clipped ? t_stop : t + h, &S);
             memcpy(S.k[0], S.k[DOP_STAGES], sizeof(S.k[0]));   /* first same as last */
-            if (!clipped) h_prop = h * grow(err);
-            if (clipped && t_stop == t_event) model_latch_period(M);
+            memcpy(S.q[0], S.q[DOP_STAGES], sizeof(S.q[0]));
+            if (!clipped) h_prop = h * step_factor(err);
+            if (clipped && t_stop == t_event) { model_latch_period(M); t_event = model_next_time_event(M); }
         }
         status = model_check_escape(M);
         if (status != STATUS_OK) { M->h_next = h_prop; return status; }

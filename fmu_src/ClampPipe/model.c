@@ -136,6 +136,9 @@ Status model_prepare(Model *M)
     M->sweep_rate_signed = M->f_stop >= M->f_start ? M->sweep_rate : -M->sweep_rate;
     M->sweep_duration = fabs(M->f_stop - M->f_start) / M->sweep_rate;
     M->sweep_cycles = M->f_start * M->sweep_duration + 0.5 * M->sweep_rate_signed * M->sweep_duration * M->sweep_duration;
+    M->inv_m = 1.0 / M->m;
+    M->two_over_v_eps = 2.0 * (1.0 / C->v_eps);
+    M->two_F_c_over_m = 2.0 * C->F_c * M->inv_m;
     if (M->spring == SPRING_CLEARANCE)
         M->mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
     return STATUS_OK;
@@ -148,15 +151,6 @@ Status model_prepare(Model *M)
 int model_has_drive(const Model *M)
 {
     return M->excitation == EXCITATION_HARMONIC_FORCE || M->excitation == EXCITATION_BASE_SWEEP;
-}
-
-double model_drive_frequency(const Model *M, double t)
-{
-    double tau = t - M->drive_t0;
-    if (M->excitation == EXCITATION_HARMONIC_FORCE) return M->f_exc;
-    if (M->excitation != EXCITATION_BASE_SWEEP) return 0.0;
-    if (tau < 0.0) tau = 0.0;
-    return tau < M->sweep_duration ? M->f_start + M->sweep_rate_signed * tau : M->f_stop;
 }
 
 /* number of drive cycles completed at time t (phase / 2 pi) */
@@ -191,17 +185,6 @@ double model_next_time_event(const Model *M)
 /* ---------------------------------------------------------------------------------------
  * The right-hand side.
  * ------------------------------------------------------------------------------------- */
-static double spring_force(const Model *M, double x, int mode)
-{
-    const Clamp *C = &M->clamp;
-    double d;
-    if (M->spring != SPRING_CLEARANCE) return C->k * x + C->b * x * x * x;
-    d = 0.5 * C->gap;
-    if (mode > 0) return C->k * (x - d);
-    if (mode < 0) return C->k * (x + d);
-    return 0.0;
-}
-
 static double spring_stiffness(const Model *M, double x, int mode)
 {
     const Clamp *C = &M->clamp;
@@ -209,17 +192,11 @@ static double spring_stiffness(const Model *M, double x, int mode)
     return mode != 0 ? C->k : 0.0;
 }
 
-/* tanh(u) through one exp: glibc's tanh goes through expm1 and costs about twice as much in the
-   integrator's hot path; the absolute error stays below 1e-15, far below what the friction
-   force F_c tanh(v / v_eps) can feel. exp overflows to inf for large u, which gives exactly 1. */
+/* tanh(u) through one exp, as model_forces (model.h) has it: glibc's tanh goes through expm1 and
+   costs about twice as much; the absolute error stays below 1e-15 */
 static double smooth_sign(double u)
 {
     return 1.0 - 2.0 / (1.0 + exp(2.0 * u));
-}
-
-static double friction_force(const Clamp *C, double v)
-{
-    return C->F_c > 0.0 ? C->F_c * smooth_sign(v / C->v_eps) : 0.0;
 }
 
 static double friction_slope(const Clamp *C, double v)
@@ -234,23 +211,17 @@ static double friction_slope(const Clamp *C, double v)
 static void point_with_drive(const Model *M, const double *s, int mode, double omega, double cos_theta,
                              double sin_theta, Point *p)
 {
-    double x = s[S_X], v = s[S_V];
+    Forces f;
+    model_forces(M, s[S_X], s[S_V], s[S_V] * M->two_over_v_eps, mode, cos_theta, sin_theta, &f);
     p->omega = omega;
     p->cos_theta = cos_theta;
     p->sin_theta = sin_theta;
-    p->F_ext = 0.0;
-    p->a_base = 0.0;
-    switch (M->excitation) {
-    case EXCITATION_FORCE_INPUT: p->F_ext = M->F_in; break;
-    case EXCITATION_BASE_INPUT: p->a_base = M->a_base_in; break;
-    case EXCITATION_HARMONIC_FORCE: p->F_ext = M->F0 * cos_theta; break;
-    case EXCITATION_BASE_SWEEP: p->a_base = M->amp_g * M->g_n * sin_theta; break;
-    default: break;
-    }
-    p->f_spring = spring_force(M, x, mode);
-    p->f_friction = friction_force(&M->clamp, v);
-    p->F_support = M->clamp.c * v + p->f_spring + p->f_friction;
-    p->a_abs = (p->F_ext - p->F_support) / M->m;
+    p->F_ext = f.F_ext;
+    p->a_base = f.a_base;
+    p->f_spring = f.f_spring;
+    p->f_friction = f.f_friction;
+    p->F_support = f.F_support;
+    p->a_abs = f.a_abs;
 }
 
 void model_point(const Model *M, double t, const double *s, int mode, Point *p)
@@ -582,31 +553,11 @@ Status model_partial(Model *M, unsigned unknown, unsigned known, double *value)
 /* ---------------------------------------------------------------------------------------
  * Logging
  * ------------------------------------------------------------------------------------- */
-static const struct { const char *name; unsigned bit; } CATEGORIES[] = {
-    {"logEvents", LOG_EVENTS}, {"logStatusWarning", LOG_WARNING}, {"logStatusDiscard", LOG_DISCARD},
-    {"logStatusError", LOG_ERROR}, {"logStatusFatal", LOG_FATAL}, {"logCalls", LOG_CALLS},
-    {"logAll", LOG_ALL},
-};
-
-int model_log_category(const char *name, unsigned *bit)
-{
-    size_t i;
-    for (i = 0; i < sizeof(CATEGORIES) / sizeof(CATEGORIES[0]); i++)
-        if (name && strcmp(name, CATEGORIES[i].name) == 0) { *bit = CATEGORIES[i].bit; return 1; }
-    return 0;
-}
-
+/* The category names and the message formatting are shared by every model: common/fmu_log.c. */
 void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...)
 {
-    char message[1024];
-    const char *name = "logAll";
-    size_t i;
     va_list args;
-    if (!M->log_sink || !(M->log_mask & category)) return;
-    for (i = 0; i < sizeof(CATEGORIES) / sizeof(CATEGORIES[0]); i++)
-        if (CATEGORIES[i].bit == category) { name = CATEGORIES[i].name; break; }
     va_start(args, fmt);
-    vsnprintf(message, sizeof(message), fmt, args);
+    fmu_vlog(M->log_sink, M->log_env, M->log_mask, status, category, fmt, args);
     va_end(args);
-    M->log_sink(M->log_env, (int)status, name, message);
 }
