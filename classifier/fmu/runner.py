@@ -17,6 +17,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 
 from .build import fmu_path
+from .slave import instantiate
 
 #: An FMI call that returned Error or Discard (raised by the slave's methods, caught by ClampPipe.run).
 FmuCallError = FMICallException
@@ -78,36 +79,8 @@ class ClampPipe:
 
     # -- life cycle -------------------------------------------------------------------
     def _instantiate(self):
-        md = self.model_description
-        common = dict(guid=md.guid, unzipDirectory=self._unzipdir,
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="clamp")
-        if self.fmi_version == 2:
-            from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                                   fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
-            from fmpy.fmi1 import calloc, free
-            from fmpy.logging import addLoggerProxy
-            from ctypes import byref
-
-            def logger(env, name, status, category, message):
-                self.messages.append((status, (category or b"").decode(), (message or b"").decode()))
-
-            callbacks = fmi2CallbackFunctions()
-            callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-            callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-            callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-            addLoggerProxy(byref(callbacks))
-            self._callbacks = callbacks
-            slave = FMU2Slave(**common)
-            slave.instantiate(callbacks=callbacks, loggingOn=self._logging)
-        else:
-            from fmpy.fmi3 import FMU3Slave
-
-            def log_message(env, status, category, message):
-                self.messages.append((status, (category or b"").decode(), (message or b"").decode()))
-
-            slave = FMU3Slave(**common)
-            slave.instantiate(loggingOn=self._logging, logMessage=log_message)
-        self._slave = slave
+        self._slave = instantiate(self.model_description, self._unzipdir, "clamp", self.messages,
+                                  logging=self._logging)
 
     @property
     def slave(self):

@@ -29,6 +29,55 @@ _FLOAT_TYPES = ("Real", "Float64", "Float32")
 _INT_TYPES = ("Integer", "Enumeration", "Int64", "Int32", "Int16", "Int8", "UInt64", "UInt32", "UInt16", "UInt8")
 
 
+def instantiate(model_description, unzipdir: str, instance_name: str, messages: list, logging: bool = False,
+                interface: str = "CoSimulation"):
+    """Instantiate an extracted FMU with fmpy, its log messages appended to ``messages``.
+
+    Parameters
+    ----------
+    model_description : fmpy's ModelDescription of the FMU (FMI 2.0 or 3.0).
+    unzipdir : the folder the FMU was extracted to.
+    instance_name : the instance's name in the FMU's messages.
+    messages : receives (status, category, message) for each log message.
+    logging : pass the FMU's messages of every category (else only warnings and errors).
+    interface : "CoSimulation" (an FMU2Slave / FMU3Slave) or "ModelExchange" (FMU2Model / FMU3Model).
+
+    Returns the instantiated fmpy object (it keeps the logger callbacks alive).
+    """
+    md = model_description
+    version = int(md.fmiVersion.split(".")[0])
+    cs = interface == "CoSimulation"
+    kind = md.coSimulation if cs else md.modelExchange
+    if kind is None:
+        raise ValueError(f"{md.modelName}: the FMU has no {interface} interface")
+    common = dict(guid=md.guid, unzipDirectory=str(unzipdir), modelIdentifier=kind.modelIdentifier,
+                  instanceName=instance_name)
+
+    def record(status, category, message):
+        messages.append((status, (category or b"").decode(errors="replace"), (message or b"").decode(errors="replace")))
+
+    if version == 2:
+        from fmpy.fmi1 import calloc, free
+        from fmpy.fmi2 import (FMU2Model, FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                               fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+        from fmpy.logging import addLoggerProxy
+
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(lambda env, name, status, cat, msg: record(status, cat, msg))
+        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(byref(callbacks))
+        fmu = (FMU2Slave if cs else FMU2Model)(**common)
+        fmu.instantiate(callbacks=callbacks, loggingOn=logging)
+        fmu._log_callbacks = callbacks          # the ctypes callbacks must outlive the instance
+    else:
+        from fmpy.fmi3 import FMU3Model, FMU3Slave
+
+        fmu = (FMU3Slave if cs else FMU3Model)(**common)
+        fmu.instantiate(loggingOn=logging, logMessage=lambda env, status, cat, msg: record(status, cat, msg))
+    return fmu
+
+
 class Slave:
     """One instance of a Co-Simulation FMU.
 
@@ -57,37 +106,11 @@ class Slave:
         self.fmi_version = int(md.fmiVersion.split(".")[0])
         self.variables = {v.name: v for v in md.modelVariables}
         self.messages: list[tuple[int, str, str]] = []
+        if self.fmi_version not in (2, 3):
+            raise ValueError(f"{self.path}: FMI version {md.fmiVersion} is not supported (2.0 or 3.0)")
         self._own_dir = unzipdir is None
         self._unzipdir = str(unzipdir) if unzipdir else extract(self.path)
-        common = dict(guid=md.guid, unzipDirectory=self._unzipdir,
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        if self.fmi_version == 2:
-            from fmpy.fmi1 import calloc, free
-            from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                                   fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
-            from fmpy.logging import addLoggerProxy
-
-            def logger(env, instance, status, category, message):
-                self.messages.append((status, (category or b"").decode(), (message or b"").decode()))
-
-            callbacks = fmi2CallbackFunctions()
-            callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-            callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-            callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-            addLoggerProxy(byref(callbacks))
-            self._callbacks = callbacks          # keep the ctypes callbacks alive
-            self.fmu = FMU2Slave(**common)
-            self.fmu.instantiate(callbacks=callbacks, loggingOn=logging)
-        elif self.fmi_version == 3:
-            from fmpy.fmi3 import FMU3Slave
-
-            def log_message(env, status, category, message):
-                self.messages.append((status, (category or b"").decode(), (message or b"").decode()))
-
-            self.fmu = FMU3Slave(**common)
-            self.fmu.instantiate(loggingOn=logging, logMessage=log_message)
-        else:
-            raise ValueError(f"{self.path}: FMI version {md.fmiVersion} is not supported (2.0 or 3.0)")
+        self.fmu = instantiate(md, self._unzipdir, name, self.messages, logging=logging)
         self.time = 0.0
         self._freed = False
 

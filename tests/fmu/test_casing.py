@@ -6,7 +6,6 @@ import subprocess
 import sys
 import textwrap
 import zipfile
-from ctypes import byref
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +17,7 @@ from fmpy.validation import validate_fmu
 from classifier.cosim.casing import (DEFAULTS, RANGES, CasingSignal, casing_acceleration, casing_parameters,
                                      noise_components, shaft_angle, shaft_frequency, splitmix64)
 from classifier.fmu import casing_fmu_path
+from classifier.fmu.slave import instantiate
 
 OUTPUTS = ["a_casing", "a_1x", "a_2x", "a_noise", "f_shaft", "theta_shaft"]
 INTEGERS = ("noise_components", "seed")
@@ -39,33 +39,8 @@ class Casing:
         self.unzipdir = unzipdir or extract(path)
         self._own_unzipdir = unzipdir is None
         self.messages = []
-        common = dict(guid=self.md.guid, unzipDirectory=self.unzipdir, modelIdentifier="EngineCasing",
-                      instanceName="casing")
-        if version == 2:
-            from fmpy.fmi1 import calloc, free
-            from fmpy.fmi2 import (FMU2Model, FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                                   fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
-            from fmpy.logging import addLoggerProxy
-
-            def logger(env, name, status, category, message):
-                self.messages.append((status, (category or b"").decode(), (message or b"").decode()))
-
-            cb = fmi2CallbackFunctions()
-            cb.logger = fmi2CallbackLoggerTYPE(logger)
-            cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-            cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-            addLoggerProxy(byref(cb))
-            self._callbacks = cb
-            self.fmu = (FMU2Slave if interface == "CS" else FMU2Model)(**common)
-            self.fmu.instantiate(callbacks=cb, loggingOn=logging)
-        else:
-            from fmpy.fmi3 import FMU3Model, FMU3Slave
-
-            def log_message(env, status, category, message):
-                self.messages.append((status, (category or b"").decode(), (message or b"").decode()))
-
-            self.fmu = (FMU3Slave if interface == "CS" else FMU3Model)(**common)
-            self.fmu.instantiate(loggingOn=logging, logMessage=log_message)
+        self.fmu = instantiate(self.md, self.unzipdir, "casing", self.messages, logging=logging,
+                               interface="CoSimulation" if interface == "CS" else "ModelExchange")
 
     def text(self):
         return " | ".join(m for _, _, m in self.messages)
