@@ -111,13 +111,18 @@ def simulate_container(fmu: str | os.PathLike, t_end: float, output_interval: fl
     """
     import fmpy
 
+    log = messages if messages is not None else []
+
     def logger(*args):              # FMI 2: (env, instance, status, category, message); FMI 3: no instance
         status, category, message = args[-3:]
-        if messages is not None:
-            messages.append((status, (category or b"").decode(errors="replace"),
-                             (message or b"").decode(errors="replace")))
+        log.append((status, (category or b"").decode(errors="replace"), (message or b"").decode(errors="replace")))
 
-    result = fmpy.simulate_fmu(str(fmu), stop_time=t_end, output_interval=output_interval,
-                               fmi_type="CoSimulation", output=list(CLAMP_OUTPUTS) + list(CASING_OUTPUTS),
-                               logger=logger)
+    try:
+        result = fmpy.simulate_fmu(str(fmu), stop_time=t_end, output_interval=output_interval,
+                                   fmi_type="CoSimulation", output=list(CLAMP_OUTPUTS) + list(CASING_OUTPUTS),
+                                   logger=logger)
+    except Exception as exc:
+        said = [m for status, _, m in log if status >= 2 and not m.startswith("Solver configure")]
+        detail = "; ".join(said[-3:]) or str(exc)
+        raise RuntimeError(f"{Path(fmu).name}: the simulation failed: {detail}") from exc
     return {name: np.asarray(result[name], dtype=float) for name in result.dtype.names}

@@ -46,11 +46,12 @@ class CoSimResult:
     """What a co-simulation run returns.
 
     time : communication points reached (s).
-    values : ClampPipe output name -> array over ``time``.
+    values : ClampPipe output name -> array over ``time`` (x m, v m/s, a_abs m/s^2, F_support N).
     a_base : the casing acceleration at ``time`` (m/s^2).
     theta_shaft, f_shaft : the casing's shaft angle (rad) and frequency (Hz) at ``time``.
     steps : accepted communication steps; rejected : steps rolled back (adaptive master),
     rejected_at : the times (s) from which each rolled-back step had started.
+    forced : steps the adaptive master accepted at h_min although their error exceeded rtol.
     wall_time : seconds spent in the stepping loop.
     status : "ok", or "error" with the FMU's ``message``.
     """
@@ -63,6 +64,7 @@ class CoSimResult:
     steps: int
     rejected: int = 0
     rejected_at: list = field(default_factory=list)
+    forced: int = 0
     wall_time: float = 0.0
     status: str = "ok"
     message: str = ""
@@ -94,14 +96,26 @@ class CoSimMaster:
 
     # -- set-up --------------------------------------------------------------------------------
     def _open(self, t0: float) -> tuple[Slave, Slave]:
-        casing = Slave(self.casing_fmu, "casing")
+        """Load and initialize both FMUs; on failure close them and raise CoSimSetupError."""
+        opened: list[Slave] = []
         try:
+            casing = Slave(self.casing_fmu, "casing")
+            opened.append(casing)
             clamp = Slave(self.clamp_fmu, "clamp")
-        except Exception:
-            casing.close()
+            opened.append(clamp)
+            for slave, start, tol in ((casing, self.casing_start, None), (clamp, self.clamp_start, self.tolerance)):
+                unknown = [name for name in start if name not in slave.variables]
+                if unknown:
+                    raise CoSimSetupError(f"{slave.name} ({os.path.basename(slave.path)}): no variable named "
+                                          f"{', '.join(map(repr, unknown))}")
+                try:
+                    slave.initialize(start, start_time=t0, tolerance=tol)
+                except FMICallException as exc:
+                    raise CoSimSetupError(f"{slave.name}: {_failure(slave, exc)}") from None
+        except BaseException:
+            for slave in reversed(opened):
+                slave.close()
             raise
-        casing.initialize(self.casing_start, start_time=t0)
-        clamp.initialize(self.clamp_start, start_time=t0, tolerance=self.tolerance)
         return casing, clamp
 
     # -- fixed and variable steps -------------------------------------------------------------
@@ -112,7 +126,7 @@ class CoSimMaster:
         n = int(round((t_end - t0) / step))
         if abs(n * step - (t_end - t0)) > 1e-9 * max(1.0, t_end):
             raise ValueError(f"t_end - t0 = {t_end - t0} s is not a whole number of steps of {step} s")
-        return self.run_points(t0 + step * np.arange(n + 1), hold)
+        return self.run_points(np.linspace(t0, t_end, n + 1), hold)
 
     def run_points(self, points: Sequence[float], hold: str = "average") -> CoSimResult:
         """Communication steps between the given increasing points (s): variable steps."""
@@ -132,21 +146,23 @@ class CoSimMaster:
             clamp.set_vr(vr_in, [cas[0, 0]])
             out[0] = clamp.get_vr(vr_out)
             average = hold == "average"
-            status, message, done = "ok", "", 0
+            status, message, done, who = "ok", "", 0, casing
             t_start = _time.perf_counter()
             try:
                 for i in range(pts.size - 1):
                     t, h = pts[i], pts[i + 1] - pts[i]
                     a_now = cas[i, 0]
+                    who = casing
                     casing.do_step(t, h)
                     cas[i + 1] = casing.get_vr(vr_cas)
                     u = 0.5 * (a_now + cas[i + 1, 0]) if average else a_now
+                    who = clamp
                     clamp.set_vr(vr_in, [u])
                     clamp.do_step(t, h)
                     out[i + 1] = clamp.get_vr(vr_out)
                     done = i + 1
             except FMICallException as exc:
-                status, message = "error", clamp.last_message() or casing.last_message() or str(exc)
+                status, message = "error", f"{who.name}: {_failure(who, exc)}"
             wall = _time.perf_counter() - t_start
         finally:
             clamp.close()
@@ -159,19 +175,23 @@ class CoSimMaster:
 
     # -- step-size control with rollback -------------------------------------------------------
     def run_adaptive(self, t_end: float, rtol: float = 1e-3, h_init: float = 1e-4, h_min: float = 1e-6,
-                     h_max: float = 1e-3, hold: str = "average", t0: float = 0.0) -> CoSimResult:
+                     h_max: float = 1e-3, hold: str = "average", t0: float = 0.0,
+                     max_steps: int = 1_000_000) -> CoSimResult:
         """Step-size control by step doubling; a rejected step is undone with set FMU state.
 
         Each trial from t takes one step of h and, after restoring both FMUs, two steps of h/2;
         the difference of the clamp's x and v estimates the local error (scaled by ``rtol``
         times the largest |x| and |v| seen so far). An accepted trial keeps the two half steps;
-        a rejected one restores the state saved at t and retries with a smaller h. The next h
-        follows the usual controller for a method of order 2 (average hold) or 1 (zoh).
+        a rejected one restores the state saved at t and retries with a smaller h. A trial that
+        an FMU discards (ClampPipe's escape check) is rejected the same way. The next h follows
+        the usual controller for a method of order 2 (average hold) or 1 (zoh). At ``h_min`` a
+        trial is accepted whatever its error; such steps are counted in ``result.forced``.
 
         Parameters
         ----------
         t_end : end time (s).   rtol : relative error per step (-).
         h_init, h_min, h_max : first, smallest and largest communication step (s).
+        max_steps : trials (accepted + rejected) after which the run stops with status "error".
         """
         if hold not in HOLDS:
             raise ValueError(f"hold must be one of {HOLDS}, not {hold!r}")
@@ -188,54 +208,71 @@ class CoSimMaster:
             clamp.set_vr(vr_in, [cas[0]])
             times, outs, cass = [t0], [list(clamp.get_vr(vr_out))], [cas]
             scale = np.array([1e-12, 1e-9])            # m, m/s: floors of the error scale
-            t, h, rejected, status, message = t0, h_init, 0, "ok", ""
-            just_rejected = False          # no growth in the step after a rejection
+            t, h, rejected, forced, status, message = t0, h_init, 0, 0, "ok", ""
+            just_rejected = False                      # no growth in the step after a rejection
             rejected_at: list[float] = []
+            who = [casing]                             # the FMU of the call under way
 
             def substep(t_a, h_a, a_start):
+                who[0] = casing
                 casing.do_step(t_a, h_a, may_roll_back=True)
                 c_new = list(casing.get_vr(vr_cas))
                 u = 0.5 * (a_start + c_new[0]) if hold == "average" else a_start
+                who[0] = clamp
                 clamp.set_vr(vr_in, [u])
                 clamp.do_step(t_a, h_a, may_roll_back=True)
                 return c_new
 
+            def restore(states):
+                clamp.set_state(states[0], t)
+                casing.set_state(states[1], t)
+
             t_start = _time.perf_counter()
             try:
                 while t < t_end - 1e-12 * max(1.0, t_end):
+                    if len(times) - 1 + rejected >= max_steps:
+                        raise _Stop(f"more than max_steps = {max_steps} trials before t_end; "
+                                    f"stopped at t = {t:.9g} s with h = {h:.3g} s")
                     h = min(h, t_end - t)
-                    s_clamp, s_casing = clamp.get_state(), casing.get_state()
-                    a0 = cass[-1][0]
-                    substep(t, h, a0)
-                    y_full = np.array(clamp.get_vr(vr_xv))
-                    clamp.set_state(s_clamp, t)
-                    casing.set_state(s_casing, t)
-                    c_mid = substep(t, 0.5 * h, a0)
-                    c_end = substep(t + 0.5 * h, 0.5 * h, c_mid[0])
-                    y_half = np.array(clamp.get_vr(vr_xv))
-                    scale = np.maximum(scale, np.abs(y_half))
-                    err = float(np.max(np.abs(y_half - y_full) / (rtol * scale)))
-                    if err <= 1.0 or h <= h_min * (1 + 1e-9):
-                        t += h
-                        times.append(t)
-                        outs.append(list(clamp.get_vr(vr_out)))
-                        cass.append(c_end)
-                        clamp.free_state(s_clamp)
-                        casing.free_state(s_casing)
-                        grow = 1.5 if err == 0 else min(1.5, 0.8 * err ** (-1.0 / (order + 1)))
-                        h = min(h_max, h * (min(1.0, grow) if just_rejected else grow))
-                        just_rejected = False
-                    else:
-                        rejected += 1
-                        rejected_at.append(t)
-                        clamp.set_state(s_clamp, t)
-                        casing.set_state(s_casing, t)
-                        clamp.free_state(s_clamp)
-                        casing.free_state(s_casing)
-                        h = max(h_min, h * max(0.2, 0.8 * err ** (-1.0 / (order + 1))))
-                        just_rejected = True
+                    states = clamp.get_state(), casing.get_state()
+                    try:
+                        a0 = cass[-1][0]
+                        try:
+                            substep(t, h, a0)
+                            y_full = np.array(clamp.get_vr(vr_xv))
+                            restore(states)
+                            c_mid = substep(t, 0.5 * h, a0)
+                            c_end = substep(t + 0.5 * h, 0.5 * h, c_mid[0])
+                            y_half = np.array(clamp.get_vr(vr_xv))
+                            err = float(np.max(np.abs(y_half - y_full) / (rtol * np.maximum(scale, np.abs(y_half)))))
+                        except FMICallException as exc:
+                            if exc.status != 2 or h <= h_min * (1 + 1e-9):   # not a Discard, or no room left
+                                raise
+                            err = np.inf                                      # a discarded trial: reject it
+                        at_min = h <= h_min * (1 + 1e-9)
+                        if err <= 1.0 or at_min:
+                            forced += err > 1.0
+                            scale = np.maximum(scale, np.abs(y_half))
+                            t += h
+                            times.append(t)
+                            outs.append(list(clamp.get_vr(vr_out)))
+                            cass.append(c_end)
+                            grow = 1.5 if err == 0 else min(1.5, 0.8 * err ** (-1.0 / (order + 1)))
+                            h = min(h_max, h * (min(1.0, grow) if just_rejected else grow))
+                            just_rejected = False
+                        else:
+                            rejected += 1
+                            rejected_at.append(t)
+                            restore(states)
+                            h = max(h_min, h * max(0.2, 0.8 * err ** (-1.0 / (order + 1)) if np.isfinite(err) else 0.2))
+                            just_rejected = True
+                    finally:
+                        clamp.free_state(states[0])
+                        casing.free_state(states[1])
             except FMICallException as exc:
-                status, message = "error", clamp.last_message() or casing.last_message() or str(exc)
+                status, message = "error", f"{who[0].name}: {_failure(who[0], exc)}"
+            except _Stop as exc:
+                status, message = "error", str(exc)
             wall = _time.perf_counter() - t_start
         finally:
             clamp.close()
@@ -244,19 +281,38 @@ class CoSimMaster:
         cas_arr = np.array(cass)
         return CoSimResult(np.array(times), {n: out[:, j] for j, n in enumerate(self.outputs)},
                            cas_arr[:, 0], cas_arr[:, 1], cas_arr[:, 2], steps=len(times) - 1,
-                           rejected=rejected, rejected_at=rejected_at, wall_time=wall, status=status, message=message,
+                           rejected=rejected, rejected_at=rejected_at, forced=forced, wall_time=wall,
+                           status=status, message=message,
                            settings={"hold": hold, "kind": "adaptive", "rtol": rtol, "h_min": h_min,
                                      "h_max": h_max, **self._settings()})
 
     def _settings(self) -> dict:
         return {"clamp_fmu": os.path.basename(self.clamp_fmu), "casing_fmu": os.path.basename(self.casing_fmu),
-                "clamp_start": dict(self.clamp_start), "casing_start": dict(self.casing_start)}
+                "clamp_start": dict(self.clamp_start), "casing_start": dict(self.casing_start),
+                "tolerance": self.tolerance, "outputs": list(self.outputs)}
+
+
+class _Stop(Exception):
+    """The adaptive master gives up (too many trials)."""
+
+
+class CoSimSetupError(ValueError):
+    """An FMU could not be loaded or initialized with the given start values (the FMU's reason included)."""
+
+
+def _failure(slave: Slave, exc: FMICallException) -> str:
+    """The FMU's own Error/Discard message for a failed call, else the call that failed."""
+    bad = [m for status, _, m in slave.messages if status >= 2]
+    return bad[-1] if bad else str(exc)
 
 
 def relative_error(result_values: np.ndarray, reference_values: np.ndarray) -> float:
     """max |a - b| / max |b| over the samples: the agreement measure used throughout (-)."""
     ref = np.asarray(reference_values, dtype=float)
-    return float(np.max(np.abs(np.asarray(result_values, dtype=float) - ref)) / np.max(np.abs(ref)))
+    scale = np.max(np.abs(ref))
+    if not scale > 0:
+        raise ValueError("the reference is zero everywhere: a relative error is undefined")
+    return float(np.max(np.abs(np.asarray(result_values, dtype=float) - ref)) / scale)
 
 
 def convergence_order(steps: Sequence[float], errors: Sequence[float]) -> float:
@@ -265,4 +321,4 @@ def convergence_order(steps: Sequence[float], errors: Sequence[float]) -> float:
     return float(slope)
 
 
-__all__ = ["CoSimMaster", "CoSimResult", "relative_error", "convergence_order", "CLAMP_OUTPUTS", "HOLDS"]
+__all__ = ["CoSimMaster", "CoSimResult", "CoSimSetupError", "relative_error", "convergence_order", "CLAMP_OUTPUTS", "HOLDS"]

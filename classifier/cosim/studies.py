@@ -25,7 +25,7 @@ import numpy as np
 
 from .master import CoSimMaster, convergence_order, relative_error
 from .orders import order_transmissibility
-from .reference import clamp_coefficients, solve_reference
+from .reference import ReferenceSolution, clamp_coefficients, solve_reference
 
 #: A short run-up through the resonance, for convergence: 1x from 125 to 145 Hz in 1 s.
 CONVERGENCE_CASING = {"f_shaft_start": 125.0, "f_shaft_stop": 145.0, "run_up_rate": 20.0, "run_up_start": 0.0}
@@ -61,6 +61,11 @@ def convergence_study(clamp_fmu, casing_fmu, torque: float = 5.0, t_end: float =
     """
     coarse = max(list(steps) + list(container_steps))
     n = int(round(t_end / coarse))
+    if abs(n * coarse - t_end) > 1e-9 * t_end:
+        raise ValueError(f"t_end = {t_end} s is not a whole number of the coarsest step {coarse} s")
+    for h in list(steps) + list(container_steps):
+        if abs(coarse / h - round(coarse / h)) > 1e-9:
+            raise ValueError(f"step {h} s does not divide the coarsest step {coarse} s")
     t_common = coarse * np.arange(n + 1)
     ref = solve_reference(clamp_coefficients(torque), casing, t_common)
     master = CoSimMaster(clamp_fmu, casing_fmu, torque=torque, casing_start=casing)
@@ -118,5 +123,50 @@ def run_up_study(clamp_fmu, casing_fmu, torques: Sequence[float] = TORQUES, step
             entry["wall_reference"] = time.perf_counter() - t0
             entry["reference"] = ref
             entry["error"] = {name: relative_error(r.values[name], ref[name]) for name in ("x", "a_abs")}
+            entry["equal_accuracy"] = equal_accuracy_reference(torque, casing, r.time, ref["x"], entry["error"]["x"])
         out[float(torque)] = entry
     return out
+
+
+def equal_accuracy_reference(torque: float, casing: Mapping[str, float], t_eval: np.ndarray, x_tight: np.ndarray,
+                             target: float, rtols: Sequence[float] = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)) -> dict:
+    """The scipy reference at the loosest rtol whose error (against ``x_tight``) is at most ``target``.
+
+    That is the fair baseline for a speed comparison: scipy asked for the accuracy the
+    co-simulation has, not for ten digits. Returns ``rtol``, ``error`` and ``wall`` (s).
+    """
+    for rtol in rtols:
+        t0 = time.perf_counter()
+        x = solve_reference(clamp_coefficients(torque), casing, t_eval, rtol=rtol, atol=rtol * 1e-5)["x"]
+        wall = time.perf_counter() - t0
+        err = relative_error(x, x_tight)
+        if err <= target:
+            return {"rtol": rtol, "error": err, "wall": wall}
+    return {"rtol": rtols[-1], "error": err, "wall": wall}
+
+
+def rollback_study(clamp_fmu, casing_fmu, torque: float = 5.0, t_end: float = 1.0,
+                   rtols: Sequence[float] = (1e-2, 1e-3, 1e-4), casing: Mapping[str, float] = CONVERGENCE_CASING,
+                   h_max: float = 1e-3) -> list[dict]:
+    """The step-doubling master at each rtol against the reference, beside the fixed default step.
+
+    Returns one row per run: ``rtol`` (None for the fixed step), accepted ``steps``, ``rejected``,
+    ``forced``, smallest and largest step (s), relative error on x and wall time (s).
+    """
+    master = CoSimMaster(clamp_fmu, casing_fmu, torque=torque, casing_start=casing)
+    ref = ReferenceSolution(clamp_coefficients(torque), casing, 0.0, t_end)
+    rows = []
+    for rtol in list(rtols) + [None]:
+        t0 = time.perf_counter()
+        if rtol is None:
+            r = master.run_fixed(t_end, DEFAULT_STEP)
+        else:
+            r = master.run_adaptive(t_end, rtol=rtol, h_init=1e-4, h_min=1e-6, h_max=h_max)
+        wall = time.perf_counter() - t0
+        if r.status != "ok":
+            raise RuntimeError(f"rollback study at rtol {rtol}: {r.message}")
+        h = np.diff(r.time)
+        rows.append({"rtol": rtol, "steps": r.steps, "rejected": r.rejected, "forced": r.forced,
+                     "h_min": float(h.min()), "h_max": float(h.max()),
+                     "error_x": relative_error(r.values["x"], ref(r.time)["x"]), "wall": wall})
+    return rows

@@ -17,7 +17,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 
 from .build import fmu_path
-from .slave import instantiate
+from .slave import forget, instantiate
 
 #: An FMI call that returned Error or Discard (raised by the slave's methods, caught by ClampPipe.run).
 FmuCallError = FMICallException
@@ -94,6 +94,7 @@ class ClampPipe:
         if self._slave is not None:
             try:
                 self._slave.freeInstance()
+                forget(self._slave)
             finally:
                 self._slave = None
         shutil.rmtree(self._unzipdir, ignore_errors=True)

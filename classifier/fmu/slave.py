@@ -17,6 +17,7 @@ Example
 """
 from __future__ import annotations
 
+import itertools
 import os
 import shutil
 from ctypes import byref
@@ -27,6 +28,24 @@ from fmpy.fmi1 import FMICallException
 
 _FLOAT_TYPES = ("Real", "Float64", "Float32")
 _INT_TYPES = ("Integer", "Enumeration", "Int64", "Int32", "Int16", "Int8", "UInt64", "UInt32", "UInt16", "UInt8")
+
+
+_FMI2_SINKS: dict = {}               # FMI 2 instance name -> its message recorder
+_FMI2_COUNTER = itertools.count(1)
+_FMI2_LOGGER = []                    # the one FMI 2 logger callback, created on first use, never freed
+
+
+def _fmi2_logger():
+    if not _FMI2_LOGGER:
+        from fmpy.fmi2 import fmi2CallbackLoggerTYPE
+
+        def route(env, instance, status, category, message):
+            sink = _FMI2_SINKS.get((instance or b"").decode(errors="replace"))
+            if sink is not None:
+                sink(status, category, message)
+
+        _FMI2_LOGGER.append(fmi2CallbackLoggerTYPE(route))
+    return _FMI2_LOGGER[0]
 
 
 def instantiate(model_description, unzipdir: str, instance_name: str, messages: list, logging: bool = False,
@@ -59,23 +78,33 @@ def instantiate(model_description, unzipdir: str, instance_name: str, messages: 
     if version == 2:
         from fmpy.fmi1 import calloc, free
         from fmpy.fmi2 import (FMU2Model, FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                               fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+                               fmi2CallbackFunctions)
         from fmpy.logging import addLoggerProxy
 
+        # fmpy's native proxy (it formats the variadic FMI 2 message) keeps ONE logger for the
+        # whole process: the last one registered. So every FMI 2 instance registers the same
+        # logger, which hands each message to the list of the instance that sent it.
+        common["instanceName"] = unique = f"{instance_name}#{next(_FMI2_COUNTER)}"
+        _FMI2_SINKS[unique] = record
         callbacks = fmi2CallbackFunctions()
-        callbacks.logger = fmi2CallbackLoggerTYPE(lambda env, name, status, cat, msg: record(status, cat, msg))
+        callbacks.logger = _fmi2_logger()
         callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         addLoggerProxy(byref(callbacks))
         fmu = (FMU2Slave if cs else FMU2Model)(**common)
         fmu.instantiate(callbacks=callbacks, loggingOn=logging)
-        fmu._log_callbacks = callbacks          # the ctypes callbacks must outlive the instance
+        fmu._log_callbacks = callbacks          # the ctypes structure must outlive the instance
     else:
         from fmpy.fmi3 import FMU3Model, FMU3Slave
 
         fmu = (FMU3Slave if cs else FMU3Model)(**common)
         fmu.instantiate(loggingOn=logging, logMessage=lambda env, status, cat, msg: record(status, cat, msg))
     return fmu
+
+
+def forget(fmu) -> None:
+    """Drop a freed instance's FMI 2 message route (see :func:`instantiate`)."""
+    _FMI2_SINKS.pop(getattr(fmu, "instanceName", None), None)
 
 
 class Slave:
@@ -110,7 +139,12 @@ class Slave:
             raise ValueError(f"{self.path}: FMI version {md.fmiVersion} is not supported (2.0 or 3.0)")
         self._own_dir = unzipdir is None
         self._unzipdir = str(unzipdir) if unzipdir else extract(self.path)
-        self.fmu = instantiate(md, self._unzipdir, name, self.messages, logging=logging)
+        try:
+            self.fmu = instantiate(md, self._unzipdir, name, self.messages, logging=logging)
+        except BaseException:
+            if self._own_dir:
+                shutil.rmtree(self._unzipdir, ignore_errors=True)
+            raise
         self.time = 0.0
         self._freed = False
 
@@ -204,6 +238,7 @@ class Slave:
                 pass
             try:
                 self.fmu.freeInstance()
+                forget(self.fmu)
             finally:
                 if self._own_dir:
                     shutil.rmtree(self._unzipdir, ignore_errors=True)

@@ -38,7 +38,7 @@ def test_container_is_the_zero_order_hold_master(tmp_path, fmus):
     r = CoSimMaster(fmus["clamp", 2], fmus["casing", 3], torque=1.0,
                     casing_start=CONVERGENCE_CASING).run_fixed(0.3, 1e-4, hold="zoh")
     for name in ("x", "a_abs", "F_support"):
-        assert relative_error(res[name], r.values[name]) < 1e-10, name
+        assert relative_error(res[name], r.values[name]) < 1e-12, name      # measured 5e-14
 
 
 def test_container_messages_are_collected_not_printed(tmp_path, fmus, capfd):

@@ -20,6 +20,10 @@ def test_example_runs(tmp_path, script, args):
     p = subprocess.run([sys.executable, str(EXAMPLES / script), *args, *extra], capture_output=True, text=True,
                        timeout=120)
     assert p.returncode == 0, p.stderr
-    errors = [float(e) for e in re.findall(r"error[^0-9]*?([0-9.]+e[-+][0-9]+)", p.stdout)]
-    if script != "cosim_reference.py":
-        assert errors and max(errors) < 0.05, p.stdout
+    if script == "cosim_reference.py":
+        assert "right-hand sides" in p.stdout and "max |x|" in p.stdout
+        return
+    # every number on a line that reports an error: within the documented 1 %
+    errors = [float(e) for line in p.stdout.splitlines() if "error" in line
+              for e in re.findall(r"[0-9.]+e[-+][0-9]+", line.split("error", 1)[1])]
+    assert errors and max(errors) < 0.01, p.stdout

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from classifier.cosim.master import CoSimMaster, convergence_order, relative_error
+from classifier.cosim.master import CoSimMaster, CoSimSetupError, convergence_order, relative_error
 from classifier.cosim.studies import CONVERGENCE_CASING, DEFAULT_STEP
 
 from .conftest import T_END, TORQUE
@@ -26,9 +26,9 @@ def test_convergence_orders_and_default_step_accuracy(fmus, reference, fmi):
             ref = reference(r.time)
             errors[hold].append(relative_error(r.values["x"], ref["x"]))
             if hold == "average" and h == DEFAULT_STEP:
-                # the documented default: within 1 % of the reference, on every output
+                # the documented default: within 1 % of the reference on every output (0.14 % measured)
                 for name in ("x", "v", "a_abs", "F_support"):
-                    assert relative_error(r.values[name], ref[name]) < 0.01, name
+                    assert relative_error(r.values[name], ref[name]) < 0.002, name
                 np.testing.assert_allclose(r.a_base, ref["a_base"], rtol=0, atol=1e-9)
     assert 0.9 < convergence_order(STEPS, errors["zoh"]) < 1.1          # held at the step's start
     assert 1.85 < convergence_order(STEPS, errors["average"]) < 2.15    # trapezoidal mean over the step
@@ -60,11 +60,23 @@ def test_variable_steps_follow_the_points_with_the_accuracy_of_their_sizes(fmus,
     assert r.steps < 0.6 * T_END / 5e-5
 
 
-def test_uniform_points_equal_the_fixed_step(fmus):
-    m = master(fmus, 2, 2)
-    a = m.run_fixed(0.1, 1e-4)
-    b = m.run_points(np.linspace(0.0, 0.1, 1001))
-    np.testing.assert_allclose(b.values["x"], a.values["x"], rtol=0, atol=1e-18)
+def test_fixed_step_ends_exactly_on_t_end(fmus):
+    r = master(fmus, 2, 2).run_fixed(0.3, 1e-4)
+    assert r.time[-1] == 0.3 and r.steps == 3000
+
+
+def test_a_bad_start_value_names_the_fmu_and_the_value_and_leaves_nothing(fmus, tmp_path, monkeypatch):
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    for fmi in (2, 3):
+        with pytest.raises(CoSimSetupError, match=r"casing: .*amp_1x = -1 is outside"):
+            CoSimMaster(fmus["clamp", fmi], fmus["casing", fmi], casing_start={"amp_1x": -1.0}).run_fixed(0.01, 1e-4)
+        with pytest.raises(CoSimSetupError, match=r"clamp: .*torque = -3 is outside"):
+            CoSimMaster(fmus["clamp", fmi], fmus["casing", fmi], torque=-3).run_fixed(0.01, 1e-4)
+        with pytest.raises(CoSimSetupError, match="no variable named 'amp_1xx'"):
+            CoSimMaster(fmus["clamp", fmi], fmus["casing", fmi], casing_start={"amp_1xx": 1.0}).run_fixed(0.01, 1e-4)
+    assert list(tmp_path.iterdir()) == []          # every extracted FMU was removed again
 
 
 def test_an_escaping_clamp_stops_the_master_with_the_fmu_message(fmus):
@@ -72,7 +84,7 @@ def test_an_escaping_clamp_stops_the_master_with_the_fmu_message(fmus):
     m = master(fmus, 2, 2, clamp_start={"spring": 1, "b": -5e10, "c": 2.0})
     m.casing_start = {**CONVERGENCE_CASING, "amp_1x": 200.0}
     r = m.run_fixed(T_END, 1e-4)
-    assert r.status == "error" and "escape" in r.message
+    assert r.status == "error" and r.message.startswith("clamp: ") and "escape" in r.message
     assert r.time[-1] < T_END and np.all(np.isfinite(r.values["x"]))
 
 

@@ -37,7 +37,7 @@ def test_dense_output_agrees_with_a_tighter_solve(reference):
     got = reference(t)
     for name in ("x", "a_abs"):
         err = np.max(np.abs(got[name] - tight[name])) / np.max(np.abs(tight[name]))
-        assert err < 1e-8, name
+        assert err < 1e-9, name                                             # measured 3e-10
 
 
 def test_clamp_coefficients_are_the_clamp_law():

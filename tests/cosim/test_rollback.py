@@ -54,6 +54,28 @@ def test_step_doubling_master_rejects_and_rolls_back(fmus, reference, fmi):
     assert errors[0] > errors[1] > errors[2] and errors[2] < 0.005
 
 
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_rejected_trials_leave_no_trace(fmus, fmi):
+    """The adaptive run equals a plain run over its accepted half steps: a rollback undoes everything."""
+    m = CoSimMaster(fmus["clamp", fmi], fmus["casing", fmi], torque=TORQUE, casing_start=CONVERGENCE_CASING)
+    r = m.run_adaptive(0.3, rtol=1e-3)
+    assert r.rejected > 0
+    halves = np.empty(2 * r.time.size - 1)
+    halves[0::2] = r.time
+    halves[1::2] = 0.5 * (r.time[:-1] + r.time[1:])
+    plain = m.run_points(halves)
+    for name in ("x", "a_abs"):
+        assert relative_error(plain.values[name][0::2], r.values[name]) < 1e-12, name
+
+
+def test_a_discarding_clamp_ends_the_adaptive_run_with_its_message(fmus):
+    m = CoSimMaster(fmus["clamp", 3], fmus["casing", 3], clamp_start={"spring": 1, "b": -5e10, "c": 2.0},
+                    casing_start={**CONVERGENCE_CASING, "amp_1x": 200.0})
+    r = m.run_adaptive(T_END, rtol=1e-3, h_min=1e-5)
+    assert r.status == "error" and r.message.startswith("clamp: ") and "escaped" in r.message
+    assert r.rejected > 0 and r.time[-1] < T_END     # discarded trials were retried smaller first
+
+
 def test_adaptive_runs_are_reproducible(fmus):
     m = CoSimMaster(fmus["clamp", 3], fmus["casing", 2], torque=TORQUE, casing_start=CONVERGENCE_CASING)
     a = m.run_adaptive(0.3, rtol=1e-3)
