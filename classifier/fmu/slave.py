@@ -26,8 +26,8 @@ from typing import Iterable, Mapping
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 
-_FLOAT_TYPES = ("Real", "Float64", "Float32")
-_INT_TYPES = ("Integer", "Enumeration", "Int64", "Int32", "Int16", "Int8", "UInt64", "UInt32", "UInt16", "UInt8")
+_FLOAT_TYPES = ("Real", "Float64")
+_INT_TYPES = ("Integer", "Enumeration", "Int64", "Int32")    # set with setInteger / setInt64 / setInt32
 
 
 _FMI2_SINKS: dict = {}               # FMI 2 instance name -> its message recorder
@@ -208,12 +208,17 @@ class Slave:
         """One communication step from ``t`` over ``h`` (s). Raises FMICallException on Error/Discard.
 
         ``may_roll_back`` tells an FMI 3 FMU that the master may restore an earlier state
-        (``noSetFMUStatePriorToCurrentPoint = false``); FMI 2 has no such flag.
+        (``noSetFMUStatePriorToCurrentPoint = false``); FMI 2 has no such flag. An FMI 3 step
+        that asks to terminate or returns early raises FMICallException with status Discard.
         """
         if self.fmi_version == 2:
             self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         else:
-            self.fmu.doStep(t, h, noSetFMUStatePriorToCurrentPoint=not may_roll_back)
+            _, terminate, early, last = self.fmu.doStep(t, h, noSetFMUStatePriorToCurrentPoint=not may_roll_back)
+            if terminate or early:
+                self.messages.append((2, "logStatusDiscard", f"doStep from {t:.12g} s over {h:.3g} s ended at "
+                                      f"{last:.12g} s ({'terminateSimulation' if terminate else 'earlyReturn'})"))
+                raise FMICallException("fmi3DoStep", 2)
         self.time = t + h
 
     def get_state(self):
