@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <string.h>
 #include "model.h"
+#include "fmu_instance.h"
 
 #define PI 3.14159265358979323846264
 #define TWO_PI 6.283185307179586476925287
@@ -421,15 +422,7 @@ Status model_set_real(Model *M, unsigned vr, double value)
             model_log(M, STATUS_ERROR, LOG_ERROR, "set: no Float64 variable has value reference %u", vr);
         return STATUS_ERROR;
     }
-    if (!isfinite(value)) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "set: %s = %g is not a finite number", var->name, value);
-        return STATUS_ERROR;
-    }
-    if (value < var->min || value > var->max) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "set: %s = %.9g is outside its range [%g, %g]",
-                  var->name, value, var->min, var->max);
-        return STATUS_ERROR;
-    }
+    if (fmu_check_value(M, var->name, value, var->min, var->max) != STATUS_OK) return STATUS_ERROR;
     if (var->kind == KIND_PARAMETER && !may_set_parameter(M)) {
         model_log(M, STATUS_ERROR, LOG_ERROR,
                   "set: %s is a fixed parameter; it may be set only before initialization ends",

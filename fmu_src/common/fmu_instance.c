@@ -130,3 +130,16 @@ Status instance_get_derivatives(Model *M, double *dx, size_t n) { (void)M; (void
 #if N_EVENT_INDICATORS == 0
 Status instance_get_event_indicators(Model *M, double *z, size_t n) { (void)M; (void)z; (void)n; return STATUS_OK; }
 #endif
+
+Status fmu_check_value(const Model *M, const char *name, double value, double min, double max)
+{
+    if (!isfinite(value)) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "set: %s = %g is not a finite number", name, value);
+        return STATUS_ERROR;
+    }
+    if (value < min || value > max) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "set: %s = %.9g is outside its range [%g, %g]", name, value, min, max);
+        return STATUS_ERROR;
+    }
+    return STATUS_OK;
+}

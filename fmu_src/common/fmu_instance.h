@@ -35,6 +35,10 @@ Status fmu_no_variables(Model *M, const char *fn, size_t n, const unsigned vr[])
 Status fmu_check_states(Model *M, const char *fn, size_t n);
 Status fmu_check_indicators(Model *M, const char *fn, size_t n);
 
+/* A value about to be set: Error with "set: <name> = <value> is not a finite number" or "... is
+   outside its range [min, max]", else OK. */
+Status fmu_check_value(const Model *M, const char *name, double value, double min, double max);
+
 /* Error with a message unless the start time is finite. */
 Status fmu_check_start_time(Model *M, const char *fn, double start_time);
 
