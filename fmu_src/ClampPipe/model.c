@@ -3,7 +3,6 @@
  * See model.h for the equations. Nothing here knows about an FMI version.
  */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stddef.h>
 #include <string.h>
@@ -541,16 +540,4 @@ Status model_partial(Model *M, unsigned unknown, unsigned known, double *value)
     model_log(M, STATUS_ERROR, LOG_ERROR,
               "derivative: value reference %u is not a derivative or output (an unknown)", unknown);
     return STATUS_ERROR;
-}
-
-/* ---------------------------------------------------------------------------------------
- * Logging
- * ------------------------------------------------------------------------------------- */
-/* The category names and the message formatting are shared by every model: common/fmu_log.c. */
-void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...)
-{
-    va_list args;
-    va_start(args, fmt);
-    fmu_vlog(M->log_sink, M->log_env, M->log_mask, status, category, fmt, args);
-    va_end(args);
 }

@@ -3,7 +3,6 @@
  * See model.h for the equations. Nothing here knows about an FMI version.
  */
 #include <math.h>
-#include <stdarg.h>
 #include "model.h"
 #include "fmu_instance.h"
 
@@ -301,15 +300,4 @@ Status model_set_int(Model *M, unsigned vr, int value)
     M->prepared = 0;
     M->cache_ok = 0;
     return STATUS_OK;
-}
-
-/* ---------------------------------------------------------------------------------------
- * Logging (categories and formatting: common/fmu_log.c)
- * ------------------------------------------------------------------------------------- */
-void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...)
-{
-    va_list args;
-    va_start(args, fmt);
-    fmu_vlog(M->log_sink, M->log_env, M->log_mask, status, category, fmt, args);
-    va_end(args);
 }

@@ -1,5 +1,6 @@
 /* The instance steps every model takes the same way (see fmu_instance.h). */
 #include <math.h>
+#include <stdarg.h>
 #include "fmu_instance.h"
 #include "token.h"
 
@@ -142,4 +143,14 @@ Status fmu_check_value(const Model *M, const char *name, double value, double mi
         return STATUS_ERROR;
     }
     return STATUS_OK;
+}
+
+/* model_log (model_interface.h) for every model: the Model's sink and mask, common/fmu_log.c's
+   categories and formatting. */
+void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...)
+{
+    va_list args;
+    va_start(args, fmt);
+    fmu_vlog(M->log_sink, M->log_env, M->log_mask, status, category, fmt, args);
+    va_end(args);
 }
