@@ -4,12 +4,17 @@ Prints, in one run:
 1. microseconds per doStep + getReal through fmpy for 1e5 steps of 1e-4 s, split into the
    time inside the FMU (a C harness calling the same binary, same loop) and fmpy's overhead;
    the C timings are medians of 5 runs, fmpy's of 3;
-2. the C-side cost per simulated second of the 40 s rig sweep (one long doStep), and of the
-   same sweep in doSteps of 1 ms, the run whose error is measured (every communication point
-   ends an integrator step, so that run takes more, shorter steps than the one long doStep);
-3. the same sweep with scipy's solve_ivp at equal accuracy (x sampled at the same 1 ms points
-   from its dense output), as a ratio (the baseline) against the FMU run in 1 ms doSteps: time
-   and error of one and the same run on each side.
+2. the C-side cost per simulated second of the 40 s rig sweep in one long doStep, and of the same
+   sweep in doSteps of 1 ms (every communication point ends an integrator step, so that run takes
+   more, shorter steps);
+3. the error of each of those two runs against a reference (the FMU at tolerance 1e-13), taken
+   from its own trajectory: the 1 ms run's x at its 40,000 communication points; the long doStep's
+   at 400 points t_j = j * 0.1 s, each from a fresh one-doStep run to t_j (which takes the long
+   run's steps and shortens only its last one to end on t_j);
+4. the baseline: the same sweep with scipy's solve_ivp (RK45, its default, and DOP853) over a grid
+   of rtol (half decades), each run's error taken at the same points as the FMU run it is compared
+   with, and its time at exactly the FMU's error interpolated (log-log) along its
+   work-precision front; the ratio is that time over the FMU run's C-side time.
 """
 from __future__ import annotations
 
@@ -31,6 +36,9 @@ from classifier.fmu import fmu_path  # noqa: E402
 HERE = Path(__file__).parent
 N_STEPS, H = 100_000, 1e-4
 SWEEP_T = 40.0
+N_ENDS = 400                      # sample points of the long doStep's trajectory
+FMU_TOLS = (1e-6, 1e-8, 1e-10)
+SCIPY_RTOLS = tuple(10.0 ** (-4.0 - 0.5 * j) for j in range(19))   # 1e-4 .. 1e-13, tried until bracketed
 
 
 def build_harness(tmp: Path) -> Path:
@@ -49,6 +57,13 @@ def harness(exe, so, guid, *args, repeat: int = 5) -> float:
         p = subprocess.run([str(exe), so, guid, *map(str, args)], capture_output=True, text=True, check=True)
         times.append(float(p.stdout.strip()))
     return float(np.median(times))
+
+
+def harness_ends(exe, so, guid, tol: float) -> np.ndarray:
+    """x at t_j = j T / N_ENDS along the one-doStep trajectory at tolerance ``tol``."""
+    p = subprocess.run([str(exe), so, guid, "ends", str(SWEEP_T), str(tol), str(N_ENDS), *map(str, CLAMP.values())],
+                       capture_output=True, text=True, check=True)
+    return np.array([float(line) for line in p.stdout.split()])
 
 
 def fmpy_loop(unzipdir, md) -> float:
@@ -105,6 +120,38 @@ def fmu_sampled(tolerance: float, t_eval) -> np.ndarray:
     return r.values["x"]
 
 
+def time_at_error(runs: list[tuple[float, float]], target: float) -> tuple[float, str]:
+    """Time at error ``target`` on the work-precision front of ``runs`` [(seconds, error), ...]:
+    log-log interpolation between the two front points that bracket it. The flag is "" when
+    bracketed, "<" when even the cheapest run is more accurate (its time, an upper bound) and ">"
+    when no run is accurate enough (the costliest run's time, a lower bound)."""
+    front, best = [], np.inf
+    for t, e in sorted(runs):
+        if e < best:
+            front.append((t, e))
+            best = e
+    for (ta, ea), (tb, eb) in zip(front, front[1:]):
+        if ea > target >= eb:
+            w = (np.log(target) - np.log(ea)) / (np.log(eb) - np.log(ea))
+            return float(np.exp(np.log(ta) + w * (np.log(tb) - np.log(ta)))), ""
+    if front[0][1] <= target:
+        return front[0][0], "<"
+    return front[-1][0], ">"
+
+
+def scipy_work_precision(method: str, t_eval, reference, ends_index, scale, targets_all, targets_ends):
+    """solve_ivp over SCIPY_RTOLS, loosest first, until every target error is bracketed on both
+    point sets; returns [(seconds, error at all points, error at the long doStep's points), ...]."""
+    runs = []
+    for rtol in SCIPY_RTOLS:
+        seconds, x = scipy_sweep(rtol, method, t_eval)
+        diff = np.abs(x - reference) / scale
+        runs.append((seconds, float(np.max(diff)), float(np.max(diff[ends_index]))))
+        if min(r[1] for r in runs) <= min(targets_all) and min(r[2] for r in runs) <= min(targets_ends):
+            break
+    return runs
+
+
 def main():
     global CLAMP
     CLAMP = clamp_5nm()
@@ -113,44 +160,47 @@ def main():
     unzipdir = extract(path)
     so = str(Path(unzipdir) / "binaries" / "linux64" / "ClampPipe.so")
     t_eval = np.linspace(0.0, SWEEP_T, int(SWEEP_T / 1e-3) + 1)
-    fmu_tols = (1e-6, 1e-8, 1e-10)
+    ends_index = np.rint(np.arange(1, N_ENDS + 1) * (SWEEP_T / N_ENDS) / 1e-3).astype(int)
     with tempfile.TemporaryDirectory() as tmp:
         exe = build_harness(Path(tmp))
         c_steps = harness(exe, so, md.guid, "steps", N_STEPS, H)
         py_steps = float(np.median([fmpy_loop(unzipdir, md) for _ in range(3)]))
-        c_sweep = {tol: harness(exe, so, md.guid, "sweep", SWEEP_T, tol, *CLAMP.values()) for tol in fmu_tols}
-        c_sampled = {tol: harness(exe, so, md.guid, "sweep", SWEEP_T, tol, *CLAMP.values(), t_eval[1])
-                     for tol in fmu_tols}
+        c_long = {tol: harness(exe, so, md.guid, "sweep", SWEEP_T, tol, *CLAMP.values()) for tol in FMU_TOLS}
+        c_1ms = {tol: harness(exe, so, md.guid, "sweep", SWEEP_T, tol, *CLAMP.values(), t_eval[1])
+                 for tol in FMU_TOLS}
+        x_ends = {tol: harness_ends(exe, so, md.guid, tol) for tol in FMU_TOLS}
     reference = fmu_sampled(1e-13, t_eval)
     scale = np.max(np.abs(reference))
+    err_1ms = {tol: float(np.max(np.abs(fmu_sampled(tol, t_eval) - reference)) / scale) for tol in FMU_TOLS}
+    err_long = {tol: float(np.max(np.abs(x_ends[tol] - reference[ends_index])) / scale) for tol in FMU_TOLS}
+
     inside = 1e6 * c_steps / N_STEPS
     total = 1e6 * py_steps / N_STEPS
     print(f"doStep(1e-4 s) + getReal, {N_STEPS} steps")
     print(f"  through fmpy            {total:8.3f} us/step")
     print(f"  inside the FMU (C loop) {inside:8.3f} us/step")
     print(f"  fmpy overhead           {total - inside:8.3f} us/step   (FMU / overhead = {inside / (total - inside):.3f})")
-    print(f"40 s rig sweep, 1 g, 5 N m clamp (friction), one doStep; error = max |x - x_ref| / max |x_ref| over the"
-          f" sweep, x_ref at tolerance 1e-13")
-    print(f"  {'FMU tol':>8s} {'error':>8s} {'C ms/s':>8s} {'(1 ms)':>8s} | {'method':6s} {'rtol':>6s} {'error':>8s}"
-          f" {'ms/s':>8s} {'ratio':>7s}")
-    scipy_runs = {}
-    for tol in fmu_tols:
-        fmu_err = np.max(np.abs(fmu_sampled(tol, t_eval) - reference)) / scale
-        c_ms = 1e3 * c_sweep[tol] / SWEEP_T
-        c_ms_sampled = 1e3 * c_sampled[tol] / SWEEP_T
-        for method in ("RK45", "DOP853"):
-            for rtol in (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
-                if (method, rtol) not in scipy_runs:
-                    sp_time, x_sp = scipy_sweep(rtol, method, t_eval)
-                    scipy_runs[(method, rtol)] = (sp_time, np.max(np.abs(x_sp - reference)) / scale)
-                sp_time, sp_err = scipy_runs[(method, rtol)]
-                if sp_err <= fmu_err:
-                    break
-            print(f"  {tol:8.0e} {fmu_err:8.1e} {c_ms:8.3f} {c_ms_sampled:8.3f} | {method:6s} {rtol:6.0e} {sp_err:8.1e} "
-                  f"{1e3 * sp_time / SWEEP_T:8.2f} {sp_time / c_sampled[tol]:6.0f}x")
-    print("ratio = scipy time / FMU C-side time of the run in 1 ms doSteps (the (1 ms) column), whose x the FMU's"
-          " error is taken from; scipy at the loosest rtol that is at least as accurate. C ms/s: the same sweep in"
-          " one long doStep (no error measured: only its end point is seen)")
+    print(f"40 s rig sweep, 1 g, 110 -> 150 Hz at 1 Hz/s, 5 N m clamp (friction); error = max |x - x_ref| /"
+          f" max |x_ref|, x_ref the FMU at tolerance 1e-13")
+    scipy = {method: scipy_work_precision(method, t_eval, reference, ends_index, scale, list(err_1ms.values()),
+                                          list(err_long.values()))
+             for method in ("RK45", "DOP853")}
+    print(f"  {'run':>14s} {'FMU tol':>8s} {'error':>8s} {'C ms/s':>8s} | {'RK45 ms/s':>10s} {'ratio':>7s} |"
+          f" {'DOP853 ms/s':>11s} {'ratio':>7s}")
+    for label, c_time, err, col in (("one doStep", c_long, err_long, 2), ("1 ms doSteps", c_1ms, err_1ms, 1)):
+        for tol in FMU_TOLS:
+            c_ms = 1e3 * c_time[tol] / SWEEP_T
+            cells = []
+            for method in ("RK45", "DOP853"):
+                seconds, flag = time_at_error([(r[0], r[col]) for r in scipy[method]], err[tol])
+                cells.append(f"{flag:>1s}{1e3 * seconds / SWEEP_T:9.1f} {seconds / c_time[tol]:6.0f}x")
+            print(f"  {label:>14s} {tol:8.0e} {err[tol]:8.1e} {c_ms:8.3f} | {cells[0]} | {cells[1]:>19s}")
+    print("ratio = solve_ivp's time at the FMU run's error (interpolated on its work-precision front, errors at"
+          " the same points) / the FMU run's C-side time. A flag < or > marks a time outside scipy's runs.")
+    for method in ("RK45", "DOP853"):
+        print(f"  solve_ivp {method}: " + ", ".join(
+            f"rtol {rtol:.0e} {1e3 * r[0] / SWEEP_T:.0f} ms/s err {r[1]:.1e}/{r[2]:.1e}"
+            for rtol, r in zip(SCIPY_RTOLS, scipy[method])))
 
 
 if __name__ == "__main__":
