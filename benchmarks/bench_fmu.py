@@ -12,8 +12,8 @@ Prints, in one run:
    at 400 points t_j = j * 0.1 s, each from a fresh one-doStep run to t_j (which takes the long
    run's steps and shortens only its last one to end on t_j);
 4. the baseline: the same sweep with scipy's solve_ivp (RK45, its default, and DOP853) over a grid
-   of rtol (half decades), each run's error taken at the same points as the FMU run it is compared
-   with, and its time at exactly the FMU's error interpolated (log-log) along its
+   of rtol (half decades), asked for x at the same points as the FMU run it is compared with and
+   its error taken there, and its time at exactly the FMU's error interpolated (log-log) along its
    work-precision front; the ratio is that time over the FMU run's C-side time.
 """
 from __future__ import annotations
@@ -139,15 +139,15 @@ def time_at_error(runs: list[tuple[float, float]], target: float) -> tuple[float
     return front[-1][0], ">"
 
 
-def scipy_work_precision(method: str, t_eval, reference, ends_index, scale, targets_all, targets_ends):
-    """solve_ivp over SCIPY_RTOLS, loosest first, until every target error is bracketed on both
-    point sets; returns [(seconds, error at all points, error at the long doStep's points), ...]."""
+def scipy_work_precision(method: str, t_points, reference, scale, targets):
+    """solve_ivp over SCIPY_RTOLS, loosest first, with x asked for only at ``t_points`` (DOP853's
+    dense output costs three more right-hand sides in every step that holds an output point), until
+    every target error is bracketed; returns [(seconds, error at t_points), ...]."""
     runs = []
     for rtol in SCIPY_RTOLS:
-        seconds, x = scipy_sweep(rtol, method, t_eval)
-        diff = np.abs(x - reference) / scale
-        runs.append((seconds, float(np.max(diff)), float(np.max(diff[ends_index]))))
-        if min(r[1] for r in runs) <= min(targets_all) and min(r[2] for r in runs) <= min(targets_ends):
+        seconds, x = scipy_sweep(rtol, method, t_points)
+        runs.append((seconds, float(np.max(np.abs(x - reference)) / scale)))
+        if min(r[1] for r in runs) <= min(targets):
             break
     return runs
 
@@ -182,25 +182,26 @@ def main():
     print(f"  fmpy overhead           {total - inside:8.3f} us/step   (FMU / overhead = {inside / (total - inside):.3f})")
     print(f"40 s rig sweep, 1 g, 110 -> 150 Hz at 1 Hz/s, 5 N m clamp (friction); error = max |x - x_ref| /"
           f" max |x_ref|, x_ref the FMU at tolerance 1e-13")
-    scipy = {method: scipy_work_precision(method, t_eval, reference, ends_index, scale, list(err_1ms.values()),
-                                          list(err_long.values()))
+    t_ends = t_eval[ends_index]
+    scipy = {(label, method): scipy_work_precision(method, t_pts, ref_pts, scale, list(err.values()))
+             for label, t_pts, ref_pts, err in (("one doStep", t_ends, reference[ends_index], err_long),
+                                                ("1 ms doSteps", t_eval, reference, err_1ms))
              for method in ("RK45", "DOP853")}
     print(f"  {'run':>14s} {'FMU tol':>8s} {'error':>8s} {'C ms/s':>8s} | {'RK45 ms/s':>10s} {'ratio':>7s} |"
           f" {'DOP853 ms/s':>11s} {'ratio':>7s}")
-    for label, c_time, err, col in (("one doStep", c_long, err_long, 2), ("1 ms doSteps", c_1ms, err_1ms, 1)):
+    for label, c_time, err in (("one doStep", c_long, err_long), ("1 ms doSteps", c_1ms, err_1ms)):
         for tol in FMU_TOLS:
             c_ms = 1e3 * c_time[tol] / SWEEP_T
             cells = []
             for method in ("RK45", "DOP853"):
-                seconds, flag = time_at_error([(r[0], r[col]) for r in scipy[method]], err[tol])
+                seconds, flag = time_at_error(scipy[(label, method)], err[tol])
                 cells.append(f"{flag:>1s}{1e3 * seconds / SWEEP_T:9.1f} {seconds / c_time[tol]:6.0f}x")
             print(f"  {label:>14s} {tol:8.0e} {err[tol]:8.1e} {c_ms:8.3f} | {cells[0]} | {cells[1]:>19s}")
     print("ratio = solve_ivp's time at the FMU run's error (interpolated on its work-precision front, errors at"
           " the same points) / the FMU run's C-side time. A flag < or > marks a time outside scipy's runs.")
-    for method in ("RK45", "DOP853"):
-        print(f"  solve_ivp {method}: " + ", ".join(
-            f"rtol {rtol:.0e} {1e3 * r[0] / SWEEP_T:.0f} ms/s err {r[1]:.1e}/{r[2]:.1e}"
-            for rtol, r in zip(SCIPY_RTOLS, scipy[method])))
+    for (label, method), runs in scipy.items():
+        print(f"  solve_ivp {method}, x at the points of the {label} run: " + ", ".join(
+            f"rtol {rtol:.0e} {1e3 * t / SWEEP_T:.0f} ms/s err {e:.1e}" for rtol, (t, e) in zip(SCIPY_RTOLS, runs)))
 
 
 if __name__ == "__main__":
