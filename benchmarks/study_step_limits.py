@@ -1,5 +1,5 @@
 """What sets the ClampPipe FMU's step count on the rig sweep, and what other methods would save.
-Run: ``python benchmarks/study_step_limits.py`` (about two minutes).
+Run: ``python benchmarks/study_step_limits.py`` (about a minute).
 
 The FMU's Co-Simulation integrator is DOP853 (order 8). This study measures, on the 5 N m clamp
 of the benchmark (1 g base sweep 110 -> 150 Hz at 1 Hz/s, resonance near 25.7 s):
@@ -20,7 +20,7 @@ of the benchmark (1 g base sweep 110 -> 150 Hz at 1 Hz/s, resonance near 25.7 s)
    defect vanishes at the nodes): trial steps, accepted steps and right-hand sides evaluated per
    period, at the error they reach.
 
-Each figure is a ratio against DOP853 in the same run. The error is max |x - x_ref| / max |x_ref| at the
+Every comparison is with DOP853 in the same run. The error is max |x - x_ref| / max |x_ref| at the
 step points, x_ref from solve_ivp DOP853 at rtol 1e-13.
 """
 from __future__ import annotations
