@@ -98,6 +98,28 @@ def gauss_tableau(s: int):
     return c, a, w
 
 
+def stage_derivatives(t: float, c: np.ndarray, h: float, z: np.ndarray) -> np.ndarray:
+    """(x', v') at the stage points t + c h, z = (x, v) per stage."""
+    return np.column_stack([z[:, 1], dv(t + c * h, z[:, 0], z[:, 1])])
+
+
+def collocation_solve(c, a, t: float, y: np.ndarray, h: float, z: np.ndarray, tol: np.ndarray):
+    """The stages z (s, 2) of collocation (c, a) over [t, t + h] from y, by simplified Newton with
+    the Jacobian at (t, y), from the guess z, until every |dz| <= tol (m, m/s); returns z and the
+    number of sweeps (each s right-hand sides)."""
+    s = len(c)
+    x0, v0 = y
+    jac = np.array([[0.0, 1.0], [-(K + 3 * B * x0 * x0) / M, -(C + FC / (VE * np.cosh(v0 / VE) ** 2)) / M]])
+    newton = np.linalg.inv(np.eye(2 * s) - h * np.kron(a, jac))
+    z = z.copy()
+    for sweep in range(1, 51):
+        dz = -(newton @ (z - y - h * a @ stage_derivatives(t, c, h, z)).reshape(-1)).reshape(s, 2)
+        z += dz
+        if np.all(np.abs(dz) <= tol):
+            break
+    return z, sweep
+
+
 def gauss_run(s: int, n: int, y0: np.ndarray, tight: float):
     """Fixed step 1 / (n f_drive); returns the step times and x."""
     c, a, w = gauss_tableau(s)
@@ -106,17 +128,9 @@ def gauss_run(s: int, n: int, y0: np.ndarray, tight: float):
     f_prev = None
     while t < WINDOW[1] - 1e-12:
         h = min(1.0 / (F0 + RATE * t) / n, WINDOW[1] - t)    # the last step ends on the window
-        x0, v0 = y
-        jac = np.array([[0.0, 1.0], [-(K + 3 * B * x0 * x0) / M, -(C + FC / (VE * np.cosh(v0 / VE) ** 2)) / M]])
-        newton = np.linalg.inv(np.eye(2 * s) - h * np.kron(a, jac))
-        z = np.tile(y, (s, 1)) + (h * a @ f_prev if f_prev is not None else 0.0)
-        for _ in range(50):
-            f = np.column_stack([z[:, 1], dv(t + c * h, z[:, 0], z[:, 1])])
-            dz = -(newton @ (z - y - h * a @ f).reshape(-1)).reshape(s, 2)
-            z += dz
-            if np.max(np.abs(dz[:, 0])) <= tight:
-                break
-        f_prev = np.column_stack([z[:, 1], dv(t + c * h, z[:, 0], z[:, 1])])
+        guess = np.tile(y, (s, 1)) + (h * a @ f_prev if f_prev is not None else 0.0)
+        z, _ = collocation_solve(c, a, t, y, h, guess, np.array([tight, np.inf]))
+        f_prev = stage_derivatives(t, c, h, z)
         y = y + h * w @ f_prev
         t += h
         ts.append(t)
@@ -218,22 +232,14 @@ def gauss_adaptive(s: int, tol: float, y0: np.ndarray, scale: float):
     while t < WINDOW[1] - 1e-12:
         h = min(h, WINDOW[1] - t)
         trials += 1
-        x0, v0 = y
-        jac = np.array([[0.0, 1.0], [-(K + 3 * B * x0 * x0) / M, -(C + FC / (VE * np.cosh(v0 / VE) ** 2)) / M]])
-        newton = np.linalg.inv(np.eye(2 * s) - h * np.kron(a, jac))
         if prev is None:
-            z = np.tile(y, (s, 1))
+            guess = np.tile(y, (s, 1))
         else:                                      # the previous step's collocation polynomial, extrapolated
             y_prev, h_prev, f_prev = prev
-            z = y_prev + h_prev * basis(1.0 + c * h / h_prev)[1] @ f_prev
-        for _ in range(50):
-            f = np.column_stack([z[:, 1], dv(t + c * h, z[:, 0], z[:, 1])])
-            dz = -(newton @ (z - y - h * a @ f).reshape(-1)).reshape(s, 2)
-            z += dz
-            evaluations += s
-            if np.max(np.abs(dz) / sc) <= 0.01:
-                break
-        f = np.column_stack([z[:, 1], dv(t + c * h, z[:, 0], z[:, 1])])
+            guess = y_prev + h_prev * basis(1.0 + c * h / h_prev)[1] @ f_prev
+        z, sweeps = collocation_solve(c, a, t, y, h, guess, 0.01 * sc)
+        evaluations += s * sweeps
+        f = stage_derivatives(t, c, h, z)
         u, du = y + h * int_extra @ f, ell_extra @ f                 # the polynomial off the nodes
         defect = du - np.column_stack([u[:, 1], dv(t + extra * h, u[:, 0], u[:, 1])])
         evaluations += 2 * s + 1
