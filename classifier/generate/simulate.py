@@ -70,7 +70,7 @@ def simulate_sample(spec: Spec, index: int, fmu) -> dict:
     row.update({name: d[name] for name in ASSEMBLY_COLUMNS if name in d})
     row["severity_rank"] = SEVERITY_RANK[assembly.severity]
     run, protocol = _protocol(spec)
-    curves, problems = [], []
+    curves, clean, problems = [], [], []
     for level in spec.excitation.levels_g:
         for direction in spec.protocol.directions:
             key = curve_key(direction, level)
@@ -83,11 +83,14 @@ def simulate_sample(spec: Spec, index: int, fmu) -> dict:
                 row[f"status_{key}"] = "escape" if status == "escape" else "failed"
                 problems.append((row[f"status_{key}"], f"{key}: {message}"))
                 continue
-            T = curve.on_grid(spec.grid) * (1.0 + spec.noise_rel * noise)
+            T_clean = curve.on_grid(spec.grid)
+            T = T_clean * (1.0 + spec.noise_rel * noise)
             order = slice(None) if direction == "up" else slice(None, None, -1)
-            stored = TransmissibilityCurve(spec.grid[order], T[order], level, direction, source="fmu",
-                                           meta={"g_n": spec.excitation.g_n})
+            meta = {"g_n": spec.excitation.g_n}
+            stored = TransmissibilityCurve(spec.grid[order], T[order], level, direction, source="fmu", meta=meta)
             curves.append(stored)
+            clean.append(TransmissibilityCurve(spec.grid[order], T_clean[order], level, direction, source="fmu",
+                                               meta=dict(meta)))
             row[f"T_{key}"] = T.tolist()
             row[f"status_{key}"] = "ok"
             try:
@@ -101,6 +104,8 @@ def simulate_sample(spec: Spec, index: int, fmu) -> dict:
         return row
     try:
         row.update({f"feat_{k}": float(v) for k, v in features_hook(curves).items()})
+        # the same features without sensor noise: the report's "noise-free curves" ceiling
+        row.update({f"clean_feat_{k}": float(v) for k, v in features_hook(clean).items()})
     except Exception as exc:  # noqa: BLE001
         row.update(status="failed", message=f"features: {type(exc).__name__}: {exc}")
     return row

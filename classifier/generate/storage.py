@@ -58,6 +58,9 @@ def schema_for(spec: Spec) -> pa.Schema:
                    pa.field(f"status_{key}", pa.string(), metadata={"unit": "-"})]
     for name in feature_names() or []:
         fields.append(pa.field(f"feat_{name}", pa.float64(), metadata={"unit": "see classifier.features"}))
+    for name in feature_names() or []:
+        fields.append(pa.field(f"clean_feat_{name}", pa.float64(),
+                               metadata={"unit": "see classifier.features", "noise": "none (ceiling only)"}))
     return pa.schema(fields)
 
 

@@ -8,7 +8,8 @@ Columns (either spelling; the generator's, ``datasets/specs/README.md``, first)
     ``torque`` or ``torque_nm`` (float64, N m, the clamp's tightening torque);
     ``severity`` (string, one of ``severe`` < 3 N m <= ``loose`` < 7.5 N m <= ``tight``; recomputed from the
     torque if absent, checked against it if present; the generator's ``severity_rank`` is ignored);
-    ``group`` (the simulated assembly; rows of one group never straddle a CV split; default: the sample);
+    ``group`` (the simulated assembly; rows of one group never straddle a CV split; default: the sample; a
+    file's groups are keyed by the spec's seed, see :func:`assembly_identity`);
     ``sample`` or ``sample_id`` (unique per row); ``status`` (``"ok"`` rows are used, others, e.g.
     ``"escape"`` or ``"failed"``, are counted and dropped).
     Other columns (drawn parameters, curves) are kept in the frame and ignored by the models.
@@ -119,6 +120,21 @@ def _canonical(df: pd.DataFrame, name: str) -> pd.DataFrame:
     return df
 
 
+def assembly_identity(meta: dict, sample_ids: pd.Series, file_name: str) -> pd.Series:
+    """Group key of each row: the simulated assembly it is. The generator draws sample ``i`` of a spec from
+    ``SeedSequence(seed, spawn_key=(i,))`` alone, so two files made with the same seed hold the same
+    assemblies at the same indices: the key is ``seed:<seed>:<index>`` (the file name stands in for the seed
+    when a file does not record one)."""
+    seed = meta.get("seed", "").strip()
+    prefix = f"seed:{seed}:" if seed else f"{file_name}:"
+    return prefix + sample_ids.astype(str)
+
+
+def shared_assemblies(a: "Dataset", b: "Dataset") -> list[str]:
+    """Assembly keys present in both datasets (a training and a test set must share none)."""
+    return sorted(set(a.groups) & set(b.groups))
+
+
 def _sha256(path: Path) -> str:
     h = hashlib.sha256()
     with open(path, "rb") as f:
@@ -160,9 +176,10 @@ def load_dataset(paths: Sequence[str | os.PathLike] | str | os.PathLike) -> Data
             raise ValueError(f"{p}: none of the feature columns (classifier.features.FEATURE_NAMES) is present")
         for n in absent:
             df[n] = np.nan
-        df["group"] = p.name + ":" + df["group"].astype(str)  # groups of different files never merge
+        meta = file_metadata(p)
+        df["group"] = assembly_identity(meta, df["group"], p.name)
         df["source_file"] = p.name
-        sources.append({"path": str(p), "sha256": _sha256(p), "rows": int(len(df)), "metadata": file_metadata(p)})
+        sources.append({"path": str(p), "sha256": _sha256(p), "rows": int(len(df)), "metadata": meta})
         frames.append(df)
     df = pd.concat(frames, ignore_index=True)
     status = df["status"].astype(str)

@@ -36,15 +36,15 @@ from .trained import SetModel, TrainedModel
 
 FORMAT_NAME = "clamp-classifier-model"
 #: Version of the file layout and payload structure; bump on any incompatible change.
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 MANIFEST = "manifest.json"
 PAYLOAD = "payload.skops"
 
 #: Types outside skops's default trust that a model payload may contain; nothing else is loaded.
 TRUSTED_TYPES: tuple[str, ...] = (
-    "classifier.model.conformal.ConformalRegressor",
     "classifier.model.ood.DomainGuard",
-    "classifier.model.ordinal.OrdinalClassifier",
+    "classifier.model.predictive.PredictiveCalibration",
+    "classifier.model.torque_model.TorqueBinClassifier",
     "scipy._lib.array_api_compat.numpy._aliases.asarray",
     "scipy.interpolate._bsplines.BSpline",
     "sklearn.calibration._CalibratedClassifier",
@@ -76,8 +76,7 @@ def save_model(model: TrainedModel, path: str | os.PathLike) -> Path:
     payload = {
         "format": FORMAT_NAME,
         "format_version": FORMAT_VERSION,
-        "interval_level": float(model.interval_level),
-        "min_confidence": float(model.min_confidence),
+        "coverage": float(model.coverage),
         "set_models": [s.to_payload() for s in model.set_models],
     }
     blob = sio.dumps(payload)
@@ -90,11 +89,11 @@ def save_model(model: TrainedModel, path: str | os.PathLike) -> Path:
         "format_version": FORMAT_VERSION,
         "payload_sha256": hashlib.sha256(blob).hexdigest(),
         "feature_sets": [
-            {"name": s.name, "classifier_family": s.classifier_family, "regressor_family": s.regressor_family,
+            {**s.manifest_entry(),
              "features": [{"name": n, "unit": by_name[n].unit, "description": by_name[n].description}
                           for n in s.features]}
             for s in model.set_models],
-        "interval_level": float(model.interval_level),
+        "coverage": float(model.coverage),
         "info": _json_safe(model.info),
     }
     path = Path(path)
@@ -139,8 +138,9 @@ def _check_manifest(path: Path, manifest: dict) -> None:
     if version > FORMAT_VERSION:
         raise ModelFileError(f"{path}: model format version {version} is newer than this package reads "
                              f"({FORMAT_VERSION}); upgrade clamp-classifier")
-    if version < 1:
-        raise ModelFileError(f"{path}: unsupported model format version {version}")
+    if version < FORMAT_VERSION:
+        raise ModelFileError(f"{path}: model format version {version} predates the torque-distribution models "
+                             f"(version {FORMAT_VERSION}); retrain it with clamp train")
 
 
 def load_model(path: str | os.PathLike) -> TrainedModel:
@@ -179,9 +179,7 @@ def load_model(path: str | os.PathLike) -> TrainedModel:
         if list(sp["features"]) != [f["name"] for f in fs["features"]]:
             raise ModelFileError(f"{path}: manifest and payload disagree on the features of {sp['name']}")
         cv = manifest.get("info", {}).get("metrics", {}).get(sp["name"], {})
-        sets.append(SetModel(sp["name"], list(sp["features"]), sp["classifier"], sp["regressor"], sp["guard"],
-                             sp["classifier_family"], sp["regressor_family"], cv))
+        sets.append(SetModel.from_payload(sp, cv))
     if len(sets) != len(manifest["feature_sets"]) or not sets:
         raise ModelFileError(f"{path}: manifest and payload disagree on the feature sets")
-    return TrainedModel(sets, interval_level=payload["interval_level"], min_confidence=payload["min_confidence"],
-                        info=manifest.get("info", {}))
+    return TrainedModel(sets, coverage=payload["coverage"], info=manifest.get("info", {}))

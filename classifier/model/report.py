@@ -4,10 +4,12 @@ features against torque), written to a directory.
 Files written by :func:`write_report`::
 
     metrics.json                 provenance, chosen families, grouped-CV metrics per feature set, held-out
-                                 metrics (if test data were given), the paper's Tables 3-5 classified
+                                 metrics (if test data were given) beside the ceilings and trivial baselines,
+                                 the paper's Tables 3-5 classified
+    report.md                    the held-out figures beside the ceilings, and the pictures
     confusion_<set>.png          grouped-CV (out-of-fold) confusion matrix of the richest feature set
     calibration_<set>.png        reliability curves, one per class (out-of-fold probabilities)
-    importance_<set>.png         permutation importance (drop in balanced accuracy) on the out-of-fold folds
+    importance_<set>.png         permutation importance (rise of the ranked probability score), grouped CV
     features_vs_torque.png       the most important features against torque, coloured by severity
 
 Example
@@ -22,12 +24,31 @@ from pathlib import Path
 
 import numpy as np
 
-from ..features import FEATURE_UNITS, features_of_peak_table
-from .dataset import SEVERITIES, Dataset, severity_of
+from ..features import FEATURE_UNITS, FEATURES, features_of_peak_table
+from .dataset import SEVERITIES, Dataset, severity_of, shared_assemblies
 from .evaluate import evaluate_model
-from .ordinal import OrdinalClassifier
+from .torque_model import TorqueBinClassifier
 
 _COLORS = {"severe": "tab:red", "loose": "tab:orange", "tight": "tab:green"}
+
+
+_SET_WORDS = {"two_level_hysteresis": "two levels, up and down sweeps", "two_level_curve": "two levels, curves",
+              "two_level_peak": "two levels, peaks only", "one_level_hysteresis": "one level, up and down sweeps",
+              "one_level_curve": "one level, curve", "one_level_peak": "one level, peak only"}
+
+
+def set_label(name: str) -> str:
+    """A feature set's name in words (for titles)."""
+    return _SET_WORDS.get(name, name.replace("_", " "))
+
+
+def feature_label(name: str, width: int = 48) -> str:
+    """A feature's description in words with its unit (for axes), shortened to ``width`` characters."""
+    f = next((f for f in FEATURES if f.name == name), None)
+    if f is None:
+        return name
+    text = f.description if len(f.description) <= width else f.description[: width - 1].rstrip() + "..."
+    return f"{text} [{f.unit}]"
 
 
 def _plt():
@@ -113,29 +134,29 @@ def plot_calibration(rank, proba, title: str, path: Path, class_weight=None, n_b
 
 
 def permutation_importance_oof(set_model, oof, n_repeats: int = 3, random_state: int = 0) -> dict[str, float]:
-    """Mean drop of balanced accuracy when one feature is permuted, over the CV folds (a model of the chosen
-    family refitted and calibrated per fold, scored on that fold's held-out assemblies)."""
-    from sklearn.inspection import permutation_importance
-    from sklearn.metrics import balanced_accuracy_score, make_scorer
-
-    X, rank, groups = oof["X"], oof["rank"], oof["groups"]
-    base = set_model.classifier
-    drops = np.zeros(X.shape[1])
+    """Mean rise of the ranked probability score (the score the family was chosen by) when one feature is
+    permuted, over the CV folds (the chosen family refitted per fold, scored on that fold's held-out
+    assemblies). Larger: the feature carries more of what the model knows about the torque."""
+    X, torque = oof["X"], oof["torque"]
+    rng = np.random.default_rng(random_state)
+    rise = np.zeros(X.shape[1])
     for tr, te in oof["folds"]:
-        clf = OrdinalClassifier(base.estimator, calibration=base.calibration, cv=base.cv,
-                                n_classes=base.n_classes, prior=base.prior).fit(X[tr], rank[tr], groups[tr])
-        r = permutation_importance(clf, X[te], rank[te], scoring=make_scorer(balanced_accuracy_score),
-                                   n_repeats=n_repeats, random_state=random_state)
-        drops += r.importances_mean
-    return {n: float(d / len(oof["folds"])) for n, d in zip(set_model.features, drops)}
+        est = TorqueBinClassifier(set_model.distribution.estimator).fit(X[tr], torque[tr])
+        base = np.mean(est.predict_distribution(X[te]).crps_log(torque[te]))
+        for j in range(X.shape[1]):
+            for _ in range(n_repeats):
+                Xp = X[te].copy()
+                Xp[:, j] = rng.permutation(Xp[:, j])
+                rise[j] += np.mean(est.predict_distribution(Xp).crps_log(torque[te])) - base
+    return {n: float(d / (len(oof["folds"]) * n_repeats)) for n, d in zip(set_model.features, rise)}
 
 
 def plot_importance(importance: dict[str, float], title: str, path: Path) -> None:
     plt = _plt()
     items = sorted(importance.items(), key=lambda kv: kv[1])
     fig, ax = plt.subplots(figsize=(5.5, 0.22 * len(items) + 1.2))
-    ax.barh([f"{n} [{FEATURE_UNITS[n]}]" for n, _ in items], [v for _, v in items], color="tab:blue")
-    ax.set_xlabel("drop in balanced accuracy when permuted")
+    ax.barh([feature_label(n) for n, _ in items], [v for _, v in items], color="tab:blue")
+    ax.set_xlabel("rise of the ranked probability score when permuted")
     ax.set_title(title, fontsize=9)
     ax.tick_params(axis="y", labelsize=7)
     fig.tight_layout()
@@ -160,7 +181,7 @@ def plot_features_vs_torque(frame, features: list[str], path: Path, paper: dict 
             v = [paper[k].get(name, np.nan) for k in t]
             ax.scatter(t, v, marker="*", s=90, color="black", label="paper (Tables 3-5)", zorder=3)
         ax.set_xlabel("torque (N m)")
-        ax.set_ylabel(f"{name} [{FEATURE_UNITS[name]}]", fontsize=8)
+        ax.set_ylabel(feature_label(name), fontsize=8)
     for ax in axes.ravel()[n:]:
         ax.set_visible(False)
     axes[0, 0].legend(fontsize=7)
@@ -170,52 +191,75 @@ def plot_features_vs_torque(frame, features: list[str], path: Path, paper: dict 
 
 
 def write_report(model, out_dir: str | os.PathLike, train_data: Dataset | None = None,
-                 test: Dataset | None = None, importance_repeats: int = 3) -> dict:
-    """Write metrics.json and the figures for ``model`` (trained with ``keep_oof``) into ``out_dir``.
+                 test: Dataset | None = None, importance_repeats: int = 3, extra_tests: dict | None = None,
+                 log=None) -> dict:
+    """Write metrics.json, report.md and the figures for ``model`` (trained with ``keep_oof``) into ``out_dir``.
 
     Parameters
     ----------
     model : TrainedModel from :func:`~classifier.model.train.train` (needs ``model.oof``).
     out_dir : directory (created).
-    train_data : the training Dataset (for the features-vs-torque plot); optional.
-    test : held-out Dataset; its metrics go into ``metrics.json["held_out"]``.
+    train_data : the training Dataset (features-vs-torque plot; the noise-free ceiling retrains on it).
+    test : held-out Dataset; its metrics go into ``metrics.json["held_out"]``, beside the ceilings and
+        trivial baselines on the same assemblies (:mod:`classifier.model.against_ceiling`).
     importance_repeats : permutation repeats per fold.
+    extra_tests : name -> Dataset, other held-out sets (e.g. from another clamp law) reported beside it.
+    log : progress lines.
 
+    Raises ValueError when a test set shares assemblies with the training data (the figures would leak).
     Returns the metrics dict written.
     """
     from ..paper_data import rig_tables
+    from .against_ceiling import compare, markdown
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     oof = getattr(model, "oof", None)
     metrics = {"info": model.info, "feature_sets": model.feature_sets}
-    if test is not None:
-        held, frame = evaluate_model(model, test)
-        metrics["held_out"] = held
-        frame.to_csv(out / "held_out_predictions.csv", index=False)
-        plot_confusion(held["confusion"], f"held-out ({held['n']} assemblies), "
-                       f"balanced accuracy {held['balanced_accuracy']:.3f}", out / "confusion_held_out.png")
+    md = ["# Training report", ""]
+    tests = dict({"held_out": test} if test is not None else {}, **(extra_tests or {}))
+    if train_data is not None:
+        for name, t in tests.items():
+            shared = shared_assemblies(train_data, t)
+            if shared:
+                raise ValueError(f"test set {name} shares {len(shared)} assemblies with the training data (e.g. "
+                                 f"{shared[0]}): made with the same seed; generate it with another seed")
+    for name, t in tests.items():
+        held, frame = evaluate_model(model, t)
+        metrics[name] = held
+        frame.to_csv(out / f"{name}_predictions.csv", index=False)
+        plot_confusion(held["confusion"], f"{name.replace('_', ' ')} ({held['n']} assemblies), "
+                       f"balanced accuracy {held['balanced_accuracy']:.3f}", out / f"confusion_{name}.png")
+        md += [f"## {name.replace('_', ' ')}: {held['n']} assemblies", ""]
+        if train_data is not None:
+            rows = compare(model, train_data, t, held_out=held, log=log)
+            metrics[f"{name}_against_ceiling"] = rows
+            md += [markdown(rows), ""]
+        md += [f"![confusion](confusion_{name}.png)", ""]
     metrics["paper_tables"] = paper_predictions(model)
     top_set = model.set_models[0]
+    label = set_label(top_set.name)
     if oof and top_set.name in oof:
         o = oof[top_set.name]
         cv = top_set.cv["cv"] if "cv" in top_set.cv else top_set.cv
-        plot_confusion(cv["confusion"], f"{top_set.name}: grouped CV, {top_set.classifier_family}, "
+        plot_confusion(cv["confusion"], f"{label}: grouped CV, {top_set.family}, "
                        f"bal. acc. {cv['balanced_accuracy']:.3f}", out / f"confusion_{top_set.name}.png")
-        clf = top_set.classifier
-        weight = 1.0 / clf.class_prior_ if getattr(clf, "prior", "training") == "uniform" else None
-        plot_calibration(o["rank"], o["proba"], f"{top_set.name}: out-of-fold calibration",
-                         out / f"calibration_{top_set.name}.png", class_weight=weight)
+        plot_calibration(o["rank"], o["proba"], f"{label}: out-of-fold calibration",
+                         out / f"calibration_{top_set.name}.png")
         imp = permutation_importance_oof(top_set, o, n_repeats=importance_repeats)
         metrics["permutation_importance"] = {top_set.name: imp}
-        plot_importance(imp, f"{top_set.name}: permutation importance (grouped CV)",
-                        out / f"importance_{top_set.name}.png")
+        plot_importance(imp, f"{label}: permutation importance (grouped CV)", out / f"importance_{top_set.name}.png")
         top = [n for n, _ in sorted(imp.items(), key=lambda kv: -kv[1])[:9]]
+        md += [f"## Grouped cross-validation ({label})", "",
+               f"![confusion](confusion_{top_set.name}.png) ![calibration](calibration_{top_set.name}.png) "
+               f"![importance](importance_{top_set.name}.png)", ""]
     else:
         top = top_set.features[:9]
     if train_data is not None:
         paper = features_of_peak_table(rig_tables(), g_n=9.8)
         plot_features_vs_torque(train_data.frame, top, out / "features_vs_torque.png", paper)
+        md += ["![features against torque](features_vs_torque.png)", ""]
     with open(out / "metrics.json", "w") as f:
         json.dump(metrics, f, indent=1, default=lambda o: o.item() if hasattr(o, "item") else str(o))
+    (out / "report.md").write_text("\n".join(md))
     return metrics

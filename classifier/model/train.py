@@ -1,22 +1,26 @@
-"""Training: compare model families with grouped cross-validation, choose by the stated rule, fit.
+"""Training: one torque distribution per feature set, its family chosen by grouped cross-validation.
 
 For every feature set of :data:`classifier.features.FEATURE_SETS` that the training data supports (its
-features finite in at least ``min_rows`` rows), in order from richest to poorest:
+features finite in at least ``min_rows`` rows and ``n_splits`` assemblies), from richest to poorest:
 
-1. GroupKFold (``n_splits``, grouped by simulated assembly) out-of-fold predictions of every severity
-   family (ordinal cumulative classifier, sigmoid-calibrated inside each fold) and every torque family;
-2. choose the families by :func:`classifier.model.families.choose_classifier` / ``choose_regressor``;
-3. refit the chosen ones on all rows: the ordinal classifier calibrated on grouped folds, the torque
-   regressor with its normalised split-conformal interval, and the out-of-domain guard.
+1. GroupKFold (``n_splits``, grouped by simulated assembly) out-of-fold torque distributions of every
+   family of :func:`classifier.model.torque_model.distribution_families` (a classifier over the torque
+   bins of :mod:`classifier.model.predictive`);
+2. the family with the lowest out-of-fold ranked probability score wins
+   (:func:`~classifier.model.torque_model.choose_family`);
+3. its out-of-fold distributions calibrate the conformal levels of the torque interval and the severity
+   set (:class:`~classifier.model.predictive.PredictiveCalibration`); the family is refitted on all rows,
+   and the out-of-domain guard is fitted.
 
-The out-of-fold predictions of the chosen families are the cross-validated metrics in the report.
+The out-of-fold predictions of the chosen family give the cross-validated metrics in the report.
+Cost: families x (n_splits + 1) fits per feature set; ``clamp train`` prints each step.
 
 Example
 -------
 >>> from classifier.model import train                                     # doctest: +SKIP
 >>> model = train(["train.parquet"], n_splits=5)                            # doctest: +SKIP
->>> model.info["metrics"]["two_level_hysteresis"]["cv"]["balanced_accuracy"]  # doctest: +SKIP
-0.9...
+>>> model.info["metrics"]["two_level_hysteresis"]["cv"]["set_coverage"]     # doctest: +SKIP
+0.90...
 """
 from __future__ import annotations
 
@@ -26,16 +30,15 @@ import time
 from typing import Callable, Sequence
 
 import numpy as np
-from sklearn.base import clone
+import pandas as pd
 from sklearn.model_selection import GroupKFold
 
 from ..features import FEATURE_SETS, FEATURE_UNITS
-from .conformal import ConformalRegressor
 from .dataset import SEVERITIES, Dataset, dataset_from_frame, load_dataset
-from .evaluate import severity_metrics, torque_metrics
-from .families import choose_classifier, choose_regressor, classifier_families, regressor_families
+from .evaluate import prediction_metrics, trivial_baselines
 from .ood import DomainGuard
-from .ordinal import OrdinalClassifier
+from .predictive import PredictiveCalibration, TorqueDistribution
+from .torque_model import N_BINS, TorqueBinClassifier, choose_family, distribution_families
 from .trained import SetModel, TrainedModel
 
 
@@ -52,104 +55,95 @@ def _versions() -> dict[str, str]:
             "numpy": np.__version__, "python": platform.python_version()}
 
 
-def _oof_classifier(base, X, rank, groups, folds, calibration, calib_cv):
-    proba = np.zeros((len(X), len(SEVERITIES)))
+#: the fewest complete rows (and assemblies) a feature set is trained on; below it the set is skipped.
+MIN_ROWS = 30
+
+
+def _oof_distribution(base, X, torque, folds) -> np.ndarray:
+    """(n, bins) out-of-fold bin probabilities of one family."""
+    proba = np.zeros((len(X), N_BINS))
     for tr, te in folds:
-        clf = OrdinalClassifier(base, calibration=calibration, cv=calib_cv).fit(X[tr], rank[tr], groups[tr])
-        proba[te] = clf.predict_proba(X[te])
+        proba[te] = TorqueBinClassifier(base).fit(X[tr], torque[tr]).predict_bin_proba(X[te])
     return proba
 
 
-def _oof_regressor(base, X, y, folds):
-    pred = np.zeros(len(X))
-    for tr, te in folds:
-        pred[te] = clone(base).fit(X[tr], y[tr]).predict(X[te])
-    return pred
-
-
-def _fit_set(name, features, data: Dataset, n_splits, calibration, calib_cv, alpha, clf_fams, reg_fams,
-             guard_params, log) -> tuple[SetModel, dict]:
+def _fit_set(name, features, data: Dataset, n_splits, coverage, families, guard_params, log):
     X = data.frame[features].to_numpy(dtype=float)
     rank, torque, groups = data.rank, data.torque, data.groups
     folds = list(GroupKFold(n_splits=n_splits).split(X, rank, groups))
-    clf_scores, clf_oof = {}, {}
-    failed = {}
-    for fam, base in clf_fams.items():
+    scores, oof, failed = {}, {}, {}
+    for fam, base in families.items():
         t0 = time.perf_counter()
         try:
-            clf_oof[fam] = _oof_classifier(base, X, rank, groups, folds, calibration, calib_cv)
-        except ValueError as exc:  # e.g. too few rows for the family (k neighbours > fold size)
-            failed[f"severity {fam}"] = str(exc).splitlines()[0]
-            log(f"  {name}: severity {fam} failed: {failed[f'severity {fam}']}")
+            oof[fam] = _oof_distribution(base, X, torque, folds)
+        except ValueError as exc:          # e.g. too few rows for the family (neighbours > fold size)
+            failed[fam] = str(exc).splitlines()[0]
+            log(f"  {name}: {fam} failed: {failed[fam]}")
             continue
-        m = severity_metrics(rank, clf_oof[fam])
-        clf_scores[fam] = {k: m[k] for k in ("balanced_accuracy", "ordinal_mae", "log_loss", "accuracy")}
-        log(f"  {name}: severity {fam}: balanced accuracy {m['balanced_accuracy']:.4f}, "
-            f"ordinal MAE {m['ordinal_mae']:.4f} ({time.perf_counter() - t0:.1f} s)")
-    reg_scores, reg_oof = {}, {}
-    for fam, base in reg_fams.items():
-        t0 = time.perf_counter()
-        try:
-            reg_oof[fam] = _oof_regressor(base, X, torque, folds)
-        except ValueError as exc:
-            failed[f"torque {fam}"] = str(exc).splitlines()[0]
-            log(f"  {name}: torque {fam} failed: {failed[f'torque {fam}']}")
-            continue
-        reg_scores[fam] = {"mae": float(np.mean(np.abs(reg_oof[fam] - torque)))}
-        log(f"  {name}: torque {fam}: MAE {reg_scores[fam]['mae']:.3f} N m ({time.perf_counter() - t0:.1f} s)")
-    if not clf_scores or not reg_scores:
+        scores[fam] = float(np.mean(TorqueDistribution(oof[fam]).crps_log(torque)))
+        log(f"  {name}: {fam}: ranked probability score {scores[fam]:.4f} ({time.perf_counter() - t0:.1f} s)")
+    if not scores:
         raise ValueError(f"{name}: every model family failed ({'; '.join(f'{k}: {v}' for k, v in failed.items())})")
-    cf, rf = choose_classifier(clf_scores), choose_regressor(reg_scores)
-    log(f"  {name}: chose severity {cf}, torque {rf}")
-    classifier = OrdinalClassifier(clf_fams[cf], calibration=calibration, cv=calib_cv).fit(X, rank, groups)
-    regressor = ConformalRegressor(reg_fams[rf], alpha=alpha, cv=n_splits).fit(X, torque, groups,
-                                                                              oof_prediction=reg_oof[rf])
+    fam = choose_family(scores)
+    counts = np.bincount(rank, minlength=len(SEVERITIES)).astype(float) + 1.0
+    prior = counts / counts.sum()
+    calibration = PredictiveCalibration(coverage).fit(TorqueDistribution(oof[fam]), torque)
+    t0 = time.perf_counter()
+    distribution = TorqueBinClassifier(families[fam]).fit(X, torque)
     guard = DomainGuard(**guard_params).fit(X, features, units=FEATURE_UNITS)
-    # out-of-fold interval (scale model refitted per fold would be exact CV+; here: the fitted conformal
-    # quantile applied to out-of-fold point predictions and the in-sample scale: indicative only)
-    lo, hi = regressor.predict_interval(X)
-    half = (hi - lo) / 2
-    cv_metrics = severity_metrics(rank, clf_oof[cf])
-    cv_metrics.update(torque_metrics(torque, reg_oof[rf], reg_oof[rf] - half, reg_oof[rf] + half))
-    cv_metrics["interval_coverage_note"] = "indicative (in-sample scale); see held_out for an honest value"
-    record = {"n_rows": int(len(X)), "n_groups": int(len(np.unique(groups))), "classifier_family": cf,
-              "regressor_family": rf, "classifier_scores": clf_scores, "regressor_scores": reg_scores,
-              "failed_families": failed,
-              "cv": cv_metrics}
-    oof = {"rank": rank, "torque": torque, "proba": clf_oof[cf], "torque_pred": reg_oof[rf],
-           "X": X, "groups": groups, "folds": folds}
-    sm = SetModel(name, list(features), classifier, regressor, guard, cf, rf, record)
-    return sm, oof
+    log(f"  {name}: chose {fam}; refitted on all rows ({time.perf_counter() - t0:.1f} s)")
+    sm = SetModel(name, list(features), distribution, calibration, guard, fam, prior, {})
+    oof_frame = _oof_frame(sm, oof[fam])
+    cv = prediction_metrics(rank, torque, oof_frame, float(prior[:2].sum()))
+    cv["baselines"] = trivial_baselines(rank, torque)
+    sm.cv = {"n_rows": int(len(X)), "n_groups": int(len(np.unique(groups))), "family": fam,
+             "family_scores": scores, "failed_families": failed, "interval_level": calibration.interval_level_,
+             "set_level": calibration.set_level_, "cv": cv}
+    return sm, {"rank": rank, "torque": torque, "proba": oof_frame[[f"p_{c}" for c in SEVERITIES]].to_numpy(),
+                "bin_proba": oof[fam], "X": X, "groups": groups, "folds": folds}
+
+
+def _oof_frame(sm: SetModel, bin_proba: np.ndarray):
+    """A predict_frame-like table of the out-of-fold distributions (calibrated with the same levels)."""
+    a = sm.answer_from(TorqueDistribution(bin_proba))
+    names = np.asarray(SEVERITIES, dtype=object)
+    out = pd.DataFrame({"best_guess": names[a["best"]], "torque_nm": a["median"], "torque_low_nm": a["low"],
+                        "torque_high_nm": a["high"], "p_loosened": a["p_loosened"]})
+    for j, c in enumerate(SEVERITIES):
+        out[f"p_{c}"] = a["proba"][:, j]
+        out[f"in_set_{c}"] = a["sets"][:, j]
+    return out
 
 
 def train(data_paths: Sequence[str] | str | None = None, *, data: Dataset | None = None,
-          feature_sets: Sequence[str] | None = None, classifier_names: Sequence[str] | None = None,
-          regressor_names: Sequence[str] | None = None, n_splits: int = 5, calibration: str = "sigmoid",
-          calibration_cv: int = 3, interval_level: float = 0.9, min_confidence: float = 0.6,
-          min_rows: int = 30, ood_tolerance: float = 1.0, ood_joint_factor: float = 1.5, random_state: int = 0,
-          n_jobs: int = 1, log: Callable[[str], None] | None = None, keep_oof: bool = True) -> TrainedModel:
-    """Train severity and torque models on generator Parquet files.
+          feature_sets: Sequence[str] | None = None, families: Sequence[str] | None = None,
+          n_splits: int = 5, coverage: float = 0.9, min_rows: int = MIN_ROWS, ood_tolerance: float = 1.0,
+          ood_joint_factor: float = 1.5, random_state: int = 0, n_jobs: int = 1,
+          log: Callable[[str], None] | None = None, keep_oof: bool = True) -> TrainedModel:
+    """Train the torque-distribution model on generator Parquet files.
 
     Parameters
     ----------
     data_paths : Parquet files (see :mod:`classifier.model.dataset`); or pass ``data`` (a Dataset).
     feature_sets : names from FEATURE_SETS to train (default: every one the data supports).
-    classifier_names, regressor_names : families to compare (default: all of
-        :func:`~classifier.model.families.classifier_families` / ``regressor_families``).
-    n_splits : GroupKFold folds for the family comparison (grouped by assembly).
-    calibration, calibration_cv : probability calibration of each cumulative binary classifier
-        (``"sigmoid"`` or ``"isotonic"``) and its number of grouped folds.
-    interval_level : nominal coverage of the torque prediction interval (0.9 = 90 %).
-    min_confidence : top probability below which a prediction is flagged not confident.
-    min_rows : a feature set needs this many complete rows (and >= n_splits groups) to be trained.
+    families : families to compare (default: all of
+        :func:`~classifier.model.torque_model.distribution_families`); one name skips the comparison.
+    n_splits : GroupKFold folds (grouped by assembly) for the comparison and the conformal calibration.
+    coverage : the stated coverage of the severity sets and torque intervals (0.9 = 90 %).
+    min_rows : a feature set needs this many complete rows (and >= n_splits assemblies) to be trained.
     ood_tolerance, ood_joint_factor : parameters of :class:`~classifier.model.ood.DomainGuard`.
-    random_state, n_jobs : passed to the families.
+    random_state, n_jobs : passed to the families; n_jobs caps the threads of the estimators.
     log : called with progress lines (default: silent).
     keep_oof : keep the out-of-fold predictions on the model (``model.oof``, not saved) for the report.
 
     Returns
     -------
     TrainedModel; ``model.info`` holds provenance and cross-validated metrics per feature set.
+
+    Raises
+    ------
+    ValueError naming the problem: unknown names, a coverage outside (0, 1), or data too small for every
+    feature set (the minimum is ``min_rows`` complete rows and ``n_splits`` assemblies with two classes).
     """
     log = log or (lambda s: None)
     if data is None:
@@ -161,43 +155,41 @@ def train(data_paths: Sequence[str] | str | None = None, *, data: Dataset | None
     unknown = [w for w in wanted if w not in known]
     if unknown:
         raise ValueError(f"unknown feature set(s) {', '.join(unknown)}; known: {', '.join(known)}")
-    cf_all = classifier_families(random_state, n_jobs)
-    rf_all = regressor_families(random_state, n_jobs)
-    cnames = list(classifier_names) if classifier_names else list(cf_all)
-    rnames = list(regressor_names) if regressor_names else list(rf_all)
-    bad = [n for n in cnames if n not in cf_all] + [n for n in rnames if n not in rf_all]
+    all_fams = distribution_families(random_state)
+    names = list(families) if families else list(all_fams)
+    bad = [n for n in names if n not in all_fams]
     if bad:
-        raise ValueError(f"unknown model family(ies) {', '.join(bad)}; known: severity {', '.join(cf_all)}; "
-                         f"torque {', '.join(rf_all)}")
-    if not 0 < interval_level < 1:
-        raise ValueError("interval_level must be in (0, 1)")
+        raise ValueError(f"unknown model family(ies) {', '.join(bad)}; known: {', '.join(all_fams)}")
+    if not 0 < coverage < 1:
+        raise ValueError("coverage must be in (0, 1)")
+    if len(data.frame) < min_rows:
+        raise ValueError(f"{len(data.frame)} usable rows: training needs at least {min_rows} (and {n_splits} "
+                         f"assemblies); generate more samples")
     from threadpoolctl import threadpool_limits
 
-    with threadpool_limits(limits=max(1, n_jobs)):  # no OpenMP oversubscription in the many small fits
-        return _train(data, wanted, cf_all, rf_all, cnames, rnames, n_splits, calibration, calibration_cv,
-                      interval_level, min_confidence, min_rows, ood_tolerance, ood_joint_factor, random_state,
-                      log, keep_oof)
+    with threadpool_limits(limits=max(1, n_jobs)):  # no oversubscription in the many small fits
+        return _train(data, wanted, {n: all_fams[n] for n in names}, n_splits, coverage, min_rows,
+                      {"tolerance": ood_tolerance, "joint_factor": ood_joint_factor}, random_state, log,
+                      keep_oof)
 
 
-def _train(data, wanted, cf_all, rf_all, cnames, rnames, n_splits, calibration, calibration_cv, interval_level,
-           min_confidence, min_rows, ood_tolerance, ood_joint_factor, random_state, log, keep_oof):
+def _train(data, wanted, families, n_splits, coverage, min_rows, guard_params, random_state, log, keep_oof):
     set_models, oofs, metrics, skipped = [], {}, {}, {}
     t_start = time.perf_counter()
-    for fs in FEATURE_SETS:
-        if fs.name not in wanted:
-            continue
+    todo = [fs for fs in FEATURE_SETS if fs.name in wanted]
+    for i, fs in enumerate(todo, 1):
         feats = fs.features
         complete = np.all(np.isfinite(data.frame[feats].to_numpy(dtype=float)), axis=1)
         sub = dataset_from_frame(data.frame[complete].reset_index(drop=True))
         n_groups = len(np.unique(sub.groups)) if len(sub.frame) else 0
         if complete.sum() < min_rows or n_groups < n_splits or len(np.unique(sub.rank)) < 2:
-            skipped[fs.name] = f"{int(complete.sum())} complete rows, {n_groups} groups"
-            log(f"skipping {fs.name}: {skipped[fs.name]}")
+            skipped[fs.name] = f"{int(complete.sum())} complete rows, {n_groups} assemblies"
+            log(f"[{i}/{len(todo)}] skipping {fs.name}: {skipped[fs.name]} (needs {min_rows} rows, "
+                f"{n_splits} assemblies, two classes)")
             continue
-        log(f"feature set {fs.name}: {len(feats)} features, {int(complete.sum())} rows")
-        sm, oof = _fit_set(fs.name, feats, sub, n_splits, calibration, calibration_cv, 1 - interval_level,
-                           {n: cf_all[n] for n in cnames}, {n: rf_all[n] for n in rnames},
-                           {"tolerance": ood_tolerance, "joint_factor": ood_joint_factor}, log)
+        log(f"[{i}/{len(todo)}] feature set {fs.name}: {len(feats)} features, {int(complete.sum())} rows, "
+            f"{len(families)} famil{'y' if len(families) == 1 else 'ies'} x {n_splits + 1} fits")
+        sm, oof = _fit_set(fs.name, feats, sub, n_splits, coverage, families, guard_params, log)
         set_models.append(sm)
         oofs[fs.name] = oof
         metrics[fs.name] = sm.cv
@@ -208,20 +200,18 @@ def _train(data, wanted, cf_all, rf_all, cnames, rnames, n_splits, calibration, 
         "versions": _versions(),
         "data": {"sources": data.sources, "spec_sha256": data.spec_hashes(), "rows": int(len(data.frame)),
                  "dropped": data.dropped},
-        "selection_rule": "severity: max grouped-CV balanced accuracy, ties (0.005) -> min ordinal MAE -> "
-                          "min log loss; torque: min grouped-CV MAE, ties (2 %) -> simpler family",
-        "ordinal_method": "cumulative binary classifiers P(y > k) (Frank & Hall), sigmoid-calibrated on grouped "
-                          "folds, made monotone, re-weighted to equal class priors",
-        "interval_method": "normalised split-conformal (CV+ residuals, scale model)",
-        "settings": {"n_splits": n_splits, "calibration": calibration, "calibration_cv": calibration_cv,
-                     "interval_level": interval_level, "min_confidence": min_confidence,
-                     "ood_tolerance": ood_tolerance, "ood_joint_factor": ood_joint_factor,
-                     "random_state": random_state},
+        "selection_rule": "lowest grouped-CV ranked probability score of the torque distribution; families "
+                          "within 1 % tied, the simpler (logistic < knn < hist_gb) wins",
+        "method": "torque distribution over 14 log-spaced bins (a multi-class classifier); class probabilities, "
+                  "median torque, the conformal torque interval and the conformal severity set all from it",
+        "settings": {"n_splits": n_splits, "coverage": coverage, "families": list(families),
+                     "ood_tolerance": guard_params["tolerance"], "ood_joint_factor": guard_params["joint_factor"],
+                     "random_state": random_state, "min_rows": min_rows},
         "skipped_feature_sets": skipped,
         "metrics": metrics,
         "training_seconds": round(time.perf_counter() - t_start, 1),
     }
-    model = TrainedModel(set_models, interval_level=interval_level, min_confidence=min_confidence, info=info)
+    model = TrainedModel(set_models, coverage=coverage, info=info)
     if keep_oof:
         model.oof = oofs
     return model

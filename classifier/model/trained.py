@@ -1,11 +1,16 @@
 """A trained model (one sub-model per feature set) and its predictions.
 
+Each sub-model gives a torque distribution (:mod:`classifier.model.predictive`); the class probabilities,
+the torque estimate and interval, and the severity set of a :class:`Prediction` all come from it, so they
+cannot contradict each other.
+
 Example
 -------
 >>> from classifier.model import train                                     # doctest: +SKIP
 >>> model = train(["train.parquet"])                                        # doctest: +SKIP
 >>> p = model.predict({"f_res_lo_hz": 135.7, ...})                          # doctest: +SKIP
->>> p.severity, p.probabilities, p.torque_nm, p.torque_interval_nm, p.ood   # doctest: +SKIP
+>>> p.severity_set, p.probabilities, p.torque_nm, p.torque_interval_nm      # doctest: +SKIP
+(('severe', 'loose'), {...}, 2.1, (0.6, 6.3))
 """
 from __future__ import annotations
 
@@ -17,7 +22,8 @@ import pandas as pd
 
 from ..curves import TransmissibilityCurve
 from ..features import FEATURE_NAMES, FEATURE_UNITS, compute_features
-from .dataset import SEVERITIES
+from .dataset import SEVERITIES, SEVERITY_THRESHOLDS_NM
+from .predictive import PredictiveCalibration, TorqueDistribution
 
 
 def _num(v) -> float:
@@ -32,48 +38,89 @@ def _num(v) -> float:
 class Prediction:
     """What the model says about one assembly.
 
-    severity : ``"severe"``, ``"loose"``, ``"tight"``, or None when the features are out of the training domain
-        (no confident class is given then).
-    best_guess : the most probable class, whatever the domain check says.
-    probabilities : class -> probability (calibrated on held-out folds of the training data).
-    torque_nm : torque estimate (N m); torque_interval_nm : (low, high) at ``interval_level``.
+    severity_set : the classes that cannot be excluded at ``coverage`` (a conformal set: over new
+        assemblies like the training ones it holds the true class that often), e.g. ("severe", "loose").
+    severity : the one class when the set has one class and the features are in the training domain; else None.
+    best_guess : within the set, the class with the highest probability relative to its training frequency
+        (the rule that maximises balanced accuracy); "" when nothing could be predicted.
+    probabilities : class -> probability under the training data's torque prior.
+    p_loosened : probability that the torque is below the tight threshold (7.5 N m).
+    torque_nm : median of the torque distribution (N m); torque_interval_nm : (low, high) at ``coverage``,
+        inside the law's range 0.5-12 N m.
+    coverage : the stated coverage of both the set and the interval (e.g. 0.9).
     ood : out of the training domain; reasons : one line each (which feature, how far).
     feature_set : the feature set (sub-model) used, chosen by which features are finite.
-    confident : in domain and the top probability >= the model's ``min_confidence``.
+    confident : in domain and the set holds a single class.
     """
 
     severity: str | None
+    severity_set: tuple[str, ...]
     best_guess: str
     probabilities: dict[str, float]
+    p_loosened: float
     torque_nm: float
     torque_interval_nm: tuple[float, float]
-    interval_level: float
+    coverage: float
     ood: bool
     reasons: list[str] = field(default_factory=list)
     feature_set: str = ""
     confident: bool = False
 
+    @property
+    def interval_level(self) -> float:
+        return self.coverage
+
     def to_dict(self) -> dict:
-        return asdict(self)
+        d = asdict(self)
+        d["severity_set"] = list(self.severity_set)
+        d["torque_interval_nm"] = list(self.torque_interval_nm)
+        return d
 
 
 @dataclass
 class SetModel:
-    """Models for one feature set: ordinal classifier, conformal regressor, domain guard, CV record."""
+    """Models for one feature set: torque distribution, its conformal calibration, domain guard, CV record.
+
+    distribution : :class:`~classifier.model.torque_model.TorqueBinClassifier`.
+    calibration : :class:`~classifier.model.predictive.PredictiveCalibration` (from out-of-fold predictions).
+    class_prior : training frequency of each class (SEVERITIES order), for the balanced decision.
+    """
 
     name: str
     features: list[str]
-    classifier: object
-    regressor: object
+    distribution: object
+    calibration: PredictiveCalibration
     guard: object
-    classifier_family: str
-    regressor_family: str
+    family: str
+    class_prior: np.ndarray
     cv: dict
 
     def to_payload(self) -> dict:
-        return {"name": self.name, "features": list(self.features), "classifier": self.classifier,
-                "regressor": self.regressor, "guard": self.guard, "classifier_family": self.classifier_family,
-                "regressor_family": self.regressor_family}
+        return {"name": self.name, "features": list(self.features), "distribution": self.distribution,
+                "calibration": self.calibration, "guard": self.guard, "family": self.family,
+                "class_prior": np.asarray(self.class_prior, dtype=float)}
+
+    @classmethod
+    def from_payload(cls, payload: dict, cv: dict) -> "SetModel":
+        return cls(payload["name"], list(payload["features"]), payload["distribution"], payload["calibration"],
+                   payload["guard"], payload["family"], np.asarray(payload["class_prior"], dtype=float), cv)
+
+    def manifest_entry(self) -> dict:
+        return {"name": self.name, "family": self.family,
+                "interval_level": self.calibration.interval_level_, "set_level": self.calibration.set_level_}
+
+    def answer(self, X: np.ndarray) -> dict:
+        """Vectorised answer for rows X (n, p): arrays of everything a Prediction holds."""
+        return self.answer_from(self.distribution.predict_distribution(X))
+
+    def answer_from(self, dist: TorqueDistribution) -> dict:
+        """The answer derived from given torque distributions (e.g. out-of-fold ones)."""
+        proba = dist.class_probabilities()
+        sets = self.calibration.sets(dist)
+        lo, hi = self.calibration.interval(dist)
+        score = np.where(sets, proba / self.class_prior, -np.inf)
+        return {"proba": proba, "sets": sets, "best": np.argmax(score, axis=1), "median": dist.median(),
+                "low": lo, "high": hi, "p_loosened": dist.cdf(SEVERITY_THRESHOLDS_NM[1])}
 
 
 class TrainedModel:
@@ -82,17 +129,18 @@ class TrainedModel:
     Parameters
     ----------
     set_models : list of :class:`SetModel`, richest feature set first.
-    interval_level : nominal coverage of the torque intervals (e.g. 0.9).
-    min_confidence : top probability below which a prediction is marked not confident.
-    info : training provenance (data files, spec hashes, versions) and metrics (CV, held-out).
+    coverage : the stated coverage of the severity sets and torque intervals (e.g. 0.9).
+    info : training provenance (data files, spec hashes, versions, protocol) and metrics (CV, held-out).
     """
 
-    def __init__(self, set_models: Sequence[SetModel], interval_level: float = 0.9, min_confidence: float = 0.6,
-                 info: dict | None = None):
+    def __init__(self, set_models: Sequence[SetModel], coverage: float = 0.9, info: dict | None = None):
         self.set_models = list(set_models)
-        self.interval_level = interval_level
-        self.min_confidence = min_confidence
+        self.coverage = coverage
         self.info = dict(info or {})
+
+    @property
+    def interval_level(self) -> float:
+        return self.coverage
 
     @property
     def feature_sets(self) -> list[str]:
@@ -117,25 +165,25 @@ class TrainedModel:
         s = self._choose(x)
         if s is None:
             have = [n for n in FEATURE_NAMES if np.isfinite(_num(x.get(n)))]
-            need = self.set_models[-1].features
-            missing = [n for n in need if n not in have]
+            missing = [n for n in self.set_models[-1].features if n not in have]
             nan3 = {c: float("nan") for c in SEVERITIES}
-            return Prediction(None, "", nan3, float("nan"), (float("nan"), float("nan")), self.interval_level, True,
+            return Prediction(None, (), "", nan3, float("nan"), float("nan"), (float("nan"), float("nan")),
+                              self.coverage, True,
                               [f"no trained feature set is complete; the smallest ({self.set_models[-1].name}) "
                                f"misses {', '.join(missing)}"], "", False)
         v = np.array([[_num(x[n]) for n in s.features]])
-        proba = s.classifier.predict_proba(v)[0]
-        torque = float(s.regressor.predict(v)[0])
-        lo, hi = s.regressor.predict_interval(v)
+        a = s.answer(v)
         reasons = s.guard.check(v[0])
-        best = SEVERITIES[int(np.argmax(proba))]
         ood = bool(reasons)
+        members = tuple(c for c, m in zip(SEVERITIES, a["sets"][0]) if m)
+        single = len(members) == 1
         return Prediction(
-            severity=None if ood else best, best_guess=best,
-            probabilities={c: float(p) for c, p in zip(SEVERITIES, proba)},
-            torque_nm=torque, torque_interval_nm=(float(lo[0]), float(hi[0])), interval_level=self.interval_level,
-            ood=ood, reasons=reasons, feature_set=s.name,
-            confident=(not ood) and float(np.max(proba)) >= self.min_confidence)
+            severity=members[0] if single and not ood else None, severity_set=members,
+            best_guess=SEVERITIES[int(a["best"][0])],
+            probabilities={c: float(p) for c, p in zip(SEVERITIES, a["proba"][0])},
+            p_loosened=float(a["p_loosened"][0]), torque_nm=float(a["median"][0]),
+            torque_interval_nm=(float(a["low"][0]), float(a["high"][0])), coverage=self.coverage,
+            ood=ood, reasons=reasons, feature_set=s.name, confident=single and not ood)
 
     def predict_many(self, rows) -> list[Prediction]:
         """Predictions for a DataFrame (one row per assembly) or an iterable of feature dicts / curve lists."""
@@ -144,13 +192,18 @@ class TrainedModel:
         return [self.predict(r) for r in rows]
 
     def predict_frame(self, frame: pd.DataFrame) -> pd.DataFrame:
-        """Predictions as a frame: severity, best_guess, p_<class>, torque_nm, torque_low_nm, torque_high_nm,
-        ood, reasons ('; '-joined), feature_set, confident. Vectorised per feature set."""
+        """Predictions as a frame: severity, best_guess, severity_set ('|'-joined), in_set_<class>,
+        p_<class>, p_loosened, torque_nm, torque_low_nm, torque_high_nm, ood, reasons ('; '-joined),
+        feature_set, confident. Vectorised per feature set."""
         out = pd.DataFrame(index=frame.index)
         out["severity"] = None
         out["best_guess"] = ""
+        out["severity_set"] = ""
+        for c in SEVERITIES:
+            out[f"in_set_{c}"] = False
         for c in SEVERITIES:
             out[f"p_{c}"] = np.nan
+        out["p_loosened"] = np.nan
         out["torque_nm"] = out["torque_low_nm"] = out["torque_high_nm"] = np.nan
         out["ood"] = True
         out["reasons"] = "no trained feature set is complete"
@@ -159,6 +212,7 @@ class TrainedModel:
         todo = np.ones(len(frame), dtype=bool)
         cols = {n: (frame[n].to_numpy(dtype=float) if n in frame else np.full(len(frame), np.nan))
                 for n in FEATURE_NAMES}
+        names = np.asarray(SEVERITIES, dtype=object)
         for s in self.set_models:
             X = np.column_stack([cols[n] for n in s.features])
             sel = todo & np.all(np.isfinite(X), axis=1)
@@ -166,25 +220,27 @@ class TrainedModel:
                 continue
             todo &= ~sel
             Xs = X[sel]
-            proba = s.classifier.predict_proba(Xs)
-            lo, hi = s.regressor.predict_interval(Xs)
+            a = s.answer(Xs)
             reasons = ["; ".join(s.guard.check(r)) for r in Xs]
-            idx = frame.index[sel]
-            best = np.asarray(SEVERITIES, dtype=object)[np.argmax(proba, axis=1)]
             ood = np.array([bool(r) for r in reasons])
-            out.loc[idx, "best_guess"] = best
-            out.loc[idx, "severity"] = np.where(ood, None, best)
+            idx = frame.index[sel]
+            single = a["sets"].sum(axis=1) == 1
+            out.loc[idx, "best_guess"] = names[a["best"]]
+            out.loc[idx, "severity"] = np.where(single & ~ood, names[np.argmax(a["sets"], axis=1)], None)
+            out.loc[idx, "severity_set"] = ["|".join(names[m]) for m in a["sets"]]
             for j, c in enumerate(SEVERITIES):
-                out.loc[idx, f"p_{c}"] = proba[:, j]
-            out.loc[idx, "torque_nm"] = s.regressor.predict(Xs)
-            out.loc[idx, "torque_low_nm"] = lo
-            out.loc[idx, "torque_high_nm"] = hi
+                out.loc[idx, f"in_set_{c}"] = a["sets"][:, j]
+                out.loc[idx, f"p_{c}"] = a["proba"][:, j]
+            out.loc[idx, "p_loosened"] = a["p_loosened"]
+            out.loc[idx, "torque_nm"] = a["median"]
+            out.loc[idx, "torque_low_nm"] = a["low"]
+            out.loc[idx, "torque_high_nm"] = a["high"]
             out.loc[idx, "ood"] = ood
             out.loc[idx, "reasons"] = reasons
             out.loc[idx, "feature_set"] = s.name
-            out.loc[idx, "confident"] = (~ood) & (proba.max(axis=1) >= self.min_confidence)
-        out["ood"] = out["ood"].astype(bool)
-        out["confident"] = out["confident"].astype(bool)
+            out.loc[idx, "confident"] = single & ~ood
+        for c in ["ood", "confident"] + [f"in_set_{c}" for c in SEVERITIES]:
+            out[c] = out[c].astype(bool)
         return out
 
     def feature_units(self) -> dict[str, str]:
@@ -192,5 +248,5 @@ class TrainedModel:
         return {n: FEATURE_UNITS[n] for s in self.set_models for n in s.features}
 
     def __repr__(self) -> str:
-        sets = ", ".join(f"{s.name}[{s.classifier_family}/{s.regressor_family}]" for s in self.set_models)
+        sets = ", ".join(f"{s.name}[{s.family}]" for s in self.set_models)
         return f"TrainedModel({sets})"

@@ -1,0 +1,98 @@
+"""The estimator of the torque distribution: a multi-class classifier over the torque bins.
+
+:class:`TorqueBinClassifier` fits any scikit-learn classifier with ``predict_proba`` to the bin of
+:data:`~classifier.model.predictive.TORQUE_EDGES_NM` each training assembly's torque falls in, and returns
+a :class:`~classifier.model.predictive.TorqueDistribution` per feature vector. Bins the training data
+never visit get a small share of the training bins' frequency (``smoothing``), so no torque in the range
+has zero probability.
+
+Families (:func:`distribution_families`): ``hist_gb`` (histogram gradient boosting, multinomial log loss),
+``logistic`` (standardised features, multinomial logistic regression), ``knn`` (standardised, 50 nearest
+neighbours, distance-weighted). The rule that chooses among them (:func:`choose_family`) takes the lowest
+grouped-CV ranked probability score (a proper score of the whole distribution, ordinal by construction),
+families within 1 % of it tied and the simpler (listed first) winning.
+
+Example
+-------
+>>> import numpy as np
+>>> rng = np.random.default_rng(0); t = np.exp(rng.uniform(np.log(0.5), np.log(12), 600))
+>>> X = np.log(t)[:, None] + rng.normal(0, 0.2, (600, 1))
+>>> m = TorqueBinClassifier(distribution_families()["logistic"]).fit(X, t)
+>>> d = m.predict_distribution(np.log([[1.0], [10.0]]))
+>>> [round(float(v), 1) for v in d.median()]
+[1.0, 9.6]
+"""
+from __future__ import annotations
+
+import numpy as np
+from sklearn.base import BaseEstimator, clone
+from sklearn.ensemble import HistGradientBoostingClassifier
+from sklearn.linear_model import LogisticRegression
+from sklearn.neighbors import KNeighborsClassifier
+from sklearn.pipeline import Pipeline
+from sklearn.preprocessing import StandardScaler
+
+from .predictive import TORQUE_EDGES_NM, TorqueDistribution, torque_bin
+
+FAMILY_ORDER = ("logistic", "knn", "hist_gb")
+N_BINS = len(TORQUE_EDGES_NM) - 1
+
+
+def distribution_families(random_state: int = 0) -> dict:
+    """Unfitted multi-class classifiers by family name."""
+    return {
+        "logistic": Pipeline([("scale", StandardScaler()), ("clf", LogisticRegression(C=1.0, max_iter=3000))]),
+        "knn": Pipeline([("scale", StandardScaler()),
+                         ("clf", KNeighborsClassifier(n_neighbors=50, weights="distance"))]),
+        "hist_gb": HistGradientBoostingClassifier(max_iter=80, learning_rate=0.08, max_leaf_nodes=15,
+                                                  min_samples_leaf=40, l2_regularization=1.0,
+                                                  random_state=random_state),
+    }
+
+
+def choose_family(scores: dict[str, float], tie: float = 0.01) -> str:
+    """Family with the lowest score (ranked probability score); within ``tie`` (relative) the first listed."""
+    best = min(scores.values())
+    order = [n for n in FAMILY_ORDER if n in scores] + [n for n in scores if n not in FAMILY_ORDER]
+    return next(n for n in order if scores[n] <= best * (1 + tie))
+
+
+class TorqueBinClassifier(BaseEstimator):
+    """Torque distribution from features.
+
+    Parameters
+    ----------
+    estimator : a scikit-learn multi-class classifier (or Pipeline) with ``predict_proba``.
+    smoothing : share of the probability spread over all bins in proportion to their (add-one) training
+        frequency, so that no bin is impossible (default 0.01).
+    """
+
+    def __init__(self, estimator, smoothing: float = 0.01):
+        self.estimator = estimator
+        self.smoothing = smoothing
+
+    def fit(self, X, torque_nm) -> "TorqueBinClassifier":
+        """Fit on features X (n, p) and torques (n,) in N m."""
+        X = np.asarray(X, dtype=float)
+        bins = torque_bin(torque_nm)
+        self.bins_ = np.unique(bins)
+        counts = np.bincount(bins, minlength=N_BINS).astype(float) + 1.0
+        self.bin_prior_ = counts / counts.sum()
+        if len(self.bins_) == 1:
+            self.estimator_ = None
+        else:
+            self.estimator_ = clone(self.estimator).fit(X, bins)
+        return self
+
+    def predict_bin_proba(self, X) -> np.ndarray:
+        """(n, 14) bin probabilities."""
+        X = np.asarray(X, dtype=float)
+        full = np.zeros((len(X), N_BINS))
+        if self.estimator_ is None:
+            full[:, self.bins_[0]] = 1.0
+        else:
+            full[:, self.estimator_.classes_] = self.estimator_.predict_proba(X)
+        return (1 - self.smoothing) * full + self.smoothing * self.bin_prior_
+
+    def predict_distribution(self, X) -> TorqueDistribution:
+        return TorqueDistribution(self.predict_bin_proba(X))
