@@ -29,6 +29,28 @@ def physics_estimate(curves, classifier_interval) -> dict:
             "method": "law fitted by FMU sweeps", "disagrees_with_classifier": bool(disagree)}
 
 
+def basis_of(curves, feature_set_name: str, model) -> dict:
+    """What an answer rests on: the levels and sweep directions measured, the feature set used, and that set's
+    grouped-CV figures (how much such data told about the torque in training)."""
+    levels = sorted({round(float(c.level_g), 3) for c in curves})
+    directions = sorted({c.direction for c in curves})
+    cv = next((s.cv.get("cv", {}) for s in model.set_models if s.name == feature_set_name), {})
+    if len(levels) >= 2:
+        text = (f"{len(levels)} levels ({', '.join(f'{v:g} g' for v in levels)}), {'/'.join(directions)}-sweep: "
+                "the level-to-level changes (resonance shift, transmissibility rise, damping change) are used")
+    else:
+        repeat = " (several recordings at the same level count as one level)" if len(curves) > 1 else ""
+        text = (f"one level only ({levels[0]:g} g){repeat}: no level-to-level features, so the answer rests on "
+                "the resonance and curve shape at that level, which carry less about the torque")
+    if cv:
+        text += (f"; with this feature set the training data's grouped CV gave balanced accuracy "
+                 f"{cv.get('balanced_accuracy', float('nan')):.2f} (3 classes) and torque MAE "
+                 f"{cv.get('torque_mae_nm', float('nan')):.1f} N m")
+    return {"levels_g": levels, "directions": directions, "feature_set": feature_set_name,
+            "cv_balanced_accuracy": _r(cv.get("balanced_accuracy", float("nan"))),
+            "cv_torque_mae_nm": _r(cv.get("torque_mae_nm", float("nan"))), "text": text}
+
+
 def predict_files(paths, model_path=None, physics=True, **overrides) -> dict:
     """Predict one clamp from its rig files; returns a JSON-ready dict.
 
@@ -38,6 +60,18 @@ def predict_files(paths, model_path=None, physics=True, **overrides) -> dict:
     model_path : a model file (default: :func:`classifier.default_model.default_model_path`).
     physics : also fit the calibrated clamp law's torque to the curves (two or more levels; a few s).
     overrides : reader options (``base_channel``, ``response_channel``, ``units``).
+
+    Returns
+    -------
+    dict with: ``curves`` (per curve: source, level_g, direction, resonance_hz, peak_transmissibility),
+    ``levels_g``, ``single_level``; ``severity_set`` (the classes that cannot be excluded at ``coverage``),
+    ``severity`` (the one class when the set has one and the data are in the training domain, else None),
+    ``best_guess`` (within the set, the class most probable relative to its training frequency),
+    ``probabilities`` (class -> probability), ``p_loosened`` (P(torque < 7.5 N m)), ``torque_nm`` (median),
+    ``torque_interval_nm`` (at ``coverage``, inside 0.5-12 N m), ``coverage``, ``in_training_domain``,
+    ``out_of_domain_reasons``, ``confident`` (single class and in domain), ``basis`` (what the answer rests
+    on, see :func:`basis_of`), ``feature_set``, ``features`` / ``feature_units`` (the inputs used),
+    ``model`` (path) and, with ``physics``, ``physics`` (the law's torque).
 
     Raises
     ------
@@ -72,15 +106,18 @@ def predict_files(paths, model_path=None, physics=True, **overrides) -> dict:
                    for c in curves],
         "levels_g": levels,
         "single_level": len(levels) < 2,
+        "severity_set": list(p.severity_set),
         "severity": p.severity,
         "best_guess": p.best_guess,
         "probabilities": {k: round(v, 4) for k, v in p.probabilities.items()},
+        "p_loosened": _r(p.p_loosened),
         "torque_nm": _r(p.torque_nm),
         "torque_interval_nm": [_r(p.torque_interval_nm[0]), _r(p.torque_interval_nm[1])],
-        "interval_level": p.interval_level,
+        "coverage": p.coverage,
         "in_training_domain": not p.ood,
         "out_of_domain_reasons": list(p.reasons),
         "confident": p.confident,
+        "basis": basis_of(curves, p.feature_set, model) if p.feature_set else {"text": "no feature set"},
         "feature_set": p.feature_set,
         "curves_support": fs.name,
         "features": {k: _r(v) for k, v in used.items()},
@@ -101,17 +138,23 @@ def _text(result: dict) -> str:
     lines = ["clamp: " + ", ".join(f"{c['source']} ({c['level_g']:g} g, {c['direction']}: "
                                    f"{c['resonance_hz']:.2f} Hz, T {c['peak_transmissibility']:.2f})"
                                    for c in result["curves"])]
+    cov = 100 * result["coverage"]
+    members = result["severity_set"]
+    if not result["in_training_domain"]:
+        lines.append("severity: not given: the data lie outside the training domain ("
+                     + "; ".join(result["out_of_domain_reasons"]) + ")")
+    elif len(members) == 1:
+        lines.append(f"severity: {members[0]} ({cov:.0f} % set: only {members[0]} is consistent with the data)")
+    elif members:
+        lines.append(f"severity: {' or '.join(members)}: cannot be told apart from these data at {cov:.0f} % "
+                     f"(leaning {result['best_guess']})")
     probs = ", ".join(f"{k} {v:.2f}" for k, v in result["probabilities"].items())
-    if result["severity"] is None:
-        lines.append(f"severity: not given (outside the training domain; most probable {result['best_guess']})")
-    else:
-        conf = "" if result["confident"] else " (not confident)"
-        lines.append(f"severity: {result['severity']}{conf}")
-    lines.append(f"probabilities: {probs}")
+    lines.append(f"probabilities: {probs}; P(torque < 7.5 N m) = {result['p_loosened']:.2f}")
     lo, hi = result["torque_interval_nm"]
     if result["torque_nm"] is not None:
-        lines.append(f"torque: {result['torque_nm']:.2f} N m ({100 * result['interval_level']:.0f} % interval "
-                     f"{lo:.2f} - {hi:.2f} N m)")
+        lines.append(f"torque: {result['torque_nm']:.1f} N m, {cov:.0f} % interval {lo:.1f} - {hi:.1f} N m "
+                     f"(the law's range is 0.5 - 12 N m)")
+    lines.append(f"based on: {result['basis']['text']}")
     ph = result.get("physics")
     if ph:
         lines.append(f"physics (clamp law fitted by FMU sweeps): {ph['torque_nm']:.2f} N m "

@@ -19,7 +19,6 @@ Example
 """
 from __future__ import annotations
 
-import inspect
 import math
 from dataclasses import asdict, dataclass
 
@@ -85,27 +84,26 @@ class Assembly:
         return d
 
 
-def _law():
+def _law(spec: Spec | None = None):
+    if spec is not None:
+        return spec.law_module()
     from ..physics import clamp_law
 
     return clamp_law
 
 
-def nominal_nut_factor() -> float | None:
-    """The law's nominal nut factor (default of ``clamp_parameters(..., nut_factor=)``), or None if the
-    law does not expose torque-to-preload scatter."""
-    sig = inspect.signature(_law().clamp_parameters)
-    p = sig.parameters.get("nut_factor")
-    return None if p is None or p.default is inspect.Parameter.empty else float(p.default)
+def nominal_nut_factor(spec: Spec | None = None) -> float:
+    """The law's nominal nut factor K of T = K D P (its ``K_NUT``)."""
+    return float(_law(spec).K_NUT)
 
 
-def torque_for_clearance(clearance: float) -> float:
+def torque_for_clearance(clearance: float, spec: Spec | None = None) -> float:
     """Nominal torque (N m) whose law clearance is ``clearance`` (m), at the nominal nut factor.
 
     The law's clearance falls monotonically with torque; solved on log(torque) in [1e-3, 1e3] N m.
     Raises SpecError when no torque gives that clearance.
     """
-    law = _law()
+    law = _law(spec)
 
     def gap(log_tau):
         return float(law.clamp_parameters(math.exp(log_tau)).clearance) - clearance
@@ -125,7 +123,7 @@ def check_against_law(spec: Spec):
         d = spec.clearance
         for s in (d.values if d.distribution == "choice" else (d.low, d.high)):
             try:
-                torque_for_clearance(s)
+                torque_for_clearance(s, spec)
             except SpecError as exc:
                 raise SpecError(f"{spec.path}: clearance: {exc}") from None
 
@@ -133,14 +131,14 @@ def check_against_law(spec: Spec):
 def draw_assembly(spec: Spec, index: int) -> tuple[Assembly, np.random.Generator]:
     """Draw sample ``index`` of ``spec``; returns the assembly and its random stream (positioned for
     the sensor noise)."""
-    law = _law()
+    law = _law(spec)
     rng = sample_rng(spec.seed, index)
     if spec.by == "torque":
         torque = spec.torque.sample(rng)
         clearance_given = None
     else:
         clearance_given = spec.clearance.sample(rng)
-        torque = torque_for_clearance(clearance_given)
+        torque = torque_for_clearance(clearance_given, spec)
     z = dict(zip(SCATTERED, rng.standard_normal(len(SCATTERED))))
     law_sigma = law.scatter_parameters(torque)
 
@@ -153,12 +151,12 @@ def draw_assembly(spec: Spec, index: int) -> tuple[Assembly, np.random.Generator
     def scatter(name, value):
         return float(value) * math.exp(sigma(name) * z[name])
 
-    k_nom = nominal_nut_factor()
-    if k_nom is not None and clearance_given is None:
+    k_nom = nominal_nut_factor(spec)
+    if clearance_given is None:
         nut = scatter("nut_factor", k_nom)
         p = law.clamp_parameters(torque, nut_factor=nut)
     else:  # a direct clearance sweep fixes the seating state: no preload scatter
-        nut = k_nom if k_nom is not None else math.nan
+        nut = k_nom
         p = law.clamp_parameters(torque)
     clearance = clearance_given if clearance_given is not None else scatter("clearance", p.clearance)
     a = Assembly(index=index, torque=float(torque), clearance=float(clearance), nut_factor=float(nut),

@@ -24,6 +24,9 @@ SCATTERED = ("nut_factor", "k", "c", "b", "F_c", "m", "clearance")
 DISTRIBUTIONS = ("uniform", "log-uniform", "choice")
 PROTOCOLS = ("sweep", "stepped")
 DIRECTIONS = {"up": ("up",), "down": ("down",), "both": ("up", "down")}
+#: clamp laws a spec may name ([dataset] law): the calibrated default, and an alternative calibrated to the
+#: same Tables 3-5 but different between and beyond them (a test set for "a law this project did not fit").
+LAWS = {"calibrated": "classifier.physics.clamp_law", "alternative": "classifier.physics.clamp_law_alt"}
 
 
 class SpecError(ValueError):
@@ -91,6 +94,13 @@ class Spec:
     protocol: Protocol
     grid: np.ndarray             # Hz, increasing
     noise_rel: float             # relative sensor noise on stored transmissibility (1 sigma)
+    law: str = "calibrated"      # the clamp law the assemblies follow: a key of LAWS
+
+    def law_module(self):
+        """The clamp-law module of :data:`LAWS` this spec names (imported on use)."""
+        import importlib
+
+        return importlib.import_module(LAWS[self.law])
 
     @property
     def sha256(self) -> str:
@@ -220,6 +230,7 @@ def parse_spec(text: str, path: str = "<spec>") -> Spec:
     if seed < 0:
         ds.fail("seed", f"{seed!r} must be >= 0")
     by = ds.choice("by", ("torque", "clearance"), "torque")
+    law = ds.choice("law", tuple(LAWS), "calibrated")
     ds.finish()
 
     t = top.table("torque", required=by == "torque")
@@ -278,7 +289,7 @@ def parse_spec(text: str, path: str = "<spec>") -> Spec:
         no.finish()
     top.finish()
     return Spec(path, text, name, samples, seed, by, torque, clearance, scatter, scale,
-                Excitation(tuple(float(v) for v in levels), g_n), protocol, grid, noise_rel)
+                Excitation(tuple(float(v) for v in levels), g_n), protocol, grid, noise_rel, law)
 
 
 def load_spec(path: str | Path) -> Spec:

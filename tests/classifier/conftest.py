@@ -111,9 +111,8 @@ def synthetic_paths(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def synthetic_model(synthetic_paths):
-    """A model trained on the synthetic training file: two feature sets, three families each."""
+    """A model trained on the synthetic training file: two feature sets, two families each."""
     from classifier.model import train
 
     return train([synthetic_paths[0]], feature_sets=["two_level_hysteresis", "one_level_peak"],
-                 classifier_names=["logistic", "svm_rbf", "knn"],
-                 regressor_names=["ridge_spline", "svr_rbf", "knn"], n_splits=4)
+                 families=["logistic", "knn"], n_splits=4)

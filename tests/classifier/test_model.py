@@ -1,15 +1,17 @@
-"""Models: ordinal classifier, conformal intervals, domain guard, training and prediction."""
+"""Models: the torque distribution and its conformal sets and intervals, domain guard, training, prediction."""
 import numpy as np
 import pandas as pd
 import pytest
-from sklearn.linear_model import LinearRegression, LogisticRegression
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from classifier.model import load_dataset, severity_of, train
-from classifier.model.conformal import ConformalRegressor
-from classifier.model.evaluate import evaluate_model, severity_metrics
-from classifier.model.families import choose_classifier, choose_regressor
+from classifier.model.evaluate import (binary_metrics, evaluate_model, set_metrics, severity_metrics,
+                                       trivial_baselines)
 from classifier.model.ood import DomainGuard
-from classifier.model.ordinal import OrdinalClassifier
+from classifier.model.predictive import TORQUE_EDGES_NM, PredictiveCalibration, TorqueDistribution, torque_bin
+from classifier.model.torque_model import TorqueBinClassifier, choose_family, distribution_families
 
 from .conftest import synthetic_frame
 
@@ -18,46 +20,75 @@ def test_severity_thresholds():
     assert severity_of([2.999, 3.0, 7.499, 7.5]).tolist() == ["severe", "loose", "loose", "tight"]
 
 
-def test_ordinal_probabilities_are_ordered_and_normalised():
-    rng = np.random.default_rng(0)
-    X = rng.uniform(0, 3, (600, 1))
-    y = np.clip(np.floor(X[:, 0] + 0.3 * rng.standard_normal(600)), 0, 2).astype(int)
-    clf = OrdinalClassifier(LogisticRegression(), calibration="sigmoid", cv=3, prior="training").fit(X, y)
-    grid = np.linspace(0, 3, 31)[:, None]
-    p = clf.predict_proba(grid)
-    cum = clf.cumulative_proba(grid)
-    assert np.allclose(p.sum(axis=1), 1) and (p >= 0).all()
-    assert (np.diff(cum, axis=1) <= 1e-12).all()                  # P(y>0) >= P(y>1)
-    assert (np.diff(cum[:, 0]) >= -1e-9).all()                    # more X, more likely above each threshold
-    assert clf.predict(np.array([[0.2], [1.5], [2.8]])).tolist() == [0, 1, 2]
-    # calibration: mean predicted probability of each class ~ its frequency
-    assert np.allclose(clf.predict_proba(X).mean(axis=0), np.bincount(y) / len(y), atol=0.03)
+def test_torque_distribution_closed_forms():
+    """A piecewise log-uniform distribution: CDF, quantile and class masses against hand-computed values."""
+    p = np.zeros(len(TORQUE_EDGES_NM) - 1)
+    p[:8] = np.diff(np.log(TORQUE_EDGES_NM[:9]))             # log-uniform over the severe band 0.5-3 N m
+    d = TorqueDistribution(p)
+    assert d.class_probabilities()[0].tolist() == pytest.approx([1.0, 0.0, 0.0])
+    assert d.median()[0] == pytest.approx(np.sqrt(0.5 * 3.0))   # geometric mean of the band's ends
+    assert d.cdf(1.0)[0] == pytest.approx(np.log(1 / 0.5) / np.log(3 / 0.5))
+    u = np.linspace(0.01, 0.99, 7)
+    for ui in u:
+        assert d.cdf(d.quantile(ui))[0] == pytest.approx(ui)
+    lo, hi = d.interval(0.9)
+    assert lo[0] == pytest.approx(0.5 * 6 ** 0.05) and hi[0] == pytest.approx(0.5 * 6 ** 0.95)
+    # the whole range, log-uniform: classes in proportion to their log widths
+    full = TorqueDistribution(np.diff(np.log(TORQUE_EDGES_NM)))
+    w = np.log([3 / 0.5, 7.5 / 3, 12 / 7.5]) / np.log(24)
+    assert full.class_probabilities()[0] == pytest.approx(w)
+    assert TORQUE_EDGES_NM[0] == 0.5 and TORQUE_EDGES_NM[-1] == 12.0 and {3.0, 7.5} <= set(np.round(TORQUE_EDGES_NM, 12))
 
 
-def test_uniform_prior_reweights_to_balanced_classes():
-    rng = np.random.default_rng(1)
-    X = rng.normal(size=(900, 1))
-    y = np.repeat([0, 1, 2], [600, 200, 100])  # features carry no information
-    pu = OrdinalClassifier(LogisticRegression(), cv=3).fit(X, y).predict_proba(X).mean(axis=0)
-    pt = OrdinalClassifier(LogisticRegression(), cv=3, prior="training").fit(X, y).predict_proba(X).mean(axis=0)
-    assert np.allclose(pt, [2 / 3, 2 / 9, 1 / 9], atol=0.03)
-    assert np.allclose(pu, 1 / 3, atol=0.03)
+@given(st.lists(st.floats(0, 1), min_size=14, max_size=14).filter(lambda v: sum(v) > 1e-3),
+       st.floats(0, 1), st.floats(0, 1))
+@settings(max_examples=200, deadline=None)
+def test_sets_never_contradict_the_interval(probs, a, b):
+    """The severity set at the lower level only holds classes the torque interval at the higher level
+    touches; the median lies in both; everything lies in the law's range."""
+    d = TorqueDistribution(np.array(probs))
+    set_level, interval_level = min(a, b), max(a, b)
+    lo, hi = d.interval(interval_level)
+    members = d.class_sets(set_level)[0]
+    touched = [not (hi[0] < t_lo or lo[0] >= t_hi) for t_lo, t_hi in ((0.5, 3.0), (3.0, 7.5), (7.5, 12.0))]
+    assert members.any()
+    assert all(t for m, t in zip(members, touched) if m)
+    med = d.median()[0]
+    assert 0.5 <= lo[0] <= med <= hi[0] <= 12.0
 
 
-def test_conformal_interval_covers_fresh_data():
+def _log_torque_problem(n, rng, noise=0.35):
+    """Torque log-uniform on 0.5-12 N m, one feature = ln(torque) + Gaussian noise: the posterior is known."""
+    t = np.exp(rng.uniform(np.log(0.5), np.log(12.0), n))
+    return (np.log(t) + noise * rng.standard_normal(n))[:, None], t
+
+
+def test_conformal_levels_cover_fresh_assemblies():
+    """Calibrated on one sample, the interval and the set cover 88-92 % of 6000 fresh draws; the set is
+    smaller where the feature is informative."""
     rng = np.random.default_rng(2)
+    X, t = _log_torque_problem(3000, rng)
+    est = TorqueBinClassifier(distribution_families()["logistic"]).fit(X[:1500], t[:1500])
+    cal = PredictiveCalibration(0.9).fit(est.predict_distribution(X[1500:]), t[1500:])
+    assert cal.set_level_ <= cal.interval_level_
+    Xt, tt = _log_torque_problem(6000, rng)
+    d = est.predict_distribution(Xt)
+    lo, hi = cal.interval(d)
+    assert 0.88 <= np.mean((tt >= lo) & (tt <= hi)) <= 0.92
+    sets = cal.sets(d)
+    true_class = np.searchsorted([3.0, 7.5], tt, side="right")
+    assert 0.88 <= np.mean(sets[np.arange(len(tt)), true_class]) <= 0.93
+    assert (lo >= 0.5).all() and (hi <= 12.0).all()
+    # the exact posterior median (Gaussian in ln t truncated to the range) is near the model's
+    med = d.median()
+    assert np.median(np.abs(np.log(med) - Xt[:, 0].clip(np.log(0.5), np.log(12)))) < 0.2
 
-    def draw(n):
-        X = rng.uniform(0, 10, (n, 1))
-        return X, X[:, 0] + rng.normal(0, 0.2 + 0.2 * X[:, 0], n)  # heteroscedastic
 
-    X, y = draw(1500)
-    m = ConformalRegressor(LinearRegression(), alpha=0.1, lower_bound=None).fit(X, y)
-    Xt, yt = draw(4000)
-    lo, hi = m.predict_interval(Xt)
-    assert 0.87 <= np.mean((yt >= lo) & (yt <= hi)) <= 0.93
-    w = hi - lo
-    assert w[Xt[:, 0] > 8].mean() > 2 * w[Xt[:, 0] < 2].mean()  # adapts to the scale
+def test_torque_model_on_a_constant_bin_and_unseen_bins():
+    X = np.zeros((10, 1))
+    one = TorqueBinClassifier(distribution_families()["logistic"]).fit(X, np.full(10, 5.0))
+    p = one.predict_bin_proba(X[:1])[0]
+    assert p.argmax() == torque_bin(5.0) and p.min() > 0 and p.sum() == pytest.approx(1)
 
 
 def test_domain_guard_names_the_feature_and_distance():
@@ -74,12 +105,22 @@ def test_domain_guard_names_the_feature_and_distance():
 
 
 def test_selection_rule():
-    s = {"logistic": {"balanced_accuracy": 0.90, "ordinal_mae": 0.12, "log_loss": 0.3},
-         "svm_rbf": {"balanced_accuracy": 0.903, "ordinal_mae": 0.10, "log_loss": 0.4},
-         "hist_gb": {"balanced_accuracy": 0.88, "ordinal_mae": 0.05, "log_loss": 0.2}}
-    assert choose_classifier(s) == "svm_rbf"  # tied on accuracy (within 0.005), lower ordinal MAE
-    assert choose_regressor({"ridge_spline": {"mae": 1.01}, "svr_rbf": {"mae": 1.0}, "hist_gb": {"mae": 0.8}}) == "hist_gb"
-    assert choose_regressor({"ridge_spline": {"mae": 1.01}, "svr_rbf": {"mae": 1.0}}) == "ridge_spline"
+    assert choose_family({"logistic": 0.505, "knn": 0.50, "hist_gb": 0.40}) == "hist_gb"
+    assert choose_family({"logistic": 0.504, "knn": 0.50, "hist_gb": 0.501}) == "logistic"  # within 1 %: simpler
+
+
+def test_set_and_binary_metrics_by_hand():
+    sets = np.array([[1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1]], bool)
+    m = set_metrics(np.array([0, 0, 2, 1]), sets)
+    assert m["set_coverage"] == pytest.approx(0.75) and m["set_mean_size"] == pytest.approx(7 / 4)
+    assert m["confident_wrong_fraction"] == pytest.approx(0.25) and m["set_size_fraction"]["1"] == 0.5
+    b = binary_metrics([1.0, 2.0, 8.0, 9.0], [0.9, 0.4, 0.2, 0.6], prior_below=0.5, threshold_nm=7.5)
+    assert b["recall_loosened"] == 0.5 and b["recall_tight"] == 0.5 and b["balanced_accuracy"] == 0.5
+    # a prior of 0.8 below the threshold moves the decision: p / 0.8 > (1 - p) / 0.2 needs p > 0.8
+    b = binary_metrics([1.0, 9.0], [0.85, 0.7], prior_below=0.8, threshold_nm=7.5)
+    assert b["balanced_accuracy"] == 1.0
+    base = trivial_baselines([0, 0, 1, 2], [1.0, 2.0, 5.0, 9.0])
+    assert base["majority_accuracy"] == 0.5 and base["median_torque_mae_nm"] == pytest.approx((2.5 + 1.5 + 1.5 + 5.5) / 4)
 
 
 def test_severity_metrics_by_hand():
@@ -93,12 +134,12 @@ def test_training_learns_the_synthetic_law(synthetic_model, synthetic_paths):
     model = synthetic_model
     assert model.feature_sets == ["two_level_hysteresis", "one_level_peak"]
     rec = model.set_models[0].cv
-    assert set(rec["classifier_scores"]) == {"logistic", "svm_rbf", "knn"}
-    assert rec["classifier_family"] == choose_classifier(rec["classifier_scores"])
+    assert set(rec["family_scores"]) == {"logistic", "knn"}
+    assert rec["family"] == choose_family(rec["family_scores"])
     assert rec["cv"]["balanced_accuracy"] > 0.85
     metrics, frame = evaluate_model(model, load_dataset(synthetic_paths[1]))
     assert metrics["balanced_accuracy"] > 0.85 and metrics["torque_mae_nm"] < 1.0
-    assert 0.8 <= metrics["interval_coverage"] <= 0.98
+    assert 0.8 <= metrics["interval_coverage"] <= 0.98 and 0.8 <= metrics["set_coverage"] <= 0.99
     assert metrics["ood_fraction"] < 0.05
     assert model.info["data"]["spec_sha256"][0] and model.info["versions"]["scikit-learn"]
 
@@ -107,7 +148,8 @@ def test_predict_picks_the_reduced_set_and_flags_ood(synthetic_model):
     row = synthetic_frame(4, seed=5).iloc[0]
     full = synthetic_model.predict(row)
     assert full.feature_set == "two_level_hysteresis" and not full.ood
-    assert full.severity == full.best_guess and sum(full.probabilities.values()) == pytest.approx(1)
+    assert full.best_guess in full.severity_set and sum(full.probabilities.values()) == pytest.approx(1)
+    assert full.severity == (full.severity_set[0] if len(full.severity_set) == 1 else None)
     lo, hi = full.torque_interval_nm
     assert lo <= full.torque_nm <= hi
     reduced = {n: row[n] for n in ("level_lo_g", "f_res_lo_hz", "T_peak_lo", "zeta_peak_lo", "amp_res_lo_um")}
@@ -145,10 +187,9 @@ def test_dataset_contract(fmu_dataset, tmp_path):
 
 def test_fmu_data_trains_and_predicts_from_curves(fmu_dataset, fmu_curves):
     model = train([fmu_dataset], feature_sets=["two_level_hysteresis", "two_level_peak"],
-                  classifier_names=["logistic", "svm_rbf", "knn"],
-                  regressor_names=["ridge_spline", "svr_rbf", "hist_gb"], n_splits=3, min_rows=20)
-    # 24 assemblies: 15 neighbours do not fit in a calibration fold; the family is skipped, not fatal
-    assert "severity knn" in model.set_models[0].cv["failed_families"]
+                  families=["logistic", "knn"], n_splits=3, min_rows=20)
+    # 24 assemblies: 50 neighbours do not fit in a training fold; the family is skipped, not fatal
+    assert "knn" in model.set_models[0].cv["failed_families"]
     tau, curves = fmu_curves[0]
     p = model.predict(curves)
     assert p.feature_set == "two_level_hysteresis" and p.best_guess in ("severe", "loose", "tight")
