@@ -14,6 +14,8 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
+
 
 def physics_estimate(curves, classifier_interval) -> dict:
     """The calibrated clamp law's best-fitting torque (FMU sweeps, :func:`classifier.identify.torque.fit_torque`)
@@ -146,8 +148,7 @@ def _text(result: dict) -> str:
     elif len(members) == 1:
         lines.append(f"severity: {members[0]} ({cov:.0f} % set: only {members[0]} is consistent with the data)")
     elif members:
-        lines.append(f"severity: {' or '.join(members)}: cannot be told apart from these data at {cov:.0f} % "
-                     f"(leaning {result['best_guess']})")
+        lines.append(f"severity: {' or '.join(members)}: these data cannot tell them apart at {cov:.0f} %")
     probs = ", ".join(f"{k} {v:.2f}" for k, v in result["probabilities"].items())
     lines.append(f"probabilities: {probs}; P(torque < 7.5 N m) = {result['p_loosened']:.2f}")
     lo, hi = result["torque_interval_nm"]
@@ -170,12 +171,12 @@ def _text(result: dict) -> str:
     return "\n".join(lines)
 
 
-def _training_curves(model_file: Path, torque: float, curves, n: int = 5):
-    """Stored curves of the training assemblies nearest in torque, per measured (level, direction):
-    {(level, direction): [(torque, frequency, transmissibility), ...]}; empty if the data are not here."""
+def _training_curves(model_file: Path, torques, curves):
+    """Stored curves of the training assemblies nearest to each of ``torques`` (N m), per measured (level,
+    direction): {(level, direction): [(torque, frequency, transmissibility), ...]}; empty if the data are
+    not here."""
     import json as _json
 
-    import numpy as np
     import pyarrow.parquet as pq
 
     from .model.persistence import read_manifest
@@ -203,7 +204,8 @@ def _training_curves(model_file: Path, torque: float, curves, n: int = 5):
             except Exception:
                 continue
             frame = frame[frame.status == "ok"]
-            near = frame.iloc[np.argsort(np.abs(np.log(frame.torque.to_numpy() / torque)))[:n]]
+            logs = np.log(frame.torque.to_numpy())
+            near = frame.iloc[[int(np.argmin(np.abs(logs - np.log(t)))) for t in torques]]
             out[(c.level_g, c.direction)] = [(float(tq), grid, np.asarray(T, float))
                                              for tq, T in zip(near["torque"], near[col])]
         if out:
@@ -211,9 +213,27 @@ def _training_curves(model_file: Path, torque: float, curves, n: int = 5):
     return out
 
 
+def _fitted_curves(curves):
+    """The identified clamp model's curves along the measured sweeps (FMU) as (frequency, T) per curve, or
+    None (one level, or the fit failed): what a model with the clamp's own fitted f_n, zeta, b, F_c gives."""
+    from .identify.fit import check_curves, identify
+    from .identify.fmu_sweep import FmuSweeper
+
+    if len({round(c.level_g, 3) for c in curves}) < 2:
+        return None
+    try:
+        ident = identify(curves, method="hb1")
+        used = check_curves(curves)
+        with FmuSweeper(2) as sim:
+            return [(c.frequency, T) for c, T in zip(used, sim.transmissibility(ident.model, used))]
+    except Exception:  # noqa: BLE001 - the picture is drawn without the fit, and says so
+        return None
+
+
 def _plot(result: dict, paths, png: Path, overrides) -> None:
-    """The measured curves over the training data's curves for the nearest torques (or, when the
-    training data are not at hand, the calibrated law's curves at the estimate and its interval ends)."""
+    """One panel per measured level and direction: the measured curve, the identified model's curve along
+    the same sweep, and the training assemblies' curves at the three torques nearest the estimate, each
+    labelled with its torque; the title gives the answer (set, median torque, interval)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -221,37 +241,35 @@ def _plot(result: dict, paths, png: Path, overrides) -> None:
 
     from .rig.dispatch import load_curves
 
-    fig, ax = plt.subplots(figsize=(8, 5))
     curves = [c for p in paths for c in load_curves(p, **overrides)]
-    torque = result["torque_nm"] if result["torque_nm"] is not None else 5.0
-    torque = min(max(torque, 0.5), 12.0)
-    training = _training_curves(Path(result["model"]), torque, curves)
-    for i, c in enumerate(curves):
-        color = f"C{i}"
+    lo, hi = result["torque_interval_nm"]
+    marks = [v for v in (lo, result["torque_nm"], hi) if v is not None] or [5.0]
+    training = _training_curves(Path(result["model"]), marks, curves)
+    fitted = _fitted_curves(curves)
+    fig, axes = plt.subplots(1, len(curves), figsize=(4.6 * len(curves), 4.8), squeeze=False, sharey=True)
+    for i, (ax, c) in enumerate(zip(axes[0], curves)):
         for j, (tq, f, T) in enumerate(training.get((c.level_g, c.direction), [])):
-            ax.plot(f, T, "-", color=color, lw=0.6, alpha=0.5,
-                    label=f"training, {c.level_g:g} g, nearest torques" if j == 0 else None)
-        ax.plot(c.frequency, c.transmissibility, lw=2.2, color=color, label=f"measured {c.level_g:g} g ({c.source})")
-    if not training:
-        from .fmu import ClampPipe
-        from .generate.protocol import SweepProtocol, run_sweep
-
-        f_lo = min(float(c.frequency.min()) for c in curves)
-        f_hi = max(float(c.frequency.max()) for c in curves)
-        with ClampPipe(2) as fmu:
-            for c in curves:
-                ref, _, _ = run_sweep(fmu, {"spring": 3, "torque": torque}, c.level_g, c.direction,
-                                      SweepProtocol(f_low=f_lo, f_high=f_hi, tolerance=3e-6))
-                if ref is not None:
-                    ax.plot(ref.frequency, ref.transmissibility, "--", lw=1,
-                            label=f"clamp law at {torque:.1f} N m, {c.level_g:g} g (training data not found)")
-    ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel("transmissibility (-)")
-    est = "n/a" if result["torque_nm"] is None else f"{result['torque_nm']:.2f}"
-    ax.set_title(f"severity {result['severity'] or 'not given'}, torque {est} N m")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
+            what = ("interval's low end", "median", "interval's high end")[j] if len(marks) == 3 else "estimate"
+            ax.plot(f, T, "-", color=f"C{j + 2}", lw=0.9, alpha=0.8,
+                    label=f"training assembly at {tq:.1f} N m ({what})")
+        if fitted is not None:
+            ax.plot(*fitted[i], "k--", lw=1.2, label="identified model (own f_n, zeta, b, F_c)")
+        ax.plot(c.frequency, c.transmissibility, lw=2.2, color="C0", label="measured")
+        f_lo, f_hi = float(np.min(c.frequency)), float(np.max(c.frequency))
+        ax.set_xlim(f_lo, f_hi)
+        ax.set_title(f"{c.level_g:g} g, {c.direction}-sweep ({Path(c.source).name or c.source})", fontsize=9)
+        ax.set_xlabel("frequency (Hz)")
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_ylabel("transmissibility (-)")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
+    members = " or ".join(result["severity_set"]) or "not given"
+    est = "n/a" if result["torque_nm"] is None else f"{result['torque_nm']:.1f} N m"
+    cov = 100 * result["coverage"]
+    fig.suptitle(f"severity {members} ({cov:.0f} % set); torque {est}, {cov:.0f} % interval "
+                 f"{lo:.1f} - {hi:.1f} N m" + ("" if result["in_training_domain"] else "; OUTSIDE the training domain"),
+                 fontsize=10)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
     tmp = png.with_name(png.name + ".part.png")
     fig.savefig(tmp, dpi=120)
     plt.close(fig)
@@ -287,7 +305,8 @@ def add_predict_parser(subparsers):
     p.add_argument("files", nargs="+", metavar="FILE")
     p.add_argument("--model", help="model file (default: the one shipped with the package)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--plot", metavar="PNG", help="draw the measured curves over the clamp law's")
+    p.add_argument("--plot", metavar="PNG", help="draw the measured curves beside the identified model's and the "
+                                                 "nearest training assemblies' (labelled with their torques)")
     p.add_argument("--no-physics", action="store_true",
                    help="skip the physics-based torque estimate (the clamp law fitted by FMU sweeps)")
     p.add_argument("--base-channel", help="name of the base (shaker control) channel")
