@@ -41,7 +41,7 @@ from scipy.signal import savgol_filter
 from .curves import TransmissibilityCurve, peak_of
 
 __all__ = [
-    "Feature", "FEATURES", "FEATURE_NAMES", "FEATURE_UNITS", "FeatureSet", "FEATURE_SETS",
+    "Feature", "FEATURES", "FEATURE_NAMES", "FEATURE_UNITS", "FeatureSet", "FEATURE_SETS", "EXTRA_FEATURE_SETS",
     "compute_features", "feature_set", "peak_features", "features_of_peak_table", "zeta_from_peak",
     "G_STANDARD",
 ]
@@ -118,14 +118,18 @@ _NEEDS_ORDER = {"peak": 0, "curve": 1, "hysteresis": 2}
 
 @dataclass(frozen=True)
 class FeatureSet:
-    """A nested feature set: its name and the (non-context) features it contains, in FEATURES order."""
+    """A feature set: its name and the (non-context) features it contains, in FEATURES order: every
+    feature needing at most ``levels`` levels and at most ``needs``, or exactly ``only`` when given."""
 
     name: str
     levels: int
     needs: str
+    only: tuple[str, ...] = ()
 
     @property
     def features(self) -> list[str]:
+        if self.only:
+            return [f.name for f in FEATURES if f.name in self.only]
         return [f.name for f in FEATURES if not f.context and f.levels <= self.levels
                 and _NEEDS_ORDER[f.needs] <= _NEEDS_ORDER[self.needs]]
 
@@ -138,6 +142,17 @@ FEATURE_SETS: list[FeatureSet] = [
     FeatureSet("one_level_hysteresis", 1, "hysteresis"),
     FeatureSet("one_level_curve", 1, "curve"),
     FeatureSet("one_level_peak", 1, "peak"),
+]
+
+#: Sets trained only when asked for by name (``train(feature_sets=[...])``), not chosen at prediction
+#: unless the model holds nothing richer. ``two_level_physical``: the clamp's physical parameters as the
+#: two levels identify them (linear natural frequency, viscous damping, cubic coefficient b/m, friction
+#: F_c/m) and the paper's loosening signature (resonance shift, transmissibility rise, damping change):
+#: quantities that mean the same on any rig, unlike raw curve shapes.
+EXTRA_FEATURE_SETS: list[FeatureSet] = [
+    FeatureSet("two_level_physical", 2, "peak", only=("f0_backbone_hz", "zeta_viscous_est", "backbone_alpha",
+                                                      "friction_est", "df_res_rel", "dT_peak_rel",
+                                                      "dzeta_peak_rel")),
 ]
 
 

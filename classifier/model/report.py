@@ -236,6 +236,19 @@ def write_report(model, out_dir: str | os.PathLike, train_data: Dataset | None =
             metrics[f"{name}_against_ceiling"] = rows
             md += [markdown(rows), ""]
         md += [f"![confusion](confusion_{name}.png)", ""]
+    if train_data is not None and len(tests) > 1:
+        from .law_shift import markdown as shift_markdown, physical_vs_curves
+
+        try:
+            shift = physical_vs_curves(model, train_data, tests, log=log)
+        except ValueError as exc:          # e.g. too few rows with both levels
+            shift = {"skipped": str(exc)}
+        metrics["curves_vs_physical"] = shift
+        if "skipped" not in shift:
+            md += ["## Curve features against physical parameters, on every test set", "",
+                   "The main model (curve features) beside one trained on the two-level physical parameters "
+                   "and the paper's loosening signature (`two_level_physical`): which inputs travel to a clamp "
+                   "law neither was trained on.", "", shift_markdown(shift), ""]
     metrics["paper_tables"] = paper_predictions(model)
     top_set = model.set_models[0]
     label = set_label(top_set.name)
@@ -263,3 +276,27 @@ def write_report(model, out_dir: str | os.PathLike, train_data: Dataset | None =
         json.dump(metrics, f, indent=1, default=lambda o: o.item() if hasattr(o, "item") else str(o))
     (out / "report.md").write_text("\n".join(md))
     return metrics
+
+
+def metrics_markdown(m: dict, title: str = "") -> str:
+    """One set of metrics (:func:`~classifier.model.evaluate.prediction_metrics` keys) as a Markdown table:
+    balanced accuracy, per-class recall, the loosened / tight decision, torque MAE, interval and set
+    coverage, set size, with the trivial baselines where the metrics carry them."""
+    base = m.get("baselines", {})
+    rows = [("3-class balanced accuracy", f"{m['balanced_accuracy']:.3f}", "0.333 (any constant answer)"),
+            ("accuracy", f"{m['accuracy']:.3f}",
+             f"{base['majority_accuracy']:.3f} (always '{base['majority_class']}')" if base else "")]
+    rows += [(f"recall, {c}", f"{m['recall'][c]:.3f}", "") for c in SEVERITIES]
+    if "loosened" in m:
+        rows.append((f"loosened / tight at {m['loosened']['threshold_nm']:g} N m, balanced accuracy",
+                     f"{m['loosened']['balanced_accuracy']:.3f}", "0.500"))
+    rows.append(("torque MAE (N m)", f"{m['torque_mae_nm']:.2f}",
+                 f"{base['median_torque_mae_nm']:.2f} (constant median)" if base else ""))
+    rows.append(("torque interval coverage (stated 90 %)", f"{m['interval_coverage']:.3f}", ""))
+    rows.append(("torque interval mean width (N m)", f"{m['interval_mean_width_nm']:.2f}", ""))
+    if "set_coverage" in m:
+        rows.append(("severity set coverage (stated 90 %)", f"{m['set_coverage']:.3f}", ""))
+        rows.append(("severity set mean size (classes)", f"{m['set_mean_size']:.2f}", ""))
+    lines = ([f"**{title}**", ""] if title else []) + ["| figure | value | trivial baseline |", "|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    return "\n".join(lines)

@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 from sklearn.model_selection import GroupKFold
 
-from ..features import FEATURE_SETS, FEATURE_UNITS
+from ..features import EXTRA_FEATURE_SETS, FEATURE_SETS, FEATURE_UNITS
 from .dataset import SEVERITIES, Dataset, dataset_from_frame, load_dataset
 from .evaluate import prediction_metrics, trivial_baselines
 from .ood import DomainGuard
@@ -151,7 +151,7 @@ def train(data_paths: Sequence[str] | str | None = None, *, data: Dataset | None
             raise ValueError("train needs data_paths or data")
         data = load_dataset(data_paths)
     wanted = list(feature_sets) if feature_sets else [fs.name for fs in FEATURE_SETS]
-    known = {fs.name: fs for fs in FEATURE_SETS}
+    known = {fs.name: fs for fs in FEATURE_SETS + EXTRA_FEATURE_SETS}
     unknown = [w for w in wanted if w not in known]
     if unknown:
         raise ValueError(f"unknown feature set(s) {', '.join(unknown)}; known: {', '.join(known)}")
@@ -176,7 +176,7 @@ def train(data_paths: Sequence[str] | str | None = None, *, data: Dataset | None
 def _train(data, wanted, families, n_splits, coverage, min_rows, guard_params, random_state, log, keep_oof):
     set_models, oofs, metrics, skipped = [], {}, {}, {}
     t_start = time.perf_counter()
-    todo = [fs for fs in FEATURE_SETS if fs.name in wanted]
+    todo = [fs for fs in FEATURE_SETS + EXTRA_FEATURE_SETS if fs.name in wanted]
     for i, fs in enumerate(todo, 1):
         feats = fs.features
         complete = np.all(np.isfinite(data.frame[feats].to_numpy(dtype=float)), axis=1)
