@@ -321,19 +321,28 @@ def _empty() -> dict[str, float]:
     return {n: float("nan") for n in FEATURE_NAMES}
 
 
+def _line(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """Least-squares line y = a + b x through every point: (a, b); through two points, exactly them."""
+    b, a = np.polyfit(x, y, 1)
+    return float(a), float(b)
+
+
 def _fill_peaks(x: dict, levels: list[float], f_res: list[float], t_peak: list[float], g_n: float) -> None:
-    """Per-level peak features and the across-level ones (in place)."""
+    """Per-level peak features (lowest and highest level) and the across-level ones (in place). The
+    across-level fits (backbone, friction's fall with amplitude) use every level measured: least-squares
+    lines, which through two levels are the two-point formulas."""
     tags = ["lo"] if len(levels) == 1 else ["lo", "hi"]
     picks = [0] if len(levels) == 1 else [0, len(levels) - 1]
-    amp = {}
+    lv, fr, tp = (np.asarray(v, dtype=float) for v in (levels, f_res, t_peak))
+    w = 2 * np.pi * fr
+    amp = tp * lv * g_n / w ** 2                                  # m, resonant relative displacement
+    zeta = np.array([zeta_from_peak(t) for t in tp])
     for tag, i in zip(tags, picks):
-        x[f"level_{tag}_g"] = float(levels[i])
-        x[f"f_res_{tag}_hz"] = float(f_res[i])
-        x[f"T_peak_{tag}"] = float(t_peak[i])
-        x[f"zeta_peak_{tag}"] = zeta_from_peak(t_peak[i])
-        w = 2 * np.pi * f_res[i]
-        amp[tag] = t_peak[i] * levels[i] * g_n / w ** 2  # m
-        x[f"amp_res_{tag}_um"] = float(amp[tag] * 1e6)
+        x[f"level_{tag}_g"] = float(lv[i])
+        x[f"f_res_{tag}_hz"] = float(fr[i])
+        x[f"T_peak_{tag}"] = float(tp[i])
+        x[f"zeta_peak_{tag}"] = float(zeta[i])
+        x[f"amp_res_{tag}_um"] = float(amp[i] * 1e6)
     if len(levels) < 2:
         return
     f1, f2, t1, t2 = x["f_res_lo_hz"], x["f_res_hi_hz"], x["T_peak_lo"], x["T_peak_hi"]
@@ -342,19 +351,16 @@ def _fill_peaks(x: dict, levels: list[float], f_res: list[float], t_peak: list[f
     x["dT_peak"] = t2 - t1
     x["dT_peak_rel"] = (t2 - t1) / t1
     x["dzeta_peak_rel"] = x["zeta_peak_hi"] / x["zeta_peak_lo"] - 1.0
-    x["backbone_hz_per_g"] = (f2 - f1) / (x["level_hi_g"] - x["level_lo_g"])
-    x["backbone_hz_per_um"] = (f2 - f1) / (x["amp_res_hi_um"] - x["amp_res_lo_um"])
-    w1, w2 = 2 * np.pi * f1, 2 * np.pi * f2
-    alpha = (w2 ** 2 - w1 ** 2) / (0.75 * (amp["hi"] ** 2 - amp["lo"] ** 2))
-    x["backbone_alpha"] = float(alpha / 1e9)
+    x["backbone_hz_per_g"] = _line(lv, fr)[1]
+    x["backbone_hz_per_um"] = _line(amp * 1e6, fr)[1]
+    w0sq, slope = _line(amp ** 2, w ** 2)                         # backbone w^2 = w0^2 + 3/4 alpha a^2
+    x["backbone_alpha"] = float(slope / 0.75 / 1e9)
     # equivalent viscous damping of Coulomb friction: zeta_f = 2 F_c / (pi m w^2 a), so
-    # zeta(a) = zeta_v + K / a with K = 2 (F_c/m) / (pi w^2): two levels give K and zeta_v
-    inv = 1.0 / amp["lo"] - 1.0 / amp["hi"]
-    kf = (x["zeta_peak_lo"] - x["zeta_peak_hi"]) / inv
-    w_mean = 0.5 * (w1 + w2)
+    # zeta(a) = zeta_v + K / a with K = 2 (F_c/m) / (pi w^2): a line in 1 / a through every level
+    zeta_v, kf = _line(1.0 / amp, zeta)
+    w_mean = float(np.mean(w)) if len(levels) > 2 else 0.5 * (w[0] + w[-1])
     x["friction_est"] = float(kf * np.pi * w_mean ** 2 / 2.0)
-    x["zeta_viscous_est"] = float(x["zeta_peak_lo"] - kf / amp["lo"])
-    w0sq = w1 ** 2 - 0.75 * alpha * amp["lo"] ** 2
+    x["zeta_viscous_est"] = float(zeta_v)
     x["f0_backbone_hz"] = float(np.sqrt(w0sq) / (2 * np.pi)) if w0sq > 0 else float("nan")
 
 

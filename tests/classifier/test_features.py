@@ -148,3 +148,27 @@ def test_feature_sets_are_nested():
 def test_zeta_from_peak_inverts_closed_form(zeta):
     T = linear_T(np.linspace(0.5, 1.5, 200001), 1.0, zeta).max()
     assert zeta_from_peak(T) == pytest.approx(zeta, rel=1e-3)
+
+
+def test_across_level_fits_use_every_level():
+    """Issue 17: the backbone and friction fits use all levels (least squares), not only the extremes."""
+    from classifier.features import peak_features
+
+    g_n, w0, alpha = 9.80665, 2 * np.pi * 136.0, -3e10        # rad/s, 1/(m^2 s^2)
+    levels, f_res, t_peak = [], [], []
+    for lv in (0.5, 1.0, 1.5, 2.0):                            # points exactly on w^2 = w0^2 + 3/4 alpha a^2
+        t = 26.0
+        # amplitude a = T level g_n / w^2 depends on w: solve the backbone by fixed-point iteration
+        w = w0
+        for _ in range(50):
+            a = t * lv * g_n / w ** 2
+            w = np.sqrt(w0 ** 2 + 0.75 * alpha * a ** 2)
+        levels.append(lv); f_res.append(w / (2 * np.pi)); t_peak.append(t)
+    x = peak_features(levels, f_res, t_peak, g_n=g_n)
+    assert x["backbone_alpha"] * 1e9 == pytest.approx(alpha, rel=1e-6)
+    assert x["f0_backbone_hz"] == pytest.approx(136.0, rel=1e-9)
+    moved = list(f_res)
+    moved[1] += 0.5                                            # a middle level now changes the fit
+    y = peak_features(levels, moved, t_peak, g_n=g_n)
+    assert y["backbone_alpha"] != pytest.approx(x["backbone_alpha"], rel=1e-3)
+    assert y["f_res_lo_hz"] == x["f_res_lo_hz"] and y["f_res_hi_hz"] == x["f_res_hi_hz"]
