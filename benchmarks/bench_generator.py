@@ -25,7 +25,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from classifier.generate.command import generate  # noqa: E402
+from classifier.generate.run import generate  # noqa: E402
 from classifier.generate.sampling import draw_assembly  # noqa: E402
 from classifier.generate.spec import load_spec  # noqa: E402
 

@@ -7,15 +7,17 @@ missing (a trimmed install), it is made on first use from ``datasets/specs/defau
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
+from .resources import data_file, user_cache
+
 SHIPPED = Path(__file__).resolve().parent / "shipped" / "default.clamp-model"
-DEFAULT_SPEC = Path(__file__).resolve().parents[1] / "datasets" / "specs" / "default.toml"
+DEFAULT_SPEC = data_file("specs/default.toml")
 
 
 def cache_dir() -> Path:
-    return Path(os.environ.get("CLAMP_CACHE", Path.home() / ".cache" / "clamp"))
+    """``$CLAMP_CACHE``, default ``~/.cache/clamp``."""
+    return user_cache()
 
 
 def default_model_path(build: bool = True) -> Path:
@@ -29,7 +31,7 @@ def default_model_path(build: bool = True) -> Path:
 
 
 def _train_default(target: Path) -> Path:
-    from .generate.command import generate
+    from .generate.run import generate
     from .model import train
     from .model.persistence import save_model
 

@@ -3,8 +3,10 @@
 One CMake build makes four FMUs: ClampPipe (the clamp-pipe model, ``fmu_src/ClampPipe/``) and
 EngineCasing (the engine-casing vibration source that drives it in co-simulations,
 ``fmu_src/EngineCasing/``), each as FMI 2.0 and FMI 3.0. They are built into a cache folder
-(``$CLAMP_FMU_DIR``, else ``build/fmus`` of the source checkout) and rebuilt whenever a source
-file changes (a hash of everything under ``fmu_src/``, subfolders included, is kept beside them).
+(:func:`classifier.resources.fmu_cache`: ``$CLAMP_FMU_DIR``, else ``build/fmus`` of a writable source
+checkout, else ``$CLAMP_CACHE/fmus`` or ``~/.cache/clamp/fmus``) and rebuilt whenever a source file changes
+(a hash of everything under ``fmu_src/``, subfolders included, is kept beside them). An installed wheel
+carries ``fmu_src/`` (:func:`classifier.resources.fmu_sources`) and builds from it on first use.
 """
 from __future__ import annotations
 
@@ -13,32 +15,34 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import zipfile
 from pathlib import Path
 from xml.etree import ElementTree
+
+from ..errors import ClampError
+from ..resources import fmu_cache, fmu_sources
 
 FMI_VERSIONS = (2, 3)
 #: The models one build produces; ``fmu_path(model=...)`` takes one of these.
 MODELS = ("ClampPipe", "EngineCasing")
 
 
-class FmuBuildError(RuntimeError):
-    """The FMU could not be built (no compiler, no CMake, a compile error)."""
+class FmuBuildError(ClampError, RuntimeError):
+    """The FMU could not be built (no compiler, no CMake, a compile error). The first line of the
+    message says what failed; the lines after it hold the compiler's output."""
 
 
 def source_dir() -> Path:
-    """The ``fmu_src/`` folder of the source checkout this package runs from."""
-    path = Path(__file__).resolve().parents[2] / "fmu_src"
-    if not (path / "CMakeLists.txt").is_file():
-        raise FmuBuildError(
-            f"fmu_src/ not found at {path}: install the package from a source checkout (pip install -e .)"
-        )
-    return path
+    """The ``fmu_src/`` folder: the source checkout's, else the copy an installed wheel carries."""
+    try:
+        return fmu_sources()
+    except FileNotFoundError as exc:
+        raise FmuBuildError(str(exc)) from None
 
 
 def _cache_dir() -> Path:
-    env = os.environ.get("CLAMP_FMU_DIR")
-    return Path(env) if env else source_dir().parent / "build" / "fmus"
+    return fmu_cache()
 
 
 def _sources_hash() -> str:
@@ -75,15 +79,17 @@ def _fmi_headers() -> Path:
 
 
 def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None = None,
-               quiet: bool = True) -> dict[int, Path]:
-    """Configure and build all four FMUs with CMake.
+               quiet: bool = True, models: tuple[str, ...] = MODELS) -> dict[int, Path]:
+    """Configure and build the FMUs with CMake; leave only the FMU files of ``models`` in ``out_dir``.
 
     Parameters
     ----------
-    out_dir : folder that receives ``ClampPipe-fmi2.fmu``, ``ClampPipe-fmi3.fmu``,
-        ``EngineCasing-fmi2.fmu`` and ``EngineCasing-fmi3.fmu``.
-    build_dir : CMake build folder (default: ``<out_dir>/.cmake``).
+    out_dir : folder that receives ``<model>-fmi2.fmu`` and ``<model>-fmi3.fmu`` for each model
+        (``ClampPipe-fmi2.fmu``, ``ClampPipe-fmi3.fmu``, and by default ``EngineCasing-fmi2.fmu``,
+        ``EngineCasing-fmi3.fmu``); nothing else is written there.
+    build_dir : CMake build folder, kept for faster rebuilds (default: a temporary folder, removed).
     quiet : hide the compiler's output unless the build fails.
+    models : the models to copy into ``out_dir`` (a subset of :data:`MODELS`, ClampPipe always).
 
     Returns
     -------
@@ -95,24 +101,34 @@ def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None =
     >>> build_fmus("out")                                   # doctest: +SKIP
     {2: PosixPath('out/ClampPipe-fmi2.fmu'), 3: PosixPath('out/ClampPipe-fmi3.fmu')}
     """
+    unknown = [m for m in models if m not in MODELS]
+    if unknown:
+        raise ValueError(f"models: {', '.join(unknown)} not among {', '.join(MODELS)}")
+    models = ("ClampPipe",) + tuple(m for m in models if m != "ClampPipe")
     out = Path(out_dir).resolve()
-    build = Path(build_dir).resolve() if build_dir else out / ".cmake"
     out.mkdir(parents=True, exist_ok=True)
-    cmake = _cmake()
-    configure = [cmake, "-S", str(source_dir()), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
-                 f"-DFMI_HEADERS_DIR={_fmi_headers()}", f"-DCLAMP_FMU_OUT={out}",
-                 f"-DPython3_EXECUTABLE={sys.executable}"]
-    for command in (configure, [cmake, "--build", str(build), "-j", "2"]):
-        proc = subprocess.run(command, capture_output=quiet, text=True)
-        if proc.returncode != 0:
-            detail = (proc.stdout or "") + (proc.stderr or "")
-            raise FmuBuildError(f"FMU build failed: {' '.join(command[:3])} ...\n{detail[-4000:]}")
-    paths = {v: out / f"ClampPipe-fmi{v}.fmu" for v in FMI_VERSIONS}
-    missing = [str(out / f"{m}-fmi{v}.fmu") for m in MODELS for v in FMI_VERSIONS
-               if not (out / f"{m}-fmi{v}.fmu").is_file()]
-    if missing:
-        raise FmuBuildError(f"the build did not produce {', '.join(missing)}")
-    return paths
+    with tempfile.TemporaryDirectory(prefix="clamp-fmu-build-") as tmp:
+        build = Path(build_dir).resolve() if build_dir else Path(tmp) / "cmake"
+        staging = Path(tmp) / "fmus"
+        cmake = _cmake()
+        configure = [cmake, "-S", str(source_dir()), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
+                     f"-DFMI_HEADERS_DIR={_fmi_headers()}", f"-DCLAMP_FMU_OUT={staging}",
+                     f"-DPython3_EXECUTABLE={sys.executable}"]
+        for command in (configure, [cmake, "--build", str(build), "-j", "2"]):
+            proc = subprocess.run(command, capture_output=quiet, text=True)
+            if proc.returncode != 0:
+                detail = (proc.stdout or "") + (proc.stderr or "")
+                raise FmuBuildError(f"FMU build failed: {' '.join(command[:3])} ...\n{detail[-4000:]}")
+        missing = [f"{m}-fmi{v}.fmu" for m in MODELS for v in FMI_VERSIONS
+                   if not (staging / f"{m}-fmi{v}.fmu").is_file()]
+        if missing:
+            raise FmuBuildError(f"the build did not produce {', '.join(missing)}")
+        for m in models:
+            for v in FMI_VERSIONS:
+                name = f"{m}-fmi{v}.fmu"
+                shutil.copyfile(staging / name, out / (name + ".part"))
+                (out / (name + ".part")).replace(out / name)
+    return {v: out / f"ClampPipe-fmi{v}.fmu" for v in FMI_VERSIONS}
 
 
 def fmu_path(fmi_version: int = 2, model: str = "ClampPipe") -> Path:
@@ -138,7 +154,7 @@ def fmu_path(fmi_version: int = 2, model: str = "ClampPipe") -> Path:
         fcntl.flock(lock, fcntl.LOCK_EX)
         if not target.is_file() or not stamp.is_file() or stamp.read_text().strip() != digest:
             stamp.unlink(missing_ok=True)
-            build_fmus(cache)
+            build_fmus(cache, build_dir=cache / ".cmake")
             stamp.write_text(digest + "\n")
     return target
 

@@ -20,13 +20,15 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import ClampError
+
 SCATTERED = ("nut_factor", "k", "c", "b", "F_c", "m", "clearance")
 DISTRIBUTIONS = ("uniform", "log-uniform", "choice")
 PROTOCOLS = ("sweep", "stepped")
 DIRECTIONS = {"up": ("up",), "down": ("down",), "both": ("up", "down")}
 
 
-class SpecError(ValueError):
+class SpecError(ClampError, ValueError):
     """A spec that cannot be used; the message is one line naming file, field and value."""
 
 

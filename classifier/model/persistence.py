@@ -31,6 +31,7 @@ import os
 import zipfile
 from pathlib import Path
 
+from ..errors import ClampError
 from ..features import FEATURE_UNITS, FEATURES
 from .trained import SetModel, TrainedModel
 
@@ -58,7 +59,7 @@ TRUSTED_TYPES: tuple[str, ...] = (
 )
 
 
-class ModelFileError(Exception):
+class ModelFileError(ClampError):
     """A model file that cannot be used: damaged, tampered, too new, untrusted content or other features."""
 
 
@@ -143,6 +144,14 @@ def _check_manifest(path: Path, manifest: dict) -> None:
         raise ModelFileError(f"{path}: unsupported model format version {version}")
 
 
+def _untrusted_names(exc: Exception) -> str:
+    """The type names skops refused, from its exception (its message lists them)."""
+    found = getattr(exc, "unsafe_set", None) or getattr(exc, "args", [None])[0]
+    if isinstance(found, (set, list, tuple)):
+        return ", ".join(sorted(str(t) for t in found))
+    return " ".join(str(exc).split())
+
+
 def load_model(path: str | os.PathLike) -> TrainedModel:
     """Load and check a model file (see the module docstring for the checks). Raises ModelFileError."""
     import skops.io as sio
@@ -161,17 +170,18 @@ def load_model(path: str | os.PathLike) -> TrainedModel:
             if unit != f.get("unit"):
                 raise ModelFileError(f"{path}: made for other features: {f['name']} in {f.get('unit')!r}, "
                                      f"this package uses {unit!r}")
+    # One pass over the payload: skops audits the whole tree against its defaults plus TRUSTED_TYPES and
+    # refuses the file before constructing anything if a type is on neither list (the same check as
+    # get_untrusted_types + a comparison, which would walk the 3,000-node tree a second time).
+    from skops.io.exceptions import UntrustedTypesFoundException
+
     try:
-        untrusted = sio.get_untrusted_types(data=blob)
+        payload = sio.loads(blob, trusted=list(TRUSTED_TYPES))
+    except UntrustedTypesFoundException as exc:
+        raise ModelFileError(f"{path}: payload contains untrusted type(s): {_untrusted_names(exc)}") from None
     except Exception as exc:
-        raise ModelFileError(f"{path}: unreadable payload ({type(exc).__name__})") from None
-    extra = sorted(set(untrusted) - set(TRUSTED_TYPES))
-    if extra:
-        raise ModelFileError(f"{path}: payload contains untrusted type(s): {', '.join(extra)}")
-    try:
-        payload = sio.loads(blob, trusted=sorted(untrusted))
-    except Exception as exc:
-        raise ModelFileError(f"{path}: payload could not be loaded ({type(exc).__name__}: {exc})") from None
+        raise ModelFileError(f"{path}: payload could not be loaded ({type(exc).__name__}: "
+                             f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
     if payload.get("format_version") != manifest["format_version"]:
         raise ModelFileError(f"{path}: manifest and payload disagree on the format version")
     sets = []

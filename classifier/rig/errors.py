@@ -15,8 +15,10 @@ from __future__ import annotations
 
 import os
 
+from ..errors import ClampError
 
-class RigDataError(ValueError):
+
+class RigDataError(ClampError, ValueError):
     """A rig file that cannot be used; ``str(err)`` is ``"<file name>: <what is wrong>"``.
 
     Parameters

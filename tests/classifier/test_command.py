@@ -4,9 +4,9 @@ import json
 
 import pytest
 
-from classifier.cli import UserError
+from classifier.errors import ClampError as UserError
 from classifier.model import load_model
-from classifier.model.command import add_train_parser
+from classifier.cli.train import add_train_parser
 
 
 def run(argv):

@@ -161,7 +161,7 @@ def test_generator_small_spec_loads_with_canonical_names(tmp_path):
     """The generator's own file (datasets/specs/small.toml): feat_ columns, torque, sample, clamp.* metadata."""
     from pathlib import Path
 
-    from classifier.generate.command import generate
+    from classifier.generate.run import generate
 
     spec = Path(__file__).resolve().parents[2] / "datasets" / "specs" / "small.toml"
     out = tmp_path / "small.parquet"

@@ -38,7 +38,7 @@ def assert_same_rows(a: pd.DataFrame, b: pd.DataFrame):
 @pytest.fixture(scope="session")
 def small_reference(tmp_path_factory):
     """The small spec generated once, in this process (1 worker, default chunks)."""
-    from classifier.generate.command import generate
+    from classifier.generate.run import generate
 
     out = tmp_path_factory.mktemp("ref") / "small.parquet"
     generate(SMALL, out, workers=1, progress=False)

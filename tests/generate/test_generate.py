@@ -14,9 +14,9 @@ import pyarrow.parquet as pq
 import pytest
 
 from classifier import __version__
-from classifier.cli import UserError
+from classifier.errors import ClampError as UserError
 from classifier.fmu import fmu_identity
-from classifier.generate.command import generate
+from classifier.generate.run import generate
 from classifier.generate.sampling import draw_assembly, severity_of
 from classifier.generate.spec import load_spec
 from classifier.generate.storage import parts_dir, read_metadata

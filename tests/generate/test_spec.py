@@ -77,8 +77,8 @@ def test_clearance_sweep_beyond_the_law_is_refused(tmp_path):
 
 
 def test_command_reports_a_user_error_in_one_line(tmp_path):
-    from classifier.cli import UserError
-    from classifier.generate.command import add_generate_parser
+    from classifier.errors import ClampError as UserError
+    from classifier.cli.generate import add_generate_parser
 
     parser = argparse.ArgumentParser()
     add_generate_parser(parser.add_subparsers())
@@ -86,8 +86,9 @@ def test_command_reports_a_user_error_in_one_line(tmp_path):
     args = parser.parse_args(["generate", "--spec", str(bad), "--out", str(tmp_path / "x.parquet")])
     with pytest.raises(UserError, match=r"bad\.toml: dataset\.samples: -3 must be >= 1"):
         args.func(args)
-    args = parser.parse_args(["generate", "--spec", str(SMALL), "--out", str(tmp_path / "no" / "x.parquet")])
-    with pytest.raises(UserError, match="does not exist"):
+    (tmp_path / "afile").write_text("")     # --out's folder is created if missing, but not over a file
+    args = parser.parse_args(["generate", "--spec", str(SMALL), "--out", str(tmp_path / "afile" / "x.parquet")])
+    with pytest.raises(UserError, match="is a file, not a folder"):
         args.func(args)
     args = parser.parse_args(["generate", "--spec", str(SMALL), "--out", str(tmp_path / "x.parquet"),
                               "--workers", "0"])

@@ -4,9 +4,9 @@ import json
 
 import pytest
 
-from classifier.cli import UserError
+from classifier.errors import ClampError as UserError
 from classifier.identify import read_curve_csv, write_curve_csv
-from classifier.identify.command import add_identify_parser
+from classifier.cli.identify import add_identify_parser
 
 
 def run(argv):

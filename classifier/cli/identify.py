@@ -15,6 +15,8 @@ import json
 import sys
 from pathlib import Path
 
+from .errors import OK, UserError
+
 __all__ = ["add_identify_parser", "cmd_identify"]
 
 
@@ -34,7 +36,7 @@ def add_identify_parser(subparsers):
                    help="sweep rate of curves that do not record one (default 1 Hz/s)")
     p.add_argument("--g-n", type=float, metavar="M_PER_S2", help="m/s^2 per g if the files do not say (default 9.80665)")
     p.add_argument("--no-torque", action="store_true", help="skip the fit of the calibrated law's torque")
-    p.set_defaults(func=cmd_identify)
+    p.set_defaults(func=cmd_identify, _parser=p)
     return p
 
 
@@ -59,11 +61,10 @@ def _text(ident, torque) -> str:
 
 def cmd_identify(args) -> int:
     """Run ``clamp identify``; returns the exit code (user mistakes raise UserError)."""
-    import numpy as np
+    import numpy as np  # numpy, scipy and the FMU tooling: only when identifying
 
-    from ..cli import UserError
-    from . import identify_files
-    from .fmu_sweep import FmuSweeper
+    from ..identify import identify_files
+    from ..identify.fmu_sweep import FmuSweeper
 
     if not (np.isfinite(args.mass) and args.mass > 0):
         raise UserError(f"--mass {args.mass}: must be a positive number of kg")
@@ -80,22 +81,22 @@ def cmd_identify(args) -> int:
         raise UserError(str(exc).splitlines()[0]) from None
     torque = None
     if not args.no_torque:
-        from .torque import fit_torque
-        from .fit import check_curves
+        from ..identify.fit import check_curves
+        from ..identify.torque import fit_torque
 
         torque = fit_torque(check_curves([c for c in curves]), fmi_version=args.fmi)
     written = {}
     if args.out:
         from ..fmu import FmuBuildError
-        from .export import export_fmu
+        from ..identify.export import export_fmu
 
         try:
             written["fmu"] = str(export_fmu(ident, args.out, args.fmi, data_files=args.files))
         except FmuBuildError as exc:
             raise UserError(f"--out {args.out}: {str(exc).splitlines()[0]}") from None
     if args.plot:
-        from .fit import check_curves
-        from .plot import plot_identification
+        from ..identify.fit import check_curves
+        from ..identify.plot import plot_identification
 
         trimmed = check_curves(curves)
         with FmuSweeper(args.fmi) as sim:
@@ -112,4 +113,7 @@ def cmd_identify(args) -> int:
         print(_text(ident, torque))
         for kind, path in written.items():
             print(f"wrote {kind}: {path}")
-    return 0
+    return OK
+
+
+add_parser = add_identify_parser

@@ -4,7 +4,9 @@
 2. runs the paper's rig protocol through it (base sine up-sweep 110-150 Hz at 1 Hz/s, 1 g and
    2 g, g = 9.8 m/s^2) with the calibrated clamp law at 1, 5 and 10 N m, beside Tables 3-5;
 3. the backbone: resonance against response amplitude from sweeps at five levels, beside HB1's;
-4. generates a small dataset (``datasets/specs/demo.toml``) and trains a model on it;
+4. generates a small dataset (``datasets/specs/demo.toml``) and trains a model on it (two families
+   each for severity and torque, three folds: enough to show every step; ``clamp train`` compares all
+   five families on five folds);
 5. writes sample rig recordings (CSV, 5 kHz, with sensor noise and offsets) of three clamps at
    1 g and 2 g, and predicts their severity from the files, as ``clamp predict`` does;
 6. leaves the pictures and a summary (``summary.md``, ``summary.json``) in DIR.
@@ -13,15 +15,18 @@ from __future__ import annotations
 
 import json
 import shutil
-import sys
 import time
 from pathlib import Path
 
-import numpy as np
+from ..resources import data_file
+from .errors import FLAGGED, OK
 
 TORQUES = (1.0, 5.0, 10.0)
 BACKBONE_LEVELS_G = (0.5, 1.0, 1.5, 2.0, 2.5)
-DEMO_SPEC = Path(__file__).resolve().parents[1] / "datasets" / "specs" / "demo.toml"
+DEMO_SPEC = data_file("specs/demo.toml")
+#: What the demo trains: enough to show family comparison, calibration and the report, in about a minute.
+DEMO_TRAINING = dict(classifier_names=["logistic", "knn"], regressor_names=["ridge_spline", "knn"], n_splits=3,
+                     calibration_cv=2)
 
 
 class _Stages:
@@ -40,8 +45,8 @@ class _Stages:
 
 
 def _rig_protocol(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
-    from .generate.protocol import SweepProtocol, run_sweep
-    from .paper_data import rig_tables
+    from ..generate.protocol import SweepProtocol, run_sweep
+    from ..paper_data import rig_tables
 
     stages.start("rig protocol at 1, 5, 10 N m, 1 g and 2 g (Tables 3-5)")
     table = rig_tables()
@@ -82,9 +87,11 @@ def _rig_protocol(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
 
 def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
     """Resonance frequency against the displacement amplitude at resonance, FMU sweeps and HB1."""
-    from .generate.protocol import SweepProtocol, run_sweep
-    from .physics.clamp_law import clamp_parameters
-    from .physics.harmonic_balance import hb1_backbone
+    import numpy as np
+
+    from ..generate.protocol import SweepProtocol, run_sweep
+    from ..physics.clamp_law import clamp_parameters
+    from ..physics.harmonic_balance import hb1_backbone
 
     stages.start("backbone: sweeps at 0.5-2.5 g")
     points = []
@@ -122,10 +129,10 @@ def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
 
 
 def _train(out: Path, stages: _Stages) -> tuple[Path, dict]:
-    from .generate.command import generate
-    from .model import train
-    from .model.persistence import save_model
-    from .model.report import write_report
+    from ..generate.run import generate
+    from ..model import train
+    from ..model.persistence import save_model
+    from ..model.report import write_report
 
     stages.start(f"generating the demo dataset ({DEMO_SPEC.name})")
     data = out / "train.parquet"
@@ -134,8 +141,8 @@ def _train(out: Path, stages: _Stages) -> tuple[Path, dict]:
     shutil.rmtree(out / "train.parquet.parts", ignore_errors=True)
     gen = generate(str(DEMO_SPEC), str(data))
     stages.done()
-    stages.start("training (families compared by cross-validation grouped by assembly)")
-    model = train([str(data)])
+    stages.start("training (2 + 2 families compared by 3-fold cross-validation grouped by assembly)")
+    model = train([str(data)], **DEMO_TRAINING)
     model_path = out / "demo.clamp-model"
     save_model(model, model_path)
     write_report(model, out / "report")
@@ -147,10 +154,10 @@ def _train(out: Path, stages: _Stages) -> tuple[Path, dict]:
 
 
 def _recordings_and_predictions(out: Path, model_path: Path, stages: _Stages) -> list[dict]:
-    from .fmu import ClampPipe
-    from .predict import predict_files
-    from .rig.csv_io import write_csv
-    from .rig.synthesize import synthesize_recording
+    from ..fmu import ClampPipe
+    from ..predict import predict_files
+    from ..rig.csv_io import write_csv
+    from ..rig.synthesize import synthesize_recording
 
     stages.start("sample rig recordings (CSV, 5 kHz, noise and offsets) and their prediction")
     rec_dir = out / "recordings"
@@ -174,7 +181,7 @@ def _recordings_and_predictions(out: Path, model_path: Path, stages: _Stages) ->
 
 
 def _summary(out: Path, rows, backbone, training, predictions, stages: _Stages) -> str:
-    from .fmu import fmu_identity, fmu_path
+    from ..fmu import fmu_identity, fmu_path
 
     lines = ["# clamp demo", "", "## The rig protocol through the FMU (calibrated clamp law) beside Tables 3-5", "",
              "| torque (N m) | level | f FMU (Hz) | f paper | T FMU | T paper |", "|---|---|---|---|---|---|"]
@@ -218,7 +225,7 @@ def run_demo(out: Path) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .fmu import ClampPipe, fmu_path
+    from ..fmu import ClampPipe, fmu_path
 
     out.mkdir(parents=True, exist_ok=True)
     stages = _Stages()
@@ -233,8 +240,18 @@ def run_demo(out: Path) -> int:
     text = _summary(out, rows, backbone, training, predictions, stages)
     print(text.split("## Training")[0])
     print(f"pictures and summary in {out}/ ({time.time() - stages.t0:.0f} s)")
-    return 0 if all(r["status"] == "ok" for r in rows) else 1
+    return OK if all(r["status"] == "ok" for r in rows) else FLAGGED
 
 
-if __name__ == "__main__":
-    sys.exit(run_demo(Path(sys.argv[1] if len(sys.argv) > 1 else "out/demo")))
+def run(args) -> int:
+    return run_demo(Path(args.out))
+
+
+def add_parser(sub):
+    d = sub.add_parser("demo", help="the main job: the paper's rig protocol through the FMU, end to end",
+                       description="Build the FMU, run the paper's rig protocol at 1, 5 and 10 N m beside Tables 3-5, "
+                                   "draw the backbone, generate a small dataset, train on it and predict three clamps "
+                                   "from sample rig recordings; pictures and summary.md go to DIR.")
+    d.add_argument("--out", default="out/demo", metavar="DIR", help="output folder (default out/demo)")
+    d.set_defaults(func=run, _parser=d)
+    return d

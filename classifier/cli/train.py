@@ -5,7 +5,8 @@
                 [--splits N] [--interval-level P] [--jobs N] [--quiet]
 
 Wire it with ``add_train_parser(subparsers)``; the parser's ``func`` returns the exit status (0), and a
-user's mistake raises :class:`classifier.cli.UserError` with one line (exit status 2 from the CLI).
+user's mistake raises :class:`classifier.cli.errors.UserError` with one line (exit status 2 from the CLI).
+The training itself is :func:`classifier.model.train`; it is imported only when the command runs.
 
 Example
 -------
@@ -23,19 +24,22 @@ import sys
 from pathlib import Path
 
 
-def _user_error(msg: str):
-    from classifier.cli import UserError  # lazy: cli imports this module
+from .errors import OK, UserError
+from .parser import did_you_mean
 
+
+def _user_error(msg: str) -> UserError:
     return UserError(msg)
 
 
 def cmd_train(args) -> int:
     """Run ``clamp train`` from parsed arguments; returns 0, raises UserError on bad input."""
-    from .dataset import load_dataset
-    from .families import classifier_families, regressor_families
-    from .persistence import ModelFileError, save_model
-    from .report import write_report
-    from .train import train
+    # sklearn, pandas and matplotlib behind these: imported only when training
+    from ..model.dataset import load_dataset
+    from ..model.families import classifier_families, regressor_families
+    from ..model.persistence import save_model
+    from ..model.report import write_report
+    from ..model.train import train
 
     for p in list(args.data) + list(args.test or []):
         if not Path(p).is_file():
@@ -51,7 +55,8 @@ def cmd_train(args) -> int:
     for opt, names, known in (("--classifiers", args.classifiers, known_c), ("--regressors", args.regressors, known_r)):
         bad = [n for n in names or [] if n not in known]
         if bad:
-            raise _user_error(f"{opt}: unknown family {', '.join(bad)}; choose from {', '.join(known)}")
+            raise _user_error(f"{opt}: unknown family {', '.join(bad)}{did_you_mean(bad[0], known)} "
+                              f"(choose from {', '.join(known)})")
     log = (lambda s: None) if args.quiet else (lambda s: print(s, file=sys.stderr))
     try:
         data = load_dataset(args.data)
@@ -67,10 +72,7 @@ def cmd_train(args) -> int:
         if test is not None:
             model.info["held_out"] = metrics["held_out"]
     out.parent.mkdir(parents=True, exist_ok=True)
-    try:
-        save_model(model, out)
-    except ModelFileError as exc:
-        raise _user_error(str(exc)) from None
+    save_model(model, out)      # ModelFileError (a ClampError): exit 2 from the CLI
     top = model.set_models[0]
     cv = top.cv["cv"]
     print(f"wrote {out}: feature sets {', '.join(model.feature_sets)}")
@@ -78,7 +80,7 @@ def cmd_train(args) -> int:
           f"torque {top.regressor_family}, MAE {cv['torque_mae_nm']:.2f} N m")
     if args.report:
         print(f"report in {args.report}")
-    return 0
+    return OK
 
 
 def add_train_parser(subparsers) -> argparse.ArgumentParser:
@@ -99,5 +101,8 @@ def add_train_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--interval-level", type=float, default=0.9, help="torque interval coverage (default 0.9)")
     p.add_argument("--jobs", type=int, default=1, help="threads for the estimators (default 1; more is slower on a busy machine)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
-    p.set_defaults(func=cmd_train)
+    p.set_defaults(func=cmd_train, _parser=p)
     return p
+
+
+add_parser = add_train_parser

@@ -1,0 +1,157 @@
+"""Make a dataset (Parquet) from a spec: :func:`generate`, the library side of ``clamp generate``.
+
+Every sample is run through the ClampPipe FMU on the spec's rig protocol. Local processes by default (one
+per core), or a Dask cluster (``scheduler``). Finished chunks are saved as they come (``FILE.parts/``);
+after an interruption (Ctrl-C, kill) ``resume=True`` completes the run with no sample lost or repeated.
+The FMU is copied into ``FILE.parts/`` when the run starts, so a resumed run uses the very same FMU.
+Bad input raises :class:`GenerateError` or :class:`classifier.generate.spec.SpecError` (both
+:class:`classifier.errors.ClampError`, one line); the command line is :mod:`classifier.cli.generate`.
+
+Example
+-------
+>>> summary = generate("datasets/specs/small.toml", "out/small.parquet", workers=2)   # doctest: +SKIP
+>>> summary["status_counts"]                                                        # doctest: +SKIP
+{'ok': 12}
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import sys
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Callable
+
+from ..errors import ClampError
+
+
+def default_workers() -> int:
+    """Cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def default_chunk_size(samples: int) -> int:
+    """Samples per part file: about 64 chunks, 1..50 samples each."""
+    return max(1, min(50, -(-samples // 64)))
+
+
+class GenerateError(ClampError, ValueError):
+    """A bad argument of :func:`generate` or a run that cannot go on as asked (one line)."""
+
+
+def _user_error(message: str) -> GenerateError:
+    return GenerateError(message)
+
+
+def _start(folder: Path, spec, chunk_size: int) -> dict:
+    """A new run: copy the FMU in, write the manifest."""
+    from .. import __version__
+    from ..fmu import fmu_identity, fmu_path
+
+    source = fmu_path(2)     # FmuBuildError (a ClampError) if it cannot be built
+    folder.mkdir(parents=True, exist_ok=True)
+    fmu_copy = folder / "ClampPipe-fmi2.fmu"
+    shutil.copyfile(source, fmu_copy)
+    ident = fmu_identity(fmu_copy)
+    from .storage import write_manifest
+
+    manifest = {"spec_sha256": spec.sha256, "seed": spec.seed, "samples": spec.samples, "chunk_size": chunk_size,
+                "fmu_file": fmu_copy.name, "fmu_sha256": ident["fmu_sha256"], "fmu_guid": ident["guid"],
+                "fmi_version": ident["fmi_version"], "package_version": __version__,
+                "created_utc": datetime.now(timezone.utc).isoformat(timespec="seconds")}
+    write_manifest(folder, manifest)
+    return manifest
+
+
+def generate(spec_path: str | os.PathLike, out: str | os.PathLike, *, workers: int | None = None,
+             scheduler=None, resume: bool = False, chunk_size: int | None = None,
+             progress: bool | None = None,
+             on_chunk: Callable[[int, int], None] | None = None) -> dict:
+    """Make (or, with ``resume``, complete) the dataset ``out`` from the spec file ``spec_path``.
+
+    workers : local processes (default: one per core; 1 runs in this process). scheduler : a Dask
+    scheduler address (or Cluster) instead. chunk_size : samples per part file (default
+    :func:`default_chunk_size`; a resumed run keeps its own). progress : tqdm bar (default: only on a
+    terminal). on_chunk : called with (i0, i1) after each chunk is saved.
+
+    Returns a summary: out, samples, status_counts, seconds, samples_per_s, resumed_from.
+    out : the Parquet file; its folder is created if missing.
+
+    Raises SpecError for a bad spec, GenerateError for bad arguments, FmuBuildError if the FMU cannot
+    be built (all :class:`classifier.errors.ClampError`).
+    """
+    from .execute import run_dask, run_local
+    from .sampling import check_against_law
+    from .spec import load_spec
+    from .storage import done_chunks, merge, parts_dir, read_manifest, read_metadata, schema_for, write_part
+
+    spec = load_spec(spec_path)          # SpecError, one line
+    check_against_law(spec)
+    out = Path(out)
+    if out.parent.exists() and not out.parent.is_dir():
+        raise _user_error(f"--out {out}: {out.parent} is a file, not a folder")
+    if out.is_dir():
+        raise _user_error(f"--out {out} is a folder; give a file name, e.g. {out / 'train.parquet'}")
+    if workers is not None and workers < 1:
+        raise _user_error(f"--workers {workers}: must be >= 1")
+    if chunk_size is not None and chunk_size < 1:
+        raise _user_error(f"--chunk-size {chunk_size}: must be >= 1")
+    folder = parts_dir(out)
+    manifest = read_manifest(folder)
+    if manifest is not None and not resume:
+        raise _user_error(f"{folder} holds an unfinished run: add --resume to complete it, or delete the folder")
+    if manifest is not None and manifest["spec_sha256"] != spec.sha256:
+        raise _user_error(f"--resume: {spec_path} is not the spec {folder} was started with "
+                          f"(SHA-256 {manifest['spec_sha256'][:12]}...); use that spec or delete the folder")
+    if manifest is None and resume and out.is_file():
+        meta = read_metadata(out)
+        if meta.get("spec_sha256") != spec.sha256:
+            raise _user_error(f"--resume: {out} exists and was made from another spec")
+        counts = json.loads(meta.get("status_counts", "{}"))
+        return {"out": str(out), "samples": spec.samples, "status_counts": counts, "seconds": 0.0,
+                "samples_per_s": float("nan"), "resumed_from": spec.samples}
+    if manifest is None:
+        try:
+            out.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise _user_error(f"--out {out}: cannot create {out.parent}: {exc.strerror or exc}") from None
+        manifest = _start(folder, spec, chunk_size or default_chunk_size(spec.samples))
+    for leftover in folder.glob("*.tmp"):  # a write that an interruption cut short
+        leftover.unlink()
+
+    size = manifest["chunk_size"]
+    chunks = [(i, min(i + size, spec.samples)) for i in range(0, spec.samples, size)]
+    done = done_chunks(folder)
+    todo = [c for c in chunks if c not in done]
+    resumed_from = sum(i1 - i0 for i0, i1 in done)
+    schema = schema_for(spec)
+    fmu_file = str(folder / manifest["fmu_file"])
+    if scheduler is not None:
+        stream = run_dask(spec.text, spec.path, fmu_file, todo, scheduler)
+    else:
+        stream = run_local(spec.text, spec.path, fmu_file, todo, workers or default_workers())
+
+    from tqdm import tqdm
+
+    show = sys.stderr.isatty() if progress is None else progress
+    t0 = time.perf_counter()
+    with tqdm(total=spec.samples, initial=resumed_from, unit="sample", disable=not show, smoothing=0.05,
+              desc=spec.name, dynamic_ncols=True) as bar:
+        try:
+            for i0, i1, rows in stream:
+                write_part(folder, i0, i1, rows, schema)
+                bar.update(i1 - i0)
+                if on_chunk is not None:
+                    on_chunk(i0, i1)
+        finally:
+            stream.close()
+    seconds = time.perf_counter() - t0
+    counts = merge(folder, out, spec, manifest)
+    ran = spec.samples - resumed_from
+    return {"out": str(out), "samples": spec.samples, "status_counts": counts, "seconds": seconds,
+            "samples_per_s": ran / seconds if seconds > 0 else float("nan"), "resumed_from": resumed_from}
