@@ -63,21 +63,25 @@ def _rig_protocol(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
         rows.append(dict(torque_nm=torque, level_g=level, status=status, frequency_hz=round(f, 2),
                          paper_frequency_hz=float(row.frequency_hz), transmissibility=round(T, 2),
                          paper_transmissibility=float(row.transmissibility)))
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4), sharey=True)
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.6), sharey=True)
     for ax, torque in zip(axes, TORQUES):
-        for level, style in ((1.0, "-"), (2.0, "--")):
+        paper = table[table.torque_nm == torque]
+        for level, color, style, marker in ((1.0, "C0", "-", "o"), (2.0, "C3", "--", "s")):
             c = curves.get((torque, level))
             if c is not None:
-                ax.plot(c.frequency, c.transmissibility, style, label=f"{level:g} g (FMU)")
-        paper = table[table.torque_nm == torque]
-        ax.plot(paper.frequency_hz, paper.transmissibility, "ko", label="paper, Tables 3-5")
-        ax.set_title(f"{torque:g} N m")
-        ax.set_xlabel("frequency (Hz)")
-        ax.set_xlim(120, 145)
+                ax.plot(c.frequency, c.transmissibility, style, color=color, label=f"FMU, base {level:g} g")
+            pts = paper[paper.level_g == level]
+            ax.plot(pts.frequency_hz, pts.transmissibility, marker, color=color, ms=8,
+                    mfc=color if level == 1.0 else "white", mew=1.5, ls="none",
+                    label=f"paper peak, base {level:g} g (Tables 3-5)")
+        ax.set_title(f"clamp tightened to {torque:g} N m")
+        ax.set_xlabel("base frequency (Hz)")
+        ax.set_xlim(110, 150)
         ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left")
     axes[0].set_ylabel("transmissibility (-)")
-    axes[0].legend()
-    fig.suptitle("Rig protocol (110-150 Hz up-sweep at 1 Hz/s) through the ClampPipe FMU, calibrated clamp law")
+    fig.suptitle("Rig protocol through the FMU, calibrated clamp law: 110-150 Hz up-sweep at 1 Hz/s, "
+                 "base 1 g and 2 g (g = 9.8 m/s^2)")
     fig.tight_layout()
     fig.savefig(out / "transmissibility_per_torque.png", dpi=120)
     plt.close(fig)
@@ -115,10 +119,10 @@ def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
         ax.plot(np.array(amp) * 1e3, f_res, "o", color=color, label=f"{torque:g} N m, FMU sweeps")
         a_line = np.linspace(0.0, max(amp) * 1.1, 50)
         W = hb1_backbone(a_line, np.sqrt(k / m), b / m)
-        ax.plot(a_line * 1e3, W / (2 * np.pi), "-", color=color, lw=1, label=f"{torque:g} N m, HB1 backbone")
+        ax.plot(a_line * 1e3, W / (2 * np.pi), "-", color=color, lw=1, label=f"{torque:g} N m, harmonic-balance backbone")
     ax.set_xlabel("displacement amplitude at resonance (mm)")
     ax.set_ylabel("resonance frequency (Hz)")
-    ax.set_title("Softening backbone of the calibrated clamp law")
+    ax.set_title("Softening backbone of the calibrated clamp law: sweeps at base 0.5-2.5 g")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()

@@ -204,7 +204,8 @@ def _figures(fig_dir: Path, eq32_fits, soft):
         ax[0].plot(x * 1e3, f.k1 * x + f.b * x**3, style,
                    label=f"fit on +-{f.x_range[1]*1e3:.3f} mm: k1={f.k1:.4g}, b={f.b:.4g}")
     ax[0].plot(x * 1e3, PAPER_EQ32["k1"] * x + PAPER_EQ32["b"] * x**3, "C2", lw=1, label="Eq. 32 (+b, paper)")
-    ax[0].set(xlabel="x (mm)", ylabel="F (N)", title="Eq. 31 and cubic fits (paper Fig. 9)")
+    ax[0].set(xlabel="displacement x (mm)", ylabel="support force F (N)",
+              title="Eq. 31 and cubic fits, x within +-0.5 mm (paper Fig. 9)")
     ax[0].legend(fontsize=7)
     ax[0].grid(alpha=0.3)
     xx = np.linspace(-8e-4, 8e-4, 1001)
@@ -213,7 +214,8 @@ def _figures(fig_dir: Path, eq32_fits, soft):
     well = softening_well(PAPER_EQ32["k1"], PAPER_EQ32["b"])
     for xv in (well.x_star, well.x_barrier):
         ax[1].axvline(xv * 1e3, color="gray", ls=":")
-    ax[1].set(xlabel="x (mm)", ylabel="F (N)", title="Eq. 32 with both signs (paper Fig. 10)")
+    ax[1].set(xlabel="displacement x (mm)", ylabel="support force F (N)",
+              title="Eq. 32 with both signs, x within +-0.8 mm (paper Fig. 10)")
     ax[1].text(well.x_star * 1e3, 0, " x*", fontsize=8)
     ax[1].text(well.x_barrier * 1e3, 0, " barrier", fontsize=8)
     ax[1].legend(fontsize=8)
@@ -242,29 +244,40 @@ def _figures(fig_dir: Path, eq32_fits, soft):
                 ax[j].plot(np.where(st, W, np.nan), aa * 1e3, "C3", lw=1.5)
                 ax[j].plot(np.where(~st, W, np.nan), aa * 1e3, "C3--", lw=1)
             ax[j].axvline(PAPER_EQ34["W"], color="gray", ls=":", lw=1)
-            ax[j].set(xlabel="W (rad/s)", title=f"Eq. 34, b/m = {sgn:+d} x 10.716e11")
+            ax[j].set(xlabel="drive frequency W (rad/s)",
+                      title=f"Eq. 34, {'hardening' if sgn > 0 else 'softening'}: b/m = "
+                            f"{sgn * PAPER_EQ34['b_m']:+.4g} 1/(m^2 s^2)")
             ax[j].grid(alpha=0.3)
             ax[j].set_xlim(0, 1600)
     ax[1].axhline(well.x_barrier * 1e3, color="k", ls=":", lw=1)
     ax[1].text(20, well.x_barrier * 1e3, "softening barrier sqrt(k/b)", fontsize=8, va="bottom")
     ax[0].set_ylabel("amplitude a (mm)")
-    ax[0].plot([], [], "C0", label="multiple scales Eq. 35 (stable)")
-    ax[0].plot([], [], "C0--", label="multiple scales (unstable)")
-    ax[0].plot([], [], "C3", label="HB1 (stable)")
-    ax[0].plot([], [], "C3--", label="HB1 (unstable)")
-    ax[0].legend(fontsize=8, loc="upper left")
+    for a_ in ax:          # the same legend on both panels
+        a_.plot([], [], "C0", label="multiple scales, Eq. 35 (stable)")
+        a_.plot([], [], "C0--", label="multiple scales (unstable)")
+        a_.plot([], [], "C3", label="harmonic balance, 1 term (stable)")
+        a_.plot([], [], "C3--", label="harmonic balance (unstable)")
+        a_.plot([], [], color="gray", ls=":", lw=1, label=f"paper's drive, W = {PAPER_EQ34['W']:g} rad/s")
+        a_.legend(fontsize=7, loc="upper left" if a_ is ax[0] else "upper right")
     eps_pk = float(nonlinearity_eps(f / (2 * mu * wn), wn, PAPER_EQ34["b_m"]))
-    fig.suptitle(f"Paper Fig. 11 recomputed (eps = |b/m| a^2/w_n^2 reaches {eps_pk:.2f}: "
-                 "both methods outside their range)", fontsize=9)
+    fig.suptitle(f"Paper Fig. 11 recomputed, W from 0 to 1600 rad/s (nonlinearity eps = |b/m| a^2 / w_n^2 "
+                 f"reaches {eps_pk:.2f}: both methods outside their range)", fontsize=9)
     _save(fig, fig_dir, names, "frequency_response_eq34.png")
 
     # weak softening, base excitation: transmissibility at 1 g and 2 g
     fig, ax = plt.subplots(figsize=(6.5, 4))
+    styles = {0: ("C7", ":", None), 1: ("C0", "-", "o"), 2: ("C3", "--", "s")}
     for lv in soft["levels"]:
-        lab = "linear (0 g)" if lv["level"] < 0.01 else f"{lv['level']:.0f} g"
-        ax.plot(lv["W"] / (2 * np.pi), lv["T"], label=f"{lab}: peak {lv['T_peak']:.2f} at {lv['f_peak']:.2f} Hz")
-    ax.set(xlabel="f (Hz)", ylabel="transmissibility (largest stable HB1 branch)",
-           title=f"Softening cubic b/m = {soft['alpha']:.0e}, zeta = {soft['zeta']}: T falls with level")
+        key = 0 if lv["level"] < 0.01 else int(round(lv["level"]))
+        color, ls, marker = styles.get(key, ("C2", "-.", "^"))
+        lab = "linear (0 g)" if key == 0 else f"base {lv['level']:.0f} g"
+        ax.plot(lv["W"] / (2 * np.pi), lv["T"], color=color, ls=ls,
+                label=f"{lab}: peak {lv['T_peak']:.2f} at {lv['f_peak']:.2f} Hz")
+        if marker:
+            ax.plot(lv["f_peak"], lv["T_peak"], marker, color=color, mfc="white" if key == 2 else color, ms=7)
+    ax.set(xlabel="frequency f (Hz)", ylabel="transmissibility (largest stable branch)",
+           title=f"Softening cubic b/m = {soft['alpha']:.0e} 1/(m^2 s^2), damping ratio {soft['zeta']}, "
+                 f"128-140 Hz:\nthe peak falls as the level rises (1-term harmonic balance)")
     ax.set_xlim(128, 140)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
@@ -278,11 +291,14 @@ def _figures(fig_dir: Path, eq32_fits, soft):
         ex = [_exact_backbone_ratio(v, sgn) if v > 0 else 1.0 for v in e]
         ax.plot(e, ex, col, lw=2, label=f"exact ({'hardening' if sgn > 0 else 'softening'})")
         hb = np.sqrt(np.clip(1 + 0.75 * sgn * e, 0, None))
-        ax.plot(e, hb, col + "--", label=f"HB1 sqrt(1 {'+' if sgn > 0 else '-'} 3/4 eps)")
+        ax.plot(e, hb, col + "--", label=f"harmonic balance sqrt(1 {'+' if sgn > 0 else '-'} 3/4 eps)")
         ax.plot(e, 1 + 3 / 8 * sgn * e, col + ":", label=f"multiple scales 1 {'+' if sgn > 0 else '-'} 3/8 eps")
-    ax.axvline(MS_EPS_MAX, color="gray", ls=":")
-    ax.axvline(HB1_EPS_MAX_SOFTENING, color="gray", ls="-.")
-    ax.set(xlabel="eps = |b/m| a^2 / w_n^2", ylabel="W_backbone / w_n", title="Backbone curves")
+    ax.axvline(MS_EPS_MAX, color="gray", ls=":", label=f"multiple scales valid up to eps = {MS_EPS_MAX:g}")
+    ax.axvline(HB1_EPS_MAX_SOFTENING, color="gray", ls="-.",
+               label=f"harmonic balance (softening) valid up to eps = {HB1_EPS_MAX_SOFTENING:g}")
+    ax.set(xlabel="nonlinearity eps = |b/m| a^2 / w_n^2", ylabel="backbone frequency / natural frequency",
+           title="Backbone curves, eps from 0 to 2")
+    ax.set_xlim(0, 2)
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
     _save(fig, fig_dir, names, "backbone.png")
