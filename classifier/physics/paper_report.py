@@ -276,8 +276,9 @@ def _figures(fig_dir: Path, eq32_fits, soft):
         if marker:
             ax.plot(lv["f_peak"], lv["T_peak"], marker, color=color, mfc="white" if key == 2 else color, ms=7)
     ax.set(xlabel="frequency f (Hz)", ylabel="transmissibility (largest stable branch)",
-           title=f"Softening cubic b/m = {soft['alpha']:.0e} 1/(m^2 s^2), damping ratio {soft['zeta']}, "
-                 f"128-140 Hz:\nthe peak falls as the level rises (1-term harmonic balance)")
+           title=f"Softening cubic b/m = {soft['alpha']:.0e} 1/(m^2 s^2), damping ratio {soft['zeta']}:\n"
+                 f"the peak falls as the level rises (1-term harmonic balance, 128-140 Hz)")
+    ax.title.set_fontsize(10)
     ax.set_xlim(128, 140)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
@@ -285,7 +286,7 @@ def _figures(fig_dir: Path, eq32_fits, soft):
 
     # backbones
     eps = np.linspace(0.0, 2.0, 201)
-    fig, ax = plt.subplots(figsize=(6.5, 4))
+    fig, ax = plt.subplots(figsize=(9.5, 4))
     for sgn, col in ((1, "C3"), (-1, "C0")):
         e = eps if sgn > 0 else eps[eps < 0.98]
         ex = [_exact_backbone_ratio(v, sgn) if v > 0 else 1.0 for v in e]
@@ -299,7 +300,7 @@ def _figures(fig_dir: Path, eq32_fits, soft):
     ax.set(xlabel="nonlinearity eps = |b/m| a^2 / w_n^2", ylabel="backbone frequency / natural frequency",
            title="Backbone curves, eps from 0 to 2")
     ax.set_xlim(0, 2)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     ax.grid(alpha=0.3)
     _save(fig, fig_dir, names, "backbone.png")
     return names

@@ -19,11 +19,11 @@ def test_simulate_help_lists_every_settable_variable_and_output_of_the_built_fmu
     md = read_model_description(fmu2)          # the built FMU, read by fmpy: not the template the help reads
     for v in md.modelVariables:
         if v.causality in ("parameter", "input"):
-            row = next((line for line in settable.splitlines() if line.split()[:1] == [v.name]), None)
+            row = next((line for line in settable.splitlines() if line.startswith(f"  {v.name} ")), None)
             assert row is not None, v.name
             assert (v.unit or "-") in row.split()[1], (v.name, row)
         elif v.causality in ("output", "calculatedParameter"):
-            assert any(line.split()[:1] == [v.name] for line in recordable.splitlines()), v.name
+            assert any(line.startswith(f"  {v.name} ") for line in recordable.splitlines()), v.name
 
 
 def test_simulate_csv_has_ten_significant_digits_of_the_fmus_values(capsys, tmp_path):
