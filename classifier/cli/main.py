@@ -58,6 +58,10 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:                     # output piped into head & co.
         sys.stdout = open(os.devnull, "w")
         return 0
+    except OSError as exc:
+        if exc.filename is not None and exc.strerror:   # a path the user gave cannot be read or written
+            return report_user_error(UserError(f"{exc.filename}: {exc.strerror}"), argv)
+        return report_internal(exc, argv)
     except Exception as exc:                    # a bug: one line here, the traceback in a log file
         return report_internal(exc, argv)
 

@@ -148,3 +148,21 @@ def test_every_exit_status_is_documented_in_the_readme():
     section = readme.split("### Exit status", 1)[1].split("\n## ", 1)[0]
     for status in (errors.OK, errors.FLAGGED, errors.BAD_INPUT, errors.INTERNAL, errors.INTERRUPTED):
         assert f"| {status} |" in section, status
+
+
+def test_a_folder_that_cannot_be_written_is_a_user_error(capsys, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    code, out, err = run(capsys, "paper", "--out", str(blocker / "docs"))
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and str(blocker) in lines[0] and "Traceback" not in err, err
+
+
+@pytest.mark.parametrize("module", ["classifier.errors", "classifier.resources", "classifier.cli.parser",
+                                    "classifier.cli.train"])
+def test_docstring_examples(module):
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
+    assert result.failed == 0 and result.attempted > 0
