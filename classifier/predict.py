@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -175,7 +174,6 @@ def _training_curves(model_file: Path, torques, curves):
     """Stored curves of the training assemblies nearest to each of ``torques`` (N m), per measured (level,
     direction): {(level, direction): [(torque, frequency, transmissibility), ...]}; empty if the data are
     not here."""
-    import json as _json
 
     import pyarrow.parquet as pq
 
@@ -194,7 +192,7 @@ def _training_curves(model_file: Path, torques, curves):
         if not src or not Path(src).is_file():
             continue
         meta = pq.read_metadata(src).metadata or {}
-        grid = np.asarray(_json.loads(meta.get(b"clamp.frequency_grid_hz", b"[]")), float)
+        grid = np.asarray(json.loads(meta.get(b"clamp.frequency_grid_hz", b"[]")), float)
         if grid.size == 0:
             continue
         for c in curves:
@@ -274,43 +272,3 @@ def _plot(result: dict, paths, png: Path, overrides) -> None:
     fig.savefig(tmp, dpi=120)
     plt.close(fig)
     tmp.replace(png)
-
-
-def cmd_predict(args) -> int:
-    from .cli import UserError
-    from .model.persistence import ModelFileError
-    from .rig.errors import RigDataError
-
-    overrides = {k: v for k, v in (("base_channel", args.base_channel), ("response_channel", args.response_channel),
-                                   ("units", args.units)) if v is not None}
-    if args.model and not Path(args.model).is_file():
-        raise UserError(f"{args.model}: no such model file")
-    try:
-        result = predict_files(args.files, args.model, physics=not args.no_physics, **overrides)
-    except (RigDataError, ModelFileError) as exc:
-        raise UserError(str(exc).splitlines()[0]) from None
-    if result["single_level"]:
-        print("clamp predict: warning: only one excitation level; the level-to-level features are missing and "
-              "the prediction rests on fewer features", file=sys.stderr)
-    if args.plot:
-        _plot(result, args.files, Path(args.plot), overrides)
-    print(json.dumps(result, indent=2) if args.json else _text(result))
-    return 0
-
-
-def add_predict_parser(subparsers):
-    p = subparsers.add_parser("predict", help="severity and torque of a clamp from its rig recordings",
-                              description="Predict the loosening of one clamp from its recordings (two or more "
-                                          "levels) or curve tables; formats: datasets/rig_samples/README.md.")
-    p.add_argument("files", nargs="+", metavar="FILE")
-    p.add_argument("--model", help="model file (default: the one shipped with the package)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--plot", metavar="PNG", help="draw the measured curves beside the identified model's and the "
-                                                 "nearest training assemblies' (labelled with their torques)")
-    p.add_argument("--no-physics", action="store_true",
-                   help="skip the physics-based torque estimate (the clamp law fitted by FMU sweeps)")
-    p.add_argument("--base-channel", help="name of the base (shaker control) channel")
-    p.add_argument("--response-channel", help="name of the response channel")
-    p.add_argument("--units", choices=("g", "m/s2"), help="units of both channels, if the file does not say")
-    p.set_defaults(func=cmd_predict)
-    return p

@@ -20,6 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import ClampError
+
 SCATTERED = ("nut_factor", "k", "c", "b", "F_c", "m", "clearance")
 DISTRIBUTIONS = ("uniform", "log-uniform", "choice")
 PROTOCOLS = ("sweep", "stepped")
@@ -29,7 +31,7 @@ DIRECTIONS = {"up": ("up",), "down": ("down",), "both": ("up", "down")}
 LAWS = {"calibrated": "classifier.physics.clamp_law", "alternative": "classifier.physics.clamp_law_alt"}
 
 
-class SpecError(ValueError):
+class SpecError(ClampError, ValueError):
     """A spec that cannot be used; the message is one line naming file, field and value."""
 
 

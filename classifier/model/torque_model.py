@@ -35,6 +35,9 @@ from sklearn.preprocessing import StandardScaler
 from .predictive import TORQUE_EDGES_NM, TorqueDistribution, torque_bin
 
 FAMILY_ORDER = ("logistic", "knn", "hist_gb")
+#: compared unless others are named: on the default spec's 10,000 assemblies hist_gb scored no better
+#: (ranked probability score 0.4690 against logistic's 0.4628, two-level curve set) at about 5x the time.
+DEFAULT_FAMILIES = ("logistic", "knn")
 N_BINS = len(TORQUE_EDGES_NM) - 1
 
 

@@ -38,7 +38,7 @@ from .dataset import SEVERITIES, Dataset, dataset_from_frame, load_dataset
 from .evaluate import prediction_metrics, trivial_baselines
 from .ood import DomainGuard
 from .predictive import PredictiveCalibration, TorqueDistribution
-from .torque_model import N_BINS, TorqueBinClassifier, choose_family, distribution_families
+from .torque_model import DEFAULT_FAMILIES, N_BINS, TorqueBinClassifier, choose_family, distribution_families
 from .trained import SetModel, TrainedModel
 
 
@@ -126,7 +126,7 @@ def train(data_paths: Sequence[str] | str | None = None, *, data: Dataset | None
     ----------
     data_paths : Parquet files (see :mod:`classifier.model.dataset`); or pass ``data`` (a Dataset).
     feature_sets : names from FEATURE_SETS to train (default: every one the data supports).
-    families : families to compare (default: all of
+    families : families to compare (default: DEFAULT_FAMILIES, logistic and knn; any of
         :func:`~classifier.model.torque_model.distribution_families`); one name skips the comparison.
     n_splits : GroupKFold folds (grouped by assembly) for the comparison and the conformal calibration.
     coverage : the stated coverage of the severity sets and torque intervals (0.9 = 90 %).
@@ -156,7 +156,7 @@ def train(data_paths: Sequence[str] | str | None = None, *, data: Dataset | None
     if unknown:
         raise ValueError(f"unknown feature set(s) {', '.join(unknown)}; known: {', '.join(known)}")
     all_fams = distribution_families(random_state)
-    names = list(families) if families else list(all_fams)
+    names = list(families) if families else list(DEFAULT_FAMILIES)
     bad = [n for n in names if n not in all_fams]
     if bad:
         raise ValueError(f"unknown model family(ies) {', '.join(bad)}; known: {', '.join(all_fams)}")

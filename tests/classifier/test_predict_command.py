@@ -16,8 +16,7 @@ def model_file(fmu_dataset, tmp_path_factory):
     from classifier.model.persistence import save_model
 
     model = train([fmu_dataset], feature_sets=["two_level_curve", "two_level_peak", "one_level_curve"],
-                  classifier_names=["logistic", "knn"], regressor_names=["ridge_spline", "knn"], n_splits=3,
-                  min_rows=20)
+                  families=["logistic"], n_splits=3, min_rows=20)
     return str(save_model(model, tmp_path_factory.mktemp("model") / "tiny.clamp-model"))
 
 
@@ -41,6 +40,12 @@ def test_json_result_for_two_levels(model_file, capsys):
     lo, hi = r["torque_interval_nm"]
     assert r["torque_nm"] is not None and lo <= r["torque_nm"] <= hi
     assert r["severity"] in (None, "severe", "loose", "tight")
+    # one distribution behind everything: the set only holds classes the interval reaches, inside 0.5-12 N m
+    assert 0.5 <= lo and hi <= 12.0 and r["severity_set"]
+    bands = {"severe": (0.5, 3.0), "loose": (3.0, 7.5), "tight": (7.5, 12.0)}
+    assert all(not (hi < bands[c][0] or lo >= bands[c][1]) for c in r["severity_set"])
+    assert r["severity"] is None or r["severity_set"] == [r["severity"]]
+    assert "2 levels" in r["basis"]["text"]
     assert all(v is None or isinstance(v, float) for v in r["features"].values())
     # the sample clamp's resonances are those of the curves the readers recover
     assert all(125 < c["resonance_hz"] < 145 for c in r["curves"])
@@ -58,7 +63,8 @@ def test_single_level_is_allowed_with_a_warning(model_file, capsys):
     code, out, err = run(capsys, "predict", TWO_LEVELS[0], "--model", model_file, "--json", "--no-physics")
     assert code == 0
     assert "warning" in err and "one excitation level" in err
-    assert json.loads(out)["single_level"]
+    r = json.loads(out)
+    assert r["single_level"] and r["basis"]["text"].startswith("one level only")
 
 
 @pytest.mark.parametrize("make, words", [

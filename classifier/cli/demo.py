@@ -4,7 +4,9 @@
 2. runs the paper's rig protocol through it (base sine up-sweep 110-150 Hz at 1 Hz/s, 1 g and
    2 g, g = 9.8 m/s^2) with the calibrated clamp law at 1, 5 and 10 N m, beside Tables 3-5;
 3. the backbone: resonance against response amplitude from sweeps at five levels, beside HB1's;
-4. generates a small dataset (``datasets/specs/demo.toml``) and trains a model on it;
+4. generates a small dataset (``datasets/specs/demo.toml``) and trains a model on it (two families
+   each for severity and torque, three folds: enough to show every step; ``clamp train`` compares all
+   five families on five folds);
 5. writes sample rig recordings (CSV, 5 kHz, with sensor noise and offsets) of three clamps at
    1 g and 2 g, and predicts their severity from the files, as ``clamp predict`` does;
 6. leaves the pictures and a summary (``summary.md``, ``summary.json``) in DIR.
@@ -13,15 +15,17 @@ from __future__ import annotations
 
 import json
 import shutil
-import sys
 import time
 from pathlib import Path
 
-import numpy as np
+from ..resources import data_file
+from .errors import FLAGGED, OK
 
 TORQUES = (1.0, 5.0, 10.0)
 BACKBONE_LEVELS_G = (0.5, 1.0, 1.5, 2.0, 2.5)
-DEMO_SPEC = Path(__file__).resolve().parents[1] / "datasets" / "specs" / "demo.toml"
+DEMO_SPEC = data_file("specs/demo.toml")
+#: What the demo trains: enough to show family comparison, calibration and the report, in about a minute.
+DEMO_TRAINING = dict(families=["logistic"], n_splits=3)
 
 
 class _Stages:
@@ -40,8 +44,8 @@ class _Stages:
 
 
 def _rig_protocol(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
-    from .generate.protocol import SweepProtocol, run_sweep
-    from .paper_data import rig_tables
+    from ..generate.protocol import SweepProtocol, run_sweep
+    from ..paper_data import rig_tables
 
     stages.start("rig protocol at 1, 5, 10 N m, 1 g and 2 g (Tables 3-5)")
     table = rig_tables()
@@ -58,21 +62,25 @@ def _rig_protocol(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
         rows.append(dict(torque_nm=torque, level_g=level, status=status, frequency_hz=round(f, 2),
                          paper_frequency_hz=float(row.frequency_hz), transmissibility=round(T, 2),
                          paper_transmissibility=float(row.transmissibility)))
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4), sharey=True)
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.6), sharey=True)
     for ax, torque in zip(axes, TORQUES):
-        for level, style in ((1.0, "-"), (2.0, "--")):
+        paper = table[table.torque_nm == torque]
+        for level, color, style, marker in ((1.0, "C0", "-", "o"), (2.0, "C3", "--", "s")):
             c = curves.get((torque, level))
             if c is not None:
-                ax.plot(c.frequency, c.transmissibility, style, label=f"{level:g} g (FMU)")
-        paper = table[table.torque_nm == torque]
-        ax.plot(paper.frequency_hz, paper.transmissibility, "ko", label="paper, Tables 3-5")
-        ax.set_title(f"{torque:g} N m")
-        ax.set_xlabel("frequency (Hz)")
-        ax.set_xlim(120, 145)
+                ax.plot(c.frequency, c.transmissibility, style, color=color, label=f"FMU, base {level:g} g")
+            pts = paper[paper.level_g == level]
+            ax.plot(pts.frequency_hz, pts.transmissibility, marker, color=color, ms=8,
+                    mfc=color if level == 1.0 else "white", mew=1.5, ls="none",
+                    label=f"paper peak, base {level:g} g (Tables 3-5)")
+        ax.set_title(f"clamp tightened to {torque:g} N m")
+        ax.set_xlabel("base frequency (Hz)")
+        ax.set_xlim(110, 150)
         ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left")
     axes[0].set_ylabel("transmissibility (-)")
-    axes[0].legend()
-    fig.suptitle("Rig protocol (110-150 Hz up-sweep at 1 Hz/s) through the ClampPipe FMU, calibrated clamp law")
+    fig.suptitle("Rig protocol through the FMU, calibrated clamp law: 110-150 Hz up-sweep at 1 Hz/s, "
+                 "base 1 g and 2 g (g = 9.8 m/s^2)")
     fig.tight_layout()
     fig.savefig(out / "transmissibility_per_torque.png", dpi=120)
     plt.close(fig)
@@ -82,9 +90,11 @@ def _rig_protocol(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
 
 def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
     """Resonance frequency against the displacement amplitude at resonance, FMU sweeps and HB1."""
-    from .generate.protocol import SweepProtocol, run_sweep
-    from .physics.clamp_law import clamp_parameters
-    from .physics.harmonic_balance import hb1_backbone
+    import numpy as np
+
+    from ..generate.protocol import SweepProtocol, run_sweep
+    from ..physics.clamp_law import clamp_parameters
+    from ..physics.harmonic_balance import hb1_backbone
 
     stages.start("backbone: sweeps at 0.5-2.5 g")
     points = []
@@ -108,10 +118,10 @@ def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
         ax.plot(np.array(amp) * 1e3, f_res, "o", color=color, label=f"{torque:g} N m, FMU sweeps")
         a_line = np.linspace(0.0, max(amp) * 1.1, 50)
         W = hb1_backbone(a_line, np.sqrt(k / m), b / m)
-        ax.plot(a_line * 1e3, W / (2 * np.pi), "-", color=color, lw=1, label=f"{torque:g} N m, HB1 backbone")
+        ax.plot(a_line * 1e3, W / (2 * np.pi), "-", color=color, lw=1, label=f"{torque:g} N m, harmonic-balance backbone")
     ax.set_xlabel("displacement amplitude at resonance (mm)")
     ax.set_ylabel("resonance frequency (Hz)")
-    ax.set_title("Softening backbone of the calibrated clamp law")
+    ax.set_title("Softening backbone of the calibrated clamp law: sweeps at base 0.5-2.5 g")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -122,10 +132,10 @@ def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
 
 
 def _train(out: Path, stages: _Stages) -> tuple[Path, dict]:
-    from .generate.command import generate
-    from .model import train
-    from .model.persistence import save_model
-    from .model.report import write_report
+    from ..generate.run import generate
+    from ..model import train
+    from ..model.persistence import save_model
+    from ..model.report import write_report
 
     stages.start(f"generating the demo dataset ({DEMO_SPEC.name})")
     data = out / "train.parquet"
@@ -134,11 +144,11 @@ def _train(out: Path, stages: _Stages) -> tuple[Path, dict]:
     shutil.rmtree(out / "train.parquet.parts", ignore_errors=True)
     gen = generate(str(DEMO_SPEC), str(data))
     stages.done()
-    stages.start("training (families compared by cross-validation grouped by assembly)")
-    model = train([str(data)])
+    stages.start("training (one family, 3-fold cross-validation grouped by assembly, conformal calibration)")
+    model = train([str(data)], **DEMO_TRAINING)
     model_path = out / "demo.clamp-model"
     save_model(model, model_path)
-    write_report(model, out / "report")
+    write_report(model, out / "report", importance_repeats=1)
     stages.done()
     for png in sorted((out / "report").glob("confusion_*.png"))[:1]:
         shutil.copy(png, out / "confusion_matrix.png")
@@ -147,10 +157,10 @@ def _train(out: Path, stages: _Stages) -> tuple[Path, dict]:
 
 
 def _recordings_and_predictions(out: Path, model_path: Path, stages: _Stages) -> list[dict]:
-    from .fmu import ClampPipe
-    from .predict import predict_files
-    from .rig.csv_io import write_csv
-    from .rig.synthesize import synthesize_recording
+    from ..fmu import ClampPipe
+    from ..predict import predict_files
+    from ..rig.csv_io import write_csv
+    from ..rig.synthesize import synthesize_recording
 
     stages.start("sample rig recordings (CSV, 5 kHz, noise and offsets) and their prediction")
     rec_dir = out / "recordings"
@@ -174,7 +184,7 @@ def _recordings_and_predictions(out: Path, model_path: Path, stages: _Stages) ->
 
 
 def _summary(out: Path, rows, backbone, training, predictions, stages: _Stages) -> str:
-    from .fmu import fmu_identity, fmu_path
+    from ..fmu import fmu_identity, fmu_path
 
     lines = ["# clamp demo", "", "## The rig protocol through the FMU (calibrated clamp law) beside Tables 3-5", "",
              "| torque (N m) | level | f FMU (Hz) | f paper | T FMU | T paper |", "|---|---|---|---|---|---|"]
@@ -186,8 +196,8 @@ def _summary(out: Path, rows, backbone, training, predictions, stages: _Stages) 
             lines.append(f"| {r['torque_nm']:g} | {r['level_g']:g} g | {r['status']}: {r['message']} | | | |")
     lines += ["", "![curves](transmissibility_per_torque.png) ![backbone](backbone.png)", "",
               "## Predictions from the sample recordings (model trained on the demo dataset)", "",
-              "| clamp | severity | probabilities (severe/loose/tight) | torque (N m) | interval | in domain |"
-              " physics torque (law fitted by FMU sweeps) |",
+              "| clamp | severity (90 % set) | probabilities (severe/loose/tight) | torque (N m) | 90 % interval | "
+              "in domain | physics torque (law fitted by FMU sweeps) |",
               "|---|---|---|---|---|---|---|"]
     for p in predictions:
         pr = p["probabilities"]
@@ -195,14 +205,24 @@ def _summary(out: Path, rows, backbone, training, predictions, stages: _Stages) 
         ph = p.get("physics") or {}
         phys = (f"{ph['torque_nm']:.2f} ({ph['interval_nm'][0]:.2f} - {ph['interval_nm'][1]:.2f}), {ph['severity']}"
                 if ph else "-")
-        lines.append(f"| {p['true_torque_nm']:g} N m | {p['severity'] or 'not given (' + p['best_guess'] + '?)'} | "
+        members = " or ".join(p["severity_set"]) or "not given"
+        lines.append(f"| {p['true_torque_nm']:g} N m | {members} | "
                      f"{pr.get('severe', 0):.2f} / {pr.get('loose', 0):.2f} / {pr.get('tight', 0):.2f} | "
                      f"{p['torque_nm']:.2f} | {lo:.2f} - {hi:.2f} | {'yes' if p['in_training_domain'] else 'no'} | {phys} |")
+    from ..model.report import metrics_markdown
+
     m = training.get("metrics", {})
     lines += ["", "## Training", "", f"dataset: {training['generate'].get('samples')} samples "
               f"({training['generate'].get('status_counts')}) in {training['generate'].get('seconds', 0):.0f} s; "
-              f"report and metrics in `report/`; confusion matrix: ![confusion](confusion_matrix.png)", "",
-              "```", json.dumps(m.get("summary", m), indent=1)[:1500], "```", "",
+              "report, metrics and pictures in `report/` (report.md).", ""]
+    for name, rec in (m.get("info", {}).get("metrics", {}) or {}).items():
+        lines += [metrics_markdown(rec["cv"], f"grouped cross-validation, feature set {name} ({rec['family']}, "
+                                              f"{rec['n_rows']} rows)"), ""]
+        break                                       # the richest set: the one the recordings use
+    lines += ["![confusion](confusion_matrix.png) ![calibration](report/" +
+              next((q.name for q in sorted((out / "report").glob("calibration_*.png"))), "") + ")", "",
+              "The demo trains on 600 assemblies to show the steps; the shipped model (10,000 assemblies) and its "
+              "held-out figures beside the ceiling are in docs/default-model/.", "",
               "Stage times (s): " + ", ".join(f"{k}: {v}" for k, v in stages.times.items()), ""]
     text = "\n".join(lines)
     (out / "summary.md").write_text(text)
@@ -218,7 +238,7 @@ def run_demo(out: Path) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .fmu import ClampPipe, fmu_path
+    from ..fmu import ClampPipe, fmu_path
 
     out.mkdir(parents=True, exist_ok=True)
     stages = _Stages()
@@ -233,8 +253,18 @@ def run_demo(out: Path) -> int:
     text = _summary(out, rows, backbone, training, predictions, stages)
     print(text.split("## Training")[0])
     print(f"pictures and summary in {out}/ ({time.time() - stages.t0:.0f} s)")
-    return 0 if all(r["status"] == "ok" for r in rows) else 1
+    return OK if all(r["status"] == "ok" for r in rows) else FLAGGED
 
 
-if __name__ == "__main__":
-    sys.exit(run_demo(Path(sys.argv[1] if len(sys.argv) > 1 else "out/demo")))
+def run(args) -> int:
+    return run_demo(Path(args.out))
+
+
+def add_parser(sub):
+    d = sub.add_parser("demo", help="the main job: the paper's rig protocol through the FMU, end to end",
+                       description="Build the FMU, run the paper's rig protocol at 1, 5 and 10 N m beside Tables 3-5, "
+                                   "draw the backbone, generate a small dataset, train on it and predict three clamps "
+                                   "from sample rig recordings; pictures and summary.md go to DIR.")
+    d.add_argument("--out", default="out/demo", metavar="DIR", help="output folder (default out/demo)")
+    d.set_defaults(func=run, _parser=d)
+    return d
