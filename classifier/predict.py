@@ -43,7 +43,9 @@ def basis_of(curves, feature_set_name: str, model) -> dict:
         repeat = " (several recordings at the same level count as one level)" if len(curves) > 1 else ""
         text = (f"one level only ({levels[0]:g} g){repeat}: no level-to-level features, so the answer rests on "
                 "the resonance and curve shape at that level, which carry less about the torque")
-    if cv:
+    if not feature_set_name:
+        text += "; no feature set the model was trained on is complete for these data"
+    elif cv:
         text += (f"; with this feature set the training data's grouped CV gave balanced accuracy "
                  f"{cv.get('balanced_accuracy', float('nan')):.2f} (3 classes) and torque MAE "
                  f"{cv.get('torque_mae_nm', float('nan')):.1f} N m")
@@ -118,7 +120,7 @@ def predict_files(paths, model_path=None, physics=True, **overrides) -> dict:
         "in_training_domain": not p.ood,
         "out_of_domain_reasons": list(p.reasons),
         "confident": p.confident,
-        "basis": basis_of(curves, p.feature_set, model) if p.feature_set else {"text": "no feature set"},
+        "basis": basis_of(curves, p.feature_set, model),
         "feature_set": p.feature_set,
         "curves_support": fs.name,
         "features": {k: _r(v) for k, v in used.items()},

@@ -137,7 +137,7 @@ def test_a_misspelled_family_gets_the_nearest_name(capsys, tmp_path):
     data = tmp_path / "d.parquet"
     data.write_bytes(b"")
     code, out, err = run(capsys, "train", "--data", str(data), "--out", str(tmp_path / "m.clamp-model"),
-                         "--classifiers", "logistc")
+                         "--families", "logistc")
     assert code == 2 and "unknown family logistc; did you mean logistic?" in err
 
 
