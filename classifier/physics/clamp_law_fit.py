@@ -14,7 +14,8 @@ Contents
   from rest), fundamental of a_abs fitted per drive period (least squares with harmonics 0-3), peak located by
   a parabola through the periods around the maximum. ``sweep_time_domain_ivp`` is the solve_ivp
   (DOP853, rtol 1e-8) cross-check.
-- ``fit``: the calibration.
+- ``calibrate``: the least-squares calibration shared by the default and the alternative law
+  (classifier/physics/clamp_law_alt_fit.py); ``fit``: the default law's calibration.
 
 Only numpy/scipy and classifier.physics.clamp_law are used.
 """
@@ -322,57 +323,86 @@ B_RATIO_PRIOR = 2.9 / 2.1
 P_SEAT_MAX_KN = 10.0
 
 
-def fit(n_seat=law.N_SEAT, rounds=2, verbose=True):
-    """Calibrate the law's constants.
+def ordering_penalties(rows):
+    """Penalties (>= 0, 0 when satisfied) for the measured orderings of six rows (f, T) in TARGETS order:
+    transmissibility rise at 10 N m >= 0.05, rise(1) >= rise(5), rise(5) >= rise(10) + 0.05, and every
+    1 g -> 2 g resonance shift <= -0.3 Hz."""
+    rise = rows[1::2, 1] - rows[::2, 1]
+    shift = rows[1::2, 0] - rows[::2, 0]
+    return [max(0.0, 0.05 - rise[2]), max(0.0, rise[1] - rise[0]), max(0.0, 0.05 + rise[2] - rise[1]),
+            *np.maximum(0.0, shift + 0.3)]
+
+
+def calibrate(unpack, hb1_rows, sweep_rows, starts, lb, ub, x_scale, priors=lambda C: [], rounds=2,
+              verbose=True):
+    """Least-squares calibration of a clamp law against Tables 3-5 (shared by every law's fit).
+
+    unpack : fit vector q -> constants dict C.
+    hb1_rows : C -> (6, 2) array of steady-state (HB1) rows (resonance Hz, peak transmissibility).
+    sweep_rows : C -> (6, 2) rows of the rig protocol (time-domain sweep); used only for the lag correction.
+    starts, lb, ub, x_scale : multi-start points, bounds and scales of q.
+    priors : C -> list of penalties (>= 0) for physics priors, put before the ordering penalties.
 
     Objective: the 12 errors (6 rows x frequency, transmissibility), each divided by its tolerance, raised to
-    a signed square (least squares on e|e| = minimising sum e^4, a smooth proxy of the worst row), plus a
-    penalty if an ordering/sign condition fails. The steady-state HB1 rows are used inside the optimiser;
-    the time-domain sweep lag (swept - HB1, per row) is then added as an offset and the fit repeated.
-    Returns (constants dict, offset array (6, 2)).
+    a signed square (least squares on e|e| = minimising sum e^4, a smooth proxy of the worst row), plus
+    10 x the penalties (priors, then ``ordering_penalties``). The steady-state HB1 rows are used inside the
+    optimiser; the sweep lag (swept - HB1, per row) is then added as an offset and the fit repeated
+    (``rounds`` times). Returns (q, constants dict, offset array (6, 2)).
     """
     from scipy.optimize import least_squares
 
-    base = stored_constants()
-    base["N_SEAT"] = n_seat
-    starts = [np.array([9.6, 137.2, 2.2, 1.94, 12.0, 3.3, 4.3, 0.13]),
-              np.array([9.0, 137.0, 2.0, 1.9, 10.0, 4.0, 4.0, 0.13]),
-              np.array([7.0, 137.0, 2.0, 1.9, 10.0, 2.0, 6.0, 0.15])]
-    lb = [1.0, 120.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0]
-    ub = [P_SEAT_MAX_KN, 150.0, 20.0, 5.0, 50.0, 50.0, 50.0, 2.0]
     offset = np.zeros((6, 2))
 
     def resid(q):
-        C = _unpack(q, base)
-        rows = steady_state_rows(C)
+        C = unpack(q)
+        rows = hb1_rows(C)
         e = _errors(rows, offset) / np.array([TOL_F, TOL_T])
         rows = rows + offset
-        rise = rows[1::2, 1] - rows[::2, 1]
-        shift = rows[1::2, 0] - rows[::2, 0]
-        b1, b10 = law_with(1.0, C)["b"], law_with(10.0, C)["b"]
-        pen = [max(0.0, B_RATIO_PRIOR - b1 / b10), max(0.0, 0.05 - rise[2]), max(0.0, rise[1] - rise[0]), max(0.0, 0.05 + rise[2] - rise[1]),
-               *np.maximum(0.0, shift + 0.3)]
+        pen = [*priors(C), *ordering_penalties(rows)]
         e = e.ravel()
         return np.concatenate([np.sign(e) * e * e, 10.0 * np.array(pen)])
 
-    xs = [1, 1, 1, 0.1, 1, 1, 1, 0.05]
     t0 = time.time()
-    sols = [least_squares(resid, q, bounds=(lb, ub), x_scale=xs) for q in starts]  # multi-start
+    sols = [least_squares(resid, q, bounds=(lb, ub), x_scale=x_scale) for q in starts]  # multi-start
     q0 = min(sols, key=lambda r: r.cost).x
     if verbose:
         print("multi-start costs:", [round(float(r.cost), 5) for r in sols], f"{time.time() - t0:.1f} s")
     C = None
     for rnd in range(rounds + 1):
         t0 = time.time()
-        s = least_squares(resid, q0, bounds=(lb, ub), x_scale=xs)
+        s = least_squares(resid, q0, bounds=(lb, ub), x_scale=x_scale)
         q0 = s.x
-        C = _unpack(s.x, base)
+        C = unpack(s.x)
         if verbose:
             print(f"round {rnd}: cost {s.cost:.4g}, {time.time() - t0:.1f} s, q = {np.round(s.x, 5)}")
         if rnd < rounds:
-            offset = time_domain_rows(C) - steady_state_rows(C)
+            offset = sweep_rows(C) - hb1_rows(C)
             if verbose:
                 print("  sweep - HB1 offsets (Hz, T):", np.round(offset, 4).tolist())
+    return q0, C, offset
+
+
+def fit(n_seat=law.N_SEAT, rounds=2, verbose=True, p_seat_max_kn=None):
+    """Calibrate the default law's constants (see ``calibrate``; sweep lag from the RK4 rig sweep).
+
+    p_seat_max_kn : upper bound of P_SEAT in kN (default P_SEAT_MAX_KN, the prior; pass e.g. 100 to free it).
+    Returns (constants dict, offset array (6, 2)).
+    """
+    base = stored_constants()
+    base["N_SEAT"] = n_seat
+    starts = [np.array([9.6, 137.2, 2.2, 1.94, 12.0, 3.3, 4.3, 0.13]),
+              np.array([9.0, 137.0, 2.0, 1.9, 10.0, 4.0, 4.0, 0.13]),
+              np.array([7.0, 137.0, 2.0, 1.9, 10.0, 2.0, 6.0, 0.15])]
+    lb = [1.0, 120.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0]
+    ub = [P_SEAT_MAX_KN if p_seat_max_kn is None else p_seat_max_kn, 150.0, 20.0, 5.0, 50.0, 50.0, 50.0, 2.0]
+
+    def b_ratio(C):
+        b1, b10 = law_with(1.0, C)["b"], law_with(10.0, C)["b"]
+        return [max(0.0, B_RATIO_PRIOR - b1 / b10)]
+
+    xs = [1, 1, 1, 0.1, 1, 1, 1, 0.05]
+    _, C, offset = calibrate(lambda q: _unpack(q, base), steady_state_rows, time_domain_rows, starts, lb, ub,
+                             xs, priors=b_ratio, rounds=rounds, verbose=verbose)
     return C, offset
 
 
@@ -399,9 +429,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fit", action="store_true", help="re-run the calibration (1-2 min) and print constants")
     ap.add_argument("--ivp", action="store_true", help="also cross-check one row with solve_ivp (~20 s)")
+    ap.add_argument("--p-seat-max", type=float, default=None, metavar="KN",
+                    help=f"with --fit: upper bound of P_SEAT in kN (default: the prior, {P_SEAT_MAX_KN:g})")
     a = ap.parse_args(argv)
     if a.fit:
-        C, off = fit()
+        C, off = fit(p_seat_max_kn=a.p_seat_max)
         print("\nfitted constants (paste into clamp_law.py):")
         for n in FIT_NAMES:
             print(f"  {n} = {C[n]:.5g}")
