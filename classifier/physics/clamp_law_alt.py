@@ -29,7 +29,7 @@ with the level), and the viscous (material) damping of the liner is lower, risin
 The softening is mostly the assembly's own (B_TIGHT, present at every torque), with a small part that
 closes with the contact. The support stiffness is set by the band itself, which locks late and steeply
 (Weibull in the preload, P_LOCK = 13 kN, exponent 4): flat up to ~5 N m, 30 % locked at 10 N m and still
-stiffening beyond (the tight asymptote is 2.6 % higher in frequency than the 10 N m value).
+stiffening beyond (the locked asymptote, 139.3 Hz, is 1.9 % above the 10 N m value).
 
 Where it differs from the default law (same calibration points, Tables 3-5, each row within +-1 Hz and
 +-1.0; see docs/clamp-law.md for the tables):
@@ -38,13 +38,13 @@ Where it differs from the default law (same calibration points, Tables 3-5, each
   prior bound, exponent 4), so it is nearly flat below ~5 N m. Here friction, clearance and the loose
   softening change over 0.5-5 N m (F_c falls by 1/2 between 1 and 5 N m), and the stiffness follows its own,
   later curve.
-- Split of the dissipation. About 1.8x the default's friction at 1-3 N m with less viscous damping: at
-  1 N m the transmissibility rises ~2.6 from 1 g to 2 g (default ~1.1, paper 1.17); the friction fades
-  exponentially (F_c(12 N m) is ~1/6 of F_c(1 N m); default ~1/3).
+- Split of the dissipation. 1.8x the default's friction at 0.5-1 N m (1.3x at 3 N m) with ~7 % less
+  viscous damping: at 1 N m the transmissibility rises ~2.6 from 1 g to 2 g (default ~1.1, paper 1.17); the
+  friction fades exponentially (F_c(12 N m) is ~1/6 of F_c(1 N m); default ~1/3).
 - Split of the softening. The loose part of the softening is small: the 1 g -> 2 g shift hardly depends on
-  the torque (the default's is 1.6x larger at 1 N m than at 10 N m, by its prior |b(1)|/|b(10)| >= 2.9/2.1).
-- Beyond 10 N m. The stiffness keeps rising (f_n ~1.5 Hz above the default's at 12 N m); the friction and the
-  loose softening are nearly gone.
+  the torque (|b(10)| / |b(1)| = 0.94; the default's 0.72, set by its prior |b(1)|/|b(10)| >= 2.9/2.1).
+- Beyond 10 N m. The stiffness keeps rising (f_n 0.7 Hz above the default's at 12 N m, 139.3 Hz locked
+  against the default's 137.4 Hz); the softening stays (b/m at 12 N m 1.6x the default's).
 
 Example
 -------

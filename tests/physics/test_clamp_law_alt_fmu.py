@@ -14,7 +14,6 @@ from classifier.physics import clamp_law_alt as alt_law
 from classifier.physics import clamp_law_alt_fit as AF
 
 
-
 @pytest.fixture(scope="module")
 def protocol_rows():
     rows = {}
