@@ -70,17 +70,32 @@ def noise_free_figures(model, train: Dataset, test: Dataset, log=None) -> dict |
     return _flat(m)
 
 
+def _spec_of(data: Dataset):
+    """The generator spec the data were made with (from the first file's metadata), or None."""
+    from ..generate.spec import SpecError, parse_spec
+
+    for src in data.sources:
+        text = src.get("metadata", {}).get("spec")
+        if text:
+            try:
+                return parse_spec(text, src.get("path", "<spec>"))
+            except SpecError:
+                return None
+    return None
+
+
 def parameter_figures(test: Dataset) -> dict | None:
-    """The Bayes figures from the true drawn parameters (None when the frame lacks them or the ceiling
-    module is unavailable)."""
-    try:
-        from .ceiling import ceiling_from_parameters
-    except ImportError:
-        return None
+    """The Bayes figures from the true drawn parameters, under the generative model (prior, scatter and
+    clamp law) of the spec the test set was made with; None when the frame lacks the parameters."""
+    from .ceiling import ceiling_from_parameters
+
     need = ("m", "k", "c", "b", "F_c")
     if not all(c in test.frame.columns for c in need):
         return None
-    return ceiling_from_parameters(test.frame)
+    spec = _spec_of(test)
+    c = ceiling_from_parameters(test.frame, spec=spec, law=spec.law_module() if spec is not None else None)
+    c["loosened_balanced_accuracy"] = c.get("below_7.5_balanced_accuracy")
+    return c
 
 
 def compare(model, train: Dataset, test: Dataset, held_out: dict | None = None, log=None) -> dict:
