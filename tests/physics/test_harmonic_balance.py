@@ -2,7 +2,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import assume, given, settings, strategies as st
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
@@ -37,6 +37,9 @@ def test_b_to_zero_converges_to_linear():
 @settings(max_examples=40, deadline=None)
 @given(st.floats(0.3, 2.0), st.floats(-0.3, 2.0), st.floats(0.005, 0.05))
 def test_roots_satisfy_the_hb1_equation(W, al, f):
+    # for 0 < |alpha| < 1e-12 the large-amplitude branches sit at a^2 ~ 1 / alpha (e.g. 1e154 for
+    # alpha = 3e-156): real roots, but the check below overflows double precision there
+    assume(al == 0 or abs(al) > 1e-12)
     r = hb1_amplitude([W], WN, MU, al, f, warn=False)
     a = r.a[0][np.isfinite(r.a[0])]
     assert a.size in (1, 2, 3) or al < 0
