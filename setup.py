@@ -25,8 +25,11 @@ class BuildPyWithBundle(build_py):
     """build_py, then copy :data:`BUNDLE` into ``<build_lib>/classifier/_bundled/``."""
 
     def run(self):
+        editable = getattr(self, "editable_mode", False)
+        if not editable:   # a file removed or moved since the last build must not linger in the wheel
+            shutil.rmtree(Path(self.build_lib) / "classifier", ignore_errors=True)
         super().run()
-        if getattr(self, "editable_mode", False):
+        if editable:
             return
         target = Path(self.build_lib) / "classifier" / "_bundled"
         shutil.rmtree(target, ignore_errors=True)

@@ -48,6 +48,10 @@ def test_the_wheel_carries_the_fmu_sources_data_and_default_model(wheel):
     assert "classifier/shipped/default.clamp-model" in names
     assert "classifier/_bundled/datasets/rig_samples/sweep_2g_up.tdms" in names
     assert not any(n.startswith("tests/") or n.startswith("fmu_src/") for n in names)
+    packaged = {n for n in names if n.startswith("classifier/") and n.endswith(".py") and "/_bundled/" not in n}
+    source = {str(p.relative_to(ROOT)) for p in (ROOT / "classifier").rglob("*.py")
+              if "_bundled" not in p.parts and "__pycache__" not in p.parts}
+    assert packaged == source                        # no module left over from an earlier build
 
 
 def test_the_unpacked_wheel_finds_its_files_outside_the_checkout(wheel, tmp_path):
