@@ -5,7 +5,9 @@ from pathlib import Path
 
 import pandas as pd
 
-PAPER_DIR = Path(__file__).resolve().parents[1] / "datasets" / "paper"
+from .resources import data_file
+
+PAPER_DIR = data_file("paper")
 
 
 def rig_tables() -> pd.DataFrame:
