@@ -9,5 +9,5 @@ Modules, one job each:
 - :mod:`.simulate` turns one sample into one row (curves on the grid, peaks, features, status);
 - :mod:`.execute` runs chunks of samples here, on local processes or on a Dask cluster;
 - :mod:`.storage` writes part files, merges them into one Parquet file with its metadata;
-- :mod:`.command` is ``clamp generate`` (:func:`.command.generate`, :func:`.command.add_generate_parser`).
+- :mod:`.run` holds the library function :func:`.run.generate`; ``clamp generate`` is :mod:`classifier.cli.generate`.
 """

@@ -9,7 +9,7 @@ fit (:func:`identify`: HB1 fit, refined on FMU sweeps), the best-fitting torque 
 Modules: :mod:`.describing` (describing functions), :mod:`.hb1_friction` (HB1 with friction, branch
 following), :mod:`.model` (parameters), :mod:`.fmu_sweep` (the data's sweeps through the FMU), :mod:`.fit`,
 :mod:`.torque`, :mod:`.export` + :mod:`.rebuild` (calibrated FMU), :mod:`.curves_io` (curve-table CSV),
-:mod:`.plot`, :mod:`.command` (``clamp identify``).
+:mod:`.plot`; ``clamp identify`` is :mod:`classifier.cli.identify`.
 
 Example
 -------
