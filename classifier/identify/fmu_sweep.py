@@ -2,7 +2,8 @@
 
 Each data curve is re-run as the rig ran it: same direction, same band (the curve's frequency range, or
 ``meta["f_start_hz"]`` / ``meta["f_stop_hz"]`` when the reader recorded a wider sweep), same rate
-(``meta["rate_hz_per_s"]``, else the default 1 Hz/s of the paper), same g_n (``meta["g_n"]``, else
+(:func:`sweep_rate`: ``meta["rate_hz_per_s"]``, else the rig reader's measured ``meta["sweep_rate_hz_s"]``,
+else the default 1 Hz/s of the paper), same g_n (``meta["g_n"]``, else
 9.80665 m/s^2); the FMU curve is interpolated (linearly, 0.02-0.05 Hz apart) at the data's frequencies.
 This keeps the sweep-rate lag and the jumps that steady-state HB1 lacks.
 
@@ -22,7 +23,7 @@ import numpy as np
 from ..curves import TransmissibilityCurve
 from .model import G_N, ClampModel
 
-__all__ = ["FmuSweeper", "SweepSetup", "sweep_setup", "RATE_DEFAULT"]
+__all__ = ["FmuSweeper", "SweepSetup", "sweep_setup", "sweep_rate", "with_sweep_rate", "RATE_DEFAULT"]
 
 #: Hz/s, sweep rate assumed when a curve does not record one (the paper's protocol).
 RATE_DEFAULT = 1.0
@@ -46,6 +47,44 @@ class SweepSetup:
         return (self.f_high - self.f_low) / self.rate
 
 
+def sweep_rate(curve: TransmissibilityCurve, default: float = RATE_DEFAULT) -> tuple[float, str]:
+    """(rate in Hz/s, where it came from) of ``curve``: ``meta["rate_hz_per_s"]`` (a curve table's or the
+    user's), else ``meta["sweep_rate_hz_s"]`` (measured by the rig readers, :mod:`classifier.rig.sweep`), else
+    ``default``. Every path that re-runs a curve's sweep (identification, torque fits, predict) reads it here.
+
+    >>> from classifier.curves import TransmissibilityCurve
+    >>> c = TransmissibilityCurve(np.array([1.0, 2.0]), np.ones(2), 1.0, "up", "x", {"sweep_rate_hz_s": -2.0})
+    >>> sweep_rate(c)
+    (2.0, 'measured by the rig reader')
+    """
+    meta = curve.meta or {}
+    for key, where in (("rate_hz_per_s", "given"), ("sweep_rate_hz_s", "measured by the rig reader")):
+        v = meta.get(key)
+        try:
+            v = abs(float(v))
+        except (TypeError, ValueError):
+            continue
+        if np.isfinite(v) and v > 0:
+            return v, where
+    return float(default), "assumed (the paper's protocol)"
+
+
+def with_sweep_rate(curves: Sequence[TransmissibilityCurve], rate: float | None = None) -> list[TransmissibilityCurve]:
+    """Copies of ``curves`` whose ``meta["rate_hz_per_s"]`` is set: ``rate`` (Hz/s) if given and the curve
+    has none, else :func:`sweep_rate`'s; with ``meta["rate_source"]`` saying where it came from."""
+    out = []
+    for c in curves:
+        meta = dict(c.meta or {})
+        if rate is not None and "rate_hz_per_s" not in meta and "sweep_rate_hz_s" not in meta:
+            r, where = float(rate), "given"
+        else:
+            r, where = sweep_rate(c)
+        meta["rate_hz_per_s"] = r
+        meta.setdefault("rate_source", where)
+        out.append(TransmissibilityCurve(c.frequency, c.transmissibility, c.level_g, c.direction, c.source, meta))
+    return out
+
+
 def sweep_setup(curve: TransmissibilityCurve, rate: float | None = None, g_n: float | None = None) -> SweepSetup:
     """The sweep that produced ``curve`` (explicit ``rate``/``g_n`` override the curve's meta)."""
     meta = curve.meta or {}
@@ -54,7 +93,7 @@ def sweep_setup(curve: TransmissibilityCurve, rate: float | None = None, g_n: fl
     fs, fe = meta.get("f_start_hz"), meta.get("f_stop_hz")
     if fs is not None and fe is not None:
         lo, hi = min(lo, float(fs), float(fe)), max(hi, float(fs), float(fe))
-    r = float(rate if rate is not None else meta.get("rate_hz_per_s", RATE_DEFAULT))
+    r = float(rate) if rate is not None else sweep_rate(curve)[0]
     gn = float(g_n if g_n is not None else meta.get("g_n", G_N))
     spacing = float(np.median(np.abs(np.diff(np.sort(f))))) if f.size > 1 else 0.05
     res = float(np.clip(spacing / 2.0, 0.02, 0.05))

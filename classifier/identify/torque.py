@@ -1,4 +1,17 @@
-"""Which torque of the calibrated clamp law fits the curves best.
+"""The clamp's torque from its curves: the physics torque with the law's real uncertainty, and the legacy
+profile fit of the nominal law.
+
+:func:`physics_torque` (what ``clamp predict`` and ``clamp identify`` report): identify the clamp's parameters
+(:func:`classifier.identify.fit.identify`: f_n, zeta, alpha = b/m, F_c with their covariance; the mass is fixed,
+so only the per-unit-mass quantities k/m = omega_n^2, c/m, b/m, F_c/m are used), then the posterior over torque
+under the generator's scatter model given them (:mod:`classifier.physics.torque_posterior`: the assembly
+scatter at fixed preload, the nut factor's scatter, the identification's own standard errors), with a
+law-misfit check (how improbable these parameters are under the law at any torque, p-value by simulation)
+and, for information, the RMS of the law's nominal curves at the posterior median against the free fit's.
+Every sweep is re-run at the curve's own rate (:func:`classifier.identify.fmu_sweep.sweep_rate`: given, else
+measured by the rig reader, else 1 Hz/s), the same in every command.
+
+:func:`fit_torque` (legacy): which torque of the *nominal* law fits the curves best.
 
 The law (:func:`classifier.physics.clamp_law.clamp_parameters`) maps the tightening torque tau (N m) to
 m, k, c, b, F_c, v_eps; the only unknown is tau. The residual is the one of :mod:`.fit` (relative,
@@ -14,8 +27,14 @@ The law's own mass (0.162 kg) is used.
 
 Severity classes (brief, Sec. 3): severe tau < 3 N m, loose 3 <= tau < 7.5 N m, tight tau >= 7.5 N m.
 
+Its interval is a profile-likelihood interval of a single law with no scatter: far too narrow for a real
+clamp (it ignores the assembly scatter); kept for comparison and for curves made by the nominal law itself.
+
 Example
 -------
+>>> t = physics_torque(curves)                               # doctest: +SKIP
+>>> t.torque, t.interval, t.probabilities, t.law_misfit["flag"]   # doctest: +SKIP
+(3.1..., (0.9..., 9.8...), {'severe': 0.47.., 'loose': 0.35.., 'tight': 0.17..}, False)
 >>> t = fit_torque(curves)                                   # doctest: +SKIP
 >>> t.torque, t.interval, t.severity                         # doctest: +SKIP
 (1.2..., (0.5, 3.4...), 'severe')
@@ -31,11 +50,12 @@ from scipy.stats import chi2
 
 from ..curves import TransmissibilityCurve
 from .fit import _relative, check_curves
-from .fmu_sweep import FmuSweeper, sweep_setup
+from .fmu_sweep import FmuSweeper, sweep_setup, with_sweep_rate
 from .hb1_friction import hb1_sweep
 from .model import G_N, ClampModel
 
-__all__ = ["TorqueFit", "fit_torque", "law_model", "severity", "TORQUE_RANGE", "SEVERITY_LIMITS"]
+__all__ = ["PhysicsTorque", "physics_torque", "TorqueFit", "fit_torque", "law_model", "severity", "TORQUE_RANGE",
+           "SEVERITY_LIMITS", "MISFIT_ALPHA"]
 
 #: N m, the calibrated law's range.
 TORQUE_RANGE = (0.5, 12.0)
@@ -109,7 +129,7 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
     """
     if method not in ("fmu", "hb1"):
         raise ValueError(f"method must be 'fmu' or 'hb1', not {method!r}")
-    curves = check_curves(curves)
+    curves = check_curves(with_sweep_rate(curves))
     n = int(sum(c.frequency.size for c in curves))
     own = sweeper is None and method == "fmu"
     sim = FmuSweeper(fmi_version) if own else sweeper
@@ -157,3 +177,159 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
                      key=["severe", "loose", "tight"].index)
     return TorqueFit(best, float(np.sqrt(s_min / n)), (t_lo, t_hi), open_low, open_high, severity(best), classes,
                      method, n, taus, rms, confidence)
+
+
+# --------------------------------------------------------------------------------------------------
+# The physics torque: identified parameters -> posterior over torque under the scatter model
+# --------------------------------------------------------------------------------------------------
+
+#: p-value below which the law is said not to describe the clamp.
+MISFIT_ALPHA = 0.01
+_SEVERITIES = ("severe", "loose", "tight")
+
+
+@dataclass
+class PhysicsTorque:
+    """The physics torque of one clamp (SI units, torques in N m).
+
+    torque : posterior median. interval : equal-tailed interval at ``level``, inside the prior's range
+    (0.5-12 N m by default). probabilities : severe / loose / tight. severity : the class of the median
+    (always inside the interval); classes_in_interval : the classes the interval overlaps.
+    quantity : what the torque is (installation torque, or remaining preload as the torque at K = 0.2).
+    law_misfit : statistic (min augmented Mahalanobis distance squared over torque and nut factor), p_value
+    (by simulation from the same model), flag (p < alpha or a sign the law cannot give), alpha, reasons,
+    rms_law (RMS relative residual of the law's nominal curves at the median torque; None if not run),
+    rms_free (the free identification's), rms_ratio.
+    parameters : the identified f_n, zeta, alpha, F_c (and k, c, b at the fixed mass) with standard errors.
+    observed : the per-unit-mass quantities the posterior used; notes : what was left out and why.
+    sweeps : per curve: level, direction, rate (Hz/s) and where the rate came from.
+    method : one line on how the answer was made. seconds : wall time (identification, posterior).
+    """
+
+    torque: float
+    interval: tuple
+    level: float
+    probabilities: dict
+    severity: str
+    classes_in_interval: list
+    quantity: str
+    law_misfit: dict
+    parameters: dict
+    observed: list
+    notes: list
+    sweeps: list
+    method: str
+    seconds: dict
+    identification: object = field(default=None, repr=False)
+    posterior: object = field(default=None, repr=False)
+
+    def as_dict(self) -> dict:
+        """JSON-ready (plain floats, lists and dicts)."""
+        return {"torque_nm": self.torque, "interval_nm": list(self.interval), "interval_level": self.level,
+                "probabilities": dict(self.probabilities), "severity": self.severity,
+                "classes_in_interval": list(self.classes_in_interval), "quantity": self.quantity,
+                "law_misfit": dict(self.law_misfit), "parameters": {k: dict(v) for k, v in self.parameters.items()},
+                "observed": list(self.observed), "notes": list(self.notes), "sweeps": [dict(s) for s in self.sweeps],
+                "method": self.method, "seconds": dict(self.seconds)}
+
+
+def _law_curve_rms(law, torque, nut, curves, fmi_version, sweeper=None):
+    """RMS relative residual of the law's nominal clamp at (torque, nut factor) along the data's sweeps."""
+    p = law.clamp_parameters(float(torque), nut_factor=nut) if nut is not None else law.clamp_parameters(float(torque))
+    model = ClampModel(float(p.m), float(p.k), float(p.c), float(p.b), float(p.F_c), float(p.v_eps))
+    own = sweeper is None
+    sim = FmuSweeper(fmi_version) if own else sweeper
+    try:
+        T = sim.transmissibility(model, curves)
+    finally:
+        if own:
+            sim.close()
+    r = _relative(T, curves)
+    return float(np.sqrt(np.mean(r * r)))
+
+
+def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: float = 0.9,
+                   label: str = "torque", misfit_alpha: float = MISFIT_ALPHA, posterior=None,
+                   rate: float | None = None, g_n: float | None = None, fmi_version: int = 2,
+                   law_curves: bool = True, identification=None, n_sim: int = 2000) -> PhysicsTorque:
+    """The clamp's torque from its curves with the law's real uncertainty (module doc).
+
+    Parameters
+    ----------
+    curves : transmissibility curves of one clamp at two or more levels (rig curves or curve tables).
+    law : a clamp-law module (default ``classifier.physics.clamp_law``; ``clamp_law_alt`` works the same).
+    level : level of the interval (default 0.9).
+    label : ``"torque"`` (installation torque) or ``"preload"`` (remaining preload as torque at K = 0.2).
+    misfit_alpha : flag the law as not describing the clamp below this p-value (default 0.01).
+    posterior : a ready :class:`classifier.physics.torque_posterior.TorquePosterior` (its law, prior, scatter
+        and label are used; build once when predicting many clamps).
+    rate, g_n : Hz/s and m/s^2 for curves that do not say (default: measured by the rig reader, else 1 Hz/s;
+        9.80665).
+    law_curves : also run the law's nominal curves at the median torque (one FMU sweep per curve) for the
+        RMS comparison.
+    identification : an :class:`~classifier.identify.fit.Identification` of these curves already made.
+
+    Raises ValueError (too few levels or points, bad level) like :func:`classifier.identify.fit.identify`.
+    """
+    import time
+
+    from ..physics.torque_posterior import TorquePosterior, observation_from_modal
+    from .fit import PARAMETERS, identify
+
+    t0 = time.perf_counter()
+    curves = check_curves(with_sweep_rate(curves, rate))
+    if posterior is None:
+        posterior = TorquePosterior(law=law, label=label)
+    law = posterior.law
+    mass = float(getattr(law, "M_PIPE", 0.162))
+    ident = identification if identification is not None else identify(curves, mass=mass, method="fmu",
+                                                                        fmi_version=fmi_version, g_n=g_n)
+    t1 = time.perf_counter()
+    theta = np.array([ident.estimates[n].value for n in PARAMETERS])
+    m_id = float(ident.estimates["m"].value)
+    y, R, mask, notes = observation_from_modal(theta, ident.covariance, m_id)
+    reasons = []
+    alpha_e = ident.estimates["alpha"]
+    if alpha_e.value > 2 * alpha_e.sigma:
+        reasons.append(f"hardening identified (b/m = {alpha_e.value:.3g} +- {alpha_e.sigma:.2g} m^-2 s^-2): "
+                       "the law only softens")
+    if not mask.any():
+        raise ValueError("physics torque: none of k/m, c/m, b/m, F_c/m could be used: " + "; ".join(notes))
+    res = posterior.posterior(y, cov=R, mask=mask)
+    stat = float(res.misfit[0])
+    pval = float(posterior.misfit_pvalue(res.misfit, cov=R, mask=mask, n_sim=n_sim)[0])
+    if pval < misfit_alpha:
+        reasons.append(f"the identified parameters are improbable under the law at every torque and nut factor "
+                       f"(p = {pval:.3g} < {misfit_alpha:g})")
+    t2 = time.perf_counter()
+    med = float(res.median()[0])
+    lo, hi = (float(v) for v in res.interval(level)[0])
+    P = res.class_probabilities()[0]
+    thr = posterior.thresholds
+
+    def cls(t):
+        return _SEVERITIES[int(np.searchsorted(np.asarray(thr), t, side="right"))]
+
+    in_iv = [c for i, c in enumerate(_SEVERITIES)
+             if (i == 0 and lo < thr[0]) or (i == 1 and lo < thr[1] and hi >= thr[0]) or (i == 2 and hi >= thr[1])]
+    rms_law = None
+    if law_curves:
+        rms_law = _law_curve_rms(law, med if posterior.label == "torque" else med, posterior.k_nominal, curves,
+                                 fmi_version)
+    t3 = time.perf_counter()
+    rms_free = float(ident.fmu_rms_relative)
+    misfit = {"statistic": stat, "p_value": pval, "flag": bool(reasons), "alpha": float(misfit_alpha),
+              "reasons": reasons, "rms_law": rms_law, "rms_free": rms_free,
+              "rms_ratio": (rms_law / rms_free) if rms_law is not None and rms_free > 0 else None}
+    params = {n: e.as_dict() for n, e in ident.estimates.items()}
+    names = ("omega_n^2 = k/m", "c/m", "b/m", "F_c/m")
+    observed = [names[i] for i in range(4) if mask[i]]
+    sweeps = [{"level_g": float(c.level_g), "direction": c.direction, "rate_hz_per_s": float(c.meta["rate_hz_per_s"]),
+               "rate_source": c.meta.get("rate_source", "")} for c in curves]
+    method = (f"identified parameters (FMU-refined fit) -> posterior over {res.quantity} under the law "
+              f"{getattr(law, '__name__', 'law')!r} with its assembly scatter (x{posterior.scatter_scale:g}) and "
+              f"nut-factor scatter, prior {posterior.prior} {posterior.torque_range[0]:g}-"
+              f"{posterior.torque_range[1]:g} N m")
+    seconds = {"identification": t1 - t0, "posterior": t2 - t1, "law_curves": t3 - t2, "total": t3 - t0}
+    return PhysicsTorque(med, (lo, hi), float(level), dict(zip(_SEVERITIES, map(float, P))), cls(med), in_iv,
+                         res.quantity, misfit, params, observed, notes, sweeps, method, seconds, ident, res)
