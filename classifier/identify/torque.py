@@ -314,7 +314,7 @@ def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: flo
              if (i == 0 and lo < thr[0]) or (i == 1 and lo < thr[1] and hi >= thr[0]) or (i == 2 and hi >= thr[1])]
     rms_law = None
     if law_curves:
-        rms_law = _law_curve_rms(law, med if posterior.label == "torque" else med, posterior.k_nominal, curves,
+        rms_law = _law_curve_rms(law, med, posterior.k_nominal, curves,
                                  fmi_version)
     t3 = time.perf_counter()
     rms_free = float(ident.fmu_rms_relative)

@@ -220,11 +220,16 @@ class TorquePosterior:
     nut_sigma : absolute sigma of the nut factor (same as ``sigmas={"nut_factor": ...}``).
     label : ``"torque"`` or ``"preload"`` (see :data:`LABELS`).
     z_max : the nut factor is integrated over +-z_max sigma_K.
+    law_discrepancy : extra log-space sigma per observed quantity (dict keyed by OBSERVABLES, or one float for
+        all), added to the covariance at every torque: the law's own calibration uncertainty (it was fitted to
+        three torques), for data not made by this law. Default 0 (the generator's model exactly). Not part of
+        :meth:`draw`.
     """
 
     def __init__(self, law: ModuleType | None = None, torque_range=(0.5, 12.0), prior: str = "log-uniform",
                  scatter_scale: float = 1.0, scales: dict | None = None, sigmas: dict | None = None,
-                 nut_sigma: float | None = None, label: str = "torque", z_max: float = 4.0):
+                 nut_sigma: float | None = None, label: str = "torque", z_max: float = 4.0,
+                 law_discrepancy: dict | float | None = None):
         self.law = law if law is not None else _default_law()
         lo, hi = (float(v) for v in torque_range)
         if not (0.0 < lo < hi and math.isfinite(hi)):
@@ -250,6 +255,16 @@ class TorquePosterior:
         self.thresholds = severity_thresholds()
         self.k_nominal = _nominal_nut_factor(self.law)
         self.z_max = float(z_max)
+        if law_discrepancy is None or isinstance(law_discrepancy, (int, float)):
+            disc = {n: float(law_discrepancy or 0.0) for n in OBSERVABLES}
+        else:
+            disc = {n: float(law_discrepancy.get(n, 0.0)) for n in OBSERVABLES}
+            extra = set(law_discrepancy) - set(OBSERVABLES)
+            if extra:
+                raise ValueError(f"law_discrepancy: unknown quantity {sorted(extra)[0]!r}; expected {OBSERVABLES}")
+        if not all(math.isfinite(v) and v >= 0 for v in disc.values()):
+            raise ValueError(f"law_discrepancy must be sigmas >= 0, got {law_discrepancy!r}")
+        self.law_discrepancy = np.array([disc[n] for n in OBSERVABLES])
         self._null: dict = {}
         self._build_grid()
 
@@ -294,7 +309,8 @@ class TorquePosterior:
         mu = self._law_mean(wide, k0)
         slope = np.max(np.abs(np.gradient(mu, np.log(wide), axis=0)), axis=0)
         sm = self.sigma("m", probe) ** 2
-        sd_min = np.array([np.sqrt(np.min(self.sigma(n, probe) ** 2 + sm + _VAR_FLOOR)) for n in OBSERVABLES])
+        sd_min = np.array([np.sqrt(np.min(self.sigma(n, probe) ** 2 + sm + _VAR_FLOOR + self.law_discrepancy[i] ** 2))
+                           for i, n in enumerate(OBSERVABLES)])
         h_p = float(np.clip(np.min(sd_min / np.maximum(slope, 1e-12)) / 3.0, _H_MIN, _H_MAX))
         h_t_target = min(_H_MAX, sk_min / 3.0) if sk_min > 0 else h_p
         mult = max(1, int(round(h_t_target / h_p)))
@@ -364,6 +380,7 @@ class TorquePosterior:
         """Per tau cell: inverse covariance (n_t, d, d) and log det (n_t,) of the observed components."""
         idx = np.flatnonzero(mask)
         sd2 = np.stack([self._sd[n] ** 2 for n in OBSERVABLES], axis=1)[:, idx]       # (n_t, d)
+        sd2 = sd2 + self.law_discrepancy[idx][None] ** 2
         S = np.einsum("ti,ij->tij", sd2 + _VAR_FLOOR, np.eye(idx.size)) + self._sd["m"][:, None, None] ** 2
         if cov is not None:
             S = S + np.asarray(cov, dtype=float)[np.ix_(idx, idx)][None]
@@ -472,6 +489,8 @@ class TorquePosterior:
             if cov is not None:
                 C = np.asarray(cov, float)[np.ix_(m, m)]
                 y[:, m] += rng.multivariate_normal(np.zeros(int(m.sum())), C, size=n_sim, method="eigh")
+            if np.any(self.law_discrepancy[m] > 0):
+                y[:, m] += rng.standard_normal((n_sim, int(m.sum()))) * self.law_discrepancy[m][None]
             y[:, ~m] = np.nan
             self._null[key] = np.sort(self._evaluate(y, cov, m)[1])
         null = self._null[key]

@@ -38,14 +38,14 @@ def _power_law(sig_F=0.3, sig_m=0.05, sig_K=0.2):
     return law, c0
 
 
-@pytest.mark.parametrize("y_shift", [-2.0, -0.4, 1.0])
-def test_closed_form_truncated_normal(y_shift):
+@pytest.mark.parametrize("y_shift, disc", [(-2.0, 0.0), (-0.4, 0.0), (1.0, 0.0), (-0.4, 0.25)])
+def test_closed_form_truncated_normal(y_shift, disc):
     sig_F, sig_m, sig_K = 0.3, 0.05, 0.2
     law, c0 = _power_law(sig_F, sig_m, sig_K)
-    tp = TorquePosterior(law=law)
+    tp = TorquePosterior(law=law, law_discrepancy={"F_c": disc})
     y = np.array([np.nan, np.nan, np.nan, c0 + y_shift])
     r = tp.posterior(y)
-    s = math.sqrt(sig_F**2 + sig_m**2 + sig_K**2)
+    s = math.sqrt(sig_F**2 + sig_m**2 + sig_K**2 + disc**2)
     a, b = (math.log(LO) - (c0 - y[3])) / s, (math.log(HI) - (c0 - y[3])) / s
     ref = stats.truncnorm(a, b, loc=c0 - y[3], scale=s)
     cdf = [ref.cdf(math.log(t)) for t in (3.0, 7.5)]
