@@ -64,12 +64,6 @@ def run_study(n: int = 6000, seed: int = 20210407, progress=None) -> dict:
     return {"scatter": rows, "threshold": default, "seconds": time.perf_counter() - t0, "n": n, "seed": seed}
 
 
-def _fmt(v, se=None, digits=3):
-    if v is None or not math.isfinite(v):
-        return "-"
-    return f"{v:.{digits}f}" if se is None else f"{v:.{digits}f}"
-
-
 def _law_sigma_rows() -> list[str]:
     from ..physics import clamp_law as law
 

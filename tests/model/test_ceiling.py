@@ -1,7 +1,6 @@
 """The ceiling: the Bayes rule on true parameters is not beaten by strong learners, the vectorised draw is the
 generator's, and the figures are consistent with what they claim."""
 import dataclasses
-import math
 
 import numpy as np
 import pandas as pd
