@@ -17,17 +17,17 @@ import numpy as np
 
 
 def physics_estimate(curves, classifier_interval) -> dict:
-    """The calibrated clamp law's best-fitting torque (FMU sweeps, :func:`classifier.identify.torque.fit_torque`)
-    and whether it disagrees with the classifier beyond both intervals."""
-    from .identify.torque import fit_torque
+    """The physics torque (:func:`classifier.identify.torque.physics_torque`: the clamp's own parameters
+    identified from the curves, then the posterior over torque under the law and its assembly scatter), its
+    law-misfit check, and whether it disagrees with the classifier beyond both intervals."""
+    from .identify.torque import physics_torque
 
-    fit = fit_torque(curves, method="fmu")
-    lo, hi = (float(v) for v in fit.interval)
+    ph = physics_torque(curves)
+    d = ph.as_dict()
+    lo, hi = ph.interval
     c_lo, c_hi = classifier_interval
-    disagree = c_lo is not None and c_hi is not None and (hi < c_lo or lo > c_hi)
-    return {"torque_nm": round(fit.torque, 3), "interval_nm": [round(lo, 3), round(hi, 3)],
-            "interval_level": 0.95, "severity": fit.severity, "rms_relative": round(fit.rms_relative, 5),
-            "method": "law fitted by FMU sweeps", "disagrees_with_classifier": bool(disagree)}
+    d["disagrees_with_classifier"] = bool(c_lo is not None and c_hi is not None and (hi < c_lo or lo > c_hi))
+    return d
 
 
 def basis_of(curves, feature_set_name: str, model) -> dict:
@@ -159,10 +159,16 @@ def _text(result: dict) -> str:
     lines.append(f"based on: {result['basis']['text']}")
     ph = result.get("physics")
     if ph:
-        lines.append(f"physics (clamp law fitted by FMU sweeps): {ph['torque_nm']:.2f} N m "
-                     f"(95 % interval {ph['interval_nm'][0]:.2f} - {ph['interval_nm'][1]:.2f} N m), {ph['severity']}"
+        mis = ph["law_misfit"]
+        lines.append(f"physics (identified parameters, posterior under the clamp law's scatter): "
+                     f"{ph['torque_nm']:.1f} N m, {100 * ph['interval_level']:.0f} % interval "
+                     f"{ph['interval_nm'][0]:.1f} - {ph['interval_nm'][1]:.1f} N m ("
+                     + " or ".join(ph["classes_in_interval"]) + ")"
                      + ("; DISAGREES with the classifier beyond both intervals" if ph["disagrees_with_classifier"]
                         else "; consistent with the classifier"))
+        if mis.get("flag"):
+            lines.append("  WARNING: the clamp law does not describe this clamp (" + "; ".join(mis.get("reasons", []))
+                         + "): both torque estimates rest on a law this clamp does not follow")
     lines.append("in training domain: " + ("yes" if result["in_training_domain"] else
                                            "no: " + "; ".join(result["out_of_domain_reasons"])))
     lines.append(f"features ({result['feature_set']}):")
