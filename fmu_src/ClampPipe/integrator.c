@@ -19,7 +19,9 @@
 #include "integrator.h"
 #include "dop853_tableau.h"
 
-#define MAX_STEPS_PER_CALL 100000000L
+/* hard caps per period of the fastest of drive and natural frequency: Error, never a hang */
+#define MAX_STEPS_PER_PERIOD 1000000L
+#define MAX_KINKS_PER_PERIOD 1000
 #define TWO_PI 6.283185307179586476925287
 #define N_Q 6                       /* the quadratures, states S_QXC .. S_QFS */
 
@@ -155,64 +157,86 @@ static double hermite_x(double x0, double f0, double x1, double f1, double h, do
     return (2 * s3 - 3 * s2 + 1) * x0 + (s3 - 2 * s2 + s) * h * f0 + (-2 * s3 + 3 * s2) * x1 + (s3 - s2) * h * f1;
 }
 
-/* The kink the step runs into, judged by where it ends against the active piece of the
-   spring (so that a step leaving a kink it has just landed on is no crossing): 0 upper,
-   1 lower, -1 none; *level is the kink's x. */
-static int crossed_kink(const Model *M, const double *y1, double *level)
+/* The kink the step runs into, judged by where it ends against the active piece of the spring:
+   0 upper, 1 lower, -1 none. The active piece is g(x) = sg (x - level) > 0. */
+static int crossed_kink(const Model *M, double x, double *level, double *sg)
 {
-    double d = 0.5 * M->clamp.gap, x = y1[Y_X];
+    double d = 0.5 * M->clamp.gap;
     if (M->spring != SPRING_CLEARANCE || d <= 0.0) return -1;
     if (M->mode == 0) {
-        if (x > d) { *level = d; return 0; }
-        if (x < -d) { *level = -d; return 1; }
+        if (x > d) { *level = d; *sg = -1.0; return 0; }
+        if (x < -d) { *level = -d; *sg = 1.0; return 1; }
         return -1;
     }
-    if (M->mode > 0 && x < d) { *level = d; return 0; }
-    if (M->mode < 0 && x > -d) { *level = -d; return 1; }
-    return -1;
+    if (M->mode > 0) { *level = d; *sg = 1.0; return x < d ? 0 : -1; }
+    *level = -d; *sg = -1.0;
+    return x > -d ? 1 : -1;
 }
 
-/* Land on the kink: secant iteration on real steps from (t, y0), started from the Hermite root.
-   On return S->y1, S->q1 hold the state at t + *h_ev, on the kink to rounding. */
-static void land_on_kink(const Model *M, double t, const double *Q0, double h, double level, Stage *S,
-                         double *h_ev)
+/* Land on the kink the step from (t, y0) over h ran into: the first s in (0, 1] where
+   g = sg (x - level) turns negative, from the step's Hermite interpolant, then refined with real
+   steps (safeguarded Newton on the bracket). A start within rounding of the kink counts as on it.
+   On return S->y1, S->q1 hold the state at t + *h_ev (0: the motion leaves the piece at once). */
+static void land_on_kink(const Model *M, double t, const double *Q0, double h, double level, double sg,
+                         Stage *S, double *h_ev)
 {
-    double k0[NY], q0[N_Q], x0 = S->y0[Y_X], f0 = S->k[0][Y_X], x1 = S->y1[Y_X], f1 = S->k[DOP_STAGES][Y_X];
-    double lo = 0.0, hi = 1.0, glo = x0 - level, ghi = x1 - level, s = 0.5, g;
-    int it;
+    double k0[NY], q0[N_Q], yb[NY], qb[N_Q];
+    double x0 = S->y0[Y_X], f0 = S->k[0][Y_X], x1 = S->y1[Y_X], f1 = S->k[DOP_STAGES][Y_X];
+    double tol = 1e-13 * fabs(level), lo = 0.0, hi = 1.0, glo = fmax(sg * (x0 - level), 0.0);
+    double ghi = sg * (x1 - level), s = 0.5, g, a = 0.0, b = 1.0;
+    int it, have = 0;
     memcpy(k0, S->k[0], sizeof(k0));
     memcpy(q0, S->q[0], sizeof(q0));
-    if ((glo > 0.0) == (ghi > 0.0)) {   /* the step starts on the kink (to rounding): no step */
-        memcpy(S->y1, S->y0, sizeof(S->y1));
-        memcpy(S->q1, Q0, sizeof(S->q1));
-        *h_ev = 0.0;
-        return;
-    }
+    memcpy(yb, S->y1, sizeof(yb));
+    memcpy(qb, S->q1, sizeof(qb));
     /* Illinois on the Hermite interpolant */
-    for (it = 0; it < 60; it++) {
+    for (it = 0; it < 60 && hi - lo > 1e-14; it++) {
         s = (lo * ghi - hi * glo) / (ghi - glo);
         if (!(s > lo && s < hi)) s = 0.5 * (lo + hi);
-        g = hermite_x(x0, f0, x1, f1, h, s) - level;
-        if ((g > 0.0) == (glo > 0.0)) { lo = s; glo = g; ghi *= 0.5; } else { hi = s; ghi = g; glo *= 0.5; }
-        if (hi - lo < 1e-14) break;
+        g = sg * (hermite_x(x0, f0, x1, f1, h, s) - level);
+        if (g > 0.0) { lo = s; glo = g; ghi *= 0.5; } else { hi = s; ghi = g; glo *= 0.5; }
     }
-    /* secant on real steps */
-    {
-        double sa = 0.0, ga = x0 - level, sb = s, gb;
-        for (it = 0; it < 8; it++) {
-            memcpy(S->k[0], k0, sizeof(k0));
-            memcpy(S->q[0], q0, sizeof(q0));
-            trial_step(M, t, Q0, sb * h, S);
-            gb = S->y1[Y_X] - level;
-            if (fabs(gb) <= 1e-13 * fabs(level) || gb == ga) break;
-            {
-                double sn = sb - gb * (sb - sa) / (gb - ga);
-                sa = sb; ga = gb;
-                sb = fmin(fmax(sn, 1e-12), 1.0);
-            }
-        }
-        *h_ev = sb * h;
+    s = hi;
+    /* real steps: keep [a, b] with g(a) >= 0 > g(b); Newton on x' = v at the step's end */
+    for (it = 0; it < 12 && s > 0.0; it++) {
+        double v1;
+        memcpy(S->k[0], k0, sizeof(k0));
+        memcpy(S->q[0], q0, sizeof(q0));
+        trial_step(M, t, Q0, s * h, S);
+        g = sg * (S->y1[Y_X] - level);
+        if (fabs(g) <= tol) { have = 1; break; }
+        if (g > 0.0) a = s;
+        else { b = s; memcpy(yb, S->y1, sizeof(yb)); memcpy(qb, S->q1, sizeof(qb)); }
+        v1 = sg * h * S->k[DOP_STAGES][Y_X];
+        s = v1 != 0.0 ? s - g / v1 : 0.5 * (a + b);
+        if (!(s > a && s < b)) s = 0.5 * (a + b);
+        if (b - a <= 1e-15) break;
     }
+    if (!have) {   /* not converged: the bracket's far end, just past the kink */
+        s = b;
+        memcpy(S->y1, yb, sizeof(yb));
+        memcpy(S->q1, qb, sizeof(qb));
+    }
+    *h_ev = s * h;
+}
+
+/* The piece the motion enters from a point on a kink, by v + a tau / 2 over a short tau: the force
+   is continuous across a kink, so a, and the choice, do not depend on the piece it came from. */
+static int mode_after_kink(const Model *M, int which, double tau)
+{
+    double y[NY], k[NY], out;
+    start_vector(M, y);
+    stage_rhs(M, M->time, y, y[Y_V] * M->two_over_v_eps, k, NULL);
+    out = y[Y_V] + 0.5 * k[Y_V] * tau;
+    if (which == 0) return out > 0.0 ? 1 : 0;
+    return out < 0.0 ? -1 : 0;
+}
+
+/* The piece by position alone. */
+static int mode_at(const Model *M, double x)
+{
+    double d = 0.5 * M->clamp.gap;
+    return x > d ? 1 : (x < -d ? -1 : 0);
 }
 
 static void accept(Model *M, double t_new, const Stage *S)
@@ -238,8 +262,8 @@ static double step_factor(double err)
 Status integrator_advance(Model *M, double t_end)
 {
     Stage S;
-    double h, h_prop, t, t_stop, t_event, err, w, tiny, level;
-    long steps = 0;
+    double h, h_prop, t, t_stop, t_event, err, w, tiny, level, sg, t_count;
+    long steps = 0, kinks = 0;
     int clipped, which;
     Status status;
 
@@ -247,6 +271,7 @@ Status integrator_advance(Model *M, double t_end)
     if (model_has_drive(M)) w = fmax(w, TWO_PI * model_drive_frequency(M, M->time));
     if (!(w > 0.0)) w = 1.0;
     h_prop = M->h_next > 0.0 ? M->h_next : 0.05 / w;
+    t_count = M->time + TWO_PI / w;            /* the caps count from here to here */
     start_rhs(M, &S);
     t_event = model_next_time_event(M);        /* anew after each latch, the only thing that moves it */
 
@@ -255,7 +280,10 @@ Status integrator_advance(Model *M, double t_end)
         tiny = 1e-13 * max2(1.0, fabs(t));
         t_stop = t_event < t_end ? t_event : t_end;
         if (t_stop - t <= tiny) {              /* reached up to rounding */
-            if (t_stop == t_event) { model_latch_period(M); t_event = model_next_time_event(M); }
+            if (t_stop == t_event) {
+                model_latch_period(M);
+                t_event = model_next_time_event(M);
+            }
             if (t_stop == t_end) { M->time = t_end; break; }
             continue;
         }
@@ -265,9 +293,11 @@ Status integrator_advance(Model *M, double t_end)
             model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: step size %.3g s underflows at t = %.9g s", h, t);
             return STATUS_ERROR;
         }
-        if (++steps > MAX_STEPS_PER_CALL) {
-            model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: more than %ld steps in one call at t = %.9g s",
-                      MAX_STEPS_PER_CALL, t);
+        if (t > t_count) { steps = kinks = 0; t_count = t + TWO_PI / w; }
+        if (++steps > MAX_STEPS_PER_PERIOD) {
+            model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: more than %ld steps in one period (%.3g s) at t = %.9g s",
+                      MAX_STEPS_PER_PERIOD, TWO_PI / w, t);
+            M->h_next = h_prop;
             return STATUS_ERROR;
         }
         start_vector(M, S.y0);
@@ -277,21 +307,40 @@ Status integrator_advance(Model *M, double t_end)
             h_prop = h * step_factor(err);          /* < 0.9 for err > 1 */
             continue;
         }
-        which = crossed_kink(M, S.y1, &level);
+        which = crossed_kink(M, S.y1[Y_X], &level, &sg);
+        if (which >= 0 && sg * (S.y0[Y_X] - level) < -1e-10 * fabs(level)) {
+            M->mode = mode_at(M, S.y0[Y_X]);    /* the piece no longer matches the state: retry */
+            start_rhs(M, &S);
+            continue;
+        }
         if (which >= 0) {                       /* go only as far as the kink, then switch the piece */
-            double h_ev;
-            land_on_kink(M, t, M->s + S_QXC, h, level, &S, &h_ev);
-            if (h_ev > 0.0) accept(M, t + h_ev, &S);
-            M->mode = which == 0 ? (M->s[S_V] > 0.0 ? 1 : 0) : (M->s[S_V] < 0.0 ? -1 : 0);
+            double h_ev, x_end = S.y1[Y_X];
+            land_on_kink(M, t, M->s + S_QXC, h, level, sg, &S, &h_ev);
+            if (t + h_ev > t) {
+                accept(M, t + h_ev, &S);
+                M->mode = mode_after_kink(M, which, 1e-6 * h);
+            } else {
+                M->mode = mode_at(M, x_end);    /* it leaves the piece at once: where the step ended */
+            }
             model_log(M, STATUS_OK, LOG_EVENTS, "clearance kink at t = %.12g s, x = %.9g m, mode %d",
                       M->time, M->s[S_X], M->mode);
+            if (++kinks > MAX_KINKS_PER_PERIOD) {
+                model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: more than %d clearance kinks in one period "
+                          "(%.3g s) at t = %.9g s (x = %.6g m, v = %.6g m/s): the contact chatters",
+                          MAX_KINKS_PER_PERIOD, TWO_PI / w, M->time, M->s[S_X], M->s[S_V]);
+                M->h_next = h_prop;
+                return STATUS_ERROR;
+            }
             start_rhs(M, &S);
         } else {
             accept(M, clipped ? t_stop : t + h, &S);
             memcpy(S.k[0], S.k[DOP_STAGES], sizeof(S.k[0]));   /* first same as last */
             memcpy(S.q[0], S.q[DOP_STAGES], sizeof(S.q[0]));
             if (!clipped) h_prop = h * step_factor(err);
-            if (clipped && t_stop == t_event) { model_latch_period(M); t_event = model_next_time_event(M); }
+            if (clipped && t_stop == t_event) {
+                model_latch_period(M);
+                t_event = model_next_time_event(M);
+            }
         }
         status = model_check_escape(M);
         if (status != STATUS_OK) { M->h_next = h_prop; return status; }
