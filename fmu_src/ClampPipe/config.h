@@ -14,8 +14,15 @@
 
 /* Continuous states: x, v and six drive-period quadratures (see model.h). */
 #define N_STATES 8
-/* Event indicators: the two kinks of the clearance spring (x = +gap/2, x = -gap/2). */
-#define N_EVENT_INDICATORS 2
+/* Event indicators: the two kinks of the clearance spring (x = +gap/2, x = -gap/2) and the top
+   of the softening well (|x| = x_escape). */
+#define N_EVENT_INDICATORS 3
+
+/* Nominal sizes of the states (x, v, the quadratures of x, a_abs, F_support), as in the templates. */
+#define STATE_NOMINALS {1e-4, 0.1, 3e-4, 3e-4, 300.0, 300.0, 30.0, 30.0}
+
+/* The model has Boolean variables (model_get_bool, model_set_bool). */
+#define HAS_BOOLEANS 1
 
 /* Capabilities, for the shared FMI layers (common/model_interface.h); as in the templates. */
 #define PROVIDES_DIRECTIONAL_DERIVATIVE 1
@@ -37,6 +44,7 @@ typedef enum {
     VR_X = 30, VR_V = 31, VR_A_ABS = 32, VR_F_SUPPORT = 33, VR_F_DRIVE = 34,
     VR_A_BASE = 35, VR_X_AMP = 36, VR_A_ABS_AMP = 37, VR_F_SUPPORT_AMP = 38,
     VR_TRANSMISSIBILITY = 39, VR_PHASE = 40,
+    VR_ESCAPED = 41,                      /* Boolean */
     /* derivatives and the period quadrature states */
     VR_DER_X = 50, VR_DER_V = 51,
     VR_Q_X_C = 52, VR_Q_X_S = 53, VR_Q_A_C = 54, VR_Q_A_S = 55, VR_Q_F_C = 56, VR_Q_F_S = 57,
@@ -46,10 +54,10 @@ typedef enum {
     VR_K_EFF = 70, VR_C_EFF = 71, VR_B_EFF = 72, VR_F_C_EFF = 73, VR_GAP_EFF = 74,
     VR_F_N = 75, VR_X_ESCAPE = 76, VR_V_EPS_EFF = 77,
     /* event indicators */
-    VR_Z_UPPER = 80, VR_Z_LOWER = 81
+    VR_Z_UPPER = 80, VR_Z_LOWER = 81, VR_Z_ESCAPE = 82
 } ValueReference;
 
-#define VR_MAX 81
+#define VR_MAX 82
 
 /* Enumerations */
 typedef enum { SPRING_CUBIC = 1, SPRING_CLEARANCE = 2, SPRING_CLAMP_LAW = 3 } SpringKind;

@@ -53,9 +53,10 @@ Status instance_do_step(Model *M, double current_time, double step, double *last
     return s;
 }
 
-void instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time)
+Status instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time)
 {
     double t_ev = model_next_time_event(M);
+    Status s;
     *states_changed = 0;
     if (model_has_drive(M) && M->time >= t_ev - 1e-12 * fmax(1.0, fabs(t_ev))) {
         model_latch_period(M);
@@ -63,13 +64,19 @@ void instance_update_discrete(Model *M, int *states_changed, int *next_defined, 
     }
     if (M->spring == SPRING_CLEARANCE) {
         int mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
-        if (mode != M->mode)
+        if (mode != M->mode) {
             model_log(M, STATUS_OK, LOG_EVENTS, "clearance kink at t = %.12g s: mode %d -> %d",
                       M->time, M->mode, mode);
+            *states_changed = 1;   /* the right-hand side changed its form: a solver restarts */
+        }
         M->mode = mode;
     }
     *next_defined = model_has_drive(M);
     *next_time = *next_defined ? model_next_time_event(M) : 0.0;
+    /* the escape indicator z_escape = x_escape - |x| has crossed (located to the importer's
+       tolerance, hence the margin) */
+    s = model_check_escape(M, 1.0 - 1e-6);
+    return s;
 }
 
 Status instance_get_states(Model *M, double *x, size_t n)
@@ -109,7 +116,7 @@ Status instance_get_event_indicators(Model *M, double *z, size_t n)
 
 Status instance_completed_step(Model *M, int *terminate)
 {
-    Status s = model_check_escape(M);
+    Status s = model_check_escape(M, 1.0);
     *terminate = s != STATUS_OK;
     return s;
 }
@@ -151,9 +158,9 @@ Status instance_adjoint(Model *M, const unsigned *unknowns, size_t n_unknowns,
     return STATUS_OK;
 }
 
-/* What belongs to the instance, not to its state: restored after a copy. */
+/* What belongs to the instance, not to its state: restored after a copy. The life-cycle phase is
+   part of the state (the FMI layer maps it onto the instance's interface). */
 typedef struct {
-    LifePhase phase;
     unsigned log_mask;
     LogSink log_sink;
     void *log_env;
@@ -163,14 +170,14 @@ typedef struct {
 static Identity identity_of(const Model *M)
 {
     Identity id;
-    id.phase = M->phase; id.log_mask = M->log_mask; id.log_sink = M->log_sink;
+    id.log_mask = M->log_mask; id.log_sink = M->log_sink;
     id.log_env = M->log_env; id.instance_name = M->instance_name;
     return id;
 }
 
 static void restore_identity(Model *M, const Identity *id)
 {
-    M->phase = id->phase; M->log_mask = id->log_mask; M->log_sink = id->log_sink;
+    M->log_mask = id->log_mask; M->log_sink = id->log_sink;
     M->log_env = id->log_env; M->instance_name = id->instance_name;
 }
 

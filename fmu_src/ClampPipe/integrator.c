@@ -342,7 +342,7 @@ Status integrator_advance(Model *M, double t_end)
                 t_event = model_next_time_event(M);
             }
         }
-        status = model_check_escape(M);
+        status = model_check_escape(M, 1.0);
         if (status != STATUS_OK) { M->h_next = h_prop; return status; }
     }
     M->h_next = h_prop;

@@ -99,13 +99,13 @@ void model_defaults(Model *M)
     M->F_in = 0.0; M->a_base_in = 0.0;
     M->rel_tol = DEFAULT_REL_TOL;
     M->escaped = 0;
+    memset(M->s, 0, sizeof(M->s));
     model_reset_states(M, 0.0);
     model_prepare(M);
 }
 
 void model_reset_states(Model *M, double start_time)
 {
-    memset(M->s, 0, sizeof(M->s));
     M->time = start_time;
     M->start_time = start_time;
     M->drive_t0 = start_time;
@@ -271,6 +271,7 @@ void model_event_indicators(const Model *M, const double *s, double *z)
     } else {
         z[0] = z[1] = 1.0;
     }
+    z[2] = M->clamp.x_escape > 0.0 ? M->clamp.x_escape - fabs(s[S_X]) : 1.0;
 }
 
 int model_mode_for(const Model *M, double x, double v)
@@ -314,7 +315,7 @@ void model_latch_period(Model *M)
     M->period += 1;
 }
 
-Status model_check_escape(Model *M)
+Status model_check_escape(Model *M, double fraction)
 {
     int i;
     for (i = 0; i < N_STATES; i++) {
@@ -325,11 +326,11 @@ Status model_check_escape(Model *M)
         }
     }
     if (M->escaped) return STATUS_DISCARD;
-    if (M->clamp.x_escape > 0.0 && fabs(M->s[S_X]) > M->clamp.x_escape) {
+    if (M->clamp.x_escape > 0.0 && fabs(M->s[S_X]) > fraction * M->clamp.x_escape) {
         M->escaped = 1;
         model_log(M, STATUS_DISCARD, LOG_DISCARD,
                   "the softening response escaped the potential well at t = %.9g s: |x| = %.6g m "
-                  "exceeds sqrt(k/|b|) = %.6g m (k = %.6g N/m, b = %.6g N/m3), beyond which the "
+                  "has reached sqrt(k/|b|) = %.6g m (k = %.6g N/m, b = %.6g N/m3), beyond which the "
                   "spring pushes the pipe away and the motion is unbounded; the model is not valid "
                   "for this excitation", M->time, fabs(M->s[S_X]), M->clamp.x_escape, M->clamp.k,
                   M->clamp.b);
@@ -374,7 +375,7 @@ Status model_get_real(Model *M, unsigned vr, double *value)
     case VR_GAP_EFF: *value = M->clamp.gap; return STATUS_OK;
     case VR_X_ESCAPE: *value = M->clamp.x_escape; return STATUS_OK;
     case VR_F_N: *value = sqrt(M->clamp.k / M->m) / TWO_PI; return STATUS_OK;
-    case VR_Z_UPPER: case VR_Z_LOWER: {
+    case VR_Z_UPPER: case VR_Z_LOWER: case VR_Z_ESCAPE: {
         double z[N_EVENT_INDICATORS];
         model_event_indicators(M, M->s, z);
         *value = z[vr - VR_Z_UPPER];
@@ -409,9 +410,33 @@ static int may_set_input(const Model *M)
     return M->phase != PHASE_TERMINATED && M->phase != PHASE_ERROR;
 }
 
+/* x, v and the quadratures: initial = "exact", so they may be set until initialization ends. */
+static int state_index(unsigned vr)
+{
+    if (vr == VR_X) return S_X;
+    if (vr == VR_V) return S_V;
+    if (vr >= VR_Q_X_C && vr <= VR_Q_F_S) return S_QXC + (int)(vr - VR_Q_X_C);
+    return -1;
+}
+
+static const char *const STATE_NAMES[N_STATES] = {"x", "v", "q_x_c", "q_x_s", "q_a_c", "q_a_s", "q_F_c", "q_F_s"};
+
 Status model_set_real(Model *M, unsigned vr, double value)
 {
     const RealVariable *var = find_real(vr);
+    int si = state_index(vr);
+    if (si >= 0) {
+        if (fmu_check_value(M, STATE_NAMES[si], value, -HUGE_LIMIT, HUGE_LIMIT) != STATUS_OK) return STATUS_ERROR;
+        if (!may_set_parameter(M)) {
+            model_log(M, STATUS_ERROR, LOG_ERROR,
+                      "set: %s is a state; its start value may be set only before initialization ends "
+                      "(then: setContinuousStates in Model Exchange)", STATE_NAMES[si]);
+            return STATUS_ERROR;
+        }
+        M->s[si] = value;
+        if (M->spring == SPRING_CLEARANCE) M->mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
+        return STATUS_OK;
+    }
     if (!var) {
         if (vr <= VR_MAX)
             model_log(M, STATUS_ERROR, LOG_ERROR,
@@ -447,6 +472,23 @@ Status model_set_real(Model *M, unsigned vr, double value)
     *real_slot(M, var) = value;
     if (var->kind != KIND_INPUT) return model_prepare(M);
     return STATUS_OK;
+}
+
+Status model_get_bool(Model *M, unsigned vr, int *value)
+{
+    if (vr == VR_ESCAPED) { *value = M->escaped != 0; return STATUS_OK; }
+    model_log(M, STATUS_ERROR, LOG_ERROR, "get: no Boolean variable has value reference %u", vr);
+    return STATUS_ERROR;
+}
+
+Status model_set_bool(Model *M, unsigned vr, int value)
+{
+    (void)value;
+    if (vr == VR_ESCAPED)
+        model_log(M, STATUS_ERROR, LOG_ERROR, "set: escaped (value reference %u) is an output and cannot be set", vr);
+    else
+        model_log(M, STATUS_ERROR, LOG_ERROR, "set: no Boolean variable has value reference %u", vr);
+    return STATUS_ERROR;
 }
 
 Status model_get_int(Model *M, unsigned vr, int *value)

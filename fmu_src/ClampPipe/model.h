@@ -88,6 +88,8 @@ Status model_set_real(Model *M, unsigned vr, double value);
 Status model_get_int(Model *M, unsigned vr, int *value);
 Status model_set_int(Model *M, unsigned vr, int value);
 int model_is_integer(unsigned vr);
+Status model_get_bool(Model *M, unsigned vr, int *value);
+Status model_set_bool(Model *M, unsigned vr, int value);
 
 /* Everything the right-hand side computes at one point. */
 typedef struct {
@@ -217,7 +219,8 @@ double model_drive_phase(const Model *M, double t);
 double model_period_boundary(const Model *M, long n);  /* time at which drive phase = 2 pi n */
 int model_has_drive(const Model *M);
 void model_latch_period(Model *M);               /* at a period boundary */
-Status model_check_escape(Model *M);            /* Discard with a message once |x| escapes */
+/* Discard with a message (and escaped set) once |x| > fraction x_escape; Error if a state is not finite */
+Status model_check_escape(Model *M, double fraction);
 double model_next_time_event(const Model *M);    /* next period boundary, or a huge number */
 
 /* Partial derivative of a real unknown with respect to a state or input, at the current point. */

@@ -58,7 +58,6 @@ Status state_decode(Model *M, const char *token, const unsigned char *buf, size_
     for (i = 0; i < N_DOUBLES; i++, p += 8) *d[i] = state_get_f64(p);
     for (i = 0; i < N_INTS - 1; i++, p += 4) *n[i] = (int)state_get_u32(p);
     copy.period = (long)state_get_u32(p);
-    copy.phase = M->phase;            /* the life cycle is not part of the state */
     if (copy.spring < 1 || copy.spring > 3 || copy.excitation < 1 || copy.excitation > 4 ||
         !(copy.m > 0.0) || (int)copy.phase < PHASE_INSTANTIATED || (int)copy.phase > PHASE_ERROR) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "state: the decoded values are inconsistent");

@@ -58,12 +58,13 @@ Status instance_do_step(Model *M, double current_time, double step, double *last
 }
 
 /* ---- Model Exchange: no states, no events, the simulation never has to end ---- */
-void instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time)
+Status instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time)
 {
     (void)M;
     *states_changed = 0;
     *next_defined = 0;
     *next_time = 0.0;
+    return STATUS_OK;
 }
 
 Status instance_completed_step(Model *M, int *terminate)
@@ -94,6 +95,7 @@ Status instance_get_state(Model *M, void **state)
     S->p = M->p;
     S->time = M->time;
     S->start_time = M->start_time;
+    S->phase = (int)M->phase;
     *state = S;
     return STATUS_OK;
 }
@@ -101,11 +103,12 @@ Status instance_get_state(Model *M, void **state)
 Status instance_set_state(Model *M, const void *state)
 {
     const Snapshot *S = (const Snapshot *)state;
-    int running = M->phase != PHASE_INSTANTIATED && M->phase != PHASE_INITIALIZATION;
+    int running;
     if (!S) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "setFMUState: the state is NULL");
         return STATUS_ERROR;
     }
+    running = S->phase != PHASE_INSTANTIATED && S->phase != PHASE_INITIALIZATION;
     if (running && model_check(M, &S->p) != STATUS_OK) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "setFMUState: the state's parameters are inconsistent; nothing changed");
         return STATUS_ERROR;
@@ -113,6 +116,7 @@ Status instance_set_state(Model *M, const void *state)
     M->p = S->p;
     M->time = S->time;
     M->start_time = S->start_time;
+    M->phase = (LifePhase)S->phase;    /* the FMI layer maps it onto the instance's interface */
     M->prepared = 0;
     M->cache_ok = 0;
     return running ? model_prepare(M) : STATUS_OK;   /* the multisine table of the restored parameters */

@@ -5,7 +5,7 @@
 #include "state_frame.h"
 
 #define N_DOUBLES 14
-#define N_INTS 2
+#define N_INTS 3
 
 static const StateFormat FORMAT = {"ECST", STATE_FORMAT_VERSION, 8 * N_DOUBLES + 4 * N_INTS};
 
@@ -23,7 +23,7 @@ static void field_pointers(Snapshot *S, double *d[N_DOUBLES], int *n[N_INTS])
     d[i++] = &p->amp_1x; d[i++] = &p->amp_2x; d[i++] = &p->f_ref; d[i++] = &p->amplitude_exponent;
     d[i++] = &p->phase_2x; d[i++] = &p->noise_rms; d[i++] = &p->noise_f_low; d[i++] = &p->noise_f_high;
     d[i++] = &S->time; d[i++] = &S->start_time;
-    n[0] = &p->noise_components; n[1] = &p->seed;
+    n[0] = &p->noise_components; n[1] = &p->seed; n[2] = &S->phase;
 }
 
 void state_encode(const void *state, const char *token, unsigned char *buf)
@@ -51,7 +51,8 @@ Status state_decode(const Model *M, const char *token, const unsigned char *buf,
     field_pointers(&copy, d, n);
     for (i = 0; i < N_DOUBLES; i++, p += 8) *d[i] = state_get_f64(p);
     for (i = 0; i < N_INTS; i++, p += 4) *n[i] = (int)state_get_u32(p);
-    if (!isfinite(copy.time) || !isfinite(copy.start_time) || model_check(M, &copy.p) != STATUS_OK) {
+    if (!isfinite(copy.time) || !isfinite(copy.start_time) || model_check(M, &copy.p) != STATUS_OK ||
+        copy.phase < PHASE_INSTANTIATED || copy.phase > PHASE_TERMINATED) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "state: the decoded values are inconsistent");
         return STATUS_ERROR;
     }

@@ -178,8 +178,19 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[])
 {
+#if defined(HAS_BOOLEANS) && HAS_BOOLEANS
+    size_t i;
+    int v;
+    if (!allowed(c, "fmi2GetBoolean", ANY_PHASE)) return fmi2Error;
+    for (i = 0; i < nvr; i++) {
+        if (model_get_bool(&INST->M, vr[i], &v) != STATUS_OK) return fmi2Error;
+        value[i] = v ? fmi2True : fmi2False;
+    }
+    return fmi2OK;
+#else
     (void)value;
     return no_variables(c, "fmi2GetBoolean", nvr, vr);
+#endif
 }
 
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[])
@@ -208,8 +219,16 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[])
 {
+#if defined(HAS_BOOLEANS) && HAS_BOOLEANS
+    size_t i;
+    if (!allowed(c, "fmi2SetBoolean", SETTABLE_PHASES)) return fmi2Error;
+    for (i = 0; i < nvr; i++)
+        if (model_set_bool(&INST->M, vr[i], value[i] != fmi2False) != STATUS_OK) return fmi2Error;
+    return fmi2OK;
+#else
     (void)value;
     return no_variables(c, "fmi2SetBoolean", nvr, vr);
+#endif
 }
 
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[])
@@ -227,8 +246,14 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state)
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
 {
+    Status s;
     if (!allowed(c, "fmi2SetFMUstate", ANY_PHASE & ~IN_PHASE(PHASE_ERROR))) return fmi2Error;
-    return status2(instance_set_state(&INST->M, state));
+    s = instance_set_state(&INST->M, state);
+    if (s == STATUS_OK) {
+        fmu_adopt_phase(&INST->M, INST->type == fmi2CoSimulation);
+        INST->last_successful_time = INST->M.time;
+    }
+    return status2(s);
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state)
@@ -283,15 +308,16 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info)
 {
     int changed, defined;
     double next;
+    Status s;
     if (!allowed(c, "fmi2NewDiscreteStates", IN_PHASE(PHASE_EVENT))) return fmi2Error;
-    instance_update_discrete(&INST->M, &changed, &defined, &next);
+    s = instance_update_discrete(&INST->M, &changed, &defined, &next);
     info->newDiscreteStatesNeeded = fmi2False;
     info->terminateSimulation = instance_terminated(&INST->M) ? fmi2True : fmi2False;
     info->nominalsOfContinuousStatesChanged = fmi2False;
     info->valuesOfContinuousStatesChanged = changed ? fmi2True : fmi2False;
     info->nextEventTimeDefined = defined ? fmi2True : fmi2False;
     info->nextEventTime = next;
-    return fmi2OK;
+    return status2(s);
 }
 
 fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
@@ -350,10 +376,9 @@ fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx)
 
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx)
 {
-    size_t i;
     if (!allowed(c, "fmi2GetNominalsOfContinuousStates", ANY_PHASE)) return fmi2Error;
     if (fmu_check_states(&INST->M, "fmi2GetNominalsOfContinuousStates", nx) != STATUS_OK) return fmi2Error;
-    for (i = 0; i < nx; i++) x_nominal[i] = 1.0;
+    fmu_nominals(x_nominal, nx);
     return fmi2OK;
 }
 

@@ -265,7 +265,35 @@ NO_GET(fmi3GetInt16, fmi3Int16)
 NO_GET(fmi3GetUInt16, fmi3UInt16)
 NO_GET(fmi3GetUInt32, fmi3UInt32)
 NO_GET(fmi3GetUInt64, fmi3UInt64)
+#if defined(HAS_BOOLEANS) && HAS_BOOLEANS
+fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
+                          fmi3Boolean values[], size_t nValues)
+{
+    size_t i;
+    int v;
+    if (!allowed(instance, "fmi3GetBoolean", ANY_PHASE)) return fmi3Error;
+    if (nValues < nvr) return no_arrays(instance, "fmi3GetBoolean");
+    for (i = 0; i < nvr; i++) {
+        if (model_get_bool(&INST->M, vr[i], &v) != STATUS_OK) return fmi3Error;
+        values[i] = v ? fmi3True : fmi3False;
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
+                          const fmi3Boolean values[], size_t nValues)
+{
+    size_t i;
+    if (!allowed(instance, "fmi3SetBoolean", SETTABLE_PHASES)) return fmi3Error;
+    if (nValues < nvr) return no_arrays(instance, "fmi3SetBoolean");
+    for (i = 0; i < nvr; i++)
+        if (model_set_bool(&INST->M, vr[i], values[i] != fmi3False) != STATUS_OK) return fmi3Error;
+    return fmi3OK;
+}
+#else
 NO_GET(fmi3GetBoolean, fmi3Boolean)
+NO_SET(fmi3SetBoolean, fmi3Boolean)
+#endif
 NO_GET(fmi3GetString, fmi3String)
 NO_SET(fmi3SetFloat32, fmi3Float32)
 NO_SET(fmi3SetInt8, fmi3Int8)
@@ -274,7 +302,6 @@ NO_SET(fmi3SetInt16, fmi3Int16)
 NO_SET(fmi3SetUInt16, fmi3UInt16)
 NO_SET(fmi3SetUInt32, fmi3UInt32)
 NO_SET(fmi3SetUInt64, fmi3UInt64)
-NO_SET(fmi3SetBoolean, fmi3Boolean)
 NO_SET(fmi3SetString, fmi3String)
 
 fmi3Status fmi3GetBinary(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
@@ -329,8 +356,11 @@ fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *state)
 
 fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState state)
 {
+    Status s;
     if (!allowed(instance, "fmi3SetFMUState", ANY_PHASE & ~IN_PHASE(PHASE_ERROR))) return fmi3Error;
-    return status3(instance_set_state(&INST->M, state));
+    s = instance_set_state(&INST->M, state);
+    if (s == STATUS_OK) fmu_adopt_phase(&INST->M, INST->type == TYPE_CS);
+    return status3(s);
 }
 
 fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *state)
@@ -433,15 +463,16 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
 {
     int changed, defined;
     double next;
+    Status s;
     if (!allowed(instance, "fmi3UpdateDiscreteStates", IN_PHASE(PHASE_EVENT))) return fmi3Error;
-    instance_update_discrete(&INST->M, &changed, &defined, &next);
+    s = instance_update_discrete(&INST->M, &changed, &defined, &next);
     *discreteStatesNeedUpdate = fmi3False;
     *terminateSimulation = instance_terminated(&INST->M) ? fmi3True : fmi3False;
     *nominalsOfContinuousStatesChanged = fmi3False;
     *valuesOfContinuousStatesChanged = changed ? fmi3True : fmi3False;
     *nextEventTimeDefined = defined ? fmi3True : fmi3False;
     *nextEventTime = next;
-    return fmi3OK;
+    return status3(s);
 }
 
 fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance)
@@ -501,10 +532,9 @@ fmi3Status fmi3GetContinuousStates(fmi3Instance instance, fmi3Float64 x[], size_
 
 fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance instance, fmi3Float64 nominals[], size_t nx)
 {
-    size_t i;
     if (!allowed(instance, "fmi3GetNominalsOfContinuousStates", ANY_PHASE)) return fmi3Error;
     if (fmu_check_states(&INST->M, "fmi3GetNominalsOfContinuousStates", nx) != STATUS_OK) return fmi3Error;
-    for (i = 0; i < nx; i++) nominals[i] = 1.0;
+    fmu_nominals(nominals, nx);
     return fmi3OK;
 }
 

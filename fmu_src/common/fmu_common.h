@@ -8,6 +8,7 @@
 
 #include <stdarg.h>
 #include <stddef.h>
+#include "glibc_compat.h"   /* loadable on glibc 2.17 and later */
 
 /* The values are those of fmi2Status and fmi3Status (OK, Warning, Discard, Error). */
 typedef enum { STATUS_OK = 0, STATUS_WARNING = 1, STATUS_DISCARD = 2, STATUS_ERROR = 3 } Status;

@@ -110,6 +110,24 @@ Status fmu_set_time(Model *M, double t)
     return STATUS_OK;
 }
 
+void fmu_adopt_phase(Model *M, int co_simulation)
+{
+    if (M->phase != PHASE_STEP && M->phase != PHASE_EVENT && M->phase != PHASE_CONTINUOUS) return;
+    if (co_simulation) M->phase = PHASE_STEP;
+    else if (M->phase == PHASE_STEP) M->phase = PHASE_EVENT;
+}
+
+void fmu_nominals(double *x, size_t n)
+{
+    size_t i;
+#if defined(STATE_NOMINALS) && N_STATES > 0
+    static const double nominal[N_STATES] = STATE_NOMINALS;
+    for (i = 0; i < n; i++) x[i] = i < N_STATES ? nominal[i] : 1.0;
+#else
+    for (i = 0; i < n; i++) x[i] = 1.0;
+#endif
+}
+
 Status fmu_serialize(Model *M, const void *state, unsigned char *bytes, size_t size)
 {
     if (!state || !bytes || size < state_size()) {

@@ -52,6 +52,14 @@ Status fmu_set_logging(Model *M, int on, size_t n, const char *const categories[
 /* Model Exchange setTime: Error unless t is finite. */
 Status fmu_set_time(Model *M, double t);
 
+/* After a state was set: a running phase becomes the one of this instance's interface (step mode
+   for Co-Simulation; event mode for Model Exchange from a Co-Simulation state). So a state taken
+   after initialization resumes in a fresh instance whether it is set before or after initialization. */
+void fmu_adopt_phase(Model *M, int co_simulation);
+
+/* Nominals of the continuous states (STATE_NOMINALS of config.h, else 1). */
+void fmu_nominals(double *x, size_t n);
+
 /* serializeFMUState: state_encode into bytes, after checking the arguments. */
 Status fmu_serialize(Model *M, const void *state, unsigned char *bytes, size_t size);
 

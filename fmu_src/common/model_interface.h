@@ -21,6 +21,8 @@
  *   FMI2_USES_MEMORY_CALLBACKS       1: under FMI 2, memory comes from the importer's allocateMemory
  *                                    and freeMemory; 0: from calloc/free (canNotUseMemoryManagementFunctions)
  *   FMI3_INTEGER_BITS                64 or 32: the FMI 3 type (Int64, Int32) of the model's integers
+ *   HAS_BOOLEANS                     1: the model has model_get_bool / model_set_bool (optional)
+ *   STATE_NOMINALS                   {...}: the N_STATES nominals (optional; else 1.0)
  *
  * The struct Model has these members, which the shared code reads and writes:
  *   LifePhase phase; double time, start_time;
@@ -43,6 +45,10 @@ Status model_get_real(Model *M, unsigned vr, double *value);
 Status model_set_real(Model *M, unsigned vr, double value);
 Status model_get_int(Model *M, unsigned vr, int *value);
 Status model_set_int(Model *M, unsigned vr, int value);
+#if defined(HAS_BOOLEANS) && HAS_BOOLEANS
+Status model_get_bool(Model *M, unsigned vr, int *value);
+Status model_set_bool(Model *M, unsigned vr, int value);
+#endif
 
 /* A printf-like message in a category (LOG_*), through M->log_sink if the category is in
    M->log_mask (fmu_vlog does the work). */
@@ -88,8 +94,9 @@ Status instance_do_step(Model *M, double current_time, double step, double *last
 /* ---- Model Exchange ---- */
 
 /* Event mode: handle the events due at M->time; *states_changed when the continuous states
-   were changed, *next_defined and *next_time for the next time event. */
-void instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time);
+   were changed or the right-hand side changed its form (a solver must restart), *next_defined and
+   *next_time for the next time event. Discard (with a message) when the simulation cannot go on. */
+Status instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time);
 
 /* After an accepted integrator step: *terminate, and a Discard with a message, when the
    simulation cannot go on. */
@@ -119,7 +126,9 @@ Status instance_adjoint(Model *M, const unsigned *unknowns, size_t n_unknowns,
 /* Copy M's state into *state (allocated when *state is NULL, else reused). */
 Status instance_get_state(Model *M, void **state);
 
-/* Restore M from a state made by instance_get_state; nothing changes on an Error. */
+/* Restore M from a state made by instance_get_state, with the life-cycle phase it was taken in
+   (the layer then maps it onto the instance's interface: fmu_adopt_phase); nothing changes on an
+   Error. */
 Status instance_set_state(Model *M, const void *state);
 
 /* Free a state from instance_get_state or instance_deserialize; *state becomes NULL. */

@@ -4,7 +4,8 @@
  *
  *   fmi_harness BINARY 2|3 cs|me TOKEN [options]
  *     --stop T --step H          stop time (s), output / communication interval (s)
- *     --start T0                 start time (s), also the time a restored state resumes from
+ *     --start T0                 start time (s), also the time a restored state resumes from;
+ *                                the output grid is i H (i integer) whatever T0
  *     --tol TOL                  relative tolerance passed to the FMU (none if not given)
  *     --real VR=V --int VR=V     start values, set before initialization
  *     --out VR --bool VR         outputs recorded after every interval (Float64 / Boolean)
@@ -250,11 +251,11 @@ static void finish(const char *status, double t)
 static void run_cs(void)
 {
     double t = O.t0;
-    long i, n = (long)floor((O.stop - O.t0) / O.step + 0.5);
+    long i, i0 = (long)floor(O.t0 / O.step + 0.5), n = (long)floor(O.stop / O.step + 0.5);
     int saved = 0;
     print_row(t);
-    for (i = 1; i <= n; i++) {
-        double t_next = i == n ? O.stop : O.t0 + i * O.step;
+    for (i = i0 + 1; i <= n; i++) {
+        double t_next = i == n ? O.stop : i * O.step;   /* the grid i H, whatever the start */
         int s, terminate = 0;
         if (O.version == 2) {
             fmi2Boolean b = fmi2False;
@@ -384,7 +385,7 @@ static void run_me(int first_event_iteration)
 {
     double t = O.t0, next_time = 0.0, t_out, x1[MAX_X], z1[MAX_X];
     int next_defined = 0, saved = 0, k;
-    long i_out = 1, n_out = (long)floor((O.stop - O.t0) / O.step + 0.5);
+    long i_out = (long)floor(O.t0 / O.step + 0.5) + 1, n_out = (long)floor(O.stop / O.step + 0.5);
     if (O.nx > MAX_X || O.nz > MAX_X) die("too many states or indicators");
     if (first_event_iteration) {
         if (enter_event_mode() > 1) finish("error", t);
@@ -395,7 +396,7 @@ static void run_me(int first_event_iteration)
     me_set(t, x);
     me_indicators(z_old);
     print_row(t);
-    t_out = n_out >= 1 ? O.t0 + O.step : O.stop;
+    t_out = i_out >= n_out ? O.stop : i_out * O.step;
     while (t < O.stop - 1e-13 * fmax(1.0, fabs(O.stop))) {
         double t_end = fmin(t + O.me_step, t_out), h;
         int time_event = 0, index, enter = 0, terminate = 0, s;
@@ -460,7 +461,7 @@ static void run_me(int first_event_iteration)
             print_row(t);
             if (O.save_file && !saved && t >= O.save_at - 1e-12) { save_state(O.save_file); saved = 1; }
             i_out++;
-            t_out = i_out >= n_out ? O.stop : O.t0 + i_out * O.step;
+            t_out = i_out >= n_out ? O.stop : i_out * O.step;
         }
     }
     finish("ok", t);
