@@ -429,8 +429,8 @@ Status model_set_real(Model *M, unsigned vr, double value)
         if (fmu_check_value(M, STATE_NAMES[si], value, -HUGE_LIMIT, HUGE_LIMIT) != STATUS_OK) return STATUS_ERROR;
         if (!may_set_parameter(M)) {
             model_log(M, STATUS_ERROR, LOG_ERROR,
-                      "set: %s is a state; its start value may be set only before initialization ends "
-                      "(then: setContinuousStates in Model Exchange)", STATE_NAMES[si]);
+                      "set: %s is a state and cannot be set once initialization has ended; its start "
+                      "value may be set before (then: setContinuousStates, Model Exchange)", STATE_NAMES[si]);
             return STATUS_ERROR;
         }
         M->s[si] = value;

@@ -98,6 +98,7 @@ function(add_fmu)
     # the model's folder first: "config.h", "model.h", "instance.h" are the model's own
     target_include_directories(${target} PRIVATE "${model_dir}" "${FMU_COMMON_DIR}" "${gen}" "${FMI_HEADERS_DIR}")
     target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+    target_compile_definitions(${target} PRIVATE FMU_GLIBC_COMPAT=1)   # glibc_compat.h: loads on glibc >= 2.17
     target_link_libraries(${target} PRIVATE m)
 
     # stage and zip the FMU; sources/ is flat
