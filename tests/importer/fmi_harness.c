@@ -12,6 +12,7 @@
  *     --nx N --nz N              Model Exchange: numbers of states and event indicators
  *     --me-step H                Model Exchange: fixed RK4 step (s), default H / 10
  *     --completed                Model Exchange: call completedIntegratorStep after every step
+ *     --log                      instantiate with loggingOn (every category)
  *     --save-at T FILE           serialize the FMU state at the first output time >= T into FILE
  *     --restore FILE             deserialize FILE and set it ...
  *     --restore-when instantiated|initialized   ... right after instantiation (no initialization
@@ -42,7 +43,7 @@
 #define MAX_X 32
 
 typedef struct {
-    int version, cs, completed;
+    int version, cs, completed, log;
     const char *binary, *token, *save_file, *restore_file;
     int restore_after_init;
     double t0, stop, step, me_step, tol, save_at;
@@ -108,12 +109,12 @@ static void instantiate(void)
 {
     if (O.version == 2) {
         inst = F(fmi2Instantiate)("harness", O.cs ? fmi2CoSimulation : fmi2ModelExchange, O.token, "", &cb2,
-                                  fmi2False, fmi2False);
+                                  fmi2False, O.log ? fmi2True : fmi2False);
     } else if (O.cs) {
-        inst = F(fmi3InstantiateCoSimulation)("harness", O.token, NULL, fmi3False, fmi3False, fmi3False, fmi3False,
+        inst = F(fmi3InstantiateCoSimulation)("harness", O.token, NULL, fmi3False, O.log != 0, fmi3False, fmi3False,
                                               NULL, 0, NULL, logger3, NULL);
     } else {
-        inst = F(fmi3InstantiateModelExchange)("harness", O.token, NULL, fmi3False, fmi3False, NULL, logger3);
+        inst = F(fmi3InstantiateModelExchange)("harness", O.token, NULL, fmi3False, O.log != 0, NULL, logger3);
     }
     if (!inst) die("instantiation failed");
 }
@@ -352,7 +353,7 @@ static int event_iteration(double t, const char *kind, int index, int *next_defi
             s = check(F(fmi3UpdateDiscreteStates)(inst, &nu, &te, &nc, &vc, &nd, &nt), "updateDiscreteStates");
             need = nu; terminate = te; changed |= vc; *next_defined = nd; *next_time = nt;
         }
-        if (s > 1) finish(s == 2 ? "discard" : "error", t);
+        if (s > 1) { print_row(t); finish(s == 2 ? "discard" : "error", t); }
         if (terminate) break;
     }
     if (index >= 0) printf("EVENT %.17g %s %d %d\n", t, kind, index, changed);
@@ -436,7 +437,10 @@ static void run_me(int first_event_iteration)
                     s = check(F(fmi3CompletedIntegratorStep)(inst, fmi3True, &e, &te), "completedIntegratorStep");
                     enter = e; terminate = te;
                 }
-                if (s > 1 || terminate) finish(s == 3 ? "error" : (terminate ? "terminated" : "discard"), t);
+                if (s > 1 || terminate) {   /* the outputs where it stopped */
+                    print_row(t);
+                    finish(s == 3 ? "error" : (terminate ? "terminated" : "discard"), t);
+                }
             }
             if (index >= 0 || time_event || enter) {
                 if (enter_event_mode() > 1) finish("error", t);
@@ -488,7 +492,7 @@ int main(int argc, char **argv)
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         unsigned vr;
         const char *val;
-        if (!v && strcmp(a, "--completed") != 0) die("%s needs a value", a);
+        if (!v && strcmp(a, "--completed") != 0 && strcmp(a, "--log") != 0) die("%s needs a value", a);
         if (!strcmp(a, "--stop")) { O.stop = atof(v); i++; }
         else if (!strcmp(a, "--start")) { O.t0 = atof(v); i++; }
         else if (!strcmp(a, "--step")) { O.step = atof(v); i++; }
@@ -497,6 +501,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--nx")) { O.nx = atoi(v); i++; }
         else if (!strcmp(a, "--nz")) { O.nz = atoi(v); i++; }
         else if (!strcmp(a, "--completed")) { O.completed = 1; }
+        else if (!strcmp(a, "--log")) { O.log = 1; }
         else if (!strcmp(a, "--real") && O.nr < MAX_VARS) {
             parse_pair(v, &vr, &val); O.rvr[O.nr] = vr; O.rval[O.nr++] = strtod(val, NULL); i++;
         } else if (!strcmp(a, "--int") && O.ni < MAX_VARS) {
