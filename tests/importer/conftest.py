@@ -24,3 +24,10 @@ def clamp_fmus(harness_exe, tmp_path_factory):
 @pytest.fixture(params=[2, 3], ids=["fmi2", "fmi3"])
 def clamp(request, clamp_fmus):
     return clamp_fmus[request.param]
+
+
+@pytest.fixture(scope="session")
+def casing_fmus(harness_exe, tmp_path_factory):
+    """FMI version -> the EngineCasing FMU, unpacked for the harness."""
+    work = tmp_path_factory.mktemp("casing")
+    return {v: Fmu(fmu_path(v, model="EngineCasing"), work, harness_exe) for v in (2, 3)}

@@ -176,3 +176,33 @@ def test_bad_start_values_are_refused_with_a_message(clamp, params, words):
     r = clamp.run("cs", params, stop=0.01, step=1e-3)
     assert r.status == "error"
     assert words in r.log_text()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("when", ["instantiated", "initialized"])
+def test_casing_state_restored_in_a_fresh_process(casing_fmus, tmp_path, version, when):
+    fmu = casing_fmus[version]
+    blob = tmp_path / "casing.bin"
+    whole = fmu.run("cs", {}, stop=1.0, step=1e-3, outputs=("a_casing",), save_at=(0.5, blob))
+    resumed = fmu.run("cs", {}, start=0.5, stop=1.0, step=1e-3, outputs=("a_casing",), restore=blob,
+                      restore_when=when)
+    assert whole.status == "ok" and resumed.status == "ok", resumed.log_text()
+    tail = whole.t >= 0.5 - 1e-12
+    assert np.array_equal(resumed.values["a_casing"], whole.values["a_casing"][tail])
+    assert np.max(np.abs(whole.values["a_casing"])) > 0.0
+
+
+def test_clamp_simulate_passes_the_grazing_point(tmp_path):
+    """`clamp simulate` (fmpy underneath) at the defect's parameters, in a subprocess with a
+    timeout, so that a hang fails instead of blocking the suite."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "graze.csv"
+    proc = subprocess.run([sys.executable, "-c", "import sys; from classifier.cli import main; sys.exit(main())",
+                           "simulate", "--set", "spring=2", "--set", "excitation=4", "--stop-time", "20",
+                           "--step", "0.05", "--outputs", "x", "--out", str(out)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert data[-1, 0] == pytest.approx(20.0) and np.all(np.isfinite(data[:, 1]))
