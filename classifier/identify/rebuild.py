@@ -2,10 +2,11 @@
 
 The package's FMU binary takes its initial parameter values from ``fmu_src/ClampPipe/config.h`` (``DEFAULT_*``), not
 from ``modelDescription.xml``: an importer that sets nothing (``fmpy.simulate_fmu(path)``) runs those.
-A calibrated FMU whose start values are to be its real defaults is therefore compiled from a copy of
-``fmu_src/`` with those ``#define DEFAULT_*`` lines replaced (the model equations untouched). The build's
-instantiation token is a hash of the sources, so it differs from the package FMU's, and the binary and
-its modelDescription.xml agree on it.
+A calibrated FMU whose start values are to be its real defaults is therefore compiled from ``fmu_src/``
+with those defaults given to CMake (``-DCLAMP_DEFAULTS=K=1.2e5;...``): the build writes them into a
+generated ``model_defaults.h``, which config.h reads before its own ``#ifndef DEFAULT_*`` values (the
+sources are not copied or edited). The instantiation token is a hash of the sources and that header,
+so it differs from the package FMU's, and the binary and its modelDescription.xml agree on it.
 
 Example
 -------
@@ -15,7 +16,6 @@ from __future__ import annotations
 
 import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -28,14 +28,21 @@ CONFIG_DEFAULTS = {"m": "M", "k": "K", "c": "C", "b": "B", "F_c": "F_C", "v_eps"
                    "sweep_rate": "SWEEP_RATE", "g_n": "G_N"}
 
 
-def _patch(config: str, defaults: dict) -> str:
+def _definitions(defaults: dict) -> str:
+    """The CMake list ``NAME=VALUE;...``; every NAME must be a ``DEFAULT_NAME`` of config.h."""
+    from ..fmu.build import source_dir
+
+    config = (source_dir() / "ClampPipe" / "config.h").read_text()
+    items = []
     for name, value in defaults.items():
-        text = value if isinstance(value, str) else repr(float(value))
-        pattern = re.compile(rf"^(#define\s+DEFAULT_{re.escape(name)}\s+)(\S+)", re.MULTILINE)
-        config, n = pattern.subn(lambda m, t=text: m.group(1) + t, config)
+        n = len(re.findall(rf"^#ifndef\s+DEFAULT_{re.escape(name)}\s*$", config, re.MULTILINE))
         if n != 1:
-            raise ValueError(f"config.h has {n} definitions of DEFAULT_{name}, expected 1")
-    return config
+            raise ValueError(f"config.h has {n} overridable definitions of DEFAULT_{name}, expected 1")
+        text = value if isinstance(value, str) else repr(float(value))
+        if not re.fullmatch(r"[A-Za-z0-9_.+-]+", text):
+            raise ValueError(f"DEFAULT_{name} = {text!r} is not a number or an enumeration name")
+        items.append(f"{name}={text}")
+    return ";".join(items)
 
 
 def build_with_defaults(defaults: dict, fmi_version: int, workdir: str | os.PathLike) -> Path:
@@ -48,17 +55,11 @@ def build_with_defaults(defaults: dict, fmi_version: int, workdir: str | os.Path
     from ..fmu.build import FmuBuildError, _cmake, _fmi_headers, source_dir
 
     work = Path(workdir).resolve()
-    src = work / "fmu_src"
-    if src.exists():
-        shutil.rmtree(src)
-    shutil.copytree(source_dir(), src)
-    cfg = src / "ClampPipe" / "config.h"
-    cfg.write_text(_patch(cfg.read_text(), defaults))
     out = work / "out"
     cmake = _cmake()
-    configure = [cmake, "-S", str(src), "-B", str(work / "build"), "-DCMAKE_BUILD_TYPE=Release",
+    configure = [cmake, "-S", str(source_dir()), "-B", str(work / "build"), "-DCMAKE_BUILD_TYPE=Release",
                  f"-DFMI_HEADERS_DIR={_fmi_headers()}", f"-DCLAMP_FMU_OUT={out}",
-                 f"-DPython3_EXECUTABLE={sys.executable}"]
+                 f"-DCLAMP_DEFAULTS={_definitions(defaults)}", f"-DPython3_EXECUTABLE={sys.executable}"]
     for command in (configure, [cmake, "--build", str(work / "build"), "-j", "2"]):
         proc = subprocess.run(command, capture_output=True, text=True)
         if proc.returncode != 0:
