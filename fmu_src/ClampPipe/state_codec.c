@@ -2,70 +2,94 @@
 #include "state_codec.h"
 #include "state_frame.h"
 
-#define N_DOUBLES (15 + 2 + 2 + N_STATES + 4 + 3 + 2)
-#define N_INTS 6
+/* One table gives every field, in serialized order: its type and where it lies in a Model. */
+typedef enum { FIELD_F64, FIELD_INT, FIELD_PHASE, FIELD_LONG } FieldType;
 
-static const StateFormat FORMAT = {"CPST", STATE_FORMAT_VERSION, 8 * N_DOUBLES + 4 * N_INTS};
+typedef struct {
+    FieldType type;
+    size_t offset;
+} Field;
+
+#define F64(member) {FIELD_F64, offsetof(Model, member)}
+#define STATE(i) {FIELD_F64, offsetof(Model, s) + (i) * sizeof(double)}
+
+static const Field FIELDS[] = {
+    F64(m), F64(k), F64(c), F64(b), F64(gap), F64(torque), F64(F0), F64(f_exc), F64(amp_g),
+    F64(f_start), F64(f_stop), F64(sweep_rate), F64(g_n), F64(F_c), F64(v_eps),
+    F64(F_in), F64(a_base_in), F64(time), F64(start_time),
+    STATE(S_X), STATE(S_V), STATE(S_QXC), STATE(S_QXS), STATE(S_QAC), STATE(S_QAS), STATE(S_QFC), STATE(S_QFS),
+    F64(amp_x), F64(amp_a), F64(amp_F), F64(phase_x), F64(rel_tol), F64(h_next), F64(x_scale),
+    F64(drive_t0), F64(drive_cycles0),
+    {FIELD_INT, offsetof(Model, spring)}, {FIELD_INT, offsetof(Model, excitation)},
+    {FIELD_INT, offsetof(Model, mode)}, {FIELD_INT, offsetof(Model, escaped)},
+    {FIELD_PHASE, offsetof(Model, phase)}, {FIELD_LONG, offsetof(Model, period)},
+};
+#define N_FIELDS (sizeof(FIELDS) / sizeof(FIELDS[0]))
+
+/* the table lists every state: a compile error if N_STATES changes without it */
+typedef char states_are_listed[N_STATES == 8 ? 1 : -1];
+
+static StateFormat format(void)
+{
+    StateFormat f = {"CPST", STATE_FORMAT_VERSION, 0};
+    size_t i;
+    for (i = 0; i < N_FIELDS; i++) f.fields += FIELDS[i].type == FIELD_F64 ? 8 : 4;
+    return f;
+}
 
 size_t state_size(void)
 {
-    return state_frame_size(&FORMAT);
-}
-
-/* The fields, in serialized order. */
-static void field_pointers(Model *M, double *d[N_DOUBLES], int *n[N_INTS])
-{
-    int i = 0, j;
-    d[i++] = &M->m; d[i++] = &M->k; d[i++] = &M->c; d[i++] = &M->b; d[i++] = &M->gap;
-    d[i++] = &M->torque; d[i++] = &M->F0; d[i++] = &M->f_exc; d[i++] = &M->amp_g;
-    d[i++] = &M->f_start; d[i++] = &M->f_stop; d[i++] = &M->sweep_rate; d[i++] = &M->g_n;
-    d[i++] = &M->F_c; d[i++] = &M->v_eps;
-    d[i++] = &M->F_in; d[i++] = &M->a_base_in;
-    d[i++] = &M->time; d[i++] = &M->start_time;
-    for (j = 0; j < N_STATES; j++) d[i++] = &M->s[j];
-    d[i++] = &M->amp_x; d[i++] = &M->amp_a; d[i++] = &M->amp_F; d[i++] = &M->phase_x;
-    d[i++] = &M->rel_tol; d[i++] = &M->h_next; d[i++] = &M->x_scale;
-    d[i++] = &M->drive_t0; d[i++] = &M->drive_cycles0;
-    n[0] = &M->spring; n[1] = &M->excitation; n[2] = &M->mode; n[3] = &M->escaped;
-    n[4] = (int *)&M->phase; n[5] = NULL; /* period is a long: handled separately */
+    StateFormat f = format();
+    return state_frame_size(&f);
 }
 
 void state_encode(const void *state, const char *token, unsigned char *buf)
 {
-    const Model *M = (const Model *)state;
-    double *d[N_DOUBLES];
-    int *n[N_INTS];
-    unsigned char *p = state_frame_open(&FORMAT, token, buf);
-    int i;
-    field_pointers((Model *)M, d, n);
-    for (i = 0; i < N_DOUBLES; i++, p += 8) state_put_f64(p, *d[i]);
-    for (i = 0; i < N_INTS - 1; i++, p += 4) state_put_u32(p, (uint32_t)*n[i]);
-    state_put_u32(p, (uint32_t)M->period);
-    state_frame_seal(&FORMAT, buf);
+    const unsigned char *M = (const unsigned char *)state;
+    StateFormat f = format();
+    unsigned char *p = state_frame_open(&f, token, buf);
+    size_t i;
+    for (i = 0; i < N_FIELDS; i++) {
+        const void *at = M + FIELDS[i].offset;
+        switch (FIELDS[i].type) {
+        case FIELD_F64: state_put_f64(p, *(const double *)at); p += 8; break;
+        case FIELD_INT: state_put_u32(p, (uint32_t)*(const int *)at); p += 4; break;
+        case FIELD_PHASE: state_put_u32(p, (uint32_t)*(const LifePhase *)at); p += 4; break;
+        case FIELD_LONG: state_put_u32(p, (uint32_t)*(const long *)at); p += 4; break;
+        }
+    }
+    state_frame_seal(&f, buf);
 }
 
 Status state_decode(Model *M, const char *token, const unsigned char *buf, size_t size)
 {
-    double *d[N_DOUBLES];
-    int *n[N_INTS];
-    const unsigned char *fields = state_frame_check(M, &FORMAT, token, buf, size), *p;
+    StateFormat f = format();
+    const unsigned char *p = state_frame_check(M, &f, token, buf, size);
     Model copy;
-    int i;
-    if (!fields) return STATUS_ERROR;
+    unsigned char *base = (unsigned char *)&copy;
+    uint32_t phase = 0;
+    size_t i;
+    int mode;
+    if (!p) return STATUS_ERROR;
     copy = *M;
-    field_pointers(&copy, d, n);
-    p = fields;
-    for (i = 0; i < N_DOUBLES; i++, p += 8) *d[i] = state_get_f64(p);
-    for (i = 0; i < N_INTS - 1; i++, p += 4) *n[i] = (int)state_get_u32(p);
-    copy.period = (long)state_get_u32(p);
-    if (copy.spring < 1 || copy.spring > 3 || copy.excitation < 1 || copy.excitation > 4 ||
-        !(copy.m > 0.0) || (int)copy.phase < PHASE_INSTANTIATED || (int)copy.phase > PHASE_ERROR) {
+    for (i = 0; i < N_FIELDS; i++) {
+        void *at = base + FIELDS[i].offset;
+        switch (FIELDS[i].type) {
+        case FIELD_F64: *(double *)at = state_get_f64(p); p += 8; break;
+        case FIELD_INT: *(int *)at = (int)state_get_u32(p); p += 4; break;
+        case FIELD_PHASE: phase = state_get_u32(p); p += 4; break;
+        case FIELD_LONG: *(long *)at = (long)state_get_u32(p); p += 4; break;
+        }
+    }
+    if (copy.spring < 1 || copy.spring > 3 || copy.excitation < 1 || copy.excitation > 4 || !(copy.m > 0.0) ||
+        copy.mode < -1 || copy.mode > 1 || phase > (uint32_t)PHASE_TERMINATED) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "state: the decoded values are inconsistent");
         return STATUS_ERROR;
     }
+    copy.phase = (LifePhase)phase;
+    mode = copy.mode;
     *M = copy;
     model_prepare(M);
-    /* model_prepare re-derives the clearance mode from x; keep the stored one */
-    M->mode = (int)state_get_u32(fields + 8 * N_DOUBLES + 8);
+    M->mode = mode;               /* model_prepare re-derives the clearance mode from x: keep the stored one */
     return STATUS_OK;
 }
