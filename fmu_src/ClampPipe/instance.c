@@ -24,13 +24,13 @@ void instance_enter_initialization(Model *M, double start_time, int tolerance_de
     model_reset_states(M, start_time);
     if (tolerance_defined && tolerance > 0.0 && isfinite(tolerance))
         M->rel_tol = fmin(fmax(tolerance, 1e-13), 1e-2);
-    M->phase = PHASE_INITIALIZATION;
+    M->core.phase = PHASE_INITIALIZATION;
 }
 
 Status instance_exit_initialization(Model *M, LifePhase next_phase)
 {
     Status s;
-    M->phase = next_phase;
+    M->core.phase = next_phase;
     s = model_prepare(M);
     M->mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
     return s;
@@ -39,17 +39,17 @@ Status instance_exit_initialization(Model *M, LifePhase next_phase)
 Status instance_do_step(Model *M, double current_time, double step, double *last_time)
 {
     Status s;
-    *last_time = M->time;
-    if (M->phase == PHASE_STEP && M->escaped) {
+    *last_time = M->core.time;
+    if (M->core.phase == PHASE_STEP && M->escaped) {
         model_log(M, STATUS_ERROR, LOG_ERROR,
                   "doStep: the simulation ended at t = %.9g s when the response escaped; reset the FMU",
-                  M->time);
+                  M->core.time);
         return STATUS_ERROR;
     }
     if (fmu_check_step(M, current_time, step) != STATUS_OK) return STATUS_ERROR;
     s = integrator_advance(M, current_time + step);
-    if (s == STATUS_OK) M->time = current_time + step;   /* exact communication point */
-    *last_time = M->time;
+    if (s == STATUS_OK) M->core.time = current_time + step;   /* exact communication point */
+    *last_time = M->core.time;
     return s;
 }
 
@@ -58,7 +58,7 @@ Status instance_update_discrete(Model *M, int *states_changed, int *next_defined
     double t_ev = model_next_time_event(M);
     Status s;
     *states_changed = 0;
-    if (model_has_drive(M) && M->time >= t_ev - 1e-12 * fmax(1.0, fabs(t_ev))) {
+    if (model_has_drive(M) && M->core.time >= t_ev - 1e-12 * fmax(1.0, fabs(t_ev))) {
         model_latch_period(M);
         *states_changed = 1;
     }
@@ -66,7 +66,7 @@ Status instance_update_discrete(Model *M, int *states_changed, int *next_defined
         int mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
         if (mode != M->mode) {
             model_log(M, STATUS_OK, LOG_EVENTS, "clearance kink at t = %.12g s: mode %d -> %d",
-                      M->time, M->mode, mode);
+                      M->core.time, M->mode, mode);
             *states_changed = 1;   /* the right-hand side changed its form: a solver restarts */
         }
         M->mode = mode;
@@ -103,7 +103,7 @@ Status instance_set_states(Model *M, const double *x, size_t n)
 Status instance_get_derivatives(Model *M, double *dx, size_t n)
 {
     (void)n;
-    model_derivatives(M, M->time, M->s, M->mode, dx);
+    model_derivatives(M, M->core.time, M->s, M->mode, dx);
     return STATUS_OK;
 }
 
@@ -170,15 +170,15 @@ typedef struct {
 static Identity identity_of(const Model *M)
 {
     Identity id;
-    id.log_mask = M->log_mask; id.log_sink = M->log_sink;
-    id.log_env = M->log_env; id.instance_name = M->instance_name;
+    id.log_mask = M->core.log_mask; id.log_sink = M->core.log_sink;
+    id.log_env = M->core.log_env; id.instance_name = M->core.instance_name;
     return id;
 }
 
 static void restore_identity(Model *M, const Identity *id)
 {
-    M->log_mask = id->log_mask; M->log_sink = id->log_sink;
-    M->log_env = id->log_env; M->instance_name = id->instance_name;
+    M->core.log_mask = id->log_mask; M->core.log_sink = id->log_sink;
+    M->core.log_env = id->log_env; M->core.instance_name = id->instance_name;
 }
 
 Status instance_get_state(Model *M, void **state)
@@ -233,5 +233,5 @@ void instance_reset(Model *M)
     Identity id = identity_of(M);
     model_defaults(M);
     restore_identity(M, &id);
-    M->phase = PHASE_INSTANTIATED;
+    M->core.phase = PHASE_INSTANTIATED;
 }

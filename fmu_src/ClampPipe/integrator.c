@@ -4,15 +4,14 @@
  * Step-size control as in Hairer's dop853: error norm from the 5th- and 3rd-order
  * estimators, h_new = h * clamp(0.9 err^(-1/8), 0.2, 10).
  *
- * Where the time goes: a step is twelve evaluations of the right-hand side, and each stage
- * needs the previous stage's v' before it can start, so a step costs about twelve times the
- * latency of one stage, which is mostly the friction's exp and division (about 16 of some
- * 19 ns here), rather than its arithmetic. Hence: the right-hand side inline (model_forces
- * and its exp in model.h, no call and no register spills), the stages written out for the
- * four components they need (x, v and the drive pair) with only the tableau's nonzero
- * coefficients, each stage's newest term added last with h folded into its coefficient, the
- * friction's argument formed in parallel with v, the six quadratures summed from the stages
- * that the solution weights, and no pow() between one step and the next.
+ * A step is bound by the latency of its twelve dependent stages (mostly the friction's exp and
+ * division), so the right-hand side is inline and the stages are written out with only the
+ * tableau's nonzero coefficients, newest term last (README, Benchmarks).
+ *
+ * Kinks: a step that ends past one is cut back to it (Hermite root, then real steps); the piece
+ * the motion then enters is chosen from v and a, which do not depend on the piece (the force is
+ * continuous), so a grazing contact cannot flip the choice back and forth. Steps and kinks per
+ * period are capped: Error, never a hang.
  */
 #include <math.h>
 #include <string.h>
@@ -69,7 +68,7 @@ static void start_vector(const Model *M, double *y)
     y[Y_X] = M->s[S_X];
     y[Y_V] = M->s[S_V];
     if (model_has_drive(M)) {
-        double theta = model_drive_phase(M, M->time);
+        double theta = model_drive_phase(M, M->core.time);
         y[Y_C] = cos(theta);
         y[Y_S] = sin(theta);
     } else {
@@ -82,7 +81,7 @@ static void start_vector(const Model *M, double *y)
 static void start_rhs(const Model *M, Stage *S)
 {
     start_vector(M, S->y0);
-    stage_rhs(M, M->time, S->y0, S->y0[Y_V] * M->two_over_v_eps, S->k[0], S->q[0]);
+    stage_rhs(M, M->core.time, S->y0, S->y0[Y_V] * M->two_over_v_eps, S->k[0], S->q[0]);
 }
 
 /* The stages, written out as in Hairer's dop853.f, over the components i = x, v, cos, sin:
@@ -226,7 +225,7 @@ static int mode_after_kink(const Model *M, int which, double tau)
 {
     double y[NY], k[NY], out;
     start_vector(M, y);
-    stage_rhs(M, M->time, y, y[Y_V] * M->two_over_v_eps, k, NULL);
+    stage_rhs(M, M->core.time, y, y[Y_V] * M->two_over_v_eps, k, NULL);
     out = y[Y_V] + 0.5 * k[Y_V] * tau;
     if (which == 0) return out > 0.0 ? 1 : 0;
     return out < 0.0 ? -1 : 0;
@@ -244,7 +243,7 @@ static void accept(Model *M, double t_new, const Stage *S)
     M->s[S_X] = S->y1[Y_X];
     M->s[S_V] = S->y1[Y_V];                 /* the drive pair is set anew each step */
     memcpy(M->s + S_QXC, S->q1, sizeof(S->q1));
-    M->time = t_new;
+    M->core.time = t_new;
     if (fabs(M->s[S_X]) > M->x_scale) M->x_scale = fabs(M->s[S_X]);
 }
 
@@ -268,15 +267,15 @@ Status integrator_advance(Model *M, double t_end)
     Status status;
 
     w = sqrt(M->clamp.k / M->m);
-    if (model_has_drive(M)) w = fmax(w, TWO_PI * model_drive_frequency(M, M->time));
+    if (model_has_drive(M)) w = fmax(w, TWO_PI * model_drive_frequency(M, M->core.time));
     if (!(w > 0.0)) w = 1.0;
     h_prop = M->h_next > 0.0 ? M->h_next : 0.05 / w;
-    t_count = M->time + TWO_PI / w;            /* the caps count from here to here */
+    t_count = M->core.time + TWO_PI / w;            /* the caps count from here to here */
     start_rhs(M, &S);
     t_event = model_next_time_event(M);        /* anew after each latch, the only thing that moves it */
 
-    while (M->time < t_end) {
-        t = M->time;
+    while (M->core.time < t_end) {
+        t = M->core.time;
         tiny = 1e-13 * max2(1.0, fabs(t));
         t_stop = t_event < t_end ? t_event : t_end;
         if (t_stop - t <= tiny) {              /* reached up to rounding */
@@ -284,7 +283,7 @@ Status integrator_advance(Model *M, double t_end)
                 model_latch_period(M);
                 t_event = model_next_time_event(M);
             }
-            if (t_stop == t_end) { M->time = t_end; break; }
+            if (t_stop == t_end) { M->core.time = t_end; break; }
             continue;
         }
         clipped = t + h_prop >= t_stop - tiny;
@@ -323,11 +322,11 @@ Status integrator_advance(Model *M, double t_end)
                 M->mode = mode_at(M, x_end);    /* it leaves the piece at once: where the step ended */
             }
             model_log(M, STATUS_OK, LOG_EVENTS, "clearance kink at t = %.12g s, x = %.9g m, mode %d",
-                      M->time, M->s[S_X], M->mode);
+                      M->core.time, M->s[S_X], M->mode);
             if (++kinks > MAX_KINKS_PER_PERIOD) {
                 model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: more than %d clearance kinks in one period "
                           "(%.3g s) at t = %.9g s (x = %.6g m, v = %.6g m/s): the contact chatters",
-                          MAX_KINKS_PER_PERIOD, TWO_PI / w, M->time, M->s[S_X], M->s[S_V]);
+                          MAX_KINKS_PER_PERIOD, TWO_PI / w, M->core.time, M->s[S_X], M->s[S_V]);
                 M->h_next = h_prop;
                 return STATUS_ERROR;
             }

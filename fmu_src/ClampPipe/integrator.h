@@ -11,7 +11,7 @@
 
 #include "model.h"
 
-/* Advance M from M->time to t_end. Returns OK, DISCARD (escape: M->time is the last
+/* Advance M from M->core.time to t_end. Returns OK, DISCARD (escape: M->core.time is the last
    successful time) or ERROR (with a log message). */
 Status integrator_advance(Model *M, double t_end);
 

@@ -106,8 +106,8 @@ void model_defaults(Model *M)
 
 void model_reset_states(Model *M, double start_time)
 {
-    M->time = start_time;
-    M->start_time = start_time;
+    M->core.time = start_time;
+    M->core.start_time = start_time;
     M->drive_t0 = start_time;
     M->drive_cycles0 = 0.0;
     M->period = 0;
@@ -321,7 +321,7 @@ Status model_check_escape(Model *M, double fraction)
     for (i = 0; i < N_STATES; i++) {
         if (!isfinite(M->s[i])) {
             model_log(M, STATUS_ERROR, LOG_ERROR,
-                      "state %d is not finite at t = %.9g s: the integration failed", i, M->time);
+                      "state %d is not finite at t = %.9g s: the integration failed", i, M->core.time);
             return STATUS_ERROR;
         }
     }
@@ -332,7 +332,7 @@ Status model_check_escape(Model *M, double fraction)
                   "the softening response escaped the potential well at t = %.9g s: |x| = %.6g m "
                   "has reached sqrt(k/|b|) = %.6g m (k = %.6g N/m, b = %.6g N/m3), beyond which the "
                   "spring pushes the pipe away and the motion is unbounded; the model is not valid "
-                  "for this excitation", M->time, fabs(M->s[S_X]), M->clamp.x_escape, M->clamp.k,
+                  "for this excitation", M->core.time, fabs(M->s[S_X]), M->clamp.x_escape, M->clamp.k,
                   M->clamp.b);
         return STATUS_DISCARD;
     }
@@ -349,12 +349,12 @@ Status model_get_real(Model *M, unsigned vr, double *value)
     double ds[N_STATES];
     if (var) { *value = *real_slot(M, var); return STATUS_OK; }
     switch (vr) {
-    case VR_TIME: *value = M->time; return STATUS_OK;
+    case VR_TIME: *value = M->core.time; return STATUS_OK;
     case VR_X: *value = M->s[S_X]; return STATUS_OK;
     case VR_V: case VR_DER_X: *value = M->s[S_V]; return STATUS_OK;
     case VR_Q_X_C: case VR_Q_X_S: case VR_Q_A_C: case VR_Q_A_S: case VR_Q_F_C: case VR_Q_F_S:
         *value = M->s[S_QXC + (vr - VR_Q_X_C)]; return STATUS_OK;
-    case VR_F_DRIVE: *value = model_drive_frequency(M, M->time); return STATUS_OK;
+    case VR_F_DRIVE: *value = model_drive_frequency(M, M->core.time); return STATUS_OK;
     case VR_X_AMP: *value = M->amp_x; return STATUS_OK;
     case VR_A_ABS_AMP: *value = M->amp_a; return STATUS_OK;
     case VR_F_SUPPORT_AMP: *value = M->amp_F; return STATUS_OK;
@@ -383,7 +383,7 @@ Status model_get_real(Model *M, unsigned vr, double *value)
     }
     default: break;
     }
-    model_point(M, M->time, M->s, M->mode, &p);
+    model_point(M, M->core.time, M->s, M->mode, &p);
     switch (vr) {
     case VR_A_ABS: *value = p.a_abs; return STATUS_OK;
     case VR_A_BASE: *value = p.a_base; return STATUS_OK;
@@ -392,7 +392,7 @@ Status model_get_real(Model *M, unsigned vr, double *value)
     default: break;
     }
     if (vr >= VR_DER_Q_X_C && vr <= VR_DER_Q_F_S) {
-        model_derivatives(M, M->time, M->s, M->mode, ds);
+        model_derivatives(M, M->core.time, M->s, M->mode, ds);
         *value = ds[S_QXC + (vr - VR_DER_Q_X_C)];
         return STATUS_OK;
     }
@@ -402,12 +402,12 @@ Status model_get_real(Model *M, unsigned vr, double *value)
 
 static int may_set_parameter(const Model *M)
 {
-    return M->phase == PHASE_INSTANTIATED || M->phase == PHASE_INITIALIZATION;
+    return M->core.phase == PHASE_INSTANTIATED || M->core.phase == PHASE_INITIALIZATION;
 }
 
 static int may_set_input(const Model *M)
 {
-    return M->phase != PHASE_TERMINATED && M->phase != PHASE_ERROR;
+    return M->core.phase != PHASE_TERMINATED && M->core.phase != PHASE_ERROR;
 }
 
 /* x, v and the quadratures: initial = "exact", so they may be set until initialization ends. */
@@ -454,15 +454,15 @@ Status model_set_real(Model *M, unsigned vr, double value)
         return STATUS_ERROR;
     }
     if (var->kind == KIND_TUNABLE && !may_set_parameter(M)) {
-        if (M->phase != PHASE_STEP && M->phase != PHASE_EVENT) {
+        if (M->core.phase != PHASE_STEP && M->core.phase != PHASE_EVENT) {
             model_log(M, STATUS_ERROR, LOG_ERROR,
                       "set: %s is a tunable parameter; during a run it may be set in step or event mode only",
                       var->name);
             return STATUS_ERROR;
         }
         /* a new drive segment from now on, with the phase carried over */
-        M->drive_cycles0 = drive_cycles(M, M->time);
-        M->drive_t0 = M->time;
+        M->drive_cycles0 = drive_cycles(M, M->core.time);
+        M->drive_t0 = M->core.time;
     }
     if (var->kind == KIND_INPUT && !may_set_input(M)) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "set: input %s cannot be set after the FMU terminated",
@@ -570,8 +570,8 @@ Status model_partial(Model *M, unsigned unknown, unsigned known, double *value)
         default: break;
         }
         if (unknown >= VR_DER_Q_X_C && unknown <= VR_DER_Q_F_S) {
-            theta = model_drive_phase(M, M->time);
-            omega = model_has_drive(M) ? TWO_PI * model_drive_frequency(M, M->time) : 0.0;
+            theta = model_drive_phase(M, M->core.time);
+            omega = model_has_drive(M) ? TWO_PI * model_drive_frequency(M, M->core.time) : 0.0;
             q = (int)(unknown - VR_DER_Q_X_C);   /* pairs (cos, sin) of x, a_abs, F_support */
             w = omega * ((q % 2 == 0) ? cos(theta) : sin(theta));
             g = q / 2 == 0 ? gx : q / 2 == 1 ? ga : gF;

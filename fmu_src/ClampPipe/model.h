@@ -43,8 +43,9 @@ typedef struct {
     int spring, excitation;
     /* inputs */
     double F_in, a_base_in;
-    /* time and continuous states */
-    double time, start_time;
+    /* the members the shared code uses (time, start time, phase, logging): common/fmu_common.h */
+    FmuCore core;
+    /* continuous states */
     double s[N_STATES];
     /* discrete state: which piece of the clearance spring is active (-1, 0, +1) */
     int mode;
@@ -66,12 +67,6 @@ typedef struct {
     double rel_tol;             /* Co-Simulation integrator tolerance */
     double h_next;              /* Co-Simulation integrator: next trial step (s), 0 = choose */
     double x_scale;             /* Co-Simulation integrator: largest |x| so far (m), the absolute error scale */
-    /* life cycle and logging */
-    LifePhase phase;
-    unsigned log_mask;
-    LogSink log_sink;
-    void *log_env;
-    const char *instance_name;
 } Model;
 
 /* States by index */

@@ -16,13 +16,13 @@ typedef struct {
 static const Field FIELDS[] = {
     F64(m), F64(k), F64(c), F64(b), F64(gap), F64(torque), F64(F0), F64(f_exc), F64(amp_g),
     F64(f_start), F64(f_stop), F64(sweep_rate), F64(g_n), F64(F_c), F64(v_eps),
-    F64(F_in), F64(a_base_in), F64(time), F64(start_time),
+    F64(F_in), F64(a_base_in), F64(core.time), F64(core.start_time),
     STATE(S_X), STATE(S_V), STATE(S_QXC), STATE(S_QXS), STATE(S_QAC), STATE(S_QAS), STATE(S_QFC), STATE(S_QFS),
     F64(amp_x), F64(amp_a), F64(amp_F), F64(phase_x), F64(rel_tol), F64(h_next), F64(x_scale),
     F64(drive_t0), F64(drive_cycles0),
     {FIELD_INT, offsetof(Model, spring)}, {FIELD_INT, offsetof(Model, excitation)},
     {FIELD_INT, offsetof(Model, mode)}, {FIELD_INT, offsetof(Model, escaped)},
-    {FIELD_PHASE, offsetof(Model, phase)}, {FIELD_LONG, offsetof(Model, period)},
+    {FIELD_PHASE, offsetof(Model, core.phase)}, {FIELD_LONG, offsetof(Model, period)},
 };
 #define N_FIELDS (sizeof(FIELDS) / sizeof(FIELDS[0]))
 
@@ -86,7 +86,7 @@ Status state_decode(Model *M, const char *token, const unsigned char *buf, size_
         model_log(M, STATUS_ERROR, LOG_ERROR, "state: the decoded values are inconsistent");
         return STATUS_ERROR;
     }
-    copy.phase = (LifePhase)phase;
+    copy.core.phase = (LifePhase)phase;
     mode = copy.mode;
     *M = copy;
     model_prepare(M);

@@ -22,10 +22,10 @@ void instance_release(Model *M)
 void instance_enter_initialization(Model *M, double start_time, int tolerance_defined, double tolerance)
 {
     (void)tolerance_defined; (void)tolerance;
-    M->start_time = start_time;
-    M->time = start_time;
+    M->core.start_time = start_time;
+    M->core.time = start_time;
     M->cache_ok = 0;
-    M->phase = PHASE_INITIALIZATION;
+    M->core.phase = PHASE_INITIALIZATION;
     model_log(M, STATUS_OK, LOG_CALLS, "enterInitializationMode: start time %.17g s", start_time);
 }
 
@@ -33,11 +33,11 @@ Status instance_exit_initialization(Model *M, LifePhase next_phase)
 {
     const Parameters *p = &M->p;
     if (model_prepare(M) != STATUS_OK) {
-        M->phase = PHASE_ERROR;
+        M->core.phase = PHASE_ERROR;
         model_log(M, STATUS_ERROR, LOG_ERROR, "exitInitializationMode: the parameters are inconsistent (see above)");
         return STATUS_ERROR;
     }
-    M->phase = next_phase;
+    M->core.phase = next_phase;
     model_log(M, STATUS_OK, LOG_EVENTS,
               "shaft: %.9g Hz until %.9g s, %s at %.9g Hz/s to %.9g Hz, reached at %.9g s; "
               "noise: %d components in [%.9g, %.9g] Hz, rms %.9g m/s2, seed %d",
@@ -49,10 +49,10 @@ Status instance_exit_initialization(Model *M, LifePhase next_phase)
 
 Status instance_do_step(Model *M, double current_time, double step, double *last_time)
 {
-    *last_time = M->time;
+    *last_time = M->core.time;
     if (fmu_check_step(M, current_time, step) != STATUS_OK) return STATUS_ERROR;
-    M->time = current_time + step;   /* exact: the outputs are a function of time */
-    *last_time = M->time;
+    M->core.time = current_time + step;   /* exact: the outputs are a function of time */
+    *last_time = M->core.time;
     model_log(M, STATUS_OK, LOG_CALLS, "doStep: %.17g s + %.17g s", current_time, step);
     return STATUS_OK;
 }
@@ -93,9 +93,9 @@ Status instance_get_state(Model *M, void **state)
     Snapshot *S = new_snapshot(M, state, "getFMUState");
     if (!S) return STATUS_ERROR;
     S->p = M->p;
-    S->time = M->time;
-    S->start_time = M->start_time;
-    S->phase = (int)M->phase;
+    S->time = M->core.time;
+    S->start_time = M->core.start_time;
+    S->phase = (int)M->core.phase;
     *state = S;
     return STATUS_OK;
 }
@@ -114,9 +114,9 @@ Status instance_set_state(Model *M, const void *state)
         return STATUS_ERROR;
     }
     M->p = S->p;
-    M->time = S->time;
-    M->start_time = S->start_time;
-    M->phase = (LifePhase)S->phase;    /* the FMI layer maps it onto the instance's interface */
+    M->core.time = S->time;
+    M->core.start_time = S->start_time;
+    M->core.phase = (LifePhase)S->phase;    /* the FMI layer maps it onto the instance's interface */
     M->prepared = 0;
     M->cache_ok = 0;
     return running ? model_prepare(M) : STATUS_OK;   /* the multisine table of the restored parameters */
@@ -142,6 +142,6 @@ Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, v
 void instance_reset(Model *M)
 {
     model_defaults(M);
-    M->phase = PHASE_INSTANTIATED;
+    M->core.phase = PHASE_INSTANTIATED;
     model_log(M, STATUS_OK, LOG_CALLS, "reset: back to the default parameters");
 }

@@ -60,7 +60,7 @@ void model_defaults(Model *M)
     p->amplitude_exponent = DEFAULT_AMPLITUDE_EXPONENT; p->phase_2x = DEFAULT_PHASE_2X;
     p->noise_rms = DEFAULT_NOISE_RMS; p->noise_f_low = DEFAULT_NOISE_F_LOW; p->noise_f_high = DEFAULT_NOISE_F_HIGH;
     p->noise_components = DEFAULT_NOISE_COMPONENTS; p->seed = DEFAULT_SEED;
-    M->time = M->start_time = 0.0;
+    M->core.time = M->core.start_time = 0.0;
     M->prepared = 0;
     M->cache_ok = 0;
 }
@@ -211,14 +211,14 @@ void model_outputs(const Model *M, double t, Outputs *o)
  * ------------------------------------------------------------------------------------- */
 static int may_set_parameter(const Model *M)
 {
-    return M->phase == PHASE_INSTANTIATED || M->phase == PHASE_INITIALIZATION;
+    return M->core.phase == PHASE_INSTANTIATED || M->core.phase == PHASE_INITIALIZATION;
 }
 
 Status model_get_real(Model *M, unsigned vr, double *value)
 {
     const Variable *var = find(REALS, N_REALS, vr);
     if (var) { *value = *REAL_SLOT(&M->p, var); return STATUS_OK; }
-    if (vr == VR_TIME) { *value = M->time; return STATUS_OK; }
+    if (vr == VR_TIME) { *value = M->core.time; return STATUS_OK; }
     if (vr < VR_A_CASING || vr > VR_THETA_SHAFT) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "get: no Float64 variable has value reference %u", vr);
         return STATUS_ERROR;
@@ -227,9 +227,9 @@ Status model_get_real(Model *M, unsigned vr, double *value)
         model_log(M, STATUS_ERROR, LOG_ERROR, "get: value reference %u cannot be computed with these parameters", vr);
         return STATUS_ERROR;
     }
-    if (!M->cache_ok || M->cache_time != M->time) {
-        model_outputs(M, M->time, &M->cache);
-        M->cache_time = M->time;
+    if (!M->cache_ok || M->cache_time != M->core.time) {
+        model_outputs(M, M->core.time, &M->cache);
+        M->cache_time = M->core.time;
         M->cache_ok = 1;
     }
     switch (vr) {

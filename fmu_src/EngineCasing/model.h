@@ -39,7 +39,7 @@ typedef struct {
 
 typedef struct {
     Parameters p;
-    double time, start_time;
+    FmuCore core;            /* time, start time, phase, logging: what the shared code uses */
     /* derived by model_prepare (valid while prepared != 0) */
     int prepared;
     double sweep_sign;       /* +1 run-up, -1 run-down, 0 constant */
@@ -57,11 +57,6 @@ typedef struct {
     AllocFn alloc;
     FreeFn dealloc;
     void *mem_env;
-    LifePhase phase;
-    unsigned log_mask;
-    LogSink log_sink;
-    void *log_env;
-    const char *instance_name;
 } Model;
 
 /* Life cycle */

@@ -120,8 +120,8 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     (void)stopTimeDefined; (void)stopTime;
     if (!allowed(c, "fmi2SetupExperiment", IN_PHASE(PHASE_INSTANTIATED))) return fmi2Error;
     if (fmu_check_start_time(&INST->M, "fmi2SetupExperiment", startTime) != STATUS_OK) return fmi2Error;
-    INST->M.start_time = startTime;
-    INST->M.time = startTime;
+    INST->M.core.start_time = startTime;
+    INST->M.core.time = startTime;
     INST->tolerance_defined = toleranceDefined;
     INST->tolerance = tolerance;
     return fmi2OK;
@@ -130,21 +130,21 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
     if (!allowed(c, "fmi2EnterInitializationMode", IN_PHASE(PHASE_INSTANTIATED))) return fmi2Error;
-    instance_enter_initialization(&INST->M, INST->M.start_time, INST->tolerance_defined, INST->tolerance);
+    instance_enter_initialization(&INST->M, INST->M.core.start_time, INST->tolerance_defined, INST->tolerance);
     return fmi2OK;
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
     if (!allowed(c, "fmi2ExitInitializationMode", IN_PHASE(PHASE_INITIALIZATION))) return fmi2Error;
-    INST->last_successful_time = INST->M.time;
+    INST->last_successful_time = INST->M.core.time;
     return status2(instance_exit_initialization(&INST->M, INST->type == fmi2CoSimulation ? PHASE_STEP : PHASE_EVENT));
 }
 
 fmi2Status fmi2Terminate(fmi2Component c)
 {
     if (!allowed(c, "fmi2Terminate", RUNNING_PHASES | IN_PHASE(PHASE_ERROR))) return fmi2Error;
-    INST->M.phase = PHASE_TERMINATED;
+    INST->M.core.phase = PHASE_TERMINATED;
     return fmi2OK;
 }
 
@@ -251,7 +251,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
     s = instance_set_state(&INST->M, state);
     if (s == STATUS_OK) {
         fmu_adopt_phase(&INST->M, INST->type == fmi2CoSimulation);
-        INST->last_successful_time = INST->M.time;
+        INST->last_successful_time = INST->M.core.time;
     }
     return status2(s);
 }
@@ -300,7 +300,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 fmi2Status fmi2EnterEventMode(fmi2Component c)
 {
     if (!allowed(c, "fmi2EnterEventMode", IN_PHASE(PHASE_CONTINUOUS) | IN_PHASE(PHASE_EVENT))) return fmi2Error;
-    INST->M.phase = PHASE_EVENT;
+    INST->M.core.phase = PHASE_EVENT;
     return fmi2OK;
 }
 
@@ -323,7 +323,7 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info)
 fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
 {
     if (!allowed(c, "fmi2EnterContinuousTimeMode", IN_PHASE(PHASE_EVENT))) return fmi2Error;
-    INST->M.phase = PHASE_CONTINUOUS;
+    INST->M.core.phase = PHASE_CONTINUOUS;
     return fmi2OK;
 }
 

@@ -151,14 +151,14 @@ fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
 fmi3Status fmi3EnterEventMode(fmi3Instance instance)
 {
     if (!allowed(instance, "fmi3EnterEventMode", IN_PHASE(PHASE_CONTINUOUS) | IN_PHASE(PHASE_EVENT))) return fmi3Error;
-    INST->M.phase = PHASE_EVENT;
+    INST->M.core.phase = PHASE_EVENT;
     return fmi3OK;
 }
 
 fmi3Status fmi3Terminate(fmi3Instance instance)
 {
     if (!allowed(instance, "fmi3Terminate", RUNNING_PHASES | IN_PHASE(PHASE_ERROR))) return fmi3Error;
-    INST->M.phase = PHASE_TERMINATED;
+    INST->M.core.phase = PHASE_TERMINATED;
     return fmi3OK;
 }
 
@@ -478,7 +478,7 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
 fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance)
 {
     if (!allowed(instance, "fmi3EnterContinuousTimeMode", IN_PHASE(PHASE_EVENT))) return fmi3Error;
-    INST->M.phase = PHASE_CONTINUOUS;
+    INST->M.core.phase = PHASE_CONTINUOUS;
     return fmi3OK;
 }
 

@@ -30,6 +30,17 @@ typedef void (*LogSink)(void *env, int status, const char *category, const char 
 typedef void *(*AllocFn)(void *env, size_t n, size_t size);
 typedef void (*FreeFn)(void *env, void *p);
 
+/* What the shared code (FMI layers, fmu_instance.c, fmu_log) reads and writes of every model's
+   instance: each model's struct Model has it as its member core, so the compiler checks every use. */
+typedef struct {
+    LifePhase phase;
+    double time, start_time;     /* s */
+    unsigned log_mask;           /* LOG_* bits enabled */
+    LogSink log_sink;
+    void *log_env;
+    const char *instance_name;
+} FmuCore;
+
 /* The category bit of a category name ("logEvents", ..., "logAll"); 0 for an unknown name. */
 int fmu_log_category(const char *name, unsigned *bit);
 

@@ -6,16 +6,16 @@
 
 void fmu_attach(Model *M, const char *name, LogSink sink, void *env, int logging_on)
 {
-    M->log_sink = sink;
-    M->log_env = env;
-    M->instance_name = name;
-    M->log_mask = logging_on ? LOG_ALL : (LOG_ERROR | LOG_DISCARD | LOG_WARNING | LOG_FATAL);
-    M->phase = PHASE_INSTANTIATED;
+    M->core.log_sink = sink;
+    M->core.log_env = env;
+    M->core.instance_name = name;
+    M->core.log_mask = logging_on ? LOG_ALL : (LOG_ERROR | LOG_DISCARD | LOG_WARNING | LOG_FATAL);
+    M->core.phase = PHASE_INSTANTIATED;
 }
 
 int fmu_allowed(Model *M, const char *fn, unsigned phases)
 {
-    if (phases & IN_PHASE(M->phase)) return 1;
+    if (phases & IN_PHASE(M->core.phase)) return 1;
     model_log(M, STATUS_ERROR, LOG_ERROR, "%s: not allowed in the current state", fn);
     return 0;
 }
@@ -61,8 +61,8 @@ Status fmu_check_start_time(Model *M, const char *fn, double start_time)
 
 Status fmu_check_step(Model *M, double current_time, double step)
 {
-    double tol = 1e-9 * fmax(1.0, fabs(M->time));
-    if (M->phase != PHASE_STEP) {
+    double tol = 1e-9 * fmax(1.0, fabs(M->core.time));
+    if (M->core.phase != PHASE_STEP) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "doStep: not in step mode (call exitInitializationMode first)");
         return STATUS_ERROR;
     }
@@ -71,10 +71,10 @@ Status fmu_check_step(Model *M, double current_time, double step)
                   "doStep: communicationStepSize = %g s; it must be a positive finite number", step);
         return STATUS_ERROR;
     }
-    if (!isfinite(current_time) || fabs(current_time - M->time) > tol) {
+    if (!isfinite(current_time) || fabs(current_time - M->core.time) > tol) {
         model_log(M, STATUS_ERROR, LOG_ERROR,
                   "doStep: currentCommunicationPoint = %.12g s does not match the FMU's time %.12g s",
-                  current_time, M->time);
+                  current_time, M->core.time);
         return STATUS_ERROR;
     }
     return STATUS_OK;
@@ -85,7 +85,7 @@ Status fmu_set_logging(Model *M, int on, size_t n, const char *const categories[
     size_t i;
     unsigned bit, mask = 0;
     if (n == 0) {
-        M->log_mask = on ? LOG_ALL : 0;
+        M->core.log_mask = on ? LOG_ALL : 0;
         return STATUS_OK;
     }
     for (i = 0; i < n; i++) {
@@ -96,7 +96,7 @@ Status fmu_set_logging(Model *M, int on, size_t n, const char *const categories[
         }
         mask |= bit;
     }
-    if (on) M->log_mask |= mask; else M->log_mask &= ~mask;
+    if (on) M->core.log_mask |= mask; else M->core.log_mask &= ~mask;
     return STATUS_OK;
 }
 
@@ -106,15 +106,15 @@ Status fmu_set_time(Model *M, double t)
         model_log(M, STATUS_ERROR, LOG_ERROR, "setTime: time = %g is not finite", t);
         return STATUS_ERROR;
     }
-    M->time = t;
+    M->core.time = t;
     return STATUS_OK;
 }
 
 void fmu_adopt_phase(Model *M, int co_simulation)
 {
-    if (M->phase != PHASE_STEP && M->phase != PHASE_EVENT && M->phase != PHASE_CONTINUOUS) return;
-    if (co_simulation) M->phase = PHASE_STEP;
-    else if (M->phase == PHASE_STEP) M->phase = PHASE_EVENT;
+    if (M->core.phase != PHASE_STEP && M->core.phase != PHASE_EVENT && M->core.phase != PHASE_CONTINUOUS) return;
+    if (co_simulation) M->core.phase = PHASE_STEP;
+    else if (M->core.phase == PHASE_STEP) M->core.phase = PHASE_EVENT;
 }
 
 void fmu_nominals(double *x, size_t n)
@@ -169,6 +169,6 @@ void model_log(const Model *M, Status status, unsigned category, const char *fmt
 {
     va_list args;
     va_start(args, fmt);
-    fmu_vlog(M->log_sink, M->log_env, M->log_mask, status, category, fmt, args);
+    fmu_vlog(M->core.log_sink, M->core.log_env, M->core.log_mask, status, category, fmt, args);
     va_end(args);
 }

@@ -43,7 +43,7 @@ Status fmu_check_value(const Model *M, const char *name, double value, double mi
 Status fmu_check_start_time(Model *M, const char *fn, double start_time);
 
 /* Co-Simulation: Error with a message unless M is in step mode, step is positive and finite and
-   current_time is M->time (to 1e-9 relative). */
+   current_time is M->core.time (to 1e-9 relative). */
 Status fmu_check_step(Model *M, double current_time, double step);
 
 /* setDebugLogging: enable/disable the named categories (all when n == 0); Error on an unknown name. */

@@ -24,9 +24,8 @@
  *   HAS_BOOLEANS                     1: the model has model_get_bool / model_set_bool (optional)
  *   STATE_NOMINALS                   {...}: the N_STATES nominals (optional; else 1.0)
  *
- * The struct Model has these members, which the shared code reads and writes:
- *   LifePhase phase; double time, start_time;
- *   unsigned log_mask; LogSink log_sink; void *log_env; const char *instance_name;
+ * The struct Model has the member FmuCore core (fmu_common.h), which the shared code reads and
+ * writes (phase, time, start time, logging); the rest of Model is the model's own.
  *
  * Every model's instance.c includes this header (through instance.h), so the compiler checks that
  * the model's definitions have these signatures.
@@ -50,8 +49,8 @@ Status model_get_bool(Model *M, unsigned vr, int *value);
 Status model_set_bool(Model *M, unsigned vr, int value);
 #endif
 
-/* A printf-like message in a category (LOG_*), through M->log_sink if the category is in
-   M->log_mask (fmu_vlog does the work). */
+/* A printf-like message in a category (LOG_*), through M->core.log_sink if the category is in
+   M->core.log_mask (fmu_vlog does the work). */
 void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...);
 
 /* ---- from state_codec.c ---- */
@@ -72,11 +71,11 @@ void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env);
 void instance_release(Model *M);
 
 /* Enter initialization at start_time (finite: checked by the layer); the tolerance is the
-   importer's relative tolerance, to be used when tolerance_defined. Sets M->phase. */
+   importer's relative tolerance, to be used when tolerance_defined. Sets M->core.phase. */
 void instance_enter_initialization(Model *M, double start_time, int tolerance_defined, double tolerance);
 
 /* Leave initialization for next_phase (PHASE_STEP for Co-Simulation, PHASE_EVENT for Model
-   Exchange): check and prepare the parameters. Sets M->phase (PHASE_ERROR if the model says so). */
+   Exchange): check and prepare the parameters. Sets M->core.phase (PHASE_ERROR if the model says so). */
 Status instance_exit_initialization(Model *M, LifePhase next_phase);
 
 /* Back to the instantiated phase with default values; logging and memory are kept. */
@@ -93,7 +92,7 @@ Status instance_do_step(Model *M, double current_time, double step, double *last
 
 /* ---- Model Exchange ---- */
 
-/* Event mode: handle the events due at M->time; *states_changed when the continuous states
+/* Event mode: handle the events due at M->core.time; *states_changed when the continuous states
    were changed or the right-hand side changed its form (a solver must restart), *next_defined and
    *next_time for the next time event. Discard (with a message) when the simulation cannot go on. */
 Status instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time);
