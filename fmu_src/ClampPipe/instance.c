@@ -1,16 +1,16 @@
 /* ClampPipe: version-independent instance operations (common/model_interface.h). */
 #include <math.h>
-#include <stdlib.h>
 #include "instance.h"
 #include "fmu_instance.h"
 #include "integrator.h"
-#include "state_codec.h"
-#include "token.h"
 
-/* The memory functions are not used: canNotUseMemoryManagementFunctions = "true". */
+/* The memory functions serve the FMU states only (canNotUseMemoryManagementFunctions = "true":
+   the FMI 2 layer hands calloc and free). */
 void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env)
 {
-    (void)alloc; (void)dealloc; (void)mem_env;
+    M->core.alloc = alloc;
+    M->core.dealloc = dealloc;
+    M->core.mem_env = mem_env;
     model_defaults(M);
 }
 
@@ -158,80 +158,7 @@ Status instance_adjoint(Model *M, const unsigned *unknowns, size_t n_unknowns,
     return STATUS_OK;
 }
 
-/* What belongs to the instance, not to its state: restored after a copy. The life-cycle phase is
-   part of the state (the FMI layer maps it onto the instance's interface). */
-typedef struct {
-    unsigned log_mask;
-    LogSink log_sink;
-    void *log_env;
-    const char *instance_name;
-} Identity;
-
-static Identity identity_of(const Model *M)
+void model_reset(Model *M)
 {
-    Identity id;
-    id.log_mask = M->core.log_mask; id.log_sink = M->core.log_sink;
-    id.log_env = M->core.log_env; id.instance_name = M->core.instance_name;
-    return id;
-}
-
-static void restore_identity(Model *M, const Identity *id)
-{
-    M->core.log_mask = id->log_mask; M->core.log_sink = id->log_sink;
-    M->core.log_env = id->log_env; M->core.instance_name = id->instance_name;
-}
-
-Status instance_get_state(Model *M, void **state)
-{
-    Model *copy = *state ? (Model *)*state : (Model *)malloc(sizeof(Model));
-    if (!copy) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "getFMUState: out of memory");
-        return STATUS_ERROR;
-    }
-    *copy = *M;
-    *state = copy;
-    return STATUS_OK;
-}
-
-Status instance_set_state(Model *M, const void *state)
-{
-    Identity id;
-    if (!state) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "setFMUState: the state is NULL");
-        return STATUS_ERROR;
-    }
-    id = identity_of(M);
-    *M = *(const Model *)state;
-    restore_identity(M, &id);
-    return STATUS_OK;
-}
-
-void instance_free_state(Model *M, void **state)
-{
-    (void)M;
-    if (state) { free(*state); *state = NULL; }
-}
-
-Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, void **state)
-{
-    Model *copy = *state ? (Model *)*state : (Model *)malloc(sizeof(Model));
-    if (!copy) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "deserializeFMUState: out of memory");
-        return STATUS_ERROR;
-    }
-    *copy = *M;
-    if (state_decode(copy, INSTANTIATION_TOKEN, bytes, size) != STATUS_OK) {
-        if (!*state) free(copy);
-        return STATUS_ERROR;
-    }
-    *state = copy;
-    return STATUS_OK;
-}
-
-void instance_reset(Model *M)
-{
-    Identity id = identity_of(M);
     model_defaults(M);
-    restore_identity(M, &id);
-    M->core.phase = PHASE_INSTANTIATED;
 }

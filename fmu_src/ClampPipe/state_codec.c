@@ -61,7 +61,32 @@ void state_encode(const void *state, const char *token, unsigned char *buf)
     state_frame_seal(&f, buf);
 }
 
-Status state_decode(Model *M, const char *token, const unsigned char *buf, size_t size)
+size_t state_snapshot_size(void)
+{
+    return sizeof(Model);
+}
+
+/* A snapshot is a copy of the whole Model; applying it keeps the instance's logging and memory. */
+void state_capture(const Model *M, void *snapshot)
+{
+    *(Model *)snapshot = *M;
+}
+
+Status state_apply(Model *M, const void *snapshot)
+{
+    FmuCore keep = M->core;
+    *M = *(const Model *)snapshot;
+    M->core.log_mask = keep.log_mask;
+    M->core.log_sink = keep.log_sink;
+    M->core.log_env = keep.log_env;
+    M->core.instance_name = keep.instance_name;
+    M->core.alloc = keep.alloc;
+    M->core.dealloc = keep.dealloc;
+    M->core.mem_env = keep.mem_env;
+    return STATUS_OK;
+}
+
+Status state_decode(const Model *M, const char *token, const unsigned char *buf, size_t size, void *snapshot)
 {
     StateFormat f = format();
     const unsigned char *p = state_frame_check(M, &f, token, buf, size);
@@ -88,8 +113,8 @@ Status state_decode(Model *M, const char *token, const unsigned char *buf, size_
     }
     copy.core.phase = (LifePhase)phase;
     mode = copy.mode;
-    *M = copy;
-    model_prepare(M);
-    M->mode = mode;               /* model_prepare re-derives the clearance mode from x: keep the stored one */
+    model_prepare(&copy);
+    copy.mode = mode;             /* model_prepare re-derives the clearance mode from x: keep the stored one */
+    *(Model *)snapshot = copy;
     return STATUS_OK;
 }

@@ -15,10 +15,8 @@
 
 #define STATE_FORMAT_VERSION 1u
 
-size_t state_size(void);
-/* Write the state (a Model) into buf (state_size() bytes). */
-void state_encode(const void *state, const char *token, unsigned char *buf);
-/* Restore M from buf; on failure nothing is changed and a message is logged. */
-Status state_decode(Model *M, const char *token, const unsigned char *buf, size_t size);
+/* A snapshot is a whole Model; state_size, state_capture, state_apply, state_encode and
+   state_decode are declared in common/model_interface.h. */
+#include "model_interface.h"
 
 #endif

@@ -1,16 +1,14 @@
 /* EngineCasing: version-independent instance operations (common/model_interface.h). */
 #include "instance.h"
 #include "fmu_instance.h"
-#include "state_codec.h"
-#include "token.h"
 
 /* The multisine table and the FMU states come from alloc/dealloc (the importer's under FMI 2). */
 void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env)
 {
     model_defaults(M);
-    M->alloc = alloc;
-    M->dealloc = dealloc;
-    M->mem_env = mem_env;
+    M->core.alloc = alloc;
+    M->core.dealloc = dealloc;
+    M->core.mem_env = mem_env;
 }
 
 void instance_release(Model *M)
@@ -80,68 +78,8 @@ int instance_terminated(const Model *M)
     return 0;
 }
 
-/* ---- FMU state ---- */
-static Snapshot *new_snapshot(Model *M, void **state, const char *fn)
-{
-    Snapshot *S = *state ? (Snapshot *)*state : (Snapshot *)M->alloc(M->mem_env, 1, sizeof(Snapshot));
-    if (!S) model_log(M, STATUS_ERROR, LOG_ERROR, "%s: out of memory", fn);
-    return S;
-}
-
-Status instance_get_state(Model *M, void **state)
-{
-    Snapshot *S = new_snapshot(M, state, "getFMUState");
-    if (!S) return STATUS_ERROR;
-    S->p = M->p;
-    S->time = M->core.time;
-    S->start_time = M->core.start_time;
-    S->phase = (int)M->core.phase;
-    *state = S;
-    return STATUS_OK;
-}
-
-Status instance_set_state(Model *M, const void *state)
-{
-    const Snapshot *S = (const Snapshot *)state;
-    int running;
-    if (!S) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "setFMUState: the state is NULL");
-        return STATUS_ERROR;
-    }
-    running = S->phase != PHASE_INSTANTIATED && S->phase != PHASE_INITIALIZATION;
-    if (running && model_check(M, &S->p) != STATUS_OK) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "setFMUState: the state's parameters are inconsistent; nothing changed");
-        return STATUS_ERROR;
-    }
-    M->p = S->p;
-    M->core.time = S->time;
-    M->core.start_time = S->start_time;
-    M->core.phase = (LifePhase)S->phase;    /* the FMI layer maps it onto the instance's interface */
-    M->prepared = 0;
-    M->cache_ok = 0;
-    return running ? model_prepare(M) : STATUS_OK;   /* the multisine table of the restored parameters */
-}
-
-void instance_free_state(Model *M, void **state)
-{
-    if (state && *state) M->dealloc(M->mem_env, *state);
-    if (state) *state = NULL;
-}
-
-Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, void **state)
-{
-    Snapshot decoded, *S;
-    if (state_decode(M, INSTANTIATION_TOKEN, bytes, size, &decoded) != STATUS_OK) return STATUS_ERROR;
-    S = new_snapshot(M, state, "deserializeFMUState");
-    if (!S) return STATUS_ERROR;
-    *S = decoded;
-    *state = S;
-    return STATUS_OK;
-}
-
-void instance_reset(Model *M)
+void model_reset(Model *M)
 {
     model_defaults(M);
-    M->core.phase = PHASE_INSTANTIATED;
     model_log(M, STATUS_OK, LOG_CALLS, "reset: back to the default parameters");
 }

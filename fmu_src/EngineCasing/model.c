@@ -120,7 +120,7 @@ Status model_prepare(Model *M)
     M->ramp_duration = fabs(p->f_shaft_stop - p->f_shaft_start) / p->run_up_rate;
     M->ramp_cycles = 0.5 * (p->f_shaft_start + p->f_shaft_stop) * M->ramp_duration;
     if (n > M->noise_capacity) {
-        double *table = (double *)M->alloc(M->mem_env, 2 * (size_t)n, sizeof(double));
+        double *table = (double *)M->core.alloc(M->core.mem_env, 2 * (size_t)n, sizeof(double));
         if (!table) {
             model_log(M, STATUS_ERROR, LOG_ERROR, "noise_components = %d: out of memory for the multisine", n);
             M->prepared = 0;
@@ -147,7 +147,7 @@ Status model_prepare(Model *M)
 
 void model_release(Model *M)
 {
-    if (M->noise_f && M->dealloc) M->dealloc(M->mem_env, M->noise_f);
+    if (M->noise_f && M->core.dealloc) M->core.dealloc(M->core.mem_env, M->noise_f);
     M->noise_f = M->noise_p = NULL;
     M->noise_n = M->noise_capacity = 0;
     M->prepared = 0;

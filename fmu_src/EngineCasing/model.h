@@ -53,10 +53,6 @@ typedef struct {
     int cache_ok;
     double cache_time;
     Outputs cache;
-    /* memory, life cycle and logging */
-    AllocFn alloc;
-    FreeFn dealloc;
-    void *mem_env;
 } Model;
 
 /* Life cycle */

@@ -39,7 +39,38 @@ void state_encode(const void *state, const char *token, unsigned char *buf)
     state_frame_seal(&FORMAT, buf);
 }
 
-Status state_decode(const Model *M, const char *token, const unsigned char *buf, size_t size, Snapshot *S)
+size_t state_snapshot_size(void)
+{
+    return sizeof(Snapshot);
+}
+
+void state_capture(const Model *M, void *snapshot)
+{
+    Snapshot *S = (Snapshot *)snapshot;
+    S->p = M->p;
+    S->time = M->core.time;
+    S->start_time = M->core.start_time;
+    S->phase = (int)M->core.phase;
+}
+
+Status state_apply(Model *M, const void *snapshot)
+{
+    const Snapshot *S = (const Snapshot *)snapshot;
+    int running = S->phase != PHASE_INSTANTIATED && S->phase != PHASE_INITIALIZATION;
+    if (running && model_check(M, &S->p) != STATUS_OK) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "setFMUState: the state's parameters are inconsistent; nothing changed");
+        return STATUS_ERROR;
+    }
+    M->p = S->p;
+    M->core.time = S->time;
+    M->core.start_time = S->start_time;
+    M->core.phase = (LifePhase)S->phase;    /* the FMI layer maps it onto the instance's interface */
+    M->prepared = 0;
+    M->cache_ok = 0;
+    return running ? model_prepare(M) : STATUS_OK;   /* the multisine table of the restored parameters */
+}
+
+Status state_decode(const Model *M, const char *token, const unsigned char *buf, size_t size, void *snapshot)
 {
     double *d[N_DOUBLES];
     int *n[N_INTS];
@@ -56,6 +87,6 @@ Status state_decode(const Model *M, const char *token, const unsigned char *buf,
         model_log(M, STATUS_ERROR, LOG_ERROR, "state: the decoded values are inconsistent");
         return STATUS_ERROR;
     }
-    *S = copy;
+    *(Snapshot *)snapshot = copy;
     return STATUS_OK;
 }

@@ -20,10 +20,8 @@ typedef struct {
     int phase;      /* LifePhase: a restored state brings the phase it was taken in */
 } Snapshot;
 
-size_t state_size(void);
-/* Write the state (a Snapshot) into buf (state_size() bytes). */
-void state_encode(const void *state, const char *token, unsigned char *buf);
-/* Read buf into *S; on failure *S is unchanged and a message is logged through M. */
-Status state_decode(const Model *M, const char *token, const unsigned char *buf, size_t size, Snapshot *S);
+/* A snapshot is a Snapshot; state_size, state_capture, state_apply, state_encode and state_decode
+   are declared in common/model_interface.h. */
+#include "model_interface.h"
 
 #endif

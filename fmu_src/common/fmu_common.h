@@ -39,7 +39,11 @@ typedef struct {
     LogSink log_sink;
     void *log_env;
     const char *instance_name;
+    AllocFn alloc;               /* memory for FMU states and the model's own (calloc-like) */
+    FreeFn dealloc;
+    void *mem_env;
 } FmuCore;
+
 
 /* The category bit of a category name ("logEvents", ..., "logAll"); 0 for an unknown name. */
 int fmu_log_category(const char *name, unsigned *bit);

@@ -53,18 +53,34 @@ Status model_set_bool(Model *M, unsigned vr, int value);
    M->core.log_mask (fmu_vlog does the work). */
 void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...);
 
-/* ---- from state_codec.c ---- */
+/* ---- from state_codec.c: what an FMU state (a snapshot) holds; fmu_state.c does the rest ---- */
 
-/* Size of a serialized FMU state, in bytes (the same for every state of the model). */
+/* Size of a snapshot in memory, and of a serialized one, in bytes (the same for every state). */
+size_t state_snapshot_size(void);
 size_t state_size(void);
 
-/* Write an FMU state made by instance_get_state into buf (state_size() bytes), with token. */
-void state_encode(const void *state, const char *token, unsigned char *buf);
+/* M into a snapshot, with M->core's phase and time. */
+void state_capture(const Model *M, void *snapshot);
+
+/* A snapshot into M: its phase and time too, the instance's logging and memory kept; nothing
+   changes on an Error (with a message). */
+Status state_apply(Model *M, const void *snapshot);
+
+/* Write a snapshot into buf (state_size() bytes), with token. */
+void state_encode(const void *snapshot, const char *token, unsigned char *buf);
+
+/* Read size bytes from state_encode into a snapshot; Error with a message if they are not one. */
+Status state_decode(const Model *M, const char *token, const unsigned char *bytes, size_t size, void *snapshot);
+
+/* ---- from the model ---- */
+
+/* Back to the default values (what reset needs; fmu_state.c keeps logging and memory). */
+void model_reset(Model *M);
 
 /* ---- from instance.c: life cycle ---- */
 
 /* Once, right after the instance is allocated (zeroed): the default values; alloc/dealloc/env are
-   the memory functions for allocations of the model's own (the model may keep them or ignore them). */
+   the memory functions for FMU states and the model's own allocations (kept in M->core). */
 void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env);
 
 /* Once, before the instance is freed: free what the model allocated. */
@@ -78,7 +94,7 @@ void instance_enter_initialization(Model *M, double start_time, int tolerance_de
    Exchange): check and prepare the parameters. Sets M->core.phase (PHASE_ERROR if the model says so). */
 Status instance_exit_initialization(Model *M, LifePhase next_phase);
 
-/* Back to the instantiated phase with default values; logging and memory are kept. */
+/* Back to the instantiated phase with default values; logging and memory are kept (fmu_state.c). */
 void instance_reset(Model *M);
 
 /* Nonzero once the model has ended the simulation (terminateSimulation, fmi2Terminated). */
@@ -120,7 +136,7 @@ Status instance_adjoint(Model *M, const unsigned *unknowns, size_t n_unknowns,
                         const unsigned *knowns, size_t n_knowns,
                         const double *seed, double *out);
 
-/* ---- FMU state ---- */
+/* ---- FMU state: common/fmu_state.c, on the model's state_codec.c ---- */
 
 /* Copy M's state into *state (allocated when *state is NULL, else reused). */
 Status instance_get_state(Model *M, void **state);
