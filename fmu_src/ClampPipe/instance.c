@@ -1,16 +1,16 @@
 /* ClampPipe: version-independent instance operations (common/model_interface.h). */
 #include <math.h>
-#include <stdlib.h>
 #include "instance.h"
 #include "fmu_instance.h"
 #include "integrator.h"
-#include "state_codec.h"
-#include "token.h"
 
-/* The memory functions are not used: canNotUseMemoryManagementFunctions = "true". */
+/* The memory functions serve the FMU states only (canNotUseMemoryManagementFunctions = "true":
+   the FMI 2 layer hands calloc and free). */
 void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env)
 {
-    (void)alloc; (void)dealloc; (void)mem_env;
+    M->core.alloc = alloc;
+    M->core.dealloc = dealloc;
+    M->core.mem_env = mem_env;
     model_defaults(M);
 }
 
@@ -24,13 +24,13 @@ void instance_enter_initialization(Model *M, double start_time, int tolerance_de
     model_reset_states(M, start_time);
     if (tolerance_defined && tolerance > 0.0 && isfinite(tolerance))
         M->rel_tol = fmin(fmax(tolerance, 1e-13), 1e-2);
-    M->phase = PHASE_INITIALIZATION;
+    M->core.phase = PHASE_INITIALIZATION;
 }
 
 Status instance_exit_initialization(Model *M, LifePhase next_phase)
 {
     Status s;
-    M->phase = next_phase;
+    M->core.phase = next_phase;
     s = model_prepare(M);
     M->mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
     return s;
@@ -39,37 +39,44 @@ Status instance_exit_initialization(Model *M, LifePhase next_phase)
 Status instance_do_step(Model *M, double current_time, double step, double *last_time)
 {
     Status s;
-    *last_time = M->time;
-    if (M->phase == PHASE_STEP && M->escaped) {
+    *last_time = M->core.time;
+    if (M->core.phase == PHASE_STEP && M->escaped) {
         model_log(M, STATUS_ERROR, LOG_ERROR,
                   "doStep: the simulation ended at t = %.9g s when the response escaped; reset the FMU",
-                  M->time);
+                  M->core.time);
         return STATUS_ERROR;
     }
     if (fmu_check_step(M, current_time, step) != STATUS_OK) return STATUS_ERROR;
     s = integrator_advance(M, current_time + step);
-    if (s == STATUS_OK) M->time = current_time + step;   /* exact communication point */
-    *last_time = M->time;
+    if (s == STATUS_OK) M->core.time = current_time + step;   /* exact communication point */
+    *last_time = M->core.time;
     return s;
 }
 
-void instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time)
+Status instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time)
 {
     double t_ev = model_next_time_event(M);
+    Status s;
     *states_changed = 0;
-    if (model_has_drive(M) && M->time >= t_ev - 1e-12 * fmax(1.0, fabs(t_ev))) {
+    if (model_has_drive(M) && M->core.time >= t_ev - 1e-12 * fmax(1.0, fabs(t_ev))) {
         model_latch_period(M);
         *states_changed = 1;
     }
     if (M->spring == SPRING_CLEARANCE) {
         int mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
-        if (mode != M->mode)
+        if (mode != M->mode) {
             model_log(M, STATUS_OK, LOG_EVENTS, "clearance kink at t = %.12g s: mode %d -> %d",
-                      M->time, M->mode, mode);
+                      M->core.time, M->mode, mode);
+            *states_changed = 1;   /* the right-hand side changed its form: a solver restarts */
+        }
         M->mode = mode;
     }
     *next_defined = model_has_drive(M);
     *next_time = *next_defined ? model_next_time_event(M) : 0.0;
+    /* the escape indicator z_escape = x_escape - |x| has crossed (located to the importer's
+       tolerance, hence the margin) */
+    s = model_check_escape(M, 1.0 - 1e-6);
+    return s;
 }
 
 Status instance_get_states(Model *M, double *x, size_t n)
@@ -96,7 +103,7 @@ Status instance_set_states(Model *M, const double *x, size_t n)
 Status instance_get_derivatives(Model *M, double *dx, size_t n)
 {
     (void)n;
-    model_derivatives(M, M->time, M->s, M->mode, dx);
+    model_derivatives(M, M->core.time, M->s, M->mode, dx);
     return STATUS_OK;
 }
 
@@ -109,7 +116,7 @@ Status instance_get_event_indicators(Model *M, double *z, size_t n)
 
 Status instance_completed_step(Model *M, int *terminate)
 {
-    Status s = model_check_escape(M);
+    Status s = model_check_escape(M, 1.0);
     *terminate = s != STATUS_OK;
     return s;
 }
@@ -151,80 +158,7 @@ Status instance_adjoint(Model *M, const unsigned *unknowns, size_t n_unknowns,
     return STATUS_OK;
 }
 
-/* What belongs to the instance, not to its state: restored after a copy. */
-typedef struct {
-    LifePhase phase;
-    unsigned log_mask;
-    LogSink log_sink;
-    void *log_env;
-    const char *instance_name;
-} Identity;
-
-static Identity identity_of(const Model *M)
+void model_reset(Model *M)
 {
-    Identity id;
-    id.phase = M->phase; id.log_mask = M->log_mask; id.log_sink = M->log_sink;
-    id.log_env = M->log_env; id.instance_name = M->instance_name;
-    return id;
-}
-
-static void restore_identity(Model *M, const Identity *id)
-{
-    M->phase = id->phase; M->log_mask = id->log_mask; M->log_sink = id->log_sink;
-    M->log_env = id->log_env; M->instance_name = id->instance_name;
-}
-
-Status instance_get_state(Model *M, void **state)
-{
-    Model *copy = *state ? (Model *)*state : (Model *)malloc(sizeof(Model));
-    if (!copy) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "getFMUState: out of memory");
-        return STATUS_ERROR;
-    }
-    *copy = *M;
-    *state = copy;
-    return STATUS_OK;
-}
-
-Status instance_set_state(Model *M, const void *state)
-{
-    Identity id;
-    if (!state) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "setFMUState: the state is NULL");
-        return STATUS_ERROR;
-    }
-    id = identity_of(M);
-    *M = *(const Model *)state;
-    restore_identity(M, &id);
-    return STATUS_OK;
-}
-
-void instance_free_state(Model *M, void **state)
-{
-    (void)M;
-    if (state) { free(*state); *state = NULL; }
-}
-
-Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, void **state)
-{
-    Model *copy = *state ? (Model *)*state : (Model *)malloc(sizeof(Model));
-    if (!copy) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "deserializeFMUState: out of memory");
-        return STATUS_ERROR;
-    }
-    *copy = *M;
-    if (state_decode(copy, INSTANTIATION_TOKEN, bytes, size) != STATUS_OK) {
-        if (!*state) free(copy);
-        return STATUS_ERROR;
-    }
-    *state = copy;
-    return STATUS_OK;
-}
-
-void instance_reset(Model *M)
-{
-    Identity id = identity_of(M);
     model_defaults(M);
-    restore_identity(M, &id);
-    M->phase = PHASE_INSTANTIATED;
 }

@@ -99,15 +99,15 @@ void model_defaults(Model *M)
     M->F_in = 0.0; M->a_base_in = 0.0;
     M->rel_tol = DEFAULT_REL_TOL;
     M->escaped = 0;
+    memset(M->s, 0, sizeof(M->s));
     model_reset_states(M, 0.0);
     model_prepare(M);
 }
 
 void model_reset_states(Model *M, double start_time)
 {
-    memset(M->s, 0, sizeof(M->s));
-    M->time = start_time;
-    M->start_time = start_time;
+    M->core.time = start_time;
+    M->core.start_time = start_time;
     M->drive_t0 = start_time;
     M->drive_cycles0 = 0.0;
     M->period = 0;
@@ -271,6 +271,7 @@ void model_event_indicators(const Model *M, const double *s, double *z)
     } else {
         z[0] = z[1] = 1.0;
     }
+    z[2] = M->clamp.x_escape > 0.0 ? M->clamp.x_escape - fabs(s[S_X]) : 1.0;
 }
 
 int model_mode_for(const Model *M, double x, double v)
@@ -314,24 +315,24 @@ void model_latch_period(Model *M)
     M->period += 1;
 }
 
-Status model_check_escape(Model *M)
+Status model_check_escape(Model *M, double fraction)
 {
     int i;
     for (i = 0; i < N_STATES; i++) {
         if (!isfinite(M->s[i])) {
             model_log(M, STATUS_ERROR, LOG_ERROR,
-                      "state %d is not finite at t = %.9g s: the integration failed", i, M->time);
+                      "state %d is not finite at t = %.9g s: the integration failed", i, M->core.time);
             return STATUS_ERROR;
         }
     }
     if (M->escaped) return STATUS_DISCARD;
-    if (M->clamp.x_escape > 0.0 && fabs(M->s[S_X]) > M->clamp.x_escape) {
+    if (M->clamp.x_escape > 0.0 && fabs(M->s[S_X]) > fraction * M->clamp.x_escape) {
         M->escaped = 1;
         model_log(M, STATUS_DISCARD, LOG_DISCARD,
                   "the softening response escaped the potential well at t = %.9g s: |x| = %.6g m "
-                  "exceeds sqrt(k/|b|) = %.6g m (k = %.6g N/m, b = %.6g N/m3), beyond which the "
+                  "has reached sqrt(k/|b|) = %.6g m (k = %.6g N/m, b = %.6g N/m3), beyond which the "
                   "spring pushes the pipe away and the motion is unbounded; the model is not valid "
-                  "for this excitation", M->time, fabs(M->s[S_X]), M->clamp.x_escape, M->clamp.k,
+                  "for this excitation", M->core.time, fabs(M->s[S_X]), M->clamp.x_escape, M->clamp.k,
                   M->clamp.b);
         return STATUS_DISCARD;
     }
@@ -348,12 +349,12 @@ Status model_get_real(Model *M, unsigned vr, double *value)
     double ds[N_STATES];
     if (var) { *value = *real_slot(M, var); return STATUS_OK; }
     switch (vr) {
-    case VR_TIME: *value = M->time; return STATUS_OK;
+    case VR_TIME: *value = M->core.time; return STATUS_OK;
     case VR_X: *value = M->s[S_X]; return STATUS_OK;
     case VR_V: case VR_DER_X: *value = M->s[S_V]; return STATUS_OK;
     case VR_Q_X_C: case VR_Q_X_S: case VR_Q_A_C: case VR_Q_A_S: case VR_Q_F_C: case VR_Q_F_S:
         *value = M->s[S_QXC + (vr - VR_Q_X_C)]; return STATUS_OK;
-    case VR_F_DRIVE: *value = model_drive_frequency(M, M->time); return STATUS_OK;
+    case VR_F_DRIVE: *value = model_drive_frequency(M, M->core.time); return STATUS_OK;
     case VR_X_AMP: *value = M->amp_x; return STATUS_OK;
     case VR_A_ABS_AMP: *value = M->amp_a; return STATUS_OK;
     case VR_F_SUPPORT_AMP: *value = M->amp_F; return STATUS_OK;
@@ -374,7 +375,7 @@ Status model_get_real(Model *M, unsigned vr, double *value)
     case VR_GAP_EFF: *value = M->clamp.gap; return STATUS_OK;
     case VR_X_ESCAPE: *value = M->clamp.x_escape; return STATUS_OK;
     case VR_F_N: *value = sqrt(M->clamp.k / M->m) / TWO_PI; return STATUS_OK;
-    case VR_Z_UPPER: case VR_Z_LOWER: {
+    case VR_Z_UPPER: case VR_Z_LOWER: case VR_Z_ESCAPE: {
         double z[N_EVENT_INDICATORS];
         model_event_indicators(M, M->s, z);
         *value = z[vr - VR_Z_UPPER];
@@ -382,7 +383,7 @@ Status model_get_real(Model *M, unsigned vr, double *value)
     }
     default: break;
     }
-    model_point(M, M->time, M->s, M->mode, &p);
+    model_point(M, M->core.time, M->s, M->mode, &p);
     switch (vr) {
     case VR_A_ABS: *value = p.a_abs; return STATUS_OK;
     case VR_A_BASE: *value = p.a_base; return STATUS_OK;
@@ -391,7 +392,7 @@ Status model_get_real(Model *M, unsigned vr, double *value)
     default: break;
     }
     if (vr >= VR_DER_Q_X_C && vr <= VR_DER_Q_F_S) {
-        model_derivatives(M, M->time, M->s, M->mode, ds);
+        model_derivatives(M, M->core.time, M->s, M->mode, ds);
         *value = ds[S_QXC + (vr - VR_DER_Q_X_C)];
         return STATUS_OK;
     }
@@ -401,17 +402,41 @@ Status model_get_real(Model *M, unsigned vr, double *value)
 
 static int may_set_parameter(const Model *M)
 {
-    return M->phase == PHASE_INSTANTIATED || M->phase == PHASE_INITIALIZATION;
+    return M->core.phase == PHASE_INSTANTIATED || M->core.phase == PHASE_INITIALIZATION;
 }
 
 static int may_set_input(const Model *M)
 {
-    return M->phase != PHASE_TERMINATED && M->phase != PHASE_ERROR;
+    return M->core.phase != PHASE_TERMINATED && M->core.phase != PHASE_ERROR;
 }
+
+/* x, v and the quadratures: initial = "exact", so they may be set until initialization ends. */
+static int state_index(unsigned vr)
+{
+    if (vr == VR_X) return S_X;
+    if (vr == VR_V) return S_V;
+    if (vr >= VR_Q_X_C && vr <= VR_Q_F_S) return S_QXC + (int)(vr - VR_Q_X_C);
+    return -1;
+}
+
+static const char *const STATE_NAMES[N_STATES] = {"x", "v", "q_x_c", "q_x_s", "q_a_c", "q_a_s", "q_F_c", "q_F_s"};
 
 Status model_set_real(Model *M, unsigned vr, double value)
 {
     const RealVariable *var = find_real(vr);
+    int si = state_index(vr);
+    if (si >= 0) {
+        if (fmu_check_value(M, STATE_NAMES[si], value, -HUGE_LIMIT, HUGE_LIMIT) != STATUS_OK) return STATUS_ERROR;
+        if (!may_set_parameter(M)) {
+            model_log(M, STATUS_ERROR, LOG_ERROR,
+                      "set: %s is a state and cannot be set once initialization has ended; its start "
+                      "value may be set before (then: setContinuousStates, Model Exchange)", STATE_NAMES[si]);
+            return STATUS_ERROR;
+        }
+        M->s[si] = value;
+        if (M->spring == SPRING_CLEARANCE) M->mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
+        return STATUS_OK;
+    }
     if (!var) {
         if (vr <= VR_MAX)
             model_log(M, STATUS_ERROR, LOG_ERROR,
@@ -429,15 +454,15 @@ Status model_set_real(Model *M, unsigned vr, double value)
         return STATUS_ERROR;
     }
     if (var->kind == KIND_TUNABLE && !may_set_parameter(M)) {
-        if (M->phase != PHASE_STEP && M->phase != PHASE_EVENT) {
+        if (M->core.phase != PHASE_STEP && M->core.phase != PHASE_EVENT) {
             model_log(M, STATUS_ERROR, LOG_ERROR,
                       "set: %s is a tunable parameter; during a run it may be set in step or event mode only",
                       var->name);
             return STATUS_ERROR;
         }
         /* a new drive segment from now on, with the phase carried over */
-        M->drive_cycles0 = drive_cycles(M, M->time);
-        M->drive_t0 = M->time;
+        M->drive_cycles0 = drive_cycles(M, M->core.time);
+        M->drive_t0 = M->core.time;
     }
     if (var->kind == KIND_INPUT && !may_set_input(M)) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "set: input %s cannot be set after the FMU terminated",
@@ -447,6 +472,23 @@ Status model_set_real(Model *M, unsigned vr, double value)
     *real_slot(M, var) = value;
     if (var->kind != KIND_INPUT) return model_prepare(M);
     return STATUS_OK;
+}
+
+Status model_get_bool(Model *M, unsigned vr, int *value)
+{
+    if (vr == VR_ESCAPED) { *value = M->escaped != 0; return STATUS_OK; }
+    model_log(M, STATUS_ERROR, LOG_ERROR, "get: no Boolean variable has value reference %u", vr);
+    return STATUS_ERROR;
+}
+
+Status model_set_bool(Model *M, unsigned vr, int value)
+{
+    (void)value;
+    if (vr == VR_ESCAPED)
+        model_log(M, STATUS_ERROR, LOG_ERROR, "set: escaped (value reference %u) is an output and cannot be set", vr);
+    else
+        model_log(M, STATUS_ERROR, LOG_ERROR, "set: no Boolean variable has value reference %u", vr);
+    return STATUS_ERROR;
 }
 
 Status model_get_int(Model *M, unsigned vr, int *value)
@@ -528,8 +570,8 @@ Status model_partial(Model *M, unsigned unknown, unsigned known, double *value)
         default: break;
         }
         if (unknown >= VR_DER_Q_X_C && unknown <= VR_DER_Q_F_S) {
-            theta = model_drive_phase(M, M->time);
-            omega = model_has_drive(M) ? TWO_PI * model_drive_frequency(M, M->time) : 0.0;
+            theta = model_drive_phase(M, M->core.time);
+            omega = model_has_drive(M) ? TWO_PI * model_drive_frequency(M, M->core.time) : 0.0;
             q = (int)(unknown - VR_DER_Q_X_C);   /* pairs (cos, sin) of x, a_abs, F_support */
             w = omega * ((q % 2 == 0) ? cos(theta) : sin(theta));
             g = q / 2 == 0 ? gx : q / 2 == 1 ? ga : gF;

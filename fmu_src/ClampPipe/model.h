@@ -43,8 +43,9 @@ typedef struct {
     int spring, excitation;
     /* inputs */
     double F_in, a_base_in;
-    /* time and continuous states */
-    double time, start_time;
+    /* the members the shared code uses (time, start time, phase, logging): common/fmu_common.h */
+    FmuCore core;
+    /* continuous states */
     double s[N_STATES];
     /* discrete state: which piece of the clearance spring is active (-1, 0, +1) */
     int mode;
@@ -66,12 +67,6 @@ typedef struct {
     double rel_tol;             /* Co-Simulation integrator tolerance */
     double h_next;              /* Co-Simulation integrator: next trial step (s), 0 = choose */
     double x_scale;             /* Co-Simulation integrator: largest |x| so far (m), the absolute error scale */
-    /* life cycle and logging */
-    LifePhase phase;
-    unsigned log_mask;
-    LogSink log_sink;
-    void *log_env;
-    const char *instance_name;
 } Model;
 
 /* States by index */
@@ -88,6 +83,8 @@ Status model_set_real(Model *M, unsigned vr, double value);
 Status model_get_int(Model *M, unsigned vr, int *value);
 Status model_set_int(Model *M, unsigned vr, int value);
 int model_is_integer(unsigned vr);
+Status model_get_bool(Model *M, unsigned vr, int *value);
+Status model_set_bool(Model *M, unsigned vr, int value);
 
 /* Everything the right-hand side computes at one point. */
 typedef struct {
@@ -217,7 +214,8 @@ double model_drive_phase(const Model *M, double t);
 double model_period_boundary(const Model *M, long n);  /* time at which drive phase = 2 pi n */
 int model_has_drive(const Model *M);
 void model_latch_period(Model *M);               /* at a period boundary */
-Status model_check_escape(Model *M);            /* Discard with a message once |x| escapes */
+/* Discard with a message (and escaped set) once |x| > fraction x_escape; Error if a state is not finite */
+Status model_check_escape(Model *M, double fraction);
 double model_next_time_event(const Model *M);    /* next period boundary, or a huge number */
 
 /* Partial derivative of a real unknown with respect to a state or input, at the current point. */

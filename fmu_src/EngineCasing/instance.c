@@ -1,16 +1,14 @@
 /* EngineCasing: version-independent instance operations (common/model_interface.h). */
 #include "instance.h"
 #include "fmu_instance.h"
-#include "state_codec.h"
-#include "token.h"
 
 /* The multisine table and the FMU states come from alloc/dealloc (the importer's under FMI 2). */
 void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env)
 {
     model_defaults(M);
-    M->alloc = alloc;
-    M->dealloc = dealloc;
-    M->mem_env = mem_env;
+    M->core.alloc = alloc;
+    M->core.dealloc = dealloc;
+    M->core.mem_env = mem_env;
 }
 
 void instance_release(Model *M)
@@ -22,10 +20,10 @@ void instance_release(Model *M)
 void instance_enter_initialization(Model *M, double start_time, int tolerance_defined, double tolerance)
 {
     (void)tolerance_defined; (void)tolerance;
-    M->start_time = start_time;
-    M->time = start_time;
+    M->core.start_time = start_time;
+    M->core.time = start_time;
     M->cache_ok = 0;
-    M->phase = PHASE_INITIALIZATION;
+    M->core.phase = PHASE_INITIALIZATION;
     model_log(M, STATUS_OK, LOG_CALLS, "enterInitializationMode: start time %.17g s", start_time);
 }
 
@@ -33,11 +31,11 @@ Status instance_exit_initialization(Model *M, LifePhase next_phase)
 {
     const Parameters *p = &M->p;
     if (model_prepare(M) != STATUS_OK) {
-        M->phase = PHASE_ERROR;
+        M->core.phase = PHASE_ERROR;
         model_log(M, STATUS_ERROR, LOG_ERROR, "exitInitializationMode: the parameters are inconsistent (see above)");
         return STATUS_ERROR;
     }
-    M->phase = next_phase;
+    M->core.phase = next_phase;
     model_log(M, STATUS_OK, LOG_EVENTS,
               "shaft: %.9g Hz until %.9g s, %s at %.9g Hz/s to %.9g Hz, reached at %.9g s; "
               "noise: %d components in [%.9g, %.9g] Hz, rms %.9g m/s2, seed %d",
@@ -49,21 +47,22 @@ Status instance_exit_initialization(Model *M, LifePhase next_phase)
 
 Status instance_do_step(Model *M, double current_time, double step, double *last_time)
 {
-    *last_time = M->time;
+    *last_time = M->core.time;
     if (fmu_check_step(M, current_time, step) != STATUS_OK) return STATUS_ERROR;
-    M->time = current_time + step;   /* exact: the outputs are a function of time */
-    *last_time = M->time;
+    M->core.time = current_time + step;   /* exact: the outputs are a function of time */
+    *last_time = M->core.time;
     model_log(M, STATUS_OK, LOG_CALLS, "doStep: %.17g s + %.17g s", current_time, step);
     return STATUS_OK;
 }
 
 /* ---- Model Exchange: no states, no events, the simulation never has to end ---- */
-void instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time)
+Status instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time)
 {
     (void)M;
     *states_changed = 0;
     *next_defined = 0;
     *next_time = 0.0;
+    return STATUS_OK;
 }
 
 Status instance_completed_step(Model *M, int *terminate)
@@ -79,65 +78,8 @@ int instance_terminated(const Model *M)
     return 0;
 }
 
-/* ---- FMU state ---- */
-static Snapshot *new_snapshot(Model *M, void **state, const char *fn)
-{
-    Snapshot *S = *state ? (Snapshot *)*state : (Snapshot *)M->alloc(M->mem_env, 1, sizeof(Snapshot));
-    if (!S) model_log(M, STATUS_ERROR, LOG_ERROR, "%s: out of memory", fn);
-    return S;
-}
-
-Status instance_get_state(Model *M, void **state)
-{
-    Snapshot *S = new_snapshot(M, state, "getFMUState");
-    if (!S) return STATUS_ERROR;
-    S->p = M->p;
-    S->time = M->time;
-    S->start_time = M->start_time;
-    *state = S;
-    return STATUS_OK;
-}
-
-Status instance_set_state(Model *M, const void *state)
-{
-    const Snapshot *S = (const Snapshot *)state;
-    int running = M->phase != PHASE_INSTANTIATED && M->phase != PHASE_INITIALIZATION;
-    if (!S) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "setFMUState: the state is NULL");
-        return STATUS_ERROR;
-    }
-    if (running && model_check(M, &S->p) != STATUS_OK) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "setFMUState: the state's parameters are inconsistent; nothing changed");
-        return STATUS_ERROR;
-    }
-    M->p = S->p;
-    M->time = S->time;
-    M->start_time = S->start_time;
-    M->prepared = 0;
-    M->cache_ok = 0;
-    return running ? model_prepare(M) : STATUS_OK;   /* the multisine table of the restored parameters */
-}
-
-void instance_free_state(Model *M, void **state)
-{
-    if (state && *state) M->dealloc(M->mem_env, *state);
-    if (state) *state = NULL;
-}
-
-Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, void **state)
-{
-    Snapshot decoded, *S;
-    if (state_decode(M, INSTANTIATION_TOKEN, bytes, size, &decoded) != STATUS_OK) return STATUS_ERROR;
-    S = new_snapshot(M, state, "deserializeFMUState");
-    if (!S) return STATUS_ERROR;
-    *S = decoded;
-    *state = S;
-    return STATUS_OK;
-}
-
-void instance_reset(Model *M)
+void model_reset(Model *M)
 {
     model_defaults(M);
-    M->phase = PHASE_INSTANTIATED;
     model_log(M, STATUS_OK, LOG_CALLS, "reset: back to the default parameters");
 }

@@ -2,7 +2,7 @@
  * EngineCasing: the FMU state and its serialized form, inside the frame of common/state_frame.h
  * (magic "ECST", format version, size, instantiation token, ..., CRC-32). The fields, in this
  * order: the 12 Float64 parameters in value-reference order, time, start_time (binary64), then
- * noise_components and seed (uint32).
+ * noise_components, seed and the life-cycle phase the state was taken in (uint32).
  * No pointers are stored; the multisine table is recomputed from the parameters on restore.
  */
 #ifndef ENGINECASING_STATE_CODEC_H
@@ -11,18 +11,17 @@
 #include <stddef.h>
 #include "model.h"
 
-#define STATE_FORMAT_VERSION 1u
+#define STATE_FORMAT_VERSION 2u
 
 /* What an FMU state holds. */
 typedef struct {
     Parameters p;
     double time, start_time;
+    int phase;      /* LifePhase: a restored state brings the phase it was taken in */
 } Snapshot;
 
-size_t state_size(void);
-/* Write the state (a Snapshot) into buf (state_size() bytes). */
-void state_encode(const void *state, const char *token, unsigned char *buf);
-/* Read buf into *S; on failure *S is unchanged and a message is logged through M. */
-Status state_decode(const Model *M, const char *token, const unsigned char *buf, size_t size, Snapshot *S);
+/* A snapshot is a Snapshot; state_size, state_capture, state_apply, state_encode and state_decode
+   are declared in common/model_interface.h. */
+#include "model_interface.h"
 
 #endif

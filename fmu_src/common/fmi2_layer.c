@@ -120,8 +120,8 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
     (void)stopTimeDefined; (void)stopTime;
     if (!allowed(c, "fmi2SetupExperiment", IN_PHASE(PHASE_INSTANTIATED))) return fmi2Error;
     if (fmu_check_start_time(&INST->M, "fmi2SetupExperiment", startTime) != STATUS_OK) return fmi2Error;
-    INST->M.start_time = startTime;
-    INST->M.time = startTime;
+    INST->M.core.start_time = startTime;
+    INST->M.core.time = startTime;
     INST->tolerance_defined = toleranceDefined;
     INST->tolerance = tolerance;
     return fmi2OK;
@@ -130,21 +130,21 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
 fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
     if (!allowed(c, "fmi2EnterInitializationMode", IN_PHASE(PHASE_INSTANTIATED))) return fmi2Error;
-    instance_enter_initialization(&INST->M, INST->M.start_time, INST->tolerance_defined, INST->tolerance);
+    instance_enter_initialization(&INST->M, INST->M.core.start_time, INST->tolerance_defined, INST->tolerance);
     return fmi2OK;
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
     if (!allowed(c, "fmi2ExitInitializationMode", IN_PHASE(PHASE_INITIALIZATION))) return fmi2Error;
-    INST->last_successful_time = INST->M.time;
+    INST->last_successful_time = INST->M.core.time;
     return status2(instance_exit_initialization(&INST->M, INST->type == fmi2CoSimulation ? PHASE_STEP : PHASE_EVENT));
 }
 
 fmi2Status fmi2Terminate(fmi2Component c)
 {
     if (!allowed(c, "fmi2Terminate", RUNNING_PHASES | IN_PHASE(PHASE_ERROR))) return fmi2Error;
-    INST->M.phase = PHASE_TERMINATED;
+    INST->M.core.phase = PHASE_TERMINATED;
     return fmi2OK;
 }
 
@@ -178,8 +178,19 @@ fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[])
 {
+#if defined(HAS_BOOLEANS) && HAS_BOOLEANS
+    size_t i;
+    int v;
+    if (!allowed(c, "fmi2GetBoolean", ANY_PHASE)) return fmi2Error;
+    for (i = 0; i < nvr; i++) {
+        if (model_get_bool(&INST->M, vr[i], &v) != STATUS_OK) return fmi2Error;
+        value[i] = v ? fmi2True : fmi2False;
+    }
+    return fmi2OK;
+#else
     (void)value;
     return no_variables(c, "fmi2GetBoolean", nvr, vr);
+#endif
 }
 
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[])
@@ -208,8 +219,16 @@ fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[])
 {
+#if defined(HAS_BOOLEANS) && HAS_BOOLEANS
+    size_t i;
+    if (!allowed(c, "fmi2SetBoolean", SETTABLE_PHASES)) return fmi2Error;
+    for (i = 0; i < nvr; i++)
+        if (model_set_bool(&INST->M, vr[i], value[i] != fmi2False) != STATUS_OK) return fmi2Error;
+    return fmi2OK;
+#else
     (void)value;
     return no_variables(c, "fmi2SetBoolean", nvr, vr);
+#endif
 }
 
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[])
@@ -227,8 +246,14 @@ fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *state)
 
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
 {
+    Status s;
     if (!allowed(c, "fmi2SetFMUstate", ANY_PHASE & ~IN_PHASE(PHASE_ERROR))) return fmi2Error;
-    return status2(instance_set_state(&INST->M, state));
+    s = instance_set_state(&INST->M, state);
+    if (s == STATUS_OK) {
+        fmu_adopt_phase(&INST->M, INST->type == fmi2CoSimulation);
+        INST->last_successful_time = INST->M.core.time;
+    }
+    return status2(s);
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state)
@@ -275,7 +300,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReferenc
 fmi2Status fmi2EnterEventMode(fmi2Component c)
 {
     if (!allowed(c, "fmi2EnterEventMode", IN_PHASE(PHASE_CONTINUOUS) | IN_PHASE(PHASE_EVENT))) return fmi2Error;
-    INST->M.phase = PHASE_EVENT;
+    INST->M.core.phase = PHASE_EVENT;
     return fmi2OK;
 }
 
@@ -283,21 +308,22 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info)
 {
     int changed, defined;
     double next;
+    Status s;
     if (!allowed(c, "fmi2NewDiscreteStates", IN_PHASE(PHASE_EVENT))) return fmi2Error;
-    instance_update_discrete(&INST->M, &changed, &defined, &next);
+    s = instance_update_discrete(&INST->M, &changed, &defined, &next);
     info->newDiscreteStatesNeeded = fmi2False;
     info->terminateSimulation = instance_terminated(&INST->M) ? fmi2True : fmi2False;
     info->nominalsOfContinuousStatesChanged = fmi2False;
     info->valuesOfContinuousStatesChanged = changed ? fmi2True : fmi2False;
     info->nextEventTimeDefined = defined ? fmi2True : fmi2False;
     info->nextEventTime = next;
-    return fmi2OK;
+    return status2(s);
 }
 
 fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
 {
     if (!allowed(c, "fmi2EnterContinuousTimeMode", IN_PHASE(PHASE_EVENT))) return fmi2Error;
-    INST->M.phase = PHASE_CONTINUOUS;
+    INST->M.core.phase = PHASE_CONTINUOUS;
     return fmi2OK;
 }
 
@@ -350,10 +376,9 @@ fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx)
 
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx)
 {
-    size_t i;
     if (!allowed(c, "fmi2GetNominalsOfContinuousStates", ANY_PHASE)) return fmi2Error;
     if (fmu_check_states(&INST->M, "fmi2GetNominalsOfContinuousStates", nx) != STATUS_OK) return fmi2Error;
-    for (i = 0; i < nx; i++) x_nominal[i] = 1.0;
+    fmu_nominals(x_nominal, nx);
     return fmi2OK;
 }
 

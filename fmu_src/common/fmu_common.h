@@ -8,6 +8,7 @@
 
 #include <stdarg.h>
 #include <stddef.h>
+#include "glibc_compat.h"   /* loadable on glibc 2.17 and later */
 
 /* The values are those of fmi2Status and fmi3Status (OK, Warning, Discard, Error). */
 typedef enum { STATUS_OK = 0, STATUS_WARNING = 1, STATUS_DISCARD = 2, STATUS_ERROR = 3 } Status;
@@ -28,6 +29,21 @@ typedef enum {
 typedef void (*LogSink)(void *env, int status, const char *category, const char *message);
 typedef void *(*AllocFn)(void *env, size_t n, size_t size);
 typedef void (*FreeFn)(void *env, void *p);
+
+/* What the shared code (FMI layers, fmu_instance.c, fmu_log) reads and writes of every model's
+   instance: each model's struct Model has it as its member core, so the compiler checks every use. */
+typedef struct {
+    LifePhase phase;
+    double time, start_time;     /* s */
+    unsigned log_mask;           /* LOG_* bits enabled */
+    LogSink log_sink;
+    void *log_env;
+    const char *instance_name;
+    AllocFn alloc;               /* memory for FMU states and the model's own (calloc-like) */
+    FreeFn dealloc;
+    void *mem_env;
+} FmuCore;
+
 
 /* The category bit of a category name ("logEvents", ..., "logAll"); 0 for an unknown name. */
 int fmu_log_category(const char *name, unsigned *bit);

@@ -43,7 +43,7 @@ Status fmu_check_value(const Model *M, const char *name, double value, double mi
 Status fmu_check_start_time(Model *M, const char *fn, double start_time);
 
 /* Co-Simulation: Error with a message unless M is in step mode, step is positive and finite and
-   current_time is M->time (to 1e-9 relative). */
+   current_time is M->core.time (to 1e-9 relative). */
 Status fmu_check_step(Model *M, double current_time, double step);
 
 /* setDebugLogging: enable/disable the named categories (all when n == 0); Error on an unknown name. */
@@ -51,6 +51,14 @@ Status fmu_set_logging(Model *M, int on, size_t n, const char *const categories[
 
 /* Model Exchange setTime: Error unless t is finite. */
 Status fmu_set_time(Model *M, double t);
+
+/* After a state was set: a running phase becomes the one of this instance's interface (step mode
+   for Co-Simulation; event mode for Model Exchange from a Co-Simulation state). So a state taken
+   after initialization resumes in a fresh instance whether it is set before or after initialization. */
+void fmu_adopt_phase(Model *M, int co_simulation);
+
+/* Nominals of the continuous states (STATE_NOMINALS of config.h, else 1). */
+void fmu_nominals(double *x, size_t n);
 
 /* serializeFMUState: state_encode into bytes, after checking the arguments. */
 Status fmu_serialize(Model *M, const void *state, unsigned char *bytes, size_t size);

@@ -21,10 +21,11 @@
  *   FMI2_USES_MEMORY_CALLBACKS       1: under FMI 2, memory comes from the importer's allocateMemory
  *                                    and freeMemory; 0: from calloc/free (canNotUseMemoryManagementFunctions)
  *   FMI3_INTEGER_BITS                64 or 32: the FMI 3 type (Int64, Int32) of the model's integers
+ *   HAS_BOOLEANS                     1: the model has model_get_bool / model_set_bool (optional)
+ *   STATE_NOMINALS                   {...}: the N_STATES nominals (optional; else 1.0)
  *
- * The struct Model has these members, which the shared code reads and writes:
- *   LifePhase phase; double time, start_time;
- *   unsigned log_mask; LogSink log_sink; void *log_env; const char *instance_name;
+ * The struct Model has the member FmuCore core (fmu_common.h), which the shared code reads and
+ * writes (phase, time, start time, logging); the rest of Model is the model's own.
  *
  * Every model's instance.c includes this header (through instance.h), so the compiler checks that
  * the model's definitions have these signatures.
@@ -43,37 +44,57 @@ Status model_get_real(Model *M, unsigned vr, double *value);
 Status model_set_real(Model *M, unsigned vr, double value);
 Status model_get_int(Model *M, unsigned vr, int *value);
 Status model_set_int(Model *M, unsigned vr, int value);
+#if defined(HAS_BOOLEANS) && HAS_BOOLEANS
+Status model_get_bool(Model *M, unsigned vr, int *value);
+Status model_set_bool(Model *M, unsigned vr, int value);
+#endif
 
-/* A printf-like message in a category (LOG_*), through M->log_sink if the category is in
-   M->log_mask (fmu_vlog does the work). */
+/* A printf-like message in a category (LOG_*), through M->core.log_sink if the category is in
+   M->core.log_mask (fmu_vlog does the work). */
 void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...);
 
-/* ---- from state_codec.c ---- */
+/* ---- from state_codec.c: what an FMU state (a snapshot) holds; fmu_state.c does the rest ---- */
 
-/* Size of a serialized FMU state, in bytes (the same for every state of the model). */
+/* Size of a snapshot in memory, and of a serialized one, in bytes (the same for every state). */
+size_t state_snapshot_size(void);
 size_t state_size(void);
 
-/* Write an FMU state made by instance_get_state into buf (state_size() bytes), with token. */
-void state_encode(const void *state, const char *token, unsigned char *buf);
+/* M into a snapshot, with M->core's phase and time. */
+void state_capture(const Model *M, void *snapshot);
+
+/* A snapshot into M: its phase and time too, the instance's logging and memory kept; nothing
+   changes on an Error (with a message). */
+Status state_apply(Model *M, const void *snapshot);
+
+/* Write a snapshot into buf (state_size() bytes), with token. */
+void state_encode(const void *snapshot, const char *token, unsigned char *buf);
+
+/* Read size bytes from state_encode into a snapshot; Error with a message if they are not one. */
+Status state_decode(const Model *M, const char *token, const unsigned char *bytes, size_t size, void *snapshot);
+
+/* ---- from the model ---- */
+
+/* Back to the default values (what reset needs; fmu_state.c keeps logging and memory). */
+void model_reset(Model *M);
 
 /* ---- from instance.c: life cycle ---- */
 
 /* Once, right after the instance is allocated (zeroed): the default values; alloc/dealloc/env are
-   the memory functions for allocations of the model's own (the model may keep them or ignore them). */
+   the memory functions for FMU states and the model's own allocations (kept in M->core). */
 void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env);
 
 /* Once, before the instance is freed: free what the model allocated. */
 void instance_release(Model *M);
 
 /* Enter initialization at start_time (finite: checked by the layer); the tolerance is the
-   importer's relative tolerance, to be used when tolerance_defined. Sets M->phase. */
+   importer's relative tolerance, to be used when tolerance_defined. Sets M->core.phase. */
 void instance_enter_initialization(Model *M, double start_time, int tolerance_defined, double tolerance);
 
 /* Leave initialization for next_phase (PHASE_STEP for Co-Simulation, PHASE_EVENT for Model
-   Exchange): check and prepare the parameters. Sets M->phase (PHASE_ERROR if the model says so). */
+   Exchange): check and prepare the parameters. Sets M->core.phase (PHASE_ERROR if the model says so). */
 Status instance_exit_initialization(Model *M, LifePhase next_phase);
 
-/* Back to the instantiated phase with default values; logging and memory are kept. */
+/* Back to the instantiated phase with default values; logging and memory are kept (fmu_state.c). */
 void instance_reset(Model *M);
 
 /* Nonzero once the model has ended the simulation (terminateSimulation, fmi2Terminated). */
@@ -87,9 +108,10 @@ Status instance_do_step(Model *M, double current_time, double step, double *last
 
 /* ---- Model Exchange ---- */
 
-/* Event mode: handle the events due at M->time; *states_changed when the continuous states
-   were changed, *next_defined and *next_time for the next time event. */
-void instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time);
+/* Event mode: handle the events due at M->core.time; *states_changed when the continuous states
+   were changed or the right-hand side changed its form (a solver must restart), *next_defined and
+   *next_time for the next time event. Discard (with a message) when the simulation cannot go on. */
+Status instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time);
 
 /* After an accepted integrator step: *terminate, and a Discard with a message, when the
    simulation cannot go on. */
@@ -114,12 +136,14 @@ Status instance_adjoint(Model *M, const unsigned *unknowns, size_t n_unknowns,
                         const unsigned *knowns, size_t n_knowns,
                         const double *seed, double *out);
 
-/* ---- FMU state ---- */
+/* ---- FMU state: common/fmu_state.c, on the model's state_codec.c ---- */
 
 /* Copy M's state into *state (allocated when *state is NULL, else reused). */
 Status instance_get_state(Model *M, void **state);
 
-/* Restore M from a state made by instance_get_state; nothing changes on an Error. */
+/* Restore M from a state made by instance_get_state, with the life-cycle phase it was taken in
+   (the layer then maps it onto the instance's interface: fmu_adopt_phase); nothing changes on an
+   Error. */
 Status instance_set_state(Model *M, const void *state);
 
 /* Free a state from instance_get_state or instance_deserialize; *state becomes NULL. */
