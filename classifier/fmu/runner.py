@@ -122,6 +122,16 @@ class ClampPipe:
             else:
                 (s.setReal if self.fmi_version == 2 else s.setFloat64)(vr, [float(value)])
 
+    def escaped(self) -> bool:
+        """Whether the response has left the softening well: the FMU's Boolean output ``escaped`` (readable
+        after the step it discarded; False if the instance cannot answer)."""
+        s = self.slave
+        try:
+            value = s.getBoolean([self.vr("escaped")])[0]
+        except (FMICallException, KeyError):
+            return False
+        return bool(value)
+
     def get(self, names: Iterable[str]) -> list[float]:
         s = self._slave
         getter = s.getReal if self.fmi_version == 2 else s.getFloat64
@@ -183,7 +193,7 @@ class ClampPipe:
                 data[i + 1] = getter(vrs)
                 last = times[i + 1]
         except FMICallException as exc:
-            status = "escape" if any("escaped" in m for _, _, m in self.messages) else "error"
+            status = "escape" if self.escaped() else "error"
             message = self.messages[-1][2] if self.messages else str(exc)
             keep = int(np.searchsorted(times, last, side="right"))
             times, data = times[:keep], data[:keep]

@@ -139,7 +139,7 @@ def run_stepped(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, dire
             t += periods / f
             T[i] = fmu.get(("transmissibility",))[0]
     except FMICallException as exc:
-        status = "escape" if any("escaped" in m for _, _, m in fmu.messages) else "error"
+        status = "escape" if fmu.escaped() else "error"
         message = fmu.messages[-1][2] if fmu.messages else str(exc)
         return None, status, message
     finally:
