@@ -35,7 +35,8 @@ def add_identify_parser(subparsers):
     p.add_argument("--sweep-rate", type=float, metavar="HZ_PER_S",
                    help="sweep rate of curves that do not record one (default 1 Hz/s)")
     p.add_argument("--g-n", type=float, metavar="M_PER_S2", help="m/s^2 per g if the files do not say (default 9.80665)")
-    p.add_argument("--no-torque", action="store_true", help="skip the fit of the calibrated law's torque")
+    p.add_argument("--no-torque", action="store_true",
+                   help="skip the torque (the identified parameters' posterior under the calibrated law)")
     p.set_defaults(func=cmd_identify, _parser=p)
     return p
 
@@ -52,9 +53,15 @@ def _text(ident, torque) -> str:
                  f"{'' if ident.hb1_valid else ' (HB1 out of range)'}")
     if torque is not None:
         lo, hi = torque.interval
-        lines.append(f"calibrated law: best torque {torque.torque:.2f} N m ({torque.severity}), 95 % interval "
-                     f"{'<=' if torque.open_low else ''}{lo:.2f} ... {hi:.2f}{'+' if torque.open_high else ''} N m "
-                     f"({', '.join(torque.interval_classes)}), RMS relative residual {torque.rms_relative:.4f}")
+        probs = ", ".join(f"{k} {v:.2f}" for k, v in torque.probabilities.items())
+        lines.append(f"torque under the calibrated law and its assembly scatter: {torque.torque:.1f} N m, "
+                     f"{100 * torque.level:.0f} % interval {lo:.1f} - {hi:.1f} N m "
+                     f"({' or '.join(torque.classes_in_interval)}); {probs}")
+        mis = torque.law_misfit
+        if mis.get("flag"):
+            lines.append("  WARNING: the clamp law does not describe this clamp: " + "; ".join(mis.get("reasons", [])))
+        else:
+            lines.append(f"  law misfit: p = {mis.get('p_value', float('nan')):.2f} (the law can describe this clamp)")
     lines += [f"note: {m}" for m in ident.messages]
     return "\n".join(lines)
 
@@ -82,9 +89,11 @@ def cmd_identify(args) -> int:
     torque = None
     if not args.no_torque:
         from ..identify.fit import check_curves
-        from ..identify.torque import fit_torque
+        from ..identify.torque import physics_torque
 
-        torque = fit_torque(check_curves([c for c in curves]), fmi_version=args.fmi)
+        # the same physics torque clamp predict prints: this identification, then the law's posterior
+        torque = physics_torque(check_curves(list(curves)), identification=ident, fmi_version=args.fmi,
+                                rate=args.sweep_rate, g_n=args.g_n)
     written = {}
     if args.out:
         from ..fmu import FmuBuildError
