@@ -7,8 +7,11 @@ Layout::
     110.0,1.21,1.0,up
     ...
 
-``direction`` is optional (default ``up``); other columns are ignored. Rows with the same level and direction
-form one curve, in the order of the file (the sweep order).
+``direction`` is optional (default ``up``); so is ``sweep_rate_hz_s`` (Hz/s, one value per curve), also given
+as a comment line ``# sweep_rate_hz_s: 1.0``; ``# g_n: 9.8`` states m/s^2 per g; other columns are ignored.
+Rows with the same level and direction form one curve, in the order of the file (the sweep order). Every
+curve's ``meta["protocol"]`` (:func:`classifier.rig.sweep_law.table_protocol`) holds its range, direction
+and level; without a stated rate its ``kind`` and ``rate_hz_s`` are None (unknown: a table has no time).
 
 Example
 -------
@@ -29,6 +32,7 @@ import pandas as pd
 
 from ..curves import TransmissibilityCurve
 from .errors import RigDataError
+from .sweep_law import table_protocol
 
 COLUMNS = ("frequency_hz", "transmissibility", "level_g")
 
@@ -63,14 +67,48 @@ def read_curve_table(path) -> list[TransmissibilityCurve]:
         df[c] = v
     if (df["frequency_hz"] <= 0).any() or (df["transmissibility"] < 0).any() or (df["level_g"] <= 0).any():
         raise RigDataError(path, "frequency_hz and level_g must be positive and transmissibility not negative")
+    g_n = _meta_number(path, meta, "g_n")
+    stated_rate = _meta_number(path, meta, "sweep_rate_hz_s")
+    if "sweep_rate_hz_s" in df.columns:
+        v = pd.to_numeric(df["sweep_rate_hz_s"], errors="coerce")
+        if v.isna().any() or (v <= 0).any():
+            raise RigDataError(path, "column 'sweep_rate_hz_s' must hold positive numbers (Hz/s)")
+        df["sweep_rate_hz_s"] = v
     curves = []
     for (level, direction), g in df.groupby(["level_g", "direction"], sort=False):
         if len(g) < 3:
             raise RigDataError(path, f"the curve at {level:g} g ({direction}) has {len(g)} rows; a curve needs 3")
+        rate = stated_rate
+        if "sweep_rate_hz_s" in g.columns:
+            rates = g["sweep_rate_hz_s"].unique()
+            if len(rates) > 1:
+                raise RigDataError(path, f"the curve at {level:g} g ({direction}) has several sweep rates "
+                                         f"({', '.join(f'{r:g}' for r in rates)} Hz/s); one per curve")
+            rate = float(rates[0])
+        extra = {"g_n": g_n} if g_n is not None else {}
+        if rate is not None:
+            extra["sweep_rate_hz_s"] = rate
+        protocol = table_protocol(g["frequency_hz"].to_numpy(), direction, float(level), g_n, rate)
+        if rate is not None:
+            protocol["kind"] = "sweep"
         curves.append(TransmissibilityCurve(g["frequency_hz"].to_numpy(), g["transmissibility"].to_numpy(),
                                             float(level), direction, os.path.basename(path),
-                                            {"file": path, "format": "curve_table", **meta}))
+                                            {"file": path, "format": "curve_table", **meta, **extra,
+                                             "protocol": protocol}))
     return curves
+
+
+def _meta_number(path: str, meta: dict, key: str) -> float | None:
+    """A positive number stated as ``# key: value`` in the table's comments, else None."""
+    if key not in meta:
+        return None
+    try:
+        v = float(meta[key])
+    except (TypeError, ValueError):
+        raise RigDataError(path, f"'# {key}: {meta[key]}' is not a number") from None
+    if not (np.isfinite(v) and v > 0):
+        raise RigDataError(path, f"'# {key}: {meta[key]}' must be a positive number")
+    return v
 
 
 def read_table_any(path):
@@ -91,9 +129,21 @@ def read_table_any(path):
 
 
 def write_curve_table(curves: Iterable[TransmissibilityCurve], path) -> None:
-    """Write curves in the layout of this module (one block of rows per curve)."""
-    rows = [pd.DataFrame({"frequency_hz": c.frequency, "transmissibility": c.transmissibility,
-                          "level_g": c.level_g, "direction": c.direction}) for c in curves]
+    """Write curves in the layout of this module (one block of rows per curve). The sweep rate (Hz/s) of
+    ``meta["protocol"]`` goes into a ``sweep_rate_hz_s`` column when every curve knows it, and a common g_n
+    (m/s^2) into a ``# g_n:`` line, so that reading the table back keeps them."""
+    curves = list(curves)
+    rates = [(c.meta.get("protocol") or {}).get("rate_hz_s") for c in curves]
+    g_ns = {(c.meta.get("protocol") or {}).get("g_n", c.meta.get("g_n")) for c in curves}
+    rows = []
+    for c, rate in zip(curves, rates):
+        cols = {"frequency_hz": c.frequency, "transmissibility": c.transmissibility, "level_g": c.level_g,
+                "direction": c.direction}
+        if all(r is not None for r in rates):
+            cols["sweep_rate_hz_s"] = rate
+        rows.append(pd.DataFrame(cols))
     with open(path, "w", newline="") as fh:
         fh.write("# transmissibility curves (classifier.rig.curve_table)\n")
+        if len(g_ns) == 1 and None not in g_ns:
+            fh.write(f"# g_n: {g_ns.pop():.8g}\n")
         pd.concat(rows).to_csv(fh, index=False, float_format="%.8g")

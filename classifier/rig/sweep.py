@@ -16,7 +16,10 @@ Steps (all SI inside; g only for ``level_g``):
    dwell's settled part (its last ``1 - settle`` fraction);
 5. transmissibility = |response fundamental| / |base fundamental|; level = median base amplitude / g_n,
    rounded to 0.1 g (0.01 g below 0.5 g); the measured value, its spread and everything per window are kept
-   in ``curve.meta``; direction from the frequency trend; points in sweep order.
+   in ``curve.meta``; direction from the frequency trend; points in sweep order;
+6. the sweep as it was run, ``curve.meta["protocol"]`` (:func:`classifier.rig.sweep_law.measure_sweep`):
+   kind, direction, range covered, rate (Hz/s, a robust linear fit of frequency against time, its residual
+   telling a linear sweep from a log sweep), dwell and step of a stepped sine, level (g) and g_n (m/s^2).
 
 Example
 -------
@@ -38,6 +41,7 @@ from ..curves import TransmissibilityCurve
 from .errors import RigDataError
 from .fit import refine_frequency, window_fits
 from .recording import Recording
+from .sweep_law import measure_sweep
 from .tracking import drive_band, drive_phase
 
 N_PERIODS = 8
@@ -151,12 +155,17 @@ def sweep_to_curve(rec: Recording, *, n_periods: float = N_PERIODS, settle: floa
     base_amp = w["base_amplitude"][idx]
     measured = float(np.median(base_amp) / rec.g_n)
     spread = float((np.percentile(base_amp, 95) - np.percentile(base_amp, 5)) / np.median(base_amp))
+    level = nominal_level(measured) if level_g is None else float(level_g)
+    swept = measure_sweep(w["time"][idx], f, t_start=rec.t0, t_stop=rec.t0 + (rec.n - 1) / fs,
+                          dwell_groups=dwells, direction=found)
+    swept.update(level_g=level, level_g_measured=measured, g_n=float(rec.g_n))
     meta = {
         "level_g_measured": measured,
         "level_spread": spread,
         "g_n": rec.g_n,
         "mode": mode,
-        "sweep_rate_hz_s": float(np.median(w["rate"][idx])) if mode == "continuous" else float("nan"),
+        "sweep_rate_hz_s": swept["rate_hz_s"] if mode == "continuous" else float("nan"),
+        "protocol": swept,
         "band_hz": band,
         "window_s": window / fs,
         "hop_s": hop / fs,
@@ -175,6 +184,5 @@ def sweep_to_curve(rec: Recording, *, n_periods: float = N_PERIODS, settle: floa
     if timings is not None:
         timings["track"] = tracked - clock
         timings["fit"] = time.perf_counter() - tracked
-    return TransmissibilityCurve(f_out, T_out, nominal_level(measured) if level_g is None else float(level_g),
-                                 direction or found, source if source is not None else (rec.source or "rig"),
+    return TransmissibilityCurve(f_out, T_out, level, direction or found, source if source is not None else (rec.source or "rig"),
                                  meta)
