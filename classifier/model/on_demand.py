@@ -37,9 +37,14 @@ from typing import Callable
 
 from ..protocol import Protocol
 
-#: Samples of an on-demand training set. Measured on 2 cores (``benchmark_on_demand`` in the report):
-#: generation ~N / 40 s at 1 Hz/s over 40 Hz and two levels, training ~... (see the report).
-DEFAULT_SAMPLES = 2000
+#: Samples of an on-demand training set. Measured on the 2 shared cores of the build machine, default spec at
+#: 2 Hz/s (110-150 Hz, 1 and 2 g): 1000 samples generate in 81 s (173 s while other jobs ran) and train in
+#: 66 s with :data:`TRAIN_DEFAULTS`, grouped-CV balanced accuracy 0.54 (two_level_curve), as good as the
+#: shipped model's 0.53 on 10,000 (the physics ceiling is 0.50-0.55, issue 14). 800 samples: ~2-3 min.
+DEFAULT_SAMPLES = 800
+#: Training settings of an on-demand model: the families the shipped default model chose on 10,000 samples
+#: (comparing all families costs 4x the time for no gain at this size).
+TRAIN_DEFAULTS = {"classifier_names": ["logistic"], "regressor_names": ["hist_gb", "ridge_spline"]}
 BASE_SPEC = Path(__file__).resolve().parents[2] / "datasets" / "specs" / "default.toml"
 SUBDIR = "protocol-models"
 SWEEP_MARGIN_HZ = 1.0   # a band with no known sweep start: the sweep begins this far outside the grid
@@ -185,7 +190,7 @@ def model_for_protocol(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
     cache_dir : cache folder (default ``$CLAMP_CACHE`` or ``~/.cache/clamp``).
     progress : a progress bar while generating. workers : generator processes (default: one per core).
     log : called with one-line progress messages (default: print when ``progress``).
-    train_kwargs : passed to :func:`classifier.model.train.train` (e.g. ``n_splits``).
+    train_kwargs : passed to :func:`classifier.model.train.train` over :data:`TRAIN_DEFAULTS` (e.g. ``n_splits``).
 
     Raises
     ------
@@ -212,7 +217,7 @@ def model_for_protocol(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
             say(f"no model for {protocol.describe()} yet: generating {samples} assemblies and training "
                 f"(once; cached in {target})")
             _generate(str(spec_file), str(work / "train.parquet"), progress, workers)
-            model = train([str(work / "train.parquet")], **(train_kwargs or {}))
+            model = train([str(work / "train.parquet")], **{**TRAIN_DEFAULTS, **(train_kwargs or {})})
             model.info["protocol"] = protocol.as_dict()
             model.info["on_demand_spec"] = text
             save_model(model, work / "model.clamp-model")
