@@ -121,7 +121,8 @@ def _curve_reasons(curve: TransmissibilityCurve, trained: Protocol) -> list[str]
         out.append(f"{name}: a {curve.direction}-sweep; the model was trained on "
                    f"{' and '.join(trained.directions)}-sweeps only")
     rate = p.get("rate_hz_s")
-    if trained.kind == "sweep" and kind in ("sweep", None) and rate is not None and trained.rate is not None:
+    if (trained.kind == "sweep" and kind in ("sweep", None) and law in (None, "linear") and rate is not None
+            and trained.rate is not None):                      # a log sweep has no one rate: said above
         if abs(rate / trained.rate - 1.0) > RATE_TOL:
             out.append(f"{name}: swept at {rate:.3g} Hz/s; the model was trained at {trained.rate:g} Hz/s "
                        f"(tolerance +-{100 * RATE_TOL:.0f} %)")
