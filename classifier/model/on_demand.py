@@ -30,6 +30,7 @@ import json
 import math
 import os
 import shutil
+import sys
 import tempfile
 import tomllib
 from pathlib import Path
@@ -189,7 +190,8 @@ def model_for_protocol(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
     samples : assemblies in the training set (default :data:`DEFAULT_SAMPLES`).
     cache_dir : cache folder (default ``$CLAMP_CACHE`` or ``~/.cache/clamp``).
     progress : a progress bar while generating. workers : generator processes (default: one per core).
-    log : called with one-line progress messages (default: print when ``progress``).
+    log : called with one-line progress messages (default: printed to stderr when ``progress``, so that a
+        ``--json`` answer on stdout stays clean; the tqdm bar is on stderr too).
     train_kwargs : passed to :func:`classifier.model.train.train` over :data:`TRAIN_DEFAULTS` (e.g. ``n_splits``).
 
     Raises
@@ -199,7 +201,7 @@ def model_for_protocol(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
     from .persistence import save_model
     from .train import train
 
-    say = log or ((lambda s: print(s, flush=True)) if progress else (lambda s: None))
+    say = log or ((lambda s: print(s, file=sys.stderr, flush=True)) if progress else (lambda s: None))
     text = protocol_spec_text(protocol, base_spec, samples)
     root = cache_root(cache_dir)
     root.mkdir(parents=True, exist_ok=True)
