@@ -196,7 +196,8 @@ def model_for_protocol(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
 
     Raises
     ------
-    OnDemandError : the protocol cannot be written as a spec (too narrow a band, a level out of range...).
+    OnDemandError : the protocol cannot be written as a spec (too narrow a band, a level out of range...), or
+        no model can be trained on its data (e.g. a band that misses most resonances).
     """
     from .persistence import save_model
     from .train import train
@@ -219,7 +220,11 @@ def model_for_protocol(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
             say(f"no model for {protocol.describe()} yet: generating {samples} assemblies and training "
                 f"(once; cached in {target})")
             _generate(str(spec_file), str(work / "train.parquet"), progress, workers)
-            model = train([str(work / "train.parquet")], **{**TRAIN_DEFAULTS, **(train_kwargs or {})})
+            try:
+                model = train([str(work / "train.parquet")], **{**TRAIN_DEFAULTS, **(train_kwargs or {})})
+            except ValueError as exc:   # e.g. a band too narrow for the resonances: no feature set trainable
+                raise OnDemandError(f"no model can be trained for {protocol.describe()}: "
+                                    f"{str(exc).splitlines()[0]}") from None
             model.info["protocol"] = protocol.as_dict()
             model.info["on_demand_spec"] = text
             save_model(model, work / "model.clamp-model")
@@ -228,3 +233,35 @@ def model_for_protocol(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
         finally:
             shutil.rmtree(work, ignore_errors=True)
     return target
+
+
+def main(argv=None) -> int:  # pragma: no cover - a measurement and a convenience, run by hand
+    """``python -m classifier.model.on_demand FILE... [--samples N] [--cache DIR]``: the files' protocol, the
+    shipped model's reasons to refuse them, and the model for their protocol (built once, timed)."""
+    import argparse
+    import time
+
+    from ..default_model import default_model_path
+    from ..rig import load_curves
+    from .protocol_domain import assess_protocol
+
+    ap = argparse.ArgumentParser(description=main.__doc__.splitlines()[0])
+    ap.add_argument("files", nargs="+")
+    ap.add_argument("--samples", type=int, default=DEFAULT_SAMPLES)
+    ap.add_argument("--cache", default=None)
+    a = ap.parse_args(argv)
+    curves = [c for f in a.files for c in load_curves(f)]
+    check = assess_protocol(curves, Protocol.from_model(default_model_path(build=False)))
+    print("measured:", check.measured.describe() if check.measured else "; ".join(check.notes))
+    for line in check.reasons + check.warnings:
+        print("  " + line)
+    if check.ok or check.measured is None:
+        return 0
+    t0 = time.perf_counter()
+    path = model_for_protocol(check.measured, samples=a.samples, cache_dir=a.cache)
+    print(f"model: {path} ({time.perf_counter() - t0:.1f} s)")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

@@ -157,3 +157,12 @@ def test_two_processes_build_once(built, tmp_path, monkeypatch):
     for t in threads:
         t.join()
     assert len(calls) == 1 and len(results) == 2 and results[0] == results[1] and results[0].is_file()
+
+
+def test_band_missing_the_resonances_is_refused(tmp_path):
+    """A 4 Hz band around 135 Hz misses most assemblies' half-power points and many resonances: no feature
+    set reaches its 30 complete rows, and the builder says so in one line, leaving nothing behind."""
+    narrow = Protocol("sweep", 133.3, 136.7, "up", 2.0, None, (1.0,), 9.8, swept=(133.0, 137.0))
+    with pytest.raises(OnDemandError, match=r"^no model can be trained for sweep up 133.3-136.7 Hz at 2 Hz/s"):
+        model_for_protocol(narrow, BASE, cache_dir=tmp_path, **{**TINY, "samples": 30})
+    assert _leftovers(tmp_path) == []
