@@ -21,7 +21,9 @@ and returns the ``curve.meta["protocol"]`` dict of a curve read from a recording
     the fitted line at the record's first and last sample: the band the drive swept, including the ends
     the processing drops (for a stepped sine: the first and last dwell's frequency).
 ``dwell_s``, ``step_hz``
-    stepped sine: median time between dwell centres (s) and median frequency step (Hz); else None.
+    stepped sine: mean dwell (s) between the changes of frequency (each change midway between the last window
+    of one dwell and the first of the next; first to last change over their number less one, so the record's
+    cut ends do not enter) and median frequency step (Hz); else None.
 ``level_g``, ``level_g_measured``, ``g_n``
     nominal and measured base level (g) and the value of one g (m/s^2) used to convert it.
 
@@ -58,6 +60,14 @@ def _robust_line(t: np.ndarray, y: np.ndarray) -> tuple[float, float, float, np.
     return float(a), float(b), float(np.sqrt(np.mean(r * r))), keep
 
 
+def _dwell(t: np.ndarray, groups: list[np.ndarray], centres: np.ndarray) -> float:
+    """Mean dwell (s) from the times of the frequency changes; with fewer than two changes, the centres'."""
+    changes = np.array([0.5 * (t[a[-1]] + t[b[0]]) for a, b in zip(groups[:-1], groups[1:])])
+    if changes.size >= 2:
+        return float((changes[-1] - changes[0]) / (changes.size - 1))
+    return float((centres[-1] - centres[0]) / max(1, centres.size - 1))
+
+
 def measure_sweep(t: np.ndarray, f: np.ndarray, *, t_start: float, t_stop: float,
                   dwell_groups: list[np.ndarray] | None = None, direction: str | None = None) -> dict:
     """The sweep as measured (see the module docstring for the keys).
@@ -78,7 +88,8 @@ def measure_sweep(t: np.ndarray, f: np.ndarray, *, t_start: float, t_stop: float
         centres = np.array([np.mean(t[g]) for g in dwell_groups])
         freqs = np.array([np.median(f[g]) for g in dwell_groups])
         out.update(kind="stepped", f_start_hz=float(freqs[0]), f_stop_hz=float(freqs[-1]),
-                   dwell_s=float(np.median(np.diff(centres))), step_hz=float(np.median(np.abs(np.diff(freqs)))))
+                   dwell_s=_dwell(t, dwell_groups, centres),
+                   step_hz=float(np.median(np.abs(np.diff(freqs)))))
         if direction is None:
             out["direction"] = "up" if freqs[-1] >= freqs[0] else "down"
         return out

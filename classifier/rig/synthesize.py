@@ -1,4 +1,5 @@
-"""Synthetic rig recordings made with the ClampPipe FMU (its internal base sine sweep, excitation 4).
+"""Synthetic rig recordings made with the ClampPipe FMU (its internal base sine, excitation 4): a linear sweep
+(:func:`synthesize_recording`) or a stepped sine (:func:`synthesize_stepped_recording`).
 
 The FMU's ``a_base`` (base acceleration) and ``a_abs`` (absolute acceleration of the pipe) are sampled at
 ``1 / sample_rate``; sensor effects are added afterwards, reproducibly (``seed``): white noise, DC offsets,
@@ -121,3 +122,54 @@ def fmu_reference_peak(rec: Recording) -> tuple[float, float]:
     f, T = f[ok], T[ok]
     change = np.flatnonzero(np.diff(T) != 0) + 1
     return peak_of(f[change], T[change])
+
+
+def synthesize_stepped_recording(clamp_params: Mapping[str, float], level_g: float, frequencies,
+                                 dwell: float = 0.5, sample_rate: float = 10000.0, noise=0.0, dc_offset=0.0,
+                                 harmonics: Mapping[int, float] | None = None, dropped: int = 0, seed: int = 0,
+                                 fmu=None, fmi_version: int = 2) -> Recording:
+    """A stepped sine through the FMU (its base sine, excitation 4, at one frequency per dwell), sampled at
+    ``sample_rate`` as a :class:`Recording`.
+
+    frequencies : Hz, in the order visited. dwell : s at each, rounded to whole drive periods and then to the
+    nearest sample (the FMU restarts its base sine at each change: at a whole period it is continuous; the
+    rounding to a sample leaves a phase step under pi f / sample_rate rad). The motion carries over between
+    dwells (one run). Sensor effects as :func:`synthesize_recording`. ``meta["dwells_s"]`` holds every dwell's
+    length as run (s), ``meta["fmu_transmissibility"]`` the FMU's own per-period output.
+
+    Raises RuntimeError if the FMU run did not finish.
+    """
+    from ..fmu import ClampPipe
+
+    freqs = np.asarray(frequencies, float)
+    if freqs.ndim != 1 or freqs.size < 2 or not np.all(freqs > 0):
+        raise ValueError("frequencies must be two or more positive values (Hz)")
+    counts = np.array([max(1, int(round(max(2, np.ceil(dwell * f - 1e-9)) / f * sample_rate))) for f in freqs])
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    change = {int(i): float(f) for i, f in zip(starts[1:], freqs[1:])}
+    params = dict(clamp_params)
+    params.update(excitation=4, amp_g=float(level_g), f_start=float(freqs[0]), f_stop=float(freqs[0]),
+                  sweep_rate=1.0)
+    g_n = float(params.get("g_n", G_N))
+
+    def inputs(t):
+        f = change.get(int(round(t * sample_rate)))
+        return {} if f is None else {"f_start": f, "f_stop": f}
+
+    own = fmu is None
+    fmu = ClampPipe(fmi_version) if own else fmu
+    try:
+        run = fmu.run(params, stop_time=int(counts.sum()) / sample_rate, output_interval=1.0 / sample_rate,
+                      outputs=["a_base", "a_abs", "f_drive", "transmissibility"], tolerance=1e-8, inputs=inputs)
+    finally:
+        if own:
+            fmu.close()
+    if not run.ok:
+        raise RuntimeError(f"FMU run failed ({run.status}): {run.message}")
+    base, resp = add_sensor_effects(run.values["a_base"], run.values["a_abs"], noise=noise, dc_offset=dc_offset,
+                                    harmonics=harmonics, dropped=dropped, g_n=g_n, seed=seed)
+    meta = {"clamp_params": dict(clamp_params), "level_g": float(level_g), "frequencies_hz": freqs,
+            "dwell_s": float(dwell), "dwells_s": counts / sample_rate, "noise_g": noise, "dc_offset_g": dc_offset,
+            "fmu_frequency_hz": run.values["f_drive"], "fmu_transmissibility": run.values["transmissibility"]}
+    return Recording(base, resp, float(sample_rate), 0.0, {"base": "a_base", "response": "a_abs"},
+                     {"base": "m/s^2", "response": "m/s^2"}, g_n, "", "synthetic", meta)

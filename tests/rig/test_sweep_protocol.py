@@ -148,3 +148,24 @@ def test_curve_table_bad_rate(tmp_path):
     path.write_text("frequency_hz,transmissibility,level_g,sweep_rate_hz_s\n130,1,1,1\n131,2,1,-1\n132,1,1,1\n")
     with pytest.raises(RigDataError, match=r"bad.csv: .*sweep_rate_hz_s"):
         read_curve_table(path)
+
+
+@pytest.mark.parametrize("direction", ["up", "down"])
+def test_fmu_stepped_sine(rig_fmu, direction):
+    """A stepped sine run through the FMU (calibrated law, 5 N m): kind stepped, no rate, the dwell as run
+    (whole periods, mean of the inner dwells) and the step within 2 %; every point's transmissibility within
+    2 % of the FMU's own per-period output at the end of its dwell."""
+    from classifier.rig.synthesize import synthesize_stepped_recording
+
+    f = np.arange(130.0, 138.01, 0.5)
+    f = f if direction == "up" else f[::-1]
+    rec = synthesize_stepped_recording({"spring": 3, "torque": 5.0}, 1.0, f, dwell=0.3, sample_rate=5000.0,
+                                       noise=0.002, fmu=rig_fmu)
+    c = sweep_to_curve(rec)
+    p = c.meta["protocol"]
+    assert p["kind"] == "stepped" and p["rate_hz_s"] is None and p["direction"] == direction
+    assert p["dwell_s"] == pytest.approx(rec.meta["dwells_s"][1:-1].mean(), rel=0.02)
+    assert p["step_hz"] == pytest.approx(0.5, rel=0.02)
+    np.testing.assert_allclose(c.frequency, f, atol=0.02)
+    ends = np.cumsum(np.round(rec.meta["dwells_s"] * rec.sample_rate).astype(int)) - 1
+    np.testing.assert_allclose(c.transmissibility, rec.meta["fmu_transmissibility"][ends], rtol=0.02)
