@@ -23,12 +23,13 @@ from .errors import RigDataError
 from .mat_io import read_mat, write_mat
 from .recording import Recording, make_recording
 from .sweep import sweep_to_curve
-from .synthesize import add_sensor_effects, fmu_reference_peak, synthesize_recording, synthesize_stepped_recording
+from .synthesize import (add_sensor_effects, fmu_reference_peak, synthesize_recording,
+                         synthesize_stepped_recording)
 from .tdms_io import read_tdms, write_tdms
 from .uff_io import read_uff58, write_uff58
 from .units import G_N
 
 __all__ = ["G_N", "Recording", "RigDataError", "add_sensor_effects", "detect_format", "fmu_reference_peak",
            "load_curves", "make_recording", "read_csv", "read_curve_table", "read_mat", "read_recording",
-           "read_tdms", "read_uff58", "sweep_to_curve", "synthesize_recording", "synthesize_stepped_recording", "write_csv", "write_curve_table",
-           "write_mat", "write_tdms", "write_uff58"]
+           "read_tdms", "read_uff58", "sweep_to_curve", "synthesize_recording", "synthesize_stepped_recording",
+           "write_csv", "write_curve_table", "write_mat", "write_tdms", "write_uff58"]

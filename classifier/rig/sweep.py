@@ -184,5 +184,6 @@ def sweep_to_curve(rec: Recording, *, n_periods: float = N_PERIODS, settle: floa
     if timings is not None:
         timings["track"] = tracked - clock
         timings["fit"] = time.perf_counter() - tracked
-    return TransmissibilityCurve(f_out, T_out, level, direction or found, source if source is not None else (rec.source or "rig"),
+    return TransmissibilityCurve(f_out, T_out, level, direction or found,
+                                 source if source is not None else (rec.source or "rig"),
                                  meta)
