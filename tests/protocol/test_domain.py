@@ -93,7 +93,7 @@ def test_stepped_against_sweep(stepped_curve):
     assert check_protocol([stepped_curve], stepped) == []
     longer = Protocol("stepped", 111.0, 149.0, "up", None, 1.0, (1.0, 2.0), 9.8, step=0.5)
     reasons = check_protocol([stepped_curve], longer)
-    assert any(r.startswith("stepped.tdms (1 g, up): dwells 0.29") and "trained with 1 s" in r for r in reasons)
+    assert any(r.startswith("stepped.tdms (1 g, up): dwells 0.3 s") and "trained with 1 s" in r for r in reasons)
     assert any("steps of 1 Hz" in r and "trained with 0.5 Hz" in r for r in reasons)
 
 
