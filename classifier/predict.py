@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import ClampError
+
 
 def physics_estimate(curves, classifier_interval) -> dict:
     """The physics torque (:func:`classifier.identify.torque.physics_torque`: the clamp's own parameters
@@ -54,14 +56,51 @@ def basis_of(curves, feature_set_name: str, model) -> dict:
             "cv_torque_mae_nm": _r(cv.get("torque_mae_nm", float("nan"))), "text": text}
 
 
-def predict_files(paths, model_path=None, physics=True, **overrides) -> dict:
+class ProtocolMismatch(ClampError):
+    """The recordings were not measured the way the model's training data were (rate, direction, band,
+    level or kind): the model would answer for another protocol, so it does not answer."""
+
+
+def checked_protocol(curves, model_file: Path, build_model: bool = False):
+    """The protocol half of the domain (:mod:`classifier.model.protocol_domain`): returns (curves cropped to
+    the model's band, model file, protocol record). A mismatch raises :class:`ProtocolMismatch` naming the
+    files and values, unless ``build_model``: then a model for the recordings' own protocol is generated,
+    trained and cached (:func:`classifier.model.on_demand.model_for_protocol`, a few minutes once) and used.
+    A model that records no training protocol is used with a warning."""
+    from .generate.spec import SpecError
+    from .model.protocol_domain import assess_protocol, crop_to_band
+    from .protocol import Protocol
+
+    try:
+        trained = Protocol.from_model(model_file)
+    except (ValueError, SpecError) as exc:
+        return curves, model_file, {"ok": None, "reasons": [], "notes": [],
+                                    "warnings": [f"the recordings' protocol is not checked: {exc}"]}
+    check = assess_protocol(curves, trained)
+    if not check.ok and build_model and check.measured is not None:
+        from .model.on_demand import model_for_protocol
+
+        model_file = Path(model_for_protocol(check.measured))
+        trained = Protocol.from_model(model_file)
+        check = assess_protocol(curves, trained)
+    if not check.ok:
+        hint = ("; clamp predict --build-model trains a model for the recordings' own protocol (a few minutes, "
+                "cached)" if not build_model else "")
+        raise ProtocolMismatch("outside the model's training protocol (" + trained.describe() + "): "
+                               + "; ".join(check.reasons) + hint)
+    return crop_to_band(curves, trained), model_file, check.as_dict()
+
+
+def predict_files(paths, model_path=None, physics=True, build_model=False, **overrides) -> dict:
     """Predict one clamp from its rig files; returns a JSON-ready dict.
 
     Parameters
     ----------
     paths : rig recordings (CSV, TDMS, UFF 58, MAT) or curve tables of one clamp.
     model_path : a model file (default: :func:`classifier.default_model.default_model_path`).
-    physics : also fit the calibrated clamp law's torque to the curves (two or more levels; a few s).
+    physics : also compute the physics torque (identified parameters, posterior under the law; a few s).
+    build_model : when the recordings' protocol is not the model's, build (once, cached) and use a model for
+        their protocol instead of refusing.
     overrides : reader options (``base_channel``, ``response_channel``, ``units``).
 
     Returns
@@ -73,13 +112,15 @@ def predict_files(paths, model_path=None, physics=True, **overrides) -> dict:
     ``probabilities`` (class -> probability), ``p_loosened`` (P(torque < 7.5 N m)), ``torque_nm`` (median),
     ``torque_interval_nm`` (at ``coverage``, inside 0.5-12 N m), ``coverage``, ``in_training_domain``,
     ``out_of_domain_reasons``, ``confident`` (single class and in domain), ``basis`` (what the answer rests
-    on, see :func:`basis_of`), ``feature_set``, ``features`` / ``feature_units`` (the inputs used),
-    ``model`` (path) and, with ``physics``, ``physics`` (the law's torque).
+    on, see :func:`basis_of`), ``protocol`` (the check of the recordings' protocol against the model's,
+    with warnings), ``feature_set``, ``features`` / ``feature_units`` (the inputs used), ``model`` (path)
+    and, with ``physics``, ``physics`` (the physics torque).
 
     Raises
     ------
     classifier.rig.errors.RigDataError for unreadable or unusable files;
-    classifier.model.persistence.ModelFileError for a bad model file.
+    classifier.model.persistence.ModelFileError for a bad model file;
+    ProtocolMismatch when the recordings' protocol is not the model's (and not ``build_model``).
     """
     from .default_model import default_model_path
     from .features import compute_features, feature_set
@@ -90,9 +131,10 @@ def predict_files(paths, model_path=None, physics=True, **overrides) -> dict:
     for p in paths:
         curves.extend(load_curves(p, **overrides))
     model_file = Path(model_path) if model_path else default_model_path()
+    model_curves, model_file, protocol = checked_protocol(curves, model_file, build_model)
     model = load_model(model_file)
-    features = compute_features(curves)
-    fs = feature_set(curves)
+    features = compute_features(model_curves)
+    fs = feature_set(model_curves)
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(1):          # one sample: threads only add start-up cost
@@ -121,6 +163,7 @@ def predict_files(paths, model_path=None, physics=True, **overrides) -> dict:
         "out_of_domain_reasons": list(p.reasons),
         "confident": p.confident,
         "basis": basis_of(curves, p.feature_set, model),
+        "protocol": protocol,
         "feature_set": p.feature_set,
         "curves_support": fs.name,
         "features": {k: _r(v) for k, v in used.items()},

@@ -23,7 +23,10 @@ def cmd_predict(args) -> int:
         raise UserError(f"{args.model}: no such model file")
     if args.plot and not Path(args.plot).resolve().parent.is_dir():
         raise UserError(f"--plot {args.plot}: folder {Path(args.plot).resolve().parent} does not exist")
-    result = predict_files(args.files, args.model, physics=not args.no_physics, **overrides)
+    result = predict_files(args.files, args.model, physics=not args.no_physics, build_model=args.build_model,
+                           **overrides)
+    for w in result.get("protocol", {}).get("warnings", []):
+        print(f"clamp predict: warning: {w}", file=sys.stderr)
     if result["single_level"]:
         print("clamp predict: warning: only one excitation level; the level-to-level features are missing and "
               "the prediction rests on fewer features", file=sys.stderr)
@@ -44,6 +47,10 @@ def add_predict_parser(subparsers):
                                                  "nearest training assemblies' (labelled with their torques)")
     p.add_argument("--no-physics", action="store_true",
                    help="skip the physics-based torque estimate (the clamp law fitted by FMU sweeps)")
+    p.add_argument("--build-model", action="store_true",
+                   help="when the recordings were swept otherwise than the model's training data (rate, direction, "
+                        "band, levels), generate and train a model for their protocol (a few minutes, cached in "
+                        "$CLAMP_CACHE) instead of refusing")
     p.add_argument("--base-channel", help="name of the base (shaker control) channel")
     p.add_argument("--response-channel", help="name of the response channel")
     p.add_argument("--units", choices=("g", "m/s2"), help="units of both channels, if the file does not say")

@@ -36,6 +36,7 @@ import tomllib
 from pathlib import Path
 from typing import Callable
 
+from ..errors import ClampError
 from ..protocol import Protocol
 
 #: Samples of an on-demand training set. Measured on the 2 shared cores of the build machine, default spec at
@@ -45,13 +46,13 @@ from ..protocol import Protocol
 DEFAULT_SAMPLES = 800
 #: Training settings of an on-demand model: the families the shipped default model chose on 10,000 samples
 #: (comparing all families costs 4x the time for no gain at this size).
-TRAIN_DEFAULTS = {"classifier_names": ["logistic"], "regressor_names": ["hist_gb", "ridge_spline"]}
+TRAIN_DEFAULTS = {"families": ["logistic"]}
 BASE_SPEC = Path(__file__).resolve().parents[2] / "datasets" / "specs" / "default.toml"
 SUBDIR = "protocol-models"
 SWEEP_MARGIN_HZ = 1.0   # a band with no known sweep start: the sweep begins this far outside the grid
 
 
-class OnDemandError(ValueError):
+class OnDemandError(ClampError, ValueError):
     """A protocol no model can be made for (one line naming the value)."""
 
 
@@ -173,7 +174,7 @@ def _locked(path: Path):
 
 def _generate(spec_path: str, out: str, progress: bool, workers: int | None) -> dict:
     """The one call of the dataset generator."""
-    from ..generate.command import generate
+    from ..generate.run import generate
 
     return generate(spec_path, out, workers=workers, progress=progress)
 

@@ -1,9 +1,16 @@
-"""The example files of ``datasets/rig_samples/``: short FMU sweeps in every format.
+"""The example files of ``datasets/rig_samples/``: short FMU sweeps in every format, and one clamp measured
+with the rig protocol the shipped model was trained for.
 
-Run ``python -m classifier.rig.samples [OUT_DIR]`` to (re)make them (about 2 s; needs the FMU). Each is a
-2 s sweep at 5 kHz through the resonance of the calibrated clamp law at 5 N m (2 Hz/s, faster than the
-rig's 1 Hz/s so that 2 s cross the peak), with 0.002 g of sensor noise and small DC offsets, so a reader and
-the sweep processing can be tried in a second. They are examples of the layouts, not rig measurements.
+Run ``python -m classifier.rig.samples [OUT_DIR]`` to (re)make them (a few seconds; needs the FMU).
+
+* Format examples: each is a 2 s sweep at 5 kHz through the resonance of the calibrated clamp law at 5 N m
+  (2 Hz/s, faster than the rig's 1 Hz/s so that 2 s cross the peak), with 0.002 g of sensor noise and small
+  DC offsets, so a reader and the sweep processing can be tried in a second. They are examples of the
+  layouts, not of the protocol: ``clamp predict`` refuses them with the shipped model (other rate, band).
+* ``protocol_1g_up.tdms``, ``protocol_2g_up.tdms``: the paper's protocol (110-150 Hz up-sweep at 1 Hz/s, 1 g
+  and 2 g) at 2 kHz, the same clamp: what ``clamp predict`` answers with the shipped model.
+
+None of them is a rig measurement.
 
 Example
 -------
@@ -43,6 +50,8 @@ def write_samples(out_dir) -> list[Path]:
         up1 = _rec(1.0, "up", 133.0, 137.0, fmu, 1)
         up2 = _rec(2.0, "up", 131.0, 135.0, fmu, 2)
         down1 = _rec(1.0, "down", 133.0, 137.0, fmu, 3)
+        full = {lv: synthesize_recording(CLAMP, lv, "up", sample_rate=2000.0, noise=0.002, dc_offset=(0.01, -0.02),
+                                         seed=10 + int(lv), fmu=fmu) for lv in (1.0, 2.0)}
     note = {"source": "synthetic: ClampPipe FMU, calibrated clamp law, torque 5 N m (not a rig measurement)",
             "level_g": 1.0, "direction": "up", "sweep_rate_hz_s": 2.0}
     paths = {
@@ -51,6 +60,8 @@ def write_samples(out_dir) -> list[Path]:
         "sweep_2g_up.uff": lambda p: write_uff58(up2, p, units="g", single=True),
         "sweep_1g_down.mat": lambda p: write_mat(down1, p, units="g", version="5"),
         "sweep_1g_up_v73.mat": lambda p: write_mat(up1, p, units="m/s^2", version="7.3"),
+        "protocol_1g_up.tdms": lambda p: write_tdms(full[1.0], p, units="g"),
+        "protocol_2g_up.tdms": lambda p: write_tdms(full[2.0], p, units="g"),
     }
     written = []
     for name, write in paths.items():

@@ -92,3 +92,28 @@ def test_bad_model_file_exit_2(capsys, tmp_path):
     assert code == 2 and "fake.clamp-model" in err and "Traceback" not in err
     code, out, err = run(capsys, "predict", *TWO_LEVELS, "--model", str(tmp_path / "missing.clamp-model"))
     assert code == 2 and "no such model file" in err
+
+
+FULL = [str(SAMPLES / "protocol_1g_up.tdms"), str(SAMPLES / "protocol_2g_up.tdms")]
+
+
+def test_shipped_model_refuses_another_protocol(capsys):
+    """The format examples are swept at 2 Hz/s over 4 Hz bands: the shipped model (110-150 Hz at 1 Hz/s)
+    refuses them with the reasons instead of answering silently (issue 14, item 5)."""
+    code, out, err = run(capsys, "predict", *TWO_LEVELS, "--no-physics")
+    assert code == 2 and out == ""
+    line = err.strip()
+    assert "outside the model's training protocol" in line and "2 Hz/s" in line and "--build-model" in line
+    assert "sweep_1g_up.csv" in line and "sweep_2g_up.tdms" in line
+
+
+def test_shipped_model_on_the_protocol_sample(capsys):
+    """A 5 N m clamp of the calibrated law, swept as the model was trained: an answer that holds the truth
+    and never contradicts itself."""
+    code, out, err = run(capsys, "predict", *FULL, "--no-physics", "--json")
+    assert code == 0, err
+    r = json.loads(out)
+    lo, hi = r["torque_interval_nm"]
+    assert r["protocol"]["ok"] and lo <= 5.0 <= hi and 0.5 <= lo and hi <= 12.0
+    assert "loose" in r["severity_set"] and r["severity"] in (None, "loose")
+    assert r["feature_set"] == "two_level_curve"
