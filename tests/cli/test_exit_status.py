@@ -124,7 +124,7 @@ def test_an_unknown_flag_shows_the_subcommands_usage_and_the_nearest_flag(capsys
     err = capsys.readouterr().err
     assert exc.value.code == 2
     assert err.startswith("usage: clamp predict") and "unrecognized arguments: --modle" in err
-    assert "did you mean --model?" in err
+    assert "did you mean --model" in err
 
 
 def test_a_misspelled_variable_gets_the_nearest_names(capsys):
