@@ -45,6 +45,7 @@ __all__ = [
     "ScatterParameters",
     "clamp_parameters",
     "scatter_parameters",
+    "scatter_at",
     "unseated_fraction",
     "preload",
     "TORQUE_MIN",
@@ -250,19 +251,22 @@ def scatter_parameters(torque) -> ScatterParameters:
     >>> s = scatter_parameters([1.0, 10.0]); bool(s.k[0] > s.k[1])
     True
     """
-    tau = _check_torque(torque)
-    lam = unseated_fraction(tau)
+    return scatter_at(unseated_fraction(_check_torque(torque)))
+
+
+def scatter_at(loose_fraction) -> ScatterParameters:
+    """The sigmas at a seating state: sigma_X = tight_X + (loose_X - tight_X) * ``loose_fraction`` (0 seated,
+    1 fully loose; array or scalar). Any law that reads its own seating state into it shares this scatter.
+
+    >>> float(scatter_at(1.0).k), float(scatter_at(0.0).k)
+    (0.06, 0.02)
+    """
+    u = np.asarray(loose_fraction, dtype=float)
 
     def interp(pair):
         t, l = pair
-        return t + (l - t) * lam
+        return t + (l - t) * u
 
-    return ScatterParameters(
-        k=interp(SIGMA_K),
-        c=interp(SIGMA_C),
-        b=interp(SIGMA_B),
-        clearance=interp(SIGMA_CLEARANCE),
-        m=interp(SIGMA_M),
-        F_c=interp(SIGMA_FRICTION),
-        nut_factor=SIGMA_NUT_FACTOR * np.ones_like(tau),
-    )
+    return ScatterParameters(k=interp(SIGMA_K), c=interp(SIGMA_C), b=interp(SIGMA_B),
+                             clearance=interp(SIGMA_CLEARANCE), m=interp(SIGMA_M), F_c=interp(SIGMA_FRICTION),
+                             nut_factor=SIGMA_NUT_FACTOR * np.ones_like(u))

@@ -58,17 +58,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .clamp_law import (
-    SIGMA_B,
-    SIGMA_C,
-    SIGMA_CLEARANCE,
-    SIGMA_FRICTION,
-    SIGMA_K,
-    SIGMA_M,
-    SIGMA_NUT_FACTOR,
-    ClampParameters,
-    ScatterParameters,
-)
+from .clamp_law import ClampParameters, ScatterParameters, scatter_at
 
 __all__ = [
     "ClampParameters",
@@ -237,19 +227,4 @@ def scatter_parameters(torque) -> ScatterParameters:
     >>> s = scatter_parameters([1.0, 10.0]); bool(s.F_c[0] > s.F_c[1])
     True
     """
-    tau = _check_torque(torque)
-    u = unseated_fraction(tau)
-
-    def interp(pair):
-        t, l = pair
-        return t + (l - t) * u
-
-    return ScatterParameters(
-        k=interp(SIGMA_K),
-        c=interp(SIGMA_C),
-        b=interp(SIGMA_B),
-        clearance=interp(SIGMA_CLEARANCE),
-        m=interp(SIGMA_M),
-        F_c=interp(SIGMA_FRICTION),
-        nut_factor=SIGMA_NUT_FACTOR * np.ones_like(tau),
-    )
+    return scatter_at(unseated_fraction(_check_torque(torque)))

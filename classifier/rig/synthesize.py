@@ -61,6 +61,21 @@ def add_sensor_effects(base: np.ndarray, response: np.ndarray, *, noise=0.0, dc_
     return b, r
 
 
+def _run_fmu(fmu, fmi_version, params, stop_time, sample_rate, inputs=None):
+    """One FMU run recording base and response at ``sample_rate`` (its own instance unless ``fmu`` is given)."""
+    own = fmu is None
+    fmu = ClampPipe(fmi_version) if own else fmu
+    try:
+        run = fmu.run(params, stop_time=stop_time, output_interval=1.0 / sample_rate,
+                      outputs=["a_base", "a_abs", "f_drive", "transmissibility"], tolerance=1e-8, inputs=inputs)
+    finally:
+        if own:
+            fmu.close()
+    if not run.ok:
+        raise RuntimeError(f"FMU run failed ({run.status}): {run.message}")
+    return run
+
+
 def synthesize_recording(clamp_params: Mapping[str, float], level_g: float, direction: str = "up",
                          sample_rate: float = 10000.0, f_low: float = 110.0, f_high: float = 150.0,
                          rate: float = 1.0, noise=0.0, dc_offset=0.0, harmonics: Mapping[int, float] | None = None,
@@ -91,16 +106,7 @@ def synthesize_recording(clamp_params: Mapping[str, float], level_g: float, dire
                   sweep_rate=float(rate))
     g_n = float(params.get("g_n", G_N))
     stop = abs(f_high - f_low) / rate
-    own = fmu is None
-    fmu = ClampPipe(fmi_version) if own else fmu
-    try:
-        run = fmu.run(params, stop_time=stop, output_interval=1.0 / sample_rate,
-                      outputs=["a_base", "a_abs", "f_drive", "transmissibility"], tolerance=1e-8)
-    finally:
-        if own:
-            fmu.close()
-    if not run.ok:
-        raise RuntimeError(f"FMU run failed ({run.status}): {run.message}")
+    run = _run_fmu(fmu, fmi_version, params, stop, sample_rate)
     base, resp = add_sensor_effects(run.values["a_base"], run.values["a_abs"], noise=noise, dc_offset=dc_offset,
                                     harmonics=harmonics, dropped=dropped, g_n=g_n, seed=seed)
     meta = {"clamp_params": dict(clamp_params), "level_g": float(level_g), "direction": direction,
@@ -156,16 +162,7 @@ def synthesize_stepped_recording(clamp_params: Mapping[str, float], level_g: flo
         f = change.get(int(round(t * sample_rate)))
         return {} if f is None else {"f_start": f, "f_stop": f}
 
-    own = fmu is None
-    fmu = ClampPipe(fmi_version) if own else fmu
-    try:
-        run = fmu.run(params, stop_time=int(counts.sum()) / sample_rate, output_interval=1.0 / sample_rate,
-                      outputs=["a_base", "a_abs", "f_drive", "transmissibility"], tolerance=1e-8, inputs=inputs)
-    finally:
-        if own:
-            fmu.close()
-    if not run.ok:
-        raise RuntimeError(f"FMU run failed ({run.status}): {run.message}")
+    run = _run_fmu(fmu, fmi_version, params, int(counts.sum()) / sample_rate, sample_rate, inputs)
     base, resp = add_sensor_effects(run.values["a_base"], run.values["a_abs"], noise=noise, dc_offset=dc_offset,
                                     harmonics=harmonics, dropped=dropped, g_n=g_n, seed=seed)
     meta = {"clamp_params": dict(clamp_params), "level_g": float(level_g), "frequencies_hz": freqs,

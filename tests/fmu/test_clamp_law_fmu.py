@@ -14,6 +14,8 @@ from classifier.generate.protocol import SweepProtocol, run_sweep
 from classifier.paper_data import rig_tables
 from classifier.physics.clamp_law import clamp_parameters
 
+from ..paper_rows import assert_measured_signs_and_order, assert_rows_within_tolerance
+
 TORQUES = np.round(np.concatenate([np.linspace(0.5, 12.0, 24), [1.0, 5.0, 10.0]]), 6)
 NAMES = {"k_eff": "k", "c_eff": "c", "b_eff": "b", "F_c_eff": "F_c", "v_eps_eff": "v_eps", "gap_eff": "clearance"}
 
@@ -45,17 +47,8 @@ def protocol_rows():
 
 
 def test_each_row_within_tolerance(protocol_rows):
-    for key, ((f, T), (f_paper, T_paper)) in protocol_rows.items():
-        assert abs(f - f_paper) <= 1.0, f"{key}: {f:.2f} Hz vs {f_paper} Hz"
-        assert abs(T - T_paper) <= 1.0, f"{key}: T {T:.2f} vs {T_paper}"
+    assert_rows_within_tolerance(protocol_rows)
 
 
 def test_shifts_have_the_measured_signs_and_order(protocol_rows):
-    rise = {}
-    for torque in (1, 5, 10):
-        (f1, T1), _ = protocol_rows[(torque, 1)]
-        (f2, T2), _ = protocol_rows[(torque, 2)]
-        assert f2 < f1, f"{torque} N m: resonance must fall from 1 g to 2 g"
-        assert T2 > T1, f"{torque} N m: transmissibility must rise from 1 g to 2 g"
-        rise[torque] = T2 - T1
-    assert rise[1] >= rise[5] > rise[10]
+    assert_measured_signs_and_order(protocol_rows)

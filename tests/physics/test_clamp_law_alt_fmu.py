@@ -13,6 +13,8 @@ from classifier.physics import clamp_law as default_law
 from classifier.physics import clamp_law_alt as alt_law
 from classifier.physics import clamp_law_alt_fit as AF
 
+from ..paper_rows import assert_measured_signs_and_order, assert_rows_within_tolerance
+
 
 @pytest.fixture(scope="module")
 def protocol_rows():
@@ -28,20 +30,11 @@ def protocol_rows():
 
 
 def test_each_row_within_tolerance(protocol_rows):
-    for key, ((f, T), (f_paper, T_paper)) in protocol_rows.items():
-        assert abs(f - f_paper) <= 1.0, f"{key}: {f:.2f} Hz vs {f_paper} Hz"
-        assert abs(T - T_paper) <= 1.0, f"{key}: T {T:.2f} vs {T_paper}"
+    assert_rows_within_tolerance(protocol_rows)
 
 
 def test_shifts_have_the_measured_signs_and_order(protocol_rows):
-    rise = {}
-    for torque in (1, 5, 10):
-        (f1, T1), _ = protocol_rows[(torque, 1)]
-        (f2, T2), _ = protocol_rows[(torque, 2)]
-        assert f2 < f1, f"{torque} N m: resonance must fall from 1 g to 2 g"
-        assert T2 > T1, f"{torque} N m: transmissibility must rise from 1 g to 2 g"
-        rise[torque] = T2 - T1
-    assert rise[1] >= rise[5] > rise[10]
+    assert_measured_signs_and_order(protocol_rows)
 
 
 def test_friction_heavier_rise_than_the_default_law_at_1_nm(protocol_rows):

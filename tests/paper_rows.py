@@ -1,0 +1,23 @@
+"""Checks of a clamp law's rig-protocol rows against the paper's Tables 3-5 (shared by the law tests).
+
+``rows`` maps (torque N m, level g) to ((f Hz, T) through the FMU, (f, T) of the paper).
+"""
+
+
+def assert_rows_within_tolerance(rows, df_hz: float = 1.0, dT: float = 1.0):
+    """Every row within +-df_hz and +-dT of the paper (the brief's calibration targets)."""
+    for key, ((f, T), (f_paper, T_paper)) in rows.items():
+        assert abs(f - f_paper) <= df_hz, f"{key}: {f:.2f} Hz vs {f_paper} Hz"
+        assert abs(T - T_paper) <= dT, f"{key}: T {T:.2f} vs {T_paper}"
+
+
+def assert_measured_signs_and_order(rows):
+    """From 1 g to 2 g the resonance falls and the transmissibility rises, by 1 N m >= 5 N m > 10 N m."""
+    rise = {}
+    for torque in (1, 5, 10):
+        (f1, T1), _ = rows[(torque, 1)]
+        (f2, T2), _ = rows[(torque, 2)]
+        assert f2 < f1, f"{torque} N m: resonance must fall from 1 g to 2 g"
+        assert T2 > T1, f"{torque} N m: transmissibility must rise from 1 g to 2 g"
+        rise[torque] = T2 - T1
+    assert rise[1] >= rise[5] > rise[10]
