@@ -44,6 +44,19 @@ typedef struct {
     void *mem_env;
 } FmuCore;
 
+/* Copy into core what the host gave the instance (logging, name, memory functions): what a reset or a
+   restored state keeps of the instance it happens in. */
+static inline void fmu_core_keep_host(FmuCore *core, const FmuCore *host)
+{
+    core->log_mask = host->log_mask;
+    core->log_sink = host->log_sink;
+    core->log_env = host->log_env;
+    core->instance_name = host->instance_name;
+    core->alloc = host->alloc;
+    core->dealloc = host->dealloc;
+    core->mem_env = host->mem_env;
+}
+
 
 /* The category bit of a category name ("logEvents", ..., "logAll"); 0 for an unknown name. */
 int fmu_log_category(const char *name, unsigned *bit);

@@ -51,12 +51,6 @@ void instance_reset(Model *M)
 {
     FmuCore keep = M->core;
     model_reset(M);
-    M->core.log_mask = keep.log_mask;
-    M->core.log_sink = keep.log_sink;
-    M->core.log_env = keep.log_env;
-    M->core.instance_name = keep.instance_name;
-    M->core.alloc = keep.alloc;
-    M->core.dealloc = keep.dealloc;
-    M->core.mem_env = keep.mem_env;
+    fmu_core_keep_host(&M->core, &keep);
     M->core.phase = PHASE_INSTANTIATED;
 }
