@@ -4,7 +4,7 @@ Every timing is the median of ``--repeat`` fresh processes and is printed with i
 measured in the same run: a Python that does nothing (``python -c pass``). Measured:
 
 - ``clamp --help`` (the parser only: every command module imports its heavy modules inside its command);
-- ``clamp predict`` on the two sample recordings of ``datasets/rig_samples`` (1 g CSV, 2 g TDMS) with the
+- ``clamp predict`` on the two protocol recordings of ``datasets/rig_samples`` (1 g and 2 g TDMS) with the
   default model, end to end, with ``--no-physics`` and (``--physics``) with the clamp law's FMU fit;
 - the default model file's load (``load_model``) in a fresh process, and where it goes: importing skops
   (which imports all of scikit-learn to list its trusted estimators), the one-pass audited load, and the
@@ -66,7 +66,7 @@ def main(argv=None) -> int:
     p.add_argument("--physics", action="store_true", help="also time clamp predict with the physics torque fit")
     a = p.parse_args(argv)
     env = dict(os.environ)
-    files = [str(SAMPLES / "sweep_1g_up.csv"), str(SAMPLES / "sweep_2g_up.tdms")]
+    files = [str(SAMPLES / "protocol_1g_up.tdms"), str(SAMPLES / "protocol_2g_up.tdms")]  # the model's own protocol
     clamp = [PY, "-m", "classifier.cli"]
     wall(clamp + ["predict", *files, "--no-physics"], 1, env)          # warm the disk cache, build the FMU
 

@@ -197,7 +197,7 @@ def _summary(out: Path, rows, backbone, training, predictions, stages: _Stages) 
     lines += ["", "![curves](transmissibility_per_torque.png) ![backbone](backbone.png)", "",
               "## Predictions from the sample recordings (model trained on the demo dataset)", "",
               "| clamp | severity (90 % set) | probabilities (severe/loose/tight) | torque (N m) | 90 % interval | "
-              "in domain | physics torque (law fitted by FMU sweeps) |",
+              "in domain | physics torque (identified parameters under the law's scatter) |",
               "|---|---|---|---|---|---|---|"]
     for p in predictions:
         pr = p["probabilities"]
