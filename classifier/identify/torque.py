@@ -49,6 +49,7 @@ from scipy.optimize import brentq, minimize_scalar
 from scipy.stats import chi2
 
 from ..curves import TransmissibilityCurve
+from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_name
 from .fit import _relative, check_curves
 from .fmu_sweep import FmuSweeper, sweep_setup, with_sweep_rate
 from .hb1_friction import hb1_sweep
@@ -59,18 +60,9 @@ __all__ = ["PhysicsTorque", "physics_torque", "TorqueFit", "fit_torque", "law_mo
 
 #: N m, the calibrated law's range.
 TORQUE_RANGE = (0.5, 12.0)
-#: N m, severe < 3 <= loose < 7.5 <= tight.
-SEVERITY_LIMITS = (3.0, 7.5)
-
-
-def severity(torque: float) -> str:
-    """Severity class of a torque (N m).
-
-    >>> [severity(t) for t in (1.0, 3.0, 7.5)]
-    ['severe', 'loose', 'tight']
-    """
-    lo, hi = SEVERITY_LIMITS
-    return "severe" if torque < lo else ("loose" if torque < hi else "tight")
+#: N m, severe < 3 <= loose < 7.5 <= tight (classifier.severity).
+SEVERITY_LIMITS = SEVERITY_THRESHOLDS_NM
+severity = severity_name
 
 
 def law_model(torque: float) -> ClampModel:
@@ -174,7 +166,7 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
     taus = np.array(sorted(cache))
     rms = np.sqrt(np.array([cache[t] for t in taus]) / n)
     classes = sorted({severity(t) for t in (t_lo, best, t_hi)} | {severity(x) for x in SEVERITY_LIMITS if t_lo <= x <= t_hi},
-                     key=["severe", "loose", "tight"].index)
+                     key=SEVERITIES.index)
     return TorqueFit(best, float(np.sqrt(s_min / n)), (t_lo, t_hi), open_low, open_high, severity(best), classes,
                      method, n, taus, rms, confidence)
 
@@ -185,7 +177,6 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
 
 #: p-value below which the law is said not to describe the clamp.
 MISFIT_ALPHA = 0.01
-_SEVERITIES = ("severe", "loose", "tight")
 
 
 @dataclass
@@ -308,9 +299,9 @@ def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: flo
     thr = posterior.thresholds
 
     def cls(t):
-        return _SEVERITIES[int(np.searchsorted(np.asarray(thr), t, side="right"))]
+        return SEVERITIES[int(np.searchsorted(np.asarray(thr), t, side="right"))]
 
-    in_iv = [c for i, c in enumerate(_SEVERITIES)
+    in_iv = [c for i, c in enumerate(SEVERITIES)
              if (i == 0 and lo < thr[0]) or (i == 1 and lo < thr[1] and hi >= thr[0]) or (i == 2 and hi >= thr[1])]
     rms_law = None
     if law_curves:
@@ -331,5 +322,5 @@ def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: flo
               f"nut-factor scatter, prior {posterior.prior} {posterior.torque_range[0]:g}-"
               f"{posterior.torque_range[1]:g} N m")
     seconds = {"identification": t1 - t0, "posterior": t2 - t1, "law_curves": t3 - t2, "total": t3 - t0}
-    return PhysicsTorque(med, (lo, hi), float(level), dict(zip(_SEVERITIES, map(float, P))), cls(med), in_iv,
+    return PhysicsTorque(med, (lo, hi), float(level), dict(zip(SEVERITIES, map(float, P))), cls(med), in_iv,
                          res.quantity, misfit, params, observed, notes, sweeps, method, seconds, ident, res)

@@ -36,29 +36,10 @@ import numpy as np
 import pandas as pd
 
 from ..features import FEATURE_NAMES
+from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_of, severity_rank  # noqa: F401 (re-exported)
 
-#: Ordered severity classes (ordinal: rank 0 worst).
-SEVERITIES: tuple[str, ...] = ("severe", "loose", "tight")
-#: N m. Class boundaries: severe < 3 <= loose < 7.5 <= tight (brief, Sec. 3).
-SEVERITY_THRESHOLDS_NM: tuple[float, float] = (3.0, 7.5)
 LABEL_COLUMNS = ("torque_nm", "severity", "group", "sample_id", "status")
 METADATA_KEYS = ("spec_sha256", "spec", "seed", "package_version", "fmu_guid")
-
-
-def severity_of(torque_nm) -> np.ndarray:
-    """Severity names for torques in N m (array of str)."""
-    t = np.asarray(torque_nm, dtype=float)
-    idx = np.searchsorted(np.asarray(SEVERITY_THRESHOLDS_NM), t, side="right")
-    return np.asarray(SEVERITIES, dtype=object)[idx]
-
-
-def severity_rank(names) -> np.ndarray:
-    """Ranks 0 (severe) .. 2 (tight) of severity names; ValueError for an unknown name."""
-    lookup = {s: i for i, s in enumerate(SEVERITIES)}
-    try:
-        return np.array([lookup[str(n)] for n in names], dtype=int)
-    except KeyError as exc:
-        raise ValueError(f"unknown severity {exc.args[0]!r}; expected one of {', '.join(SEVERITIES)}") from None
 
 
 @dataclass

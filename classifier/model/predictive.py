@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .dataset import SEVERITIES, SEVERITY_THRESHOLDS_NM
+from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM
 
 #: N m, the calibrated law's range: every distribution, interval and set lives inside it.
 TORQUE_RANGE_NM: tuple[float, float] = (0.5, 12.0)

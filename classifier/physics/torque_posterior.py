@@ -67,7 +67,7 @@ _H_MAX, _H_MIN = 0.02, 0.001
 
 def severity_thresholds() -> tuple[float, float]:
     """The class boundaries in N m, severe < t0 <= loose < t1 <= tight (``classifier.model.dataset``)."""
-    from ..model.dataset import SEVERITY_THRESHOLDS_NM
+    from ..severity import SEVERITY_THRESHOLDS_NM
 
     return tuple(float(t) for t in SEVERITY_THRESHOLDS_NM)
 

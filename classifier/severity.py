@@ -1,0 +1,42 @@
+"""The severity vocabulary, defined once: class names, their order and the torque thresholds.
+
+Severity is ordinal (brief, Sec. 3): ``severe`` tau < 3 N m <= ``loose`` < 7.5 N m <= ``tight``. Ranks count
+from the worst: 0 severe, 1 loose, 2 tight. Every part of the package (generator labels, model, physics
+torque, reports) takes its classes, order and thresholds from here.
+
+Example
+-------
+>>> severity_of([1.0, 3.0, 7.5]).tolist()
+['severe', 'loose', 'tight']
+>>> severity_name(2.999), severity_rank(["tight", "severe"]).tolist()
+('severe', [2, 0])
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: Ordered severity classes (ordinal: rank 0 worst).
+SEVERITIES: tuple[str, ...] = ("severe", "loose", "tight")
+#: N m. Class boundaries: severe < 3 <= loose < 7.5 <= tight.
+SEVERITY_THRESHOLDS_NM: tuple[float, float] = (3.0, 7.5)
+
+
+def severity_of(torque_nm) -> np.ndarray:
+    """Severity names for torques in N m (array of str)."""
+    t = np.asarray(torque_nm, dtype=float)
+    idx = np.searchsorted(np.asarray(SEVERITY_THRESHOLDS_NM), t, side="right")
+    return np.asarray(SEVERITIES, dtype=object)[idx]
+
+
+def severity_name(torque_nm: float) -> str:
+    """The severity of one torque (N m)."""
+    return str(severity_of([float(torque_nm)])[0])
+
+
+def severity_rank(names) -> np.ndarray:
+    """Ranks 0 (severe) .. 2 (tight) of severity names; ValueError for an unknown name."""
+    lookup = {s: i for i, s in enumerate(SEVERITIES)}
+    try:
+        return np.array([lookup[str(n)] for n in names], dtype=int)
+    except KeyError as exc:
+        raise ValueError(f"unknown severity {exc.args[0]!r}; expected one of {', '.join(SEVERITIES)}") from None
