@@ -1,0 +1,83 @@
+"""The package's layer rule (docs/architecture.md), checked on the source: every import between the
+package's parts points down the layers, except the debts listed here, which may only shrink."""
+import ast
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1] / "classifier"
+
+BASE = {"errors", "severity", "curves", "resources", "paper_data", "__version__"}
+#: part -> the parts it may import (besides itself and BASE)
+ALLOWED = {
+    "physics": set(),
+    "features": set(),
+    "fmu": set(),
+    "rig": {"features", "fmu"},
+    "generate": {"physics", "features", "fmu"},
+    "identify": {"physics", "features", "fmu", "rig"},
+    "model": {"physics", "features", "fmu", "rig", "generate", "identify", "protocol"},
+    "protocol": {"generate", "model", "rig"},
+    "cosim": {"physics", "fmu"},
+    "default_model": {"model", "generate"},
+    "predict": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol", "default_model"},
+    "predict_baseline": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol",
+                         "default_model", "predict"},
+}
+#: (file, imported part) pairs that break the rule today (issue 15 lists them); fix one, delete its line.
+KNOWN_DEBT = {
+    ("physics/clamp_law_alt_fit.py", "fmu"), ("physics/clamp_law_alt_fit.py", "generate"),
+    ("identify/fmu_sweep.py", "generate"), ("rig/rate_sensitivity.py", "generate"),
+    ("rig/rate_sensitivity.py", "model"), ("rig/rate_sensitivity.py", "default_model"),
+    ("model/on_demand.py", "default_model"),
+}
+
+
+def _part(path: Path) -> str:
+    rel = path.relative_to(ROOT).with_suffix("")
+    return rel.parts[0]
+
+
+def _imports(path: Path):
+    mod = list(path.relative_to(ROOT).with_suffix("").parts)
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            if node.level == 0:
+                if node.module and node.module.startswith("classifier."):
+                    yield node.module.split(".")[1]
+                continue
+            base = mod[:-1][: len(mod) - node.level] if node.level > 1 else mod[:-1]
+            full = base + (node.module.split(".") if node.module else [n.name for n in node.names][:1])
+            if full:
+                yield full[0]
+        elif isinstance(node, ast.Import):
+            for n in node.names:
+                if n.name.startswith("classifier."):
+                    yield n.name.split(".")[1]
+
+
+def _edges():
+    out = set()
+    for f in ROOT.rglob("*.py"):
+        src = _part(f)
+        if src in ("cli", "__init__"):
+            continue
+        for tgt in _imports(f):
+            if tgt != src:
+                out.add((f.relative_to(ROOT).as_posix(), src, tgt))
+    return out
+
+
+def test_imports_point_down_the_layers():
+    broken = {(f, t) for f, s, t in _edges() if t not in BASE and t not in ALLOWED.get(s, set())}
+    new = sorted(broken - KNOWN_DEBT)
+    assert not new, f"imports against the layer rule (docs/architecture.md): {new}"
+    gone = sorted(KNOWN_DEBT - broken)
+    assert not gone, f"fixed debts still listed in KNOWN_DEBT (delete them): {gone}"
+
+
+def test_nothing_below_the_command_line_imports_it():
+    assert not [(f, s) for f, s, t in _edges() if t == "cli"]
+
+
+def test_every_part_has_a_layer():
+    parts = {_part(f) for f in ROOT.rglob("*.py")} - {"cli", "__init__", "shipped", "_bundled"}
+    assert parts <= set(ALLOWED) | BASE, sorted(parts - set(ALLOWED) - BASE)
