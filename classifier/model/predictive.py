@@ -7,11 +7,12 @@ log torque inside each bin. From it, and from nothing else, come
 * the class probabilities (the mass of each severity band),
 * the torque estimate (the median) and its interval (an equal-tailed interval, its level set by conformal
   calibration so that it covers the stated fraction of new assemblies),
-* the severity set (the classes an equal-tailed interval of a second calibrated level touches).
+* the severity set (class c is in it when an equal-tailed interval at a level calibrated for class c
+  touches its band: class-conditional coverage).
 
-Both calibrated levels belong to one distribution and the set's level is never above the interval's (a
-class set covers whenever the interval does), so the classes printed always lie inside the torque interval,
-the median lies inside both, and every interval lies inside the law's range [0.5, 12] N m.
+The calibrated levels belong to one distribution and no set level is above the interval's, so the classes
+printed always lie inside the torque interval, the median's class is always in the set, and every interval
+lies inside the law's range [0.5, 12] N m.
 
 Example
 -------
@@ -117,7 +118,8 @@ class TorqueDistribution:
         return np.abs(2 * self.cdf(torque_nm) - 1)
 
     def class_sets(self, level) -> np.ndarray:
-        """(n, 3) booleans: the classes touched by the equal-tailed interval at ``level``."""
+        """(n, 3) booleans: the classes touched by the equal-tailed interval at ``level`` (one level, or one
+        per class)."""
         return self.class_scores() <= np.asarray(level, dtype=float) + 1e-12
 
     def crps_log(self, torque_nm) -> np.ndarray:
@@ -143,19 +145,26 @@ def conformal_level(scores, coverage: float) -> float:
 class PredictiveCalibration:
     """Conformal levels for the torque interval and the severity set, from out-of-fold distributions.
 
+    The interval's level is split-conformal over all calibration rows (marginal coverage). The set is
+    class-conditional (Mondrian): class c enters a row's set when the equal-tailed interval at level
+    ``set_levels_[c]`` touches its band, each level calibrated on the rows of true class c, so the set holds
+    the true class that often for every class, not only on average (under a log-uniform prior the rare tight
+    clamps would otherwise be covered far less often). Each set level is capped at the interval's level, so
+    a class in the set always lies inside the torque interval.
+
     Parameters
     ----------
     coverage : the stated coverage of both the interval and the set (0.9: 90 % of new assemblies).
 
-    Attributes after :meth:`fit`: ``interval_level_`` (central level of the torque interval),
-    ``set_level_`` (central level of the interval whose classes form the set; never above the former),
-    ``n_`` (calibration rows).
+    Attributes after :meth:`fit`: ``interval_level_``, ``set_levels_`` (one per class, SEVERITIES order;
+    a class without calibration rows gets the interval's level), ``set_capped_`` (classes whose level was
+    capped), ``n_`` (calibration rows).
 
     >>> import numpy as np
     >>> rng = np.random.default_rng(1); t = np.exp(rng.uniform(np.log(0.5), np.log(12), 400))
     >>> p = np.tile(np.diff(np.log(TORQUE_EDGES_NM)), (400, 1))             # the prior itself
     >>> cal = PredictiveCalibration(0.9).fit(TorqueDistribution(p), t)
-    >>> 0.85 < cal.interval_level_ < 0.95 and cal.set_level_ <= cal.interval_level_
+    >>> 0.85 < cal.interval_level_ < 0.95 and max(cal.set_levels_) <= cal.interval_level_
     True
     """
 
@@ -166,16 +175,29 @@ class PredictiveCalibration:
         t = np.asarray(torque_nm, dtype=float)
         self.interval_level_ = conformal_level(dist.torque_score(t), self.coverage)
         true_class = np.searchsorted(np.asarray(SEVERITY_THRESHOLDS_NM), t, side="right")
-        cls_score = dist.class_scores()[np.arange(len(t)), true_class]
-        self.set_level_ = min(conformal_level(cls_score, self.coverage), self.interval_level_)
+        scores = dist.class_scores()[np.arange(len(t)), true_class]
+        levels, capped = [], []
+        for k, name in enumerate(SEVERITIES):
+            sel = true_class == k
+            q = conformal_level(scores[sel], self.coverage) if sel.any() else self.interval_level_
+            if q > self.interval_level_:
+                capped.append(name)
+            levels.append(min(q, self.interval_level_))
+        self.set_levels_ = levels
+        self.set_capped_ = capped
         self.n_ = int(len(t))
         return self
+
+    @property
+    def set_level_(self) -> float:
+        """The largest of the class-conditional set levels."""
+        return float(max(self.set_levels_))
 
     def interval(self, dist: TorqueDistribution) -> tuple[np.ndarray, np.ndarray]:
         return dist.interval(self.interval_level_)
 
     def sets(self, dist: TorqueDistribution) -> np.ndarray:
-        return dist.class_sets(self.set_level_)
+        return dist.class_sets(np.asarray(self.set_levels_, dtype=float))
 
 
 def set_names(mask_row) -> tuple[str, ...]:

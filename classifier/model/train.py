@@ -98,7 +98,7 @@ def _fit_set(name, features, data: Dataset, n_splits, coverage, families, guard_
     cv["baselines"] = trivial_baselines(rank, torque)
     sm.cv = {"n_rows": int(len(X)), "n_groups": int(len(np.unique(groups))), "family": fam,
              "family_scores": scores, "failed_families": failed, "interval_level": calibration.interval_level_,
-             "set_level": calibration.set_level_, "cv": cv}
+             "set_levels": list(calibration.set_levels_), "set_capped": list(calibration.set_capped_), "cv": cv}
     return sm, {"rank": rank, "torque": torque, "proba": oof_frame[[f"p_{c}" for c in SEVERITIES]].to_numpy(),
                 "bin_proba": oof[fam], "X": X, "groups": groups, "folds": folds}
 

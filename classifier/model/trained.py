@@ -107,7 +107,8 @@ class SetModel:
 
     def manifest_entry(self) -> dict:
         return {"name": self.name, "family": self.family,
-                "interval_level": self.calibration.interval_level_, "set_level": self.calibration.set_level_}
+                "interval_level": self.calibration.interval_level_,
+                "set_levels": [float(v) for v in self.calibration.set_levels_]}
 
     def answer(self, X: np.ndarray) -> dict:
         """Vectorised answer for rows X (n, p): arrays of everything a Prediction holds."""

@@ -41,19 +41,21 @@ def test_torque_distribution_closed_forms():
 
 
 @given(st.lists(st.floats(0, 1), min_size=14, max_size=14).filter(lambda v: sum(v) > 1e-3),
-       st.floats(0, 1), st.floats(0, 1))
+       st.floats(0, 1), st.lists(st.floats(0, 1), min_size=3, max_size=3))
 @settings(max_examples=200, deadline=None)
-def test_sets_never_contradict_the_interval(probs, a, b):
-    """The severity set at the lower level only holds classes the torque interval at the higher level
-    touches; the median lies in both; everything lies in the law's range."""
+def test_sets_never_contradict_the_interval(probs, interval_level, set_levels):
+    """Class-conditional set levels, each at most the interval's: the set only holds classes the torque
+    interval touches, always holds the median's class; the median lies in the interval; everything lies in
+    the law's range."""
     d = TorqueDistribution(np.array(probs))
-    set_level, interval_level = min(a, b), max(a, b)
+    levels = np.minimum(set_levels, interval_level)
     lo, hi = d.interval(interval_level)
-    members = d.class_sets(set_level)[0]
-    touched = [not (hi[0] < t_lo or lo[0] >= t_hi) for t_lo, t_hi in ((0.5, 3.0), (3.0, 7.5), (7.5, 12.0))]
-    assert members.any()
+    members = d.class_sets(levels)[0]
+    bands = ((0.5, 3.0), (3.0, 7.5), (7.5, 12.0))
+    touched = [not (hi[0] < t_lo or lo[0] >= t_hi) for t_lo, t_hi in bands]
     assert all(t for m, t in zip(members, touched) if m)
     med = d.median()[0]
+    assert members[int(np.searchsorted([3.0, 7.5], med, side="right"))]
     assert 0.5 <= lo[0] <= med <= hi[0] <= 12.0
 
 
@@ -70,14 +72,17 @@ def test_conformal_levels_cover_fresh_assemblies():
     X, t = _log_torque_problem(3000, rng)
     est = TorqueBinClassifier(distribution_families()["logistic"]).fit(X[:1500], t[:1500])
     cal = PredictiveCalibration(0.9).fit(est.predict_distribution(X[1500:]), t[1500:])
-    assert cal.set_level_ <= cal.interval_level_
+    assert max(cal.set_levels_) <= cal.interval_level_
     Xt, tt = _log_torque_problem(6000, rng)
     d = est.predict_distribution(Xt)
     lo, hi = cal.interval(d)
     assert 0.88 <= np.mean((tt >= lo) & (tt <= hi)) <= 0.92
     sets = cal.sets(d)
     true_class = np.searchsorted([3.0, 7.5], tt, side="right")
-    assert 0.88 <= np.mean(sets[np.arange(len(tt)), true_class]) <= 0.93
+    hit = sets[np.arange(len(tt)), true_class]
+    assert 0.88 <= np.mean(hit) <= 0.93
+    for k in range(3):                     # class-conditional: every class covered, not only on average
+        assert 0.85 <= np.mean(hit[true_class == k]) <= 0.96, k
     assert (lo >= 0.5).all() and (hi <= 12.0).all()
     # the exact posterior median (Gaussian in ln t truncated to the range) is near the model's
     med = d.median()
