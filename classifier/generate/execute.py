@@ -43,11 +43,13 @@ def _worker_state(spec_text: str, spec_path: str, fmu_file: str, fmu_sha: str):
 
 
 def run_chunk(spec_text: str, spec_path: str, fmu_file: str, fmu_sha: str, i0: int, i1: int) -> list[dict]:
-    """Rows of samples i0..i1-1."""
+    """Rows of samples i0..i1-1 (pairs of sessions for a spec with ``[pairs]``)."""
+    from .pairs import simulate_pair
     from .simulate import simulate_sample
 
     spec, fmu = _worker_state(spec_text, spec_path, fmu_file, fmu_sha)
-    return [simulate_sample(spec, i, fmu) for i in range(i0, i1)]
+    row_of = simulate_pair if spec.pairs is not None else simulate_sample
+    return [row_of(spec, i, fmu) for i in range(i0, i1)]
 
 
 def _ignore_sigint():

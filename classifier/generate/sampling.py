@@ -131,7 +131,6 @@ def check_against_law(spec: Spec):
 def draw_assembly(spec: Spec, index: int) -> tuple[Assembly, np.random.Generator]:
     """Draw sample ``index`` of ``spec``; returns the assembly and its random stream (positioned for
     the sensor noise)."""
-    law = _law(spec)
     rng = sample_rng(spec.seed, index)
     if spec.by == "torque":
         torque = spec.torque.sample(rng)
@@ -140,6 +139,18 @@ def draw_assembly(spec: Spec, index: int) -> tuple[Assembly, np.random.Generator
         clearance_given = spec.clearance.sample(rng)
         torque = torque_for_clearance(clearance_given, spec)
     z = dict(zip(SCATTERED, rng.standard_normal(len(SCATTERED))))
+    return assembly_from_draws(spec, index, torque, z, clearance_given=clearance_given), rng
+
+
+def assembly_from_draws(spec: Spec, index: int, torque: float, z: dict, *, clearance_given: float | None = None,
+                        nut_factor: float | None = None, k_factor: float = 1.0) -> Assembly:
+    """The assembly at ``torque`` (N m) whose scatter is the standard normals ``z`` (one per ``SCATTERED``
+    name): X = X_law(torque, K) * exp(sigma_X(torque) * z_X).
+
+    nut_factor : K of T = K D P to use instead of the one ``z["nut_factor"]`` gives (a paired session keeps
+        its installation's K). k_factor : multiplies the scattered stiffness (a session's temperature).
+    """
+    law = _law(spec)
     law_sigma = law.scatter_parameters(torque)
 
     def sigma(name):
@@ -153,14 +164,13 @@ def draw_assembly(spec: Spec, index: int) -> tuple[Assembly, np.random.Generator
 
     k_nom = nominal_nut_factor(spec)
     if clearance_given is None:
-        nut = scatter("nut_factor", k_nom)
+        nut = scatter("nut_factor", k_nom) if nut_factor is None else float(nut_factor)
         p = law.clamp_parameters(torque, nut_factor=nut)
     else:  # a direct clearance sweep fixes the seating state: no preload scatter
         nut = k_nom
         p = law.clamp_parameters(torque)
     clearance = clearance_given if clearance_given is not None else scatter("clearance", p.clearance)
-    a = Assembly(index=index, torque=float(torque), clearance=float(clearance), nut_factor=float(nut),
-                 preload=float(p.preload), unseated=float(p.unseated),
-                 m=scatter("m", p.m), k=scatter("k", p.k), c=scatter("c", p.c), b=scatter("b", p.b),
-                 F_c=scatter("F_c", p.F_c), v_eps=float(p.v_eps))
-    return a, rng
+    return Assembly(index=index, torque=float(torque), clearance=float(clearance), nut_factor=float(nut),
+                    preload=float(p.preload), unseated=float(p.unseated),
+                    m=scatter("m", p.m), k=scatter("k", p.k) * float(k_factor), c=scatter("c", p.c),
+                    b=scatter("b", p.b), F_c=scatter("F_c", p.F_c), v_eps=float(p.v_eps))

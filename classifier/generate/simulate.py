@@ -54,6 +54,51 @@ def _protocol(spec: Spec):
     return run_stepped, SteppedSineProtocol(p.f_low, p.f_high, p.step, p.dwell, spec.excitation.g_n, p.tolerance)
 
 
+def measure_session(spec: Spec, assembly, rng: np.random.Generator, fmu, *, gain: float = 1.0,
+                    prefix: str = "") -> tuple[dict, list, list, list]:
+    """Run every level and direction of ``spec`` on ``assembly``: one measurement session.
+
+    Per curve, in ``spec.curve_keys()`` order, one standard normal per grid point is drawn from ``rng``
+    (whatever happens, so streams stay aligned) for the sensor noise. The stored curve is
+    ``T_fmu * gain * (1 + noise_rel * noise)`` (``gain``: the session's sensor gain, -); the clean curve is
+    ``T_fmu`` (no gain, no noise).
+
+    Returns ``(row fields with `prefix`, stored curves, clean curves, problems)``; problems is a list of
+    ``(status, message)``.
+    """
+    row: dict = {}
+    run, protocol = _protocol(spec)
+    curves, clean, problems = [], [], []
+    for level in spec.excitation.levels_g:
+        for direction in spec.protocol.directions:
+            key = curve_key(direction, level)
+            noise = rng.standard_normal(len(spec.grid))  # drawn whatever happens: streams stay aligned
+            try:
+                curve, status, message = run(fmu, assembly.fmu_parameters(), level, direction, protocol)
+            except Exception as exc:  # noqa: BLE001
+                curve, status, message = None, "failed", f"{type(exc).__name__}: {exc}"
+            if curve is None:
+                row[f"{prefix}status_{key}"] = "escape" if status == "escape" else "failed"
+                problems.append((row[f"{prefix}status_{key}"], f"{prefix}{key}: {message}"))
+                continue
+            T_clean = curve.on_grid(spec.grid)
+            T = T_clean * gain * (1.0 + spec.noise_rel * noise)
+            order = slice(None) if direction == "up" else slice(None, None, -1)
+            meta = {"g_n": spec.excitation.g_n}
+            stored = TransmissibilityCurve(spec.grid[order], T[order], level, direction, source="fmu", meta=meta)
+            curves.append(stored)
+            clean.append(TransmissibilityCurve(spec.grid[order], T_clean[order], level, direction, source="fmu",
+                                               meta=dict(meta)))
+            row[f"{prefix}T_{key}"] = T.tolist()
+            row[f"{prefix}status_{key}"] = "ok"
+            try:
+                row[f"{prefix}f_res_{key}"], row[f"{prefix}T_peak_{key}"] = stored.peak()
+            except ValueError as exc:
+                row[f"{prefix}status_{key}"] = "failed"
+                problems.append(("failed", f"{prefix}{key}: {exc}"))
+    return row, curves, clean, problems
+
+
 def simulate_sample(spec: Spec, index: int, fmu) -> dict:
     """The row of sample ``index`` (see ``datasets/specs/README.md`` for the columns)."""
     row: dict = {"sample": index, "status": "ok", "message": ""}
@@ -69,35 +114,8 @@ def simulate_sample(spec: Spec, index: int, fmu) -> dict:
     d = assembly.as_dict()
     row.update({name: d[name] for name in ASSEMBLY_COLUMNS if name in d})
     row["severity_rank"] = SEVERITY_RANK[assembly.severity]
-    run, protocol = _protocol(spec)
-    curves, clean, problems = [], [], []
-    for level in spec.excitation.levels_g:
-        for direction in spec.protocol.directions:
-            key = curve_key(direction, level)
-            noise = rng.standard_normal(len(spec.grid))  # drawn whatever happens: streams stay aligned
-            try:
-                curve, status, message = run(fmu, assembly.fmu_parameters(), level, direction, protocol)
-            except Exception as exc:  # noqa: BLE001
-                curve, status, message = None, "failed", f"{type(exc).__name__}: {exc}"
-            if curve is None:
-                row[f"status_{key}"] = "escape" if status == "escape" else "failed"
-                problems.append((row[f"status_{key}"], f"{key}: {message}"))
-                continue
-            T_clean = curve.on_grid(spec.grid)
-            T = T_clean * (1.0 + spec.noise_rel * noise)
-            order = slice(None) if direction == "up" else slice(None, None, -1)
-            meta = {"g_n": spec.excitation.g_n}
-            stored = TransmissibilityCurve(spec.grid[order], T[order], level, direction, source="fmu", meta=meta)
-            curves.append(stored)
-            clean.append(TransmissibilityCurve(spec.grid[order], T_clean[order], level, direction, source="fmu",
-                                               meta=dict(meta)))
-            row[f"T_{key}"] = T.tolist()
-            row[f"status_{key}"] = "ok"
-            try:
-                row[f"f_res_{key}"], row[f"T_peak_{key}"] = stored.peak()
-            except ValueError as exc:
-                row[f"status_{key}"] = "failed"
-                problems.append(("failed", f"{key}: {exc}"))
+    part, curves, clean, problems = measure_session(spec, assembly, rng, fmu)
+    row.update(part)
     if problems:
         row["status"] = "escape" if any(s == "escape" for s, _ in problems) else "failed"
         row["message"] = "; ".join(m for _, m in problems)

@@ -77,6 +77,30 @@ class Excitation:
 
 
 @dataclass(frozen=True)
+class PairSpec:
+    """Paired sessions (table ``[pairs]``): one assembly measured at installation and again after a
+    preload loss, with the rig's repeatability between the sessions.
+
+    unchanged_share : probability (0..1) that the clamp lost nothing between the sessions.
+    loss : how the lost fraction of the preload is drawn when it did (a :class:`Draw` in (0, 1)); the
+        remaining preload is the torque tau_now = tau_install (1 - loss) at the installation's nut factor.
+    gain_sigma : lognormal sigma of each session's sensor gain (re-mounting), multiplying its
+        transmissibility (-).
+    stiffness_sigma : lognormal sigma of each session's stiffness factor on k (temperature) (-).
+    """
+
+    unchanged_share: float
+    loss: Draw
+    gain_sigma: float
+    stiffness_sigma: float
+
+
+#: defaults of the [pairs] table (datasets/specs/README.md says where each comes from)
+PAIR_DEFAULTS = {"unchanged_share": 0.3, "loss": Draw("uniform", 0.02, 0.93), "gain_sigma": 0.01,
+                 "stiffness_sigma": 0.003}
+
+
+@dataclass(frozen=True)
 class Spec:
     """A validated spec. ``text`` is the file's exact content (hashed into the dataset's metadata)."""
 
@@ -95,6 +119,7 @@ class Spec:
     grid: np.ndarray             # Hz, increasing
     noise_rel: float             # relative sensor noise on stored transmissibility (1 sigma)
     law: str = "calibrated"      # the clamp law the assemblies follow: a key of LAWS
+    pairs: PairSpec | None = None  # paired sessions ([pairs]); None: one session per sample
 
     def law_module(self):
         """The clamp-law module of :data:`LAWS` this spec names (imported on use)."""
@@ -287,9 +312,36 @@ def parse_spec(text: str, path: str = "<spec>") -> Spec:
     if no is not None:
         noise_rel = no.number("transmissibility_rel", 0.0, low=0.0, high=0.5)
         no.finish()
+    pairs = _pairs(top.table("pairs", required=False), by, torque)
     top.finish()
     return Spec(path, text, name, samples, seed, by, torque, clearance, scatter, scale,
-                Excitation(tuple(float(v) for v in levels), g_n), protocol, grid, noise_rel, law)
+                Excitation(tuple(float(v) for v in levels), g_n), protocol, grid, noise_rel, law, pairs)
+
+
+def _draw_range(d: Draw) -> tuple[float, float]:
+    return (min(d.values), max(d.values)) if d.distribution == "choice" else (d.low, d.high)
+
+
+def _pairs(r: _Reader | None, by: str, torque: Draw | None) -> PairSpec | None:
+    """The [pairs] table: [torque] is then the installation torque."""
+    if r is None:
+        return None
+    if by != "torque":
+        raise SpecError(f"{r.path}: pairs: paired sessions need dataset.by = \"torque\" (the installation "
+                        f"torque), got {by!r}")
+    d = PAIR_DEFAULTS
+    share = r.number("unchanged_share", d["unchanged_share"], low=0.0, high=1.0)
+    lt = r.table("loss", required=False)
+    loss = d["loss"] if lt is None else _draw(lt, 0.0, 1.0, "(fraction of the preload)")
+    if _draw_range(loss)[1] >= 1.0:
+        r.fail("loss.max", f"{_draw_range(loss)[1]!r}: a loss fraction must stay below 1 (no preload left)")
+    gain = r.number("gain_sigma", d["gain_sigma"], low=0.0, high=0.5)
+    stiff = r.number("stiffness_sigma", d["stiffness_sigma"], low=0.0, high=0.5)
+    r.finish()
+    lowest = _draw_range(torque)[0] * (1.0 - _draw_range(loss)[1])
+    if lowest < 0.5 - 1e-12:
+        r.fail("loss", f"torque.min x (1 - loss max) = {lowest:.3g} N m is below the law's range (0.5 N m)")
+    return PairSpec(float(share), loss, float(gain), float(stiff))
 
 
 def load_spec(path: str | Path) -> Spec:

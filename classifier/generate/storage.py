@@ -45,7 +45,12 @@ STRINGS = ("status", "message", "severity")
 
 
 def schema_for(spec: Spec) -> pa.Schema:
-    """The columns of a dataset made from ``spec`` (fixed before any sample runs)."""
+    """The columns of a dataset made from ``spec`` (fixed before any sample runs); a paired spec
+    (``[pairs]``) has the columns of :func:`classifier.generate.pairs.pair_schema`."""
+    if spec.pairs is not None:
+        from .pairs import pair_schema
+
+        return pair_schema(spec)
     fields = []
     for name, unit in UNITS.items():
         kind = pa.int64() if name in INTS else pa.string() if name in STRINGS else pa.float64()
