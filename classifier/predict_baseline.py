@@ -1,0 +1,141 @@
+"""Predict a clamp against its own healthy baseline: the installation session's rig files and today's.
+
+:func:`predict_with_baseline` reads both sessions' files (:func:`classifier.rig.dispatch.load_curves`), turns
+each session's curves into features (:func:`classifier.features.compute_features`), the two into the pair
+features (:func:`classifier.generate.pairs.pair_features`), and asks a
+:class:`~classifier.model.baseline.BaselineModel` for the preload lost (interval), the severity now
+(conformal set) and whether the change exceeds the rig's repeatability. Both sessions must be measured the
+same way (same levels and sweep directions); otherwise the pair's changes mean nothing and it refuses.
+
+Example
+-------
+>>> r = predict_with_baseline(["install_1g.csv", "install_2g.csv"], ["today_1g.csv", "today_2g.csv"],
+...                           "out/baseline.clamp-baseline")                         # doctest: +SKIP
+>>> r["preload_loss_nm"], r["preload_loss_interval_nm"], r["severity_set"], r["change_exceeds_repeatability"]
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+from .model.dataset import SEVERITIES
+
+
+class BaselineInputError(ValueError):
+    """The two sessions cannot be compared (one line naming the files and what differs)."""
+
+
+def _session(paths, label, overrides):
+    from .features import compute_features
+    from .rig.dispatch import load_curves
+
+    if not paths:
+        raise BaselineInputError(f"no {label} files given")
+    curves = []
+    for p in paths:
+        curves.extend(load_curves(p, **overrides))
+    return curves, compute_features(curves)
+
+
+def _protocol_of(curves) -> tuple[tuple[float, ...], tuple[str, ...]]:
+    return (tuple(sorted({round(float(c.level_g), 2) for c in curves})),
+            tuple(sorted({c.direction for c in curves})))
+
+
+def _r(v, digits=4):
+    v = float(v)
+    return None if not math.isfinite(v) else round(v, digits)
+
+
+def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, model, **overrides) -> dict:
+    """The clamp's preload lost since its baseline, its severity now, and whether it changed at all.
+
+    Parameters
+    ----------
+    baseline_paths : rig files (recordings or curve tables) of the installation / healthy session.
+    current_paths : rig files of today's session, measured the same way (same levels, directions).
+    model : a fitted :class:`~classifier.model.baseline.BaselineModel` or the path of a file written by
+        :func:`~classifier.model.baseline.save_baseline_model`.
+    overrides : reader options for :func:`classifier.rig.dispatch.load_curves` (``base_channel`` ...).
+
+    Returns
+    -------
+    JSON-ready dict: ``preload_loss_nm`` (median, N m of torque at the installation's nut factor) and
+    ``preload_loss_interval_nm`` (conformal, at ``coverage``); ``torque_now_nm`` and
+    ``torque_now_interval_nm``; ``severity_set`` (conformal set), ``severity`` (the one class when the set
+    has one and the pair is in the training domain, else None), ``probabilities``, ``p_loosened``
+    (P(torque now < 7.5 N m)); ``change_exceeds_repeatability`` (the detector: at most ``false_alarm`` of
+    unchanged clamps re-measured are flagged), ``change_statistic_nm`` and ``change_threshold_nm``;
+    ``in_training_domain`` and ``out_of_domain_reasons``; ``basis`` (what the answer rests on); ``inputs``.
+
+    Raises
+    ------
+    BaselineInputError : the sessions differ in levels or directions, or an input cannot be computed;
+    classifier.rig.errors.RigDataError : unreadable files; ModelFileError : a bad model file.
+    """
+    from .generate.pairs import pair_features
+    from .model.baseline import BASELINE_SESSION_FEATURES, BaselineModel, load_baseline_model
+
+    if not isinstance(model, BaselineModel):
+        model = load_baseline_model(model)
+    a_curves, a_feat = _session(baseline_paths, "baseline", overrides)
+    b_curves, b_feat = _session(current_paths, "current", overrides)
+    pa, pb = _protocol_of(a_curves), _protocol_of(b_curves)
+    if pa != pb:
+        raise BaselineInputError(
+            f"the baseline ({', '.join(map(str, baseline_paths))}: levels {pa[0]} g, {'/'.join(pa[1])}-sweep) and "
+            f"the current session ({', '.join(map(str, current_paths))}: levels {pb[0]} g, {'/'.join(pb[1])}-sweep) "
+            f"were measured differently; measure both the same way")
+    row = dict(pair_features(a_feat, b_feat, a_curves, b_curves))
+    for sess, feats in (("a", a_feat), ("b", b_feat)):
+        row.update({f"{sess}_feat_{k}": v for k, v in feats.items()})
+    frame = pd.DataFrame([row])
+    X = model.inputs(frame)
+    missing = [n for n, v in zip(model.input_names, X[0]) if not np.isfinite(v)]
+    if missing:
+        raise BaselineInputError(
+            f"the sessions do not give {', '.join(missing[:5])}{'...' if len(missing) > 5 else ''} (a resonance "
+            f"at a band edge, or one level only?): the baseline model needs every one of its inputs")
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(1):
+        a = model.predict_matrix(X)
+    reasons = model.guard_.check(X[0])
+    sets = a["sets"][0]
+    in_set = [c for c, m in zip(SEVERITIES, sets) if m]
+    cv = model.cv_ or {}
+    levels = pa[0]
+    basis = (f"two sessions of the same clamp, {len(levels)} level(s) ({', '.join(f'{v:g} g' for v in levels)}), "
+             f"{'/'.join(pa[1])}-sweep; {len(model.input_names)} inputs: the changes between the sessions "
+             f"(resonance, peak, damping, nonlinearity indices, identified parameters, FRAC) and the baseline's "
+             f"own two-level features; trained on {model.n_} simulated pairs ({model.n_unchanged_} unchanged)")
+    if cv:
+        basis += (f"; cross-validated: loosened balanced accuracy {cv['loosened']['balanced_accuracy']:.3f}, "
+                  f"preload-loss MAE {cv['loss_mae_nm']:.2f} N m, false alarms {cv['false_alarm_rate']:.3f}")
+    return {
+        "baseline_files": [str(p) for p in baseline_paths], "current_files": [str(p) for p in current_paths],
+        "levels_g": list(levels), "directions": list(pa[1]),
+        "preload_loss_nm": _r(a["loss_nm"][0]),
+        "preload_loss_interval_nm": [_r(a["loss_low_nm"][0]), _r(a["loss_high_nm"][0])],
+        "torque_now_nm": _r(a["torque_now_nm"][0]),
+        "torque_now_interval_nm": [_r(a["torque_now_low_nm"][0]), _r(a["torque_now_high_nm"][0])],
+        "coverage": model.coverage,
+        "severity_set": in_set,
+        "severity": in_set[0] if len(in_set) == 1 and not reasons else None,
+        "probabilities": {c: _r(p) for c, p in zip(SEVERITIES, a["proba"][0])},
+        "p_loosened": _r(a["p_loosened"][0]),
+        "change_exceeds_repeatability": bool(a["change"][0]),
+        "change_statistic_nm": _r(a["change_statistic_nm"][0]),
+        "change_threshold_nm": _r(model.change_threshold_nm_),
+        "false_alarm_rate_stated": model.false_alarm,
+        "in_training_domain": not reasons, "out_of_domain_reasons": reasons,
+        "basis": {"text": basis, "inputs": len(model.input_names), "training_pairs": model.n_,
+                  "cv": {k: cv.get(k) for k in ("loss_mae_nm", "false_alarm_rate")} if cv else {}},
+        "inputs": {n: _r(v, 6) for n, v in zip(model.input_names, X[0])},
+        "session_features": {"baseline": {n: _r(a_feat.get(n, math.nan)) for n in BASELINE_SESSION_FEATURES},
+                             "current": {n: _r(b_feat.get(n, math.nan)) for n in BASELINE_SESSION_FEATURES}},
+    }

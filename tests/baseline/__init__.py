@@ -1,0 +1,1 @@
+"""Tests of the baseline-referenced model and prediction (issue 17)."""
