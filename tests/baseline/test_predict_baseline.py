@@ -1,0 +1,72 @@
+"""predict_with_baseline on FMU-made rig recordings (classifier.rig.synthesize) of one clamp before and
+after a preload loss, with a baseline model trained on a small paired set made by the generator."""
+import numpy as np
+import pytest
+
+from classifier.generate.command import generate
+from classifier.generate.sampling import assembly_from_draws
+from classifier.generate.spec import SCATTERED, load_spec
+from classifier.model.baseline import BaselineModel, save_baseline_model
+from classifier.predict_baseline import BaselineInputError, predict_with_baseline
+
+from ..generate.conftest import REPO
+
+PAIRS_SMALL = REPO / "datasets" / "specs" / "pairs_small.toml"
+
+
+@pytest.fixture(scope="module")
+def small_model(tmp_path_factory):
+    """120 pairs of the small paired spec, half unchanged (>= 49 unchanged pairs give a finite 2 % threshold)."""
+    folder = tmp_path_factory.mktemp("bl")
+    text = PAIRS_SMALL.read_text().replace("samples = 8", "samples = 120").replace(
+        "unchanged_share = 0.3", "unchanged_share = 0.5")
+    spec_path = folder / "train.toml"
+    spec_path.write_text(text)
+    generate(spec_path, folder / "train.parquet", workers=1, progress=False)
+    import pandas as pd
+
+    model = BaselineModel(families=["logistic"]).fit(pd.read_parquet(folder / "train.parquet"))
+    return save_baseline_model(model, folder / "small.clamp-baseline"), load_spec(spec_path)
+
+
+def _recordings(tmp_path, spec, torque, nut, name, seed):
+    """CSV recordings (1 g and 2 g up-sweeps of the spec's band and rate) of the law's nominal assembly."""
+    from classifier.rig import synthesize_recording, write_csv
+
+    a = assembly_from_draws(spec, 0, torque, dict.fromkeys(SCATTERED, 0.0), nut_factor=nut)
+    paths = []
+    for level in (1.0, 2.0):
+        rec = synthesize_recording(a.fmu_parameters(), level, "up", sample_rate=2000.0, f_low=125.0, f_high=145.0,
+                                   rate=2.0, noise=0.002, seed=seed + int(level))
+        paths.append(tmp_path / f"{name}_{level:g}g.csv")
+        write_csv(rec, paths[-1])
+    return paths
+
+
+def test_a_loss_is_seen_and_an_unchanged_clamp_is_not_flagged(tmp_path, small_model):
+    model_path, spec = small_model
+    nut = 0.2
+    install = _recordings(tmp_path, spec, 10.0, nut, "install", 10)
+    loose = _recordings(tmp_path, spec, 4.0, nut, "today", 20)          # 60 % of the preload lost: 6 N m
+    again = _recordings(tmp_path, spec, 10.0, nut, "again", 30)         # the same clamp re-measured
+    r = predict_with_baseline(install, loose, model_path)
+    assert r["change_exceeds_repeatability"] is True
+    lo, hi = r["preload_loss_interval_nm"]
+    assert lo <= 6.0 <= hi           # a wide interval: 120 training pairs
+    assert "loose" in r["severity_set"] and r["p_loosened"] > 0.5
+    assert r["torque_now_interval_nm"][0] <= 4.0 <= r["torque_now_interval_nm"][1]
+    assert r["levels_g"] == [1.0, 2.0] and "two sessions of the same clamp" in r["basis"]["text"]
+    u = predict_with_baseline(install, again, model_path)
+    assert u["change_exceeds_repeatability"] is False
+    assert u["preload_loss_interval_nm"][0] == 0.0
+    assert u["change_statistic_nm"] < u["change_threshold_nm"] < r["change_statistic_nm"]
+    assert "tight" in u["severity_set"]
+
+
+def test_sessions_measured_differently_are_refused(tmp_path, small_model):
+    model_path, spec = small_model
+    install = _recordings(tmp_path, spec, 10.0, 0.2, "install", 10)
+    with pytest.raises(BaselineInputError, match="measured differently"):
+        predict_with_baseline(install, install[:1], model_path)
+    with pytest.raises(BaselineInputError, match="no current files"):
+        predict_with_baseline(install, [], model_path)
