@@ -51,7 +51,8 @@ def _r(v, digits=4):
     return None if not math.isfinite(v) else round(v, digits)
 
 
-def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, model, **overrides) -> dict:
+def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, model,
+                          installation_torque_nm: float | None = None, **overrides) -> dict:
     """The clamp's preload lost since its baseline, its severity now, and whether it changed at all.
 
     Parameters
@@ -60,6 +61,8 @@ def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, mod
     current_paths : rig files of today's session, measured the same way (same levels, directions).
     model : a fitted :class:`~classifier.model.baseline.BaselineModel` or the path of a file written by
         :func:`~classifier.model.baseline.save_baseline_model`.
+    installation_torque_nm : the torque the clamp was installed with (N m, the torque-wrench setting); needed
+        by a model trained with it (view ``...+install``), ignored (and said so in ``basis``) by the others.
     overrides : reader options for :func:`classifier.rig.dispatch.load_curves` (``base_channel`` ...).
 
     Returns
@@ -69,7 +72,8 @@ def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, mod
     ``torque_now_interval_nm``; ``severity_set`` (conformal set), ``severity`` (the one class when the set
     has one and the pair is in the training domain, else None), ``probabilities``, ``p_loosened``
     (P(torque now < 7.5 N m)); ``change_exceeds_repeatability`` (the detector: at most ``false_alarm`` of
-    unchanged clamps re-measured are flagged), ``change_statistic_nm`` and ``change_threshold_nm``;
+    unchanged clamps re-measured are flagged), ``change_statistic`` and ``change_threshold`` (of
+    ``change_detector``);
     ``in_training_domain`` and ``out_of_domain_reasons``; ``basis`` (what the answer rests on); ``inputs``.
 
     Raises
@@ -93,6 +97,12 @@ def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, mod
     row = dict(pair_features(a_feat, b_feat, a_curves, b_curves))
     for sess, feats in (("a", a_feat), ("b", b_feat)):
         row.update({f"{sess}_feat_{k}": v for k, v in feats.items()})
+    needs_install = model.view.endswith("+install") and model.columns is None
+    if needs_install:
+        if installation_torque_nm is None or not (0.5 <= float(installation_torque_nm) <= 12.0):
+            raise BaselineInputError(f"this baseline model ({model.view}) needs the installation torque: "
+                                     f"installation_torque_nm = {installation_torque_nm!r} (0.5-12 N m)")
+        row["torque_install"] = float(installation_torque_nm)
     frame = pd.DataFrame([row])
     X = model.inputs(frame)
     missing = [n for n, v in zip(model.input_names, X[0]) if not np.isfinite(v)]
@@ -113,6 +123,11 @@ def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, mod
              f"{'/'.join(pa[1])}-sweep; {len(model.input_names)} inputs: the changes between the sessions "
              f"(resonance, peak, damping, nonlinearity indices, identified parameters, FRAC) and the baseline's "
              f"own two-level features; trained on {model.n_} simulated pairs ({model.n_unchanged_} unchanged)")
+    if needs_install:
+        basis += f"; the installation torque {float(installation_torque_nm):g} N m is an input"
+    elif installation_torque_nm is not None:
+        basis += (f"; the installation torque given ({float(installation_torque_nm):g} N m) is not used: this "
+                  f"model was trained without it")
     if cv:
         basis += (f"; cross-validated: loosened balanced accuracy {cv['loosened']['balanced_accuracy']:.3f}, "
                   f"preload-loss MAE {cv['loss_mae_nm']:.2f} N m, false alarms {cv['false_alarm_rate']:.3f}")
@@ -129,8 +144,10 @@ def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, mod
         "probabilities": {c: _r(p) for c, p in zip(SEVERITIES, a["proba"][0])},
         "p_loosened": _r(a["p_loosened"][0]),
         "change_exceeds_repeatability": bool(a["change"][0]),
-        "change_statistic_nm": _r(a["change_statistic_nm"][0]),
-        "change_threshold_nm": _r(model.change_threshold_nm_),
+        "change_statistic": _r(a["change_statistic"][0]),
+        "change_threshold": _r(model.change_threshold_),
+        "change_detector": (model.detector + (": the predicted median preload loss, N m" if model.detector == "loss"
+                                              else ": log-odds of changed against unchanged")),
         "false_alarm_rate_stated": model.false_alarm,
         "in_training_domain": not reasons, "out_of_domain_reasons": reasons,
         "basis": {"text": basis, "inputs": len(model.input_names), "training_pairs": model.n_,

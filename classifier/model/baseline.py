@@ -11,14 +11,17 @@ the baseline session's own features) it gives
 * the preload lost (N m of torque at the installation's nut factor) with a conformalised quantile
   regression interval (Romano, Patterson & Candes 2019: quantile gradient boosting at (1 -+ coverage) / 2,
   widened by the conformal quantile of the out-of-fold scores);
-* a change detector: the statistic is the predicted median loss; its threshold is the split-conformal
-  ``1 - false_alarm`` quantile of the out-of-fold statistic of the UNCHANGED training pairs, so that an
-  unchanged clamp re-measured is flagged with probability <= ``false_alarm`` (2 %).
+* a change detector: the statistic is the predicted median loss (``detector="loss"``, default) or the
+  log-odds of a gradient-boosting classifier of changed / unchanged pairs (``"classifier"``); its threshold
+  is the split-conformal ``1 - false_alarm`` quantile of the out-of-fold statistic of the UNCHANGED training
+  pairs, so that an unchanged clamp re-measured is flagged with probability <= ``false_alarm`` (2 %, in
+  expectation over training sets; the refitted model is assumed to behave like the fold models).
 
 Views (:data:`VIEWS`) are the same pipeline on other inputs: ``measured`` (the model), ``noise_free``
 (features of the curves before sensor gain and noise: the ceiling of the measurement), ``true_parameters``
 (the drawn parameters of both sessions: the ceiling of the physics), ``current_only`` (today's session
-alone, no baseline: what the baseline adds).
+alone, no baseline: what the baseline adds). Each view with the suffix ``+install`` also knows the
+installation torque (the torque-wrench setting, recorded when the clamp was fitted).
 
 Example
 -------
@@ -51,9 +54,21 @@ BASELINE_SESSION_FEATURES: list[str] = next(fs for fs in FEATURE_SETS if fs.name
 _PARAMS = ("k", "c", "b", "F_c", "m")
 
 
+#: suffix of a view that also knows the installation torque (the torque-wrench setting, recorded at
+#: installation): its input ``log_torque_install`` = ln(torque_install / 1 N m)
+KNOWN_INSTALL = "+install"
+
+
+def _split(view: str) -> tuple[str, bool]:
+    return (view[:-len(KNOWN_INSTALL)], True) if view.endswith(KNOWN_INSTALL) else (view, False)
+
+
 def view_columns(view: str) -> list[str]:
     """Input columns of a view (see the module docstring); ``true_parameters`` columns are derived by
-    :func:`view_matrix`."""
+    :func:`view_matrix`. A view ending in ``+install`` also has ``log_torque_install``."""
+    base, known = _split(view)
+    if known:
+        return view_columns(base) + ["log_torque_install"]
     if view == "measured":
         return PAIR_FEATURE_NAMES + [f"a_feat_{n}" for n in BASELINE_SESSION_FEATURES]
     if view == "noise_free":
@@ -70,6 +85,11 @@ VIEWS = ("measured", "noise_free", "true_parameters", "current_only")
 
 def view_matrix(frame: pd.DataFrame, view: str) -> np.ndarray:
     """(n, p) inputs of ``view`` from a paired frame; NaN where a feature is missing."""
+    base, known = _split(view)
+    if known:
+        if "torque_install" not in frame:
+            raise ValueError(f"view {view}: the installation torque (torque_install, N m) is needed")
+        return np.column_stack([view_matrix(frame, base), np.log(frame["torque_install"].to_numpy(float))])
     if view == "true_parameters":
         cols = []
         for p in _PARAMS:
@@ -92,6 +112,18 @@ def conformal_quantile(scores, level: float) -> float:
     return float("inf") if k >= len(s) else float(s[max(k, 0)])
 
 
+def _change_classifier(random_state: int):
+    from sklearn.ensemble import HistGradientBoostingClassifier
+
+    return HistGradientBoostingClassifier(max_iter=100, learning_rate=0.1, max_leaf_nodes=15, min_samples_leaf=30,
+                                          random_state=random_state)
+
+
+#: change detectors: "loss" (statistic: the predicted median preload loss, N m) or "classifier" (the
+#: log-odds of a gradient-boosting classifier of changed / unchanged pairs)
+DETECTORS = ("loss", "classifier")
+
+
 def _quantile_regressor(q: float, random_state: int):
     return HistGradientBoostingRegressor(loss="quantile", quantile=q, max_iter=100, learning_rate=0.1,
                                          max_leaf_nodes=15, min_samples_leaf=30, random_state=random_state)
@@ -108,18 +140,22 @@ class BaselineModel:
     families : torque-distribution families to compare (default: all of ``distribution_families``).
     n_splits : GroupKFold folds (grouped by pair) for the family choice and every calibration.
     columns : explicit input columns instead of the view's (then ``view`` is only a name).
+    detector : the change detector's statistic (:data:`DETECTORS`); its threshold is calibrated either way.
     """
 
     def __init__(self, view: str = "measured", coverage: float = 0.9, false_alarm: float = 0.02,
                  families: Sequence[str] | None = None, n_splits: int = 5, random_state: int = 0,
-                 columns: Sequence[str] | None = None):
-        if view not in VIEWS and columns is None:
+                 columns: Sequence[str] | None = None, detector: str = "loss"):
+        if _split(view)[0] not in VIEWS and columns is None:
             raise ValueError(f"unknown view {view!r}; known: {', '.join(VIEWS)}")
         if not 0 < coverage < 1 or not 0 < false_alarm < 1:
             raise ValueError(f"coverage {coverage!r} and false_alarm {false_alarm!r} must be in (0, 1)")
         self.view, self.coverage, self.false_alarm = view, coverage, false_alarm
         self.families, self.n_splits, self.random_state = families, n_splits, random_state
         self.columns = list(columns) if columns is not None else None
+        if detector not in DETECTORS:
+            raise ValueError(f"unknown detector {detector!r}; known: {', '.join(DETECTORS)}")
+        self.detector = detector
 
     def inputs(self, frame: pd.DataFrame) -> np.ndarray:
         """(n, p) inputs of this model from a paired frame."""
@@ -188,19 +224,27 @@ class BaselineModel:
         self.loss_widen_nm_ = conformal_quantile(cqr, self.coverage)
         self.loss_models_ = [_quantile_regressor(q, self.random_state).fit(X, loss) for q in qs]
         # the change detector: predicted median loss against the unchanged pairs' out-of-fold values
-        stat = loss_oof[:, 1]
-        self.change_threshold_nm_ = conformal_quantile(stat[unchanged], 1 - self.false_alarm)
+        if self.detector == "loss":
+            stat = loss_oof[:, 1]
+            self.change_model_ = None
+        else:  # a classifier of changed / unchanged; statistic: its log-odds
+            stat = np.zeros(len(X))
+            for tr, te in folds:
+                stat[te] = _change_classifier(self.random_state).fit(X[tr], ~unchanged[tr]).decision_function(X[te])
+            self.change_model_ = _change_classifier(self.random_state).fit(X, ~unchanged)
+        self.change_threshold_ = conformal_quantile(stat[unchanged], 1 - self.false_alarm)
+        self.oof_change_ = stat
         self.n_ = int(len(X))
         self.n_unchanged_ = int(unchanged.sum())
         self.oof_ = {"torque_bin_proba": oof[self.family_], "loss": loss_oof, "index": f.index.to_numpy()}
         self.guard_ = DomainGuard().fit(X, self.input_names)
         self.cv_ = baseline_metrics(f, self.oof_answer(), self.prior_loosened_)
         log(f"  {self.view}: chose {self.family_}; loss interval widened by {self.loss_widen_nm_:.3f} N m; change "
-            f"threshold {self.change_threshold_nm_:.3f} N m from {self.n_unchanged_} unchanged pairs")
+            f"threshold ({self.detector}) {self.change_threshold_:.3f} from {self.n_unchanged_} unchanged pairs")
         return self
 
     # ------------------------------------------------------------------ predict
-    def _answer(self, dist: TorqueDistribution, loss_q: np.ndarray) -> dict:
+    def _answer(self, dist: TorqueDistribution, loss_q: np.ndarray, stat: np.ndarray) -> dict:
         lo, hi = self.calibration_.interval(dist)
         sets = self.calibration_.sets(dist)
         proba = dist.class_probabilities()
@@ -211,19 +255,20 @@ class BaselineModel:
         return {"torque_now_nm": dist.median(), "torque_now_low_nm": lo, "torque_now_high_nm": hi,
                 "proba": proba, "sets": sets, "best": best, "p_loosened": dist.cdf(LOOSENED_BELOW_NM),
                 "loss_nm": loss_med, "loss_low_nm": np.minimum(loss_lo, loss_med), "loss_high_nm": loss_hi,
-                "change_statistic_nm": loss_q[:, 1], "change": loss_q[:, 1] > self.change_threshold_nm_}
+                "change_statistic": stat, "change": stat > self.change_threshold_}
 
     def predict_matrix(self, X: np.ndarray) -> dict:
         """Answers for inputs X (n, p) of this model's view (all finite): arrays keyed as in :meth:`predict`."""
         X = np.asarray(X, dtype=float)
         loss_q = np.column_stack([m.predict(X) for m in self.loss_models_])
-        return self._answer(self.distribution_.predict_distribution(X), loss_q)
+        stat = loss_q[:, 1] if self.change_model_ is None else self.change_model_.decision_function(X)
+        return self._answer(self.distribution_.predict_distribution(X), loss_q, stat)
 
     def predict(self, frame: pd.DataFrame) -> dict:
         """Answers for a paired frame: ``torque_now_nm`` (median) with ``torque_now_low_nm/high_nm`` (conformal
         interval), ``proba`` (n, 3) and ``sets`` (n, 3, SEVERITIES order), ``best`` (rank), ``p_loosened``,
         ``loss_nm`` with ``loss_low_nm/high_nm``, ``change`` (exceeds the repeatability) and
-        ``change_statistic_nm``; ``complete`` marks the rows with every input finite (others are NaN)."""
+        ``change_statistic`` (the detector's); ``complete`` marks the rows with every input finite (others are NaN)."""
         X = self.inputs(frame)
         complete = np.all(np.isfinite(X), axis=1)
         out = {"complete": complete}
@@ -237,7 +282,7 @@ class BaselineModel:
 
     def oof_answer(self) -> dict:
         """The out-of-fold answers on the training rows (cross-validated figures)."""
-        return self._answer(TorqueDistribution(self.oof_["torque_bin_proba"]), self.oof_["loss"])
+        return self._answer(TorqueDistribution(self.oof_["torque_bin_proba"]), self.oof_["loss"], self.oof_change_)
 
 
 # ---------------------------------------------------------------------- figures
@@ -267,6 +312,10 @@ def baseline_metrics(frame: pd.DataFrame, answer: dict, prior_loosened: float, t
         "false_alarm_rate": float(np.mean(a["change"][unchanged])) if unchanged.any() else None,
         "detection_rate_by_loss": detect,
         "detection_rate_loosened": float(np.mean(a["change"][tau < LOOSENED_BELOW_NM])),
+        # the detector as a test of "loosened" (tight -> below 7.5 N m) against "unchanged"
+        "change_balanced_accuracy_loosened_vs_unchanged": float(
+            (np.mean(a["change"][tau < LOOSENED_BELOW_NM]) + np.mean(~a["change"][unchanged])) / 2)
+        if unchanged.any() and np.any(tau < LOOSENED_BELOW_NM) else None,
         "torque_now": torque_metrics(tau, a["torque_now_nm"], a["torque_now_low_nm"], a["torque_now_high_nm"]),
         "severity_now": severity_metrics(rank, a["proba"], a["best"]),
         "sets": set_metrics(rank, a["sets"]),
@@ -292,7 +341,7 @@ def evaluate_views(train: pd.DataFrame, test: pd.DataFrame, views: Sequence[str]
         out[v] = {"test": baseline_metrics(test_ok, m.predict(test_ok), m.prior_loosened_,
                                            tr["preload_loss"].to_numpy(float)),
                   "cv": m.cv_,
-                  "family": m.family_, "change_threshold_nm": m.change_threshold_nm_,
+                  "family": m.family_, "change_threshold": m.change_threshold_, "detector": m.detector,
                   "loss_widen_nm": m.loss_widen_nm_, "dropped_train": m.dropped_,
                   "seconds": round(time.perf_counter() - t0, 1)}
         log(f"{v}: {summary_line(out[v]['test'])}")
@@ -314,19 +363,21 @@ TARGETS = {"loosened_balanced_accuracy": 0.97, "loss_mae_nm": 1.0, "false_alarm_
 def markdown_table(results: dict) -> str:
     """The held-out figures of :func:`evaluate_views` as a Markdown table, targets and baselines beside."""
     rows = ["| view | loosened BA (>= 0.97) | loss MAE N m (<= 1) | loss 90 % int. cover / width | "
-            "false alarms (<= 0.02) | detected: changed / >20 % / loosened | torque-now MAE | set cover / size |",
-            "|---|---|---|---|---|---|---|---|"]
+            "false alarms (<= 0.02) | detected: changed / >20 % / loosened | detector BA loosened vs unchanged | "
+            "torque-now MAE | set cover / size |",
+            "|---|---|---|---|---|---|---|---|---|"]
     for v, r in results.items():
         m = r["test"]
         d = m["detection_rate_by_loss"]
         rows.append(f"| {v} | {m['loosened']['balanced_accuracy']:.3f} | {m['loss_mae_nm']:.2f} | "
                     f"{m['loss_interval_coverage']:.3f} / {m['loss_interval_mean_width_nm']:.2f} | "
                     f"{m['false_alarm_rate']:.3f} | {d['>0%']:.3f} / {d['>20%']:.3f} / "
-                    f"{m['detection_rate_loosened']:.3f} | {m['torque_now']['torque_mae_nm']:.2f} | "
+                    f"{m['detection_rate_loosened']:.3f} | {m['change_balanced_accuracy_loosened_vs_unchanged']:.3f} | "
+                    f"{m['torque_now']['torque_mae_nm']:.2f} | "
                     f"{m['sets']['set_coverage']:.3f} / {m['sets']['set_mean_size']:.2f} |")
     b = next(iter(results.values()))["test"]["baselines"]
     rows.append(f"| trivial | 0.500 (constant) | {b['loss_mae_constant_median_nm']:.2f} (median "
-                f"{b['loss_median_nm']:.2f}) | - | 0.000 (never flag) | 0 / 0 / 0 | - | - |")
+                f"{b['loss_median_nm']:.2f}) | - | 0.000 (never flag) | 0 / 0 / 0 | 0.500 | - | - |")
     return "\n".join(rows)
 
 
@@ -339,13 +390,16 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=main.__doc__)
     ap.add_argument("--train", nargs="+", required=True)
     ap.add_argument("--test", nargs="+", required=True)
-    ap.add_argument("--views", nargs="+", default=list(VIEWS), choices=VIEWS)
+    ap.add_argument("--views", nargs="+", default=list(VIEWS),
+                    choices=list(VIEWS) + [v + KNOWN_INSTALL for v in VIEWS])
     ap.add_argument("--families", nargs="+", default=None)
+    ap.add_argument("--detector", default="loss", choices=DETECTORS)
     ap.add_argument("--json", default=None)
     args = ap.parse_args(argv)
     train = pd.concat([pd.read_parquet(p) for p in args.train], ignore_index=True)
     test = pd.concat([pd.read_parquet(p) for p in args.test], ignore_index=True)
-    res = evaluate_views(train, test, args.views, log=print, families=args.families)
+    res = evaluate_views(train, test, args.views, log=print, families=args.families,
+                         detector=args.detector)
     print(markdown_table(res))
     if args.json:
         with open(args.json, "w") as fh:
@@ -362,7 +416,7 @@ BASELINE_FORMAT = "clamp-classifier-baseline-model"
 BASELINE_FORMAT_VERSION = 1
 _STATE = ("view", "coverage", "false_alarm", "families", "n_splits", "random_state", "columns", "family_",
           "family_scores_", "calibration_", "distribution_", "class_prior_", "prior_loosened_", "loss_widen_nm_",
-          "loss_models_", "change_threshold_nm_", "n_", "n_unchanged_", "guard_", "dropped_")
+          "loss_models_", "detector", "change_model_", "change_threshold_", "n_", "n_unchanged_", "guard_", "dropped_")
 
 
 def save_baseline_model(model: BaselineModel, path, info: dict | None = None):

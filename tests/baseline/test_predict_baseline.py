@@ -59,7 +59,7 @@ def test_a_loss_is_seen_and_an_unchanged_clamp_is_not_flagged(tmp_path, small_mo
     u = predict_with_baseline(install, again, model_path)
     assert u["change_exceeds_repeatability"] is False
     assert u["preload_loss_interval_nm"][0] == 0.0
-    assert u["change_statistic_nm"] < u["change_threshold_nm"] < r["change_statistic_nm"]
+    assert u["change_statistic"] < u["change_threshold"] < r["change_statistic"]
     assert "tight" in u["severity_set"]
 
 
