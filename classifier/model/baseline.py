@@ -381,25 +381,50 @@ def markdown_table(results: dict) -> str:
     return "\n".join(rows)
 
 
+def cv_table(paths: Sequence[str], views: Sequence[str], log=None, **kw) -> str:
+    """Cross-validated headline figures of each paired file alone (e.g. specs differing in one assumption),
+    one Markdown row per (file, view)."""
+    rows = ["| file | view | loosened BA | loss MAE N m | false alarms | detected: changed / >20 % | "
+            "detector BA loosened vs unchanged | torque-now MAE N m |", "|---|---|---|---|---|---|---|---|"]
+    for p in paths:
+        df = pd.read_parquet(p)
+        for v in views:
+            c = BaselineModel(view=v, **kw).fit(df, log=log).cv_
+            d = c["detection_rate_by_loss"]
+            rows.append(f"| {p} | {v} | {c['loosened']['balanced_accuracy']:.3f} | {c['loss_mae_nm']:.2f} | "
+                        f"{c['false_alarm_rate']:.3f} | {d['>0%']:.3f} / {d['>20%']:.3f} | "
+                        f"{c['change_balanced_accuracy_loosened_vs_unchanged']:.3f} | "
+                        f"{c['torque_now']['torque_mae_nm']:.2f} |")
+            if log:
+                log(rows[-1])
+    return "\n".join(rows)
+
+
 def main(argv=None) -> int:
     """``python -m classifier.model.baseline --train A.parquet --test B.parquet [--views ...] [--json OUT]``:
-    the held-out figures of every view, as a Markdown table (and JSON)."""
+    the held-out figures of every view, as a Markdown table (and JSON); or ``--cv A.parquet B.parquet ...``:
+    the cross-validated figures of each file alone (the sensitivity to a spec's assumptions)."""
     import argparse
     import json
 
     ap = argparse.ArgumentParser(description=main.__doc__)
-    ap.add_argument("--train", nargs="+", required=True)
-    ap.add_argument("--test", nargs="+", required=True)
+    ap.add_argument("--train", nargs="+")
+    ap.add_argument("--test", nargs="+")
+    ap.add_argument("--cv", nargs="+", help="paired files, each cross-validated alone")
     ap.add_argument("--views", nargs="+", default=list(VIEWS),
                     choices=list(VIEWS) + [v + KNOWN_INSTALL for v in VIEWS])
     ap.add_argument("--families", nargs="+", default=None)
     ap.add_argument("--detector", default="loss", choices=DETECTORS)
     ap.add_argument("--json", default=None)
     args = ap.parse_args(argv)
+    if args.cv:
+        print(cv_table(args.cv, args.views, families=args.families, detector=args.detector))
+        return 0
+    if not (args.train and args.test):
+        ap.error("give --train and --test, or --cv")
     train = pd.concat([pd.read_parquet(p) for p in args.train], ignore_index=True)
     test = pd.concat([pd.read_parquet(p) for p in args.test], ignore_index=True)
-    res = evaluate_views(train, test, args.views, log=print, families=args.families,
-                         detector=args.detector)
+    res = evaluate_views(train, test, args.views, log=print, families=args.families, detector=args.detector)
     print(markdown_table(res))
     if args.json:
         with open(args.json, "w") as fh:

@@ -56,7 +56,16 @@ def test_coverage_on_fresh_pairs(fitted):
     assert m["loss_mae_nm"] < 0.6 and m["loss_mae_nm"] < 0.3 * m["baselines"]["loss_mae_constant_median_nm"]
 
 
-def test_false_alarms_on_unchanged_pairs_at_the_stated_rate(fitted):
+@pytest.fixture(scope="module", params=["loss", "classifier"])
+def fitted_detector(request, fitted):
+    if request.param == "loss":
+        return fitted
+    return BaselineModel(view="synthetic", columns=["x_change", "x_install"], families=["logistic"],
+                         detector="classifier").fit(synthetic_pairs(1500, 1))
+
+
+def test_false_alarms_on_unchanged_pairs_at_the_stated_rate(fitted_detector):
+    fitted = fitted_detector
     fresh = synthetic_pairs(6000, 3, unchanged_share=1.0)
     rate = float(np.mean(fitted.predict(fresh)["change"]))
     sd = math.sqrt(0.02 * 0.98 / 6000)

@@ -215,3 +215,14 @@ def test_pair_spec_errors_name_the_field(tmp_path, old, new, match):
     assert text != PAIRS_SMALL.read_text()
     with pytest.raises(SpecError, match=match.replace("(", r"\(").replace(")", r"\)")):
         parse_spec(text, "x.toml")
+
+
+@pytest.mark.parametrize("name,gain,stiffness", [("gain0.005", 0.005, 0.003), ("gain0.02", 0.02, 0.003),
+                                                 ("temp0.001", 0.01, 0.001), ("temp0.01", 0.01, 0.01)])
+def test_repeatability_specs_change_one_assumption(name, gain, stiffness):
+    ref = load_spec(REPO / "datasets/specs/pairs.toml")
+    s = load_spec(REPO / f"datasets/specs/pairs_repeat_{name}.toml")
+    assert (s.pairs.gain_sigma, s.pairs.stiffness_sigma) == (gain, stiffness)
+    assert s.pairs.loss == ref.pairs.loss and s.pairs.unchanged_share == ref.pairs.unchanged_share
+    assert s.torque == ref.torque and s.curve_keys() == ref.curve_keys() and s.seed != ref.seed
+    assert np.array_equal(s.grid, ref.grid) and s.noise_rel == ref.noise_rel
