@@ -308,6 +308,11 @@ def baseline_metrics(frame: pd.DataFrame, answer: dict, prior_loosened: float, t
         "n": int(len(f)), "n_incomplete": int((~keep).sum()), "n_unchanged": int(unchanged.sum()),
         "loosened": loose,
         "loss_mae_nm": lm["torque_mae_nm"], "loss_interval_coverage": lm["interval_coverage"],
+        # by the true loss (N m): none, < 2, 2-5, >= 5 (the law is nearly flat below ~5 N m: large losses
+        # look alike)
+        "loss_mae_by_loss_nm": {name: float(np.mean(np.abs(a["loss_nm"][sel] - loss[sel]))) if sel.any() else None
+                                for name, sel in (("0", loss == 0), ("0-2", (loss > 0) & (loss < 2)),
+                                                  ("2-5", (loss >= 2) & (loss < 5)), (">=5", loss >= 5))},
         "loss_interval_mean_width_nm": lm["interval_mean_width_nm"],
         "false_alarm_rate": float(np.mean(a["change"][unchanged])) if unchanged.any() else None,
         "detection_rate_by_loss": detect,
