@@ -11,7 +11,8 @@ Example
 -------
 >>> r = predict_with_baseline(["install_1g.csv", "install_2g.csv"], ["today_1g.csv", "today_2g.csv"],
 ...                           "out/baseline.clamp-baseline")                         # doctest: +SKIP
->>> r["preload_loss_nm"], r["preload_loss_interval_nm"], r["severity_set"], r["change_exceeds_repeatability"]
+>>> r["preload_loss_interval_nm"], r["severity_set"], r["change_exceeds_repeatability"]   # doctest: +SKIP
+([4.1, 8.9], ['severe', 'loose'], True)
 """
 from __future__ import annotations
 

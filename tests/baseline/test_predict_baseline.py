@@ -25,7 +25,8 @@ def small_model(tmp_path_factory):
     generate(spec_path, folder / "train.parquet", workers=1, progress=False)
     import pandas as pd
 
-    model = BaselineModel(families=["logistic"]).fit(pd.read_parquet(folder / "train.parquet"))
+    frame = pd.read_parquet(folder / "train.parquet")
+    model = BaselineModel(families=["logistic"]).fit(frame)
     return save_baseline_model(model, folder / "small.clamp-baseline"), load_spec(spec_path)
 
 
@@ -70,3 +71,20 @@ def test_sessions_measured_differently_are_refused(tmp_path, small_model):
         predict_with_baseline(install, install[:1], model_path)
     with pytest.raises(BaselineInputError, match="no current files"):
         predict_with_baseline(install, [], model_path)
+
+
+def test_a_model_with_the_installation_torque_needs_it(tmp_path, small_model):
+    import pandas as pd
+
+    model_path, spec = small_model
+    frame = pd.read_parquet(model_path.parent / "train.parquet")
+    model = BaselineModel(view="measured+install", families=["logistic"]).fit(frame)
+    install = _recordings(tmp_path, spec, 10.0, 0.2, "install", 10)
+    today = _recordings(tmp_path, spec, 4.0, 0.2, "today", 20)
+    with pytest.raises(BaselineInputError, match="needs the installation torque"):
+        predict_with_baseline(install, today, model)
+    r = predict_with_baseline(install, today, model, installation_torque_nm=10.0)
+    assert r["inputs"]["log_torque_install"] == pytest.approx(np.log(10.0), abs=1e-6)
+    assert "installation torque 10 N m is an input" in r["basis"]["text"]
+    lo, hi = r["preload_loss_interval_nm"]
+    assert lo <= 6.0 <= hi
