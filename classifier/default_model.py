@@ -12,6 +12,8 @@ from pathlib import Path
 from .resources import data_file, user_cache
 
 SHIPPED = Path(__file__).resolve().parent / "shipped" / "default.clamp-model"
+#: The baseline model ``clamp predict --baseline`` uses (2,500 pairs of datasets/specs/pairs.toml).
+SHIPPED_BASELINE = Path(__file__).resolve().parent / "shipped" / "baseline.clamp-baseline"
 DEFAULT_SPEC = data_file("specs/default.toml")
 
 

@@ -24,9 +24,10 @@ import numpy as np
 import pandas as pd
 
 from .model.dataset import SEVERITIES
+from .errors import ClampError
 
 
-class BaselineInputError(ValueError):
+class BaselineInputError(ClampError, ValueError):
     """The two sessions cannot be compared (one line naming the files and what differs)."""
 
 

@@ -23,6 +23,8 @@ def cmd_predict(args) -> int:
         raise UserError(f"{args.model}: no such model file")
     if args.plot and not Path(args.plot).resolve().parent.is_dir():
         raise UserError(f"--plot {args.plot}: folder {Path(args.plot).resolve().parent} does not exist")
+    if args.baseline:
+        return _cmd_baseline(args, overrides)
     result = predict_files(args.files, args.model, physics=not args.no_physics, build_model=args.build_model,
                            **overrides)
     for w in result.get("protocol", {}).get("warnings", []):
@@ -34,6 +36,38 @@ def cmd_predict(args) -> int:
         _plot(result, args.files, Path(args.plot), overrides)
     print(json.dumps(result, indent=2) if args.json else _text(result))
     return OK
+
+
+def _cmd_baseline(args, overrides) -> int:
+    """``clamp predict --baseline B1 B2 -- C1 C2``: today's sessions against the clamp's own baseline."""
+    from ..default_model import SHIPPED_BASELINE
+    from ..predict_baseline import predict_with_baseline
+
+    model = args.baseline_model or str(SHIPPED_BASELINE)
+    if not Path(model).is_file():
+        raise UserError(f"{model}: no such baseline model file")
+    r = predict_with_baseline(args.baseline, args.files, model, installation_torque_nm=args.installation_torque,
+                              **overrides)
+    print(json.dumps(r, indent=2) if args.json else baseline_text(r))
+    return OK
+
+
+def baseline_text(r: dict) -> str:
+    """The baseline answer in words."""
+    cov = 100 * r["coverage"]
+    lo, hi = r["preload_loss_interval_nm"]
+    t_lo, t_hi = r["torque_now_interval_nm"]
+    changed = r["change_exceeds_repeatability"]
+    lines = [f"change since the baseline: {'YES, beyond' if changed else 'no, within'} the rig's repeatability "
+             f"(statistic {r['change_statistic']:.2f} against {r['change_threshold']:.2f}; at most "
+             f"{100 * r['false_alarm_rate_stated']:.0f} % of unchanged clamps are flagged)",
+             f"preload lost: {r['preload_loss_nm']:.1f} N m of torque, {cov:.0f} % interval {lo:.1f} - {hi:.1f} N m",
+             f"torque now: {r['torque_now_nm']:.1f} N m, {cov:.0f} % interval {t_lo:.1f} - {t_hi:.1f} N m; severity "
+             + " or ".join(r["severity_set"]) + f" ({cov:.0f} % set); P(torque < 7.5 N m) = {r['p_loosened']:.2f}",
+             f"based on: {r['basis']['text']}"]
+    if not r["in_training_domain"]:
+        lines.append("outside the training domain: " + "; ".join(r["out_of_domain_reasons"]))
+    return "\n".join(lines)
 
 
 def add_predict_parser(subparsers):
@@ -51,6 +85,12 @@ def add_predict_parser(subparsers):
                    help="when the recordings were swept otherwise than the model's training data (rate, direction, "
                         "band, levels), generate and train a model for their protocol (a few minutes, cached in "
                         "$CLAMP_CACHE) instead of refusing")
+    p.add_argument("--baseline", nargs="+", metavar="B",
+                   help="the clamp's own baseline recordings (installation or last healthy inspection); then FILE... "
+                        "are today's, measured the same way: clamp predict --baseline B1 B2 -- C1 C2")
+    p.add_argument("--baseline-model", metavar="MODEL", help="baseline model file (default: the shipped one)")
+    p.add_argument("--installation-torque", type=float, metavar="NM",
+                   help="the torque the clamp was installed with (N m), for a baseline model trained with it")
     p.add_argument("--base-channel", help="name of the base (shaker control) channel")
     p.add_argument("--response-channel", help="name of the response channel")
     p.add_argument("--units", choices=("g", "m/s2"), help="units of both channels, if the file does not say")

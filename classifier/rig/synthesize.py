@@ -63,6 +63,8 @@ def add_sensor_effects(base: np.ndarray, response: np.ndarray, *, noise=0.0, dc_
 
 def _run_fmu(fmu, fmi_version, params, stop_time, sample_rate, inputs=None):
     """One FMU run recording base and response at ``sample_rate`` (its own instance unless ``fmu`` is given)."""
+    from ..fmu import ClampPipe  # the FMU only when a recording is made
+
     own = fmu is None
     fmu = ClampPipe(fmi_version) if own else fmu
     try:
@@ -96,8 +98,6 @@ def synthesize_recording(clamp_params: Mapping[str, float], level_g: float, dire
     ------
     RuntimeError : the FMU run did not finish (status not ok).
     """
-    from ..fmu import ClampPipe
-
     if direction not in ("up", "down"):
         raise ValueError("direction must be 'up' or 'down'")
     f_start, f_stop = (f_low, f_high) if direction == "up" else (f_high, f_low)
@@ -145,8 +145,6 @@ def synthesize_stepped_recording(clamp_params: Mapping[str, float], level_g: flo
 
     Raises RuntimeError if the FMU run did not finish.
     """
-    from ..fmu import ClampPipe
-
     freqs = np.asarray(frequencies, float)
     if freqs.ndim != 1 or freqs.size < 2 or not np.all(freqs > 0):
         raise ValueError("frequencies must be two or more positive values (Hz)")

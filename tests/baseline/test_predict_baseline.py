@@ -88,3 +88,32 @@ def test_a_model_with_the_installation_torque_needs_it(tmp_path, small_model):
     assert "installation torque 10 N m is an input" in r["basis"]["text"]
     lo, hi = r["preload_loss_interval_nm"]
     assert lo <= 6.0 <= hi
+
+
+def test_the_command_line_with_the_shipped_baseline_model(tmp_path, capsys):
+    """`clamp predict --baseline B1 B2 -- C1 C2`: a clamp installed at 10 N m that lost 60 % of its preload
+    (recordings of the paper's protocol, the law's nominal assembly), against its own baseline, with the
+    shipped baseline model; JSON and text."""
+    import json
+
+    from classifier.cli import main
+    from classifier.rig import synthesize_recording, write_csv
+
+    def session(torque, name, seed):
+        paths = []
+        for level in (1.0, 2.0):
+            rec = synthesize_recording({"spring": 3, "torque": torque}, level, "up", sample_rate=2000.0,
+                                       noise=0.002, seed=seed + int(level))
+            paths.append(str(tmp_path / f"{name}_{level:g}g.csv"))
+            write_csv(rec, paths[-1])
+        return paths
+
+    base, today = session(10.0, "install", 1), session(4.0, "today", 5)
+    assert main(["predict", "--baseline", *base, "--json", "--", *today]) == 0
+    r = json.loads(capsys.readouterr().out)
+    lo, hi = r["preload_loss_interval_nm"]
+    assert r["change_exceeds_repeatability"] is True and lo <= 6.0 <= hi
+    assert r["torque_now_interval_nm"][0] <= 4.0 <= r["torque_now_interval_nm"][1]
+    assert main(["predict", "--baseline", *base, "--", *today]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith("change since the baseline: YES") and "preload lost:" in text
