@@ -37,13 +37,12 @@ from typing import Callable, Sequence
 
 import numpy as np
 import pandas as pd
-from sklearn.base import clone
 from sklearn.ensemble import HistGradientBoostingRegressor
 from sklearn.model_selection import GroupKFold
 
 from ..features import FEATURE_SETS
 from ..generate.pairs import LOOSENED_BELOW_NM, PAIR_FEATURE_NAMES
-from .dataset import SEVERITIES, SEVERITY_THRESHOLDS_NM
+from ..severity import SEVERITY_THRESHOLDS_NM
 from .ood import DomainGuard
 from .evaluate import binary_metrics, set_metrics, severity_metrics, torque_metrics
 from .predictive import PredictiveCalibration, TorqueDistribution

@@ -14,7 +14,6 @@ Runtime: about 2-4 minutes on one core at the default 6000 samples per row.
 from __future__ import annotations
 
 import argparse
-import math
 import platform
 import sys
 import time

@@ -25,7 +25,6 @@ Example
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 import os
 import zipfile

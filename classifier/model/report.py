@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..features import FEATURE_UNITS, FEATURES, features_of_peak_table
+from ..features import FEATURES, features_of_peak_table
 from .dataset import SEVERITIES, Dataset, severity_of, shared_assemblies
 from .evaluate import evaluate_model
 from .torque_model import TorqueBinClassifier

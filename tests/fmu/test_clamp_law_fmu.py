@@ -10,11 +10,9 @@ import numpy as np
 import pytest
 
 from classifier.fmu import ClampPipe
-from classifier.generate.protocol import SweepProtocol, run_sweep
-from classifier.paper_data import rig_tables
 from classifier.physics.clamp_law import clamp_parameters
 
-from ..paper_rows import assert_measured_signs_and_order, assert_rows_within_tolerance
+from ..paper_rows import assert_measured_signs_and_order, assert_rows_within_tolerance, rows_through_fmu
 
 TORQUES = np.round(np.concatenate([np.linspace(0.5, 12.0, 24), [1.0, 5.0, 10.0]]), 6)
 NAMES = {"k_eff": "k", "c_eff": "c", "b_eff": "b", "F_c_eff": "F_c", "v_eps_eff": "v_eps", "gap_eff": "clearance"}
@@ -35,15 +33,7 @@ def test_c_law_equals_python_mirror(version):
 
 @pytest.fixture(scope="module")
 def protocol_rows():
-    table = rig_tables()
-    rows = {}
-    with ClampPipe(2) as fmu:
-        for _, row in table.iterrows():
-            curve, status, message = run_sweep(fmu, {"spring": 3, "torque": float(row.torque_nm)},
-                                               float(row.level_g), "up", SweepProtocol(tolerance=1e-8))
-            assert status == "ok", message
-            rows[(row.torque_nm, row.level_g)] = (curve.peak(), (row.frequency_hz, row.transmissibility))
-    return rows
+    return rows_through_fmu(lambda torque: {"spring": 3, "torque": torque})
 
 
 def test_each_row_within_tolerance(protocol_rows):

@@ -6,27 +6,20 @@ transmissibility up from 1 g to 2 g at every torque, the rise ordered 1 N m >= 5
 import numpy as np
 import pytest
 
-from classifier.fmu import ClampPipe
-from classifier.generate.protocol import SweepProtocol, run_sweep
-from classifier.paper_data import rig_tables
 from classifier.physics import clamp_law as default_law
 from classifier.physics import clamp_law_alt as alt_law
 from classifier.physics import clamp_law_alt_fit as AF
 
-from ..paper_rows import assert_measured_signs_and_order, assert_rows_within_tolerance
+from ..paper_rows import assert_measured_signs_and_order, assert_rows_within_tolerance, rows_through_fmu
 
 
 @pytest.fixture(scope="module")
 def protocol_rows():
-    rows = {}
-    with ClampPipe(2) as fmu:
-        for _, row in rig_tables().iterrows():
-            p = alt_law.clamp_parameters(float(row.torque_nm))
-            clamp = {"spring": 1, **{n: float(p[n]) for n in ("m", "k", "c", "b", "F_c", "v_eps")}}
-            curve, status, message = run_sweep(fmu, clamp, float(row.level_g), "up", SweepProtocol(tolerance=1e-8))
-            assert status == "ok", message
-            rows[(row.torque_nm, row.level_g)] = (curve.peak(), (row.frequency_hz, row.transmissibility))
-    return rows
+    def clamp_for(torque):
+        p = alt_law.clamp_parameters(torque)
+        return {"spring": 1, **{n: float(p[n]) for n in ("m", "k", "c", "b", "F_c", "v_eps")}}
+
+    return rows_through_fmu(clamp_for)
 
 
 def test_each_row_within_tolerance(protocol_rows):
