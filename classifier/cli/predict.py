@@ -77,10 +77,11 @@ def add_predict_parser(subparsers):
     p.add_argument("files", nargs="+", metavar="FILE")
     p.add_argument("--model", help="model file (default: the one shipped with the package)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--plot", metavar="PNG", help="draw the measured curves beside the identified model's and the "
-                                                 "nearest training assemblies' (labelled with their torques)")
+    p.add_argument("--plot", metavar="PNG", help="draw the measured curves beside the identified model's and "
+                                                 "training assemblies' at the answer's torques (labelled)")
     p.add_argument("--no-physics", action="store_true",
-                   help="skip the physics-based torque estimate (the clamp law fitted by FMU sweeps)")
+                   help="skip the physics torque (the clamp's identified parameters, posterior under the "
+                        "clamp law's scatter; a few seconds)")
     p.add_argument("--build-model", action="store_true",
                    help="when the recordings were swept otherwise than the model's training data (rate, direction, "
                         "band, levels), generate and train a model for their protocol (a few minutes, cached in "
