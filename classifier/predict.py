@@ -1,11 +1,14 @@
-"""``clamp predict FILE... [--model MODEL] [--json] [--plot PNG]``: how loose is this clamp?
+"""How loose is this clamp? Prediction from rig files (``clamp predict``; the command line is
+:mod:`classifier.cli.predict`).
 
-The files are the recordings of one clamp (one sweep per file, two or more levels; one level is
-allowed with a warning and fewer features) or processed curve tables. Each is turned into a
-transmissibility curve by :mod:`classifier.rig`, the curves into features by
-:mod:`classifier.features`, and the features into a severity, class probabilities and a torque
-with its interval by the model; a feature vector outside the training domain is reported as such
-and given no confident class.
+The files are the recordings of one clamp (one sweep per file, two or more levels; one level is allowed,
+and the answer says it rests on fewer features) or processed curve tables. Each becomes a transmissibility
+curve (:mod:`classifier.rig`), with the protocol it was measured with; a protocol other than the model's is
+refused with the reasons (or a model for it is built, ``build_model``). The curves give features
+(:mod:`classifier.features`), the features a torque distribution, and from it the severity set, the class
+probabilities and the torque with its interval (:mod:`classifier.model.trained`); a feature vector outside
+the training domain is reported as such and given no class. The physics torque (the clamp's identified
+parameters under the law's scatter) is printed beside it.
 """
 from __future__ import annotations
 
