@@ -35,7 +35,7 @@ def _user_error(msg: str) -> UserError:
 def cmd_train(args) -> int:
     """Run ``clamp train`` from parsed arguments; returns 0, raises UserError on bad input."""
     # sklearn, pandas and matplotlib behind these: imported only when training
-    from ..model.dataset import load_dataset
+    from ..model.dataset import load_dataset, shared_assemblies
     from ..model.persistence import save_model
     from ..model.report import write_report
     from ..model.torque_model import distribution_families
@@ -69,6 +69,11 @@ def cmd_train(args) -> int:
         data = load_dataset(args.data)
         test = load_dataset(args.test) if args.test else None
         extra_sets = {k: load_dataset(v) for k, v in extra.items()}
+        for name, t in ([("held_out", test)] if test is not None else []) + list(extra_sets.items()):
+            shared = shared_assemblies(data, t)
+            if shared:             # checked before training: the figures would leak
+                raise _user_error(f"test set {name} shares {len(shared)} assemblies with the training data "
+                                  f"(e.g. {shared[0]}): made with the same seed; generate it with another seed")
         model = train(data=data, feature_sets=args.feature_sets, families=args.families, n_splits=args.splits,
                       coverage=args.coverage, n_jobs=args.jobs, log=log)
         model.info["data"]["files"] = [str(p) for p in args.data]

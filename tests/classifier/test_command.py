@@ -50,3 +50,13 @@ def test_user_mistakes_are_one_line_errors(synthetic_paths, tmp_path, argv, mess
     with pytest.raises(UserError, match=message) as exc:
         run(argv + base if argv[0] != "--data" else argv)
     assert "\n" not in str(exc.value)
+
+
+def test_a_test_set_sharing_assemblies_is_refused_before_training(synthetic_paths, tmp_path):
+    """Two files made with the same seed hold the same assemblies: the report would leak, so clamp train
+    refuses at once, naming the set and an assembly."""
+    train_file, _ = synthetic_paths
+    with pytest.raises(UserError, match="shares .* assemblies with the training data"):
+        run(["--data", str(train_file), "--test", str(train_file), "--out", str(tmp_path / "m.clamp-model"),
+             "--report", str(tmp_path / "r"), "--quiet"])
+    assert not (tmp_path / "m.clamp-model").exists()
