@@ -46,7 +46,7 @@ __all__ = [
     "G_STANDARD",
 ]
 
-G_STANDARD = 9.80665  # m/s^2, used when a curve does not say which g it was recorded with
+from .units import G_STANDARD  # noqa: E402 (m/s^2, when a curve does not say which g)
 _SQRT2 = np.sqrt(2.0)
 _LEVEL_TOL = 1e-3  # g: curves closer than this in level are the same level
 

@@ -20,7 +20,7 @@ import numpy as np
 from ..curves import TransmissibilityCurve
 from ..fmu import ClampPipe
 
-G_PAPER = 9.8  # m/s^2, the paper's g (Sec. III: "1g = 1 x 9.8 m/s^2")
+from ..units import G_PAPER  # noqa: E402 (m/s^2)
 
 
 @dataclass(frozen=True)

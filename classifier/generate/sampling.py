@@ -25,22 +25,13 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from ..severity import SEVERITIES, severity_name
 from .spec import SCATTERED, Spec, SpecError
 
-SEVERITY_RANK = {"tight": 0, "loose": 1, "severe": 2}
-
-
-def severity_of(torque: float) -> str:
-    """Severity class of a torque in N m (BRIEF Sec. 3): severe < 3 <= loose < 7.5 <= tight.
-
-    >>> severity_of(1.0), severity_of(3.0), severity_of(7.5)
-    ('severe', 'loose', 'tight')
-    """
-    if torque < 3.0:
-        return "severe"
-    if torque < 7.5:
-        return "loose"
-    return "tight"
+#: rank of each severity (0 severe, 1 loose, 2 tight), the order of classifier.severity.SEVERITIES
+SEVERITY_RANK = {name: i for i, name in enumerate(SEVERITIES)}
+#: severity class of one torque in N m (classifier.severity: severe < 3 <= loose < 7.5 <= tight)
+severity_of = severity_name
 
 
 def sample_rng(seed: int, index: int) -> np.random.Generator:

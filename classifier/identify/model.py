@@ -26,7 +26,7 @@ M_DEFAULT = 0.162
 #: m/s, the regularisation velocity of the calibrated law's tanh friction.
 V_EPS_DEFAULT = 0.05
 #: m/s^2, standard gravity (the paper's own tables use 9.8).
-G_N = 9.80665
+from ..units import G_STANDARD as G_N  # noqa: E402 (m/s^2)
 
 
 @dataclass(frozen=True)

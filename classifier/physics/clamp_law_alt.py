@@ -88,7 +88,7 @@ D_BOLT = 5.0e-3
 #: kg, 0.162. Pipe mass (paper, Table 2).
 M_PIPE = 0.162
 #: m/s^2. Standard gravity, for the pipe's weight on the liner (not the rig's g).
-G_STANDARD = 9.80665
+from ..units import G_STANDARD  # noqa: E402
 #: N, 6.0e3. Preload scale of the liner contact's closure (chosen; u = exp(-P / P_CONTACT)).
 P_CONTACT = 6.0e3
 #: -, 1.0. Exponent of the contact closure (chosen: a plain exponential, no threshold).

@@ -30,7 +30,7 @@ import numpy as np
 
 from classifier.physics import clamp_law as law
 
-G_PAPER = 9.8  # m/s^2, the paper's g (Sec. III: 1 g = 9.8 m/s^2)
+from ..units import G_PAPER  # noqa: E402 (m/s^2)
 F_START, F_STOP, SWEEP_RATE = 110.0, 150.0, 1.0  # Hz, Hz, Hz/s (paper, Sec. III)
 
 # Tables 3-5: (torque N m, level g, resonance Hz, transmissibility)

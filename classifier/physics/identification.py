@@ -36,7 +36,7 @@ __all__ = [
 ]
 
 #: Standard gravity as used by the paper (1 g = 9.8 m/s^2).
-G_PAPER = 9.8
+from ..units import G_PAPER  # noqa: E402
 
 #: Table 2 of the paper, as printed (SI units; a in m/s^2, phase in rad).
 PAPER_TABLE2 = {

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import re
 
-G_N = 9.80665  # m/s^2, standard gravity (ISO 80000-3); one g of the rig's level unless a file says otherwise
+from ..units import G_STANDARD as G_N  # noqa: E402 (m/s^2, one g of a rig level unless a file says otherwise)
 
 _LENGTH = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "um": 1e-6, "µm": 1e-6, "in": 0.0254, "ft": 0.3048}
 _G_NAMES = {"g", "gn", "g_n", "gs", "g0", "grav"}
