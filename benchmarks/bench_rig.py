@@ -122,7 +122,7 @@ def main(argv=None) -> int:
             pred = model.predict(features)
         t_pred = time.perf_counter() - t0
         print(f"  features {t_feat * 1e3:6.1f} ms, model load {t_load * 1e3:6.1f} ms, predict {t_pred * 1e3:6.1f} ms"
-              f" -> severity {pred.severity}, torque {pred.torque_nm:.2f} N m")
+              f" -> severity {' or '.join(pred.severity_set)}, torque {pred.torque_nm:.2f} N m")
         print(f"  after start-up (model loaded): {(total + t_feat + t_pred) * 1e3:.1f} ms (target < 1000 ms);"
               f" with the model load {(total + t_feat + t_load + t_pred) * 1e3:.1f} ms")
     for c in curves:
