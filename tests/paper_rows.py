@@ -8,7 +8,7 @@ def rows_through_fmu(clamp_for) -> dict:
     """The paper's protocol (110-150 Hz up-sweep at 1 Hz/s, g = 9.8 m/s^2) through the FMU for every row of
     Tables 3-5; ``clamp_for(torque)`` gives the FMU parameters of the clamp at that torque (N m)."""
     from classifier.fmu import ClampPipe
-    from classifier.generate.protocol import SweepProtocol, run_sweep
+    from classifier.fmu.rig_protocol import SweepProtocol, run_sweep
     from classifier.paper_data import rig_tables
 
     rows = {}

@@ -44,7 +44,7 @@ class _Stages:
 
 
 def _rig_protocol(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
-    from ..generate.protocol import SweepProtocol, run_sweep
+    from ..fmu.rig_protocol import SweepProtocol, run_sweep
     from ..paper_data import rig_tables
 
     stages.start("rig protocol at 1, 5, 10 N m, 1 g and 2 g (Tables 3-5)")
@@ -92,7 +92,7 @@ def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
     """Resonance frequency against the displacement amplitude at resonance, FMU sweeps and HB1."""
     import numpy as np
 
-    from ..generate.protocol import SweepProtocol, run_sweep
+    from ..fmu.rig_protocol import SweepProtocol, run_sweep
     from ..physics.clamp_law import clamp_parameters
     from ..physics.harmonic_balance import hb1_backbone
 

@@ -4,7 +4,7 @@
 ``EngineCasing.a_casing -> ClampPipe.a_base_in``, the exposed outputs and the start values
 that select the clamp's law and torque) and lets ``fmu_manipulation_toolbox`` build the
 container FMU from it. The container steps both embedded FMUs at its own fixed internal
-step; :func:`simulate_container` runs it with ``fmpy.simulate_fmu`` like any other FMU.
+step; :func:`simulate_container` runs it like any other FMU (:func:`classifier.fmu.simulate`).
 
 Example
 -------
@@ -23,6 +23,7 @@ from typing import Mapping
 
 import numpy as np
 
+from ..fmu.session import simulate
 from .master import CLAMP_COUPLED, CLAMP_OUTPUTS
 
 #: Outputs the container exposes: the clamp's, and the casing's acceleration and shaft.
@@ -104,25 +105,18 @@ def build_container(out_dir: str | os.PathLike, clamp_fmu: str | os.PathLike, ca
 
 def simulate_container(fmu: str | os.PathLike, t_end: float, output_interval: float,
                        messages: list | None = None) -> dict[str, np.ndarray]:
-    """Simulate the container FMU with fmpy (Co-Simulation); returns ``time`` and every output.
+    """Simulate the container FMU (Co-Simulation, a fixed communication step ``output_interval``, s, up to
+    ``t_end``, s) with :func:`classifier.fmu.simulate`; returns ``time`` and every output.
 
     The container's own log (it announces its scheduling and solver set-up, partly at status
     Error although nothing failed) goes to ``messages`` if a list is given, not to the console.
+    Raises RuntimeError naming the FMU and the container's last messages if the run fails.
     """
-    import fmpy
-
     log = messages if messages is not None else []
-
-    def logger(*args):              # FMI 2: (env, instance, status, category, message); FMI 3: no instance
-        status, category, message = args[-3:]
-        log.append((status, (category or b"").decode(errors="replace"), (message or b"").decode(errors="replace")))
-
     try:
-        result = fmpy.simulate_fmu(str(fmu), stop_time=t_end, output_interval=output_interval,
-                                   fmi_type="CoSimulation", output=list(CLAMP_OUTPUTS) + list(CASING_OUTPUTS),
-                                   logger=logger)
+        return simulate(fmu, t_end, output_interval, list(CLAMP_OUTPUTS) + list(CASING_OUTPUTS), messages=log,
+                        name="container")
     except Exception as exc:
         said = [m for status, _, m in log if status >= 2 and not m.startswith("Solver configure")]
         detail = "; ".join(said[-3:]) or str(exc)
         raise RuntimeError(f"{Path(fmu).name}: the simulation failed: {detail}") from exc
-    return {name: np.asarray(result[name], dtype=float) for name in result.dtype.names}

@@ -1,4 +1,5 @@
-"""A co-simulation master written with fmpy: the EngineCasing FMU drives the ClampPipe FMU.
+"""A co-simulation master on fmpy (through :class:`classifier.fmu.FmuSession`): the EngineCasing FMU
+drives the ClampPipe FMU.
 
 The coupling is one-way: the casing's ``a_casing`` output is the clamp's ``a_base_in`` input.
 At each communication step from t_i to t_{i+1} the casing is stepped first (it does not
@@ -30,9 +31,8 @@ from dataclasses import dataclass, field
 from typing import Mapping, Sequence
 
 import numpy as np
-from fmpy.fmi1 import FMICallException
 
-from ..fmu.slave import Slave
+from ..fmu.session import DISCARD, FmuCallError, FmuSession
 
 #: ClampPipe outputs recorded by default.
 CLAMP_OUTPUTS = ("x", "v", "a_abs", "F_support")
@@ -95,13 +95,13 @@ class CoSimMaster:
         self.tolerance = tolerance
 
     # -- set-up --------------------------------------------------------------------------------
-    def _open(self, t0: float) -> tuple[Slave, Slave]:
+    def _open(self, t0: float, hold: str) -> "_Pair":
         """Load and initialize both FMUs; on failure close them and raise CoSimSetupError."""
-        opened: list[Slave] = []
+        opened: list[FmuSession] = []
         try:
-            casing = Slave(self.casing_fmu, "casing")
+            casing = FmuSession(self.casing_fmu, "casing")
             opened.append(casing)
-            clamp = Slave(self.clamp_fmu, "clamp")
+            clamp = FmuSession(self.clamp_fmu, "clamp")
             opened.append(clamp)
             for slave, start, tol in ((casing, self.casing_start, None), (clamp, self.clamp_start, self.tolerance)):
                 unknown = [name for name in start if name not in slave.variables]
@@ -110,13 +110,13 @@ class CoSimMaster:
                                           f"{', '.join(map(repr, unknown))}")
                 try:
                     slave.initialize(start, start_time=t0, tolerance=tol)
-                except FMICallException as exc:
-                    raise CoSimSetupError(f"{slave.name}: {_failure(slave, exc)}") from None
+                except FmuCallError as exc:
+                    raise CoSimSetupError(f"{slave.name}: {slave.failure(exc)}") from None
+            return _Pair(casing, clamp, self.outputs, hold)
         except BaseException:
             for slave in reversed(opened):
                 slave.close()
             raise
-        return casing, clamp
 
     # -- fixed and variable steps -------------------------------------------------------------
     def run_fixed(self, t_end: float, step: float, hold: str = "average", t0: float = 0.0) -> CoSimResult:
@@ -135,38 +135,24 @@ class CoSimMaster:
         pts = np.asarray(points, dtype=float)
         if pts.ndim != 1 or pts.size < 2 or not np.all(np.diff(pts) > 0):
             raise ValueError("points must be at least two strictly increasing times")
-        casing, clamp = self._open(pts[0])
+        pair = self._open(pts[0], hold)
         try:
             out = np.full((pts.size, len(self.outputs)), np.nan)
             cas = np.full((pts.size, 3), np.nan)
-            vr_out = [clamp.vr(n) for n in self.outputs]
-            vr_cas = [casing.vr(n) for n in ("a_casing", "theta_shaft", "f_shaft")]
-            vr_in = [clamp.vr("a_base_in")]
-            cas[0] = casing.get_vr(vr_cas)
-            clamp.set_vr(vr_in, [cas[0, 0]])
-            out[0] = clamp.get_vr(vr_out)
-            average = hold == "average"
-            status, message, done, who = "ok", "", 0, casing
+            cas[0] = pair.start()
+            out[0] = pair.outputs()
+            status, message, done = "ok", "", 0
             t_start = _time.perf_counter()
             try:
                 for i in range(pts.size - 1):
-                    t, h = pts[i], pts[i + 1] - pts[i]
-                    a_now = cas[i, 0]
-                    who = casing
-                    casing.do_step(t, h)
-                    cas[i + 1] = casing.get_vr(vr_cas)
-                    u = 0.5 * (a_now + cas[i + 1, 0]) if average else a_now
-                    who = clamp
-                    clamp.set_vr(vr_in, [u])
-                    clamp.do_step(t, h)
-                    out[i + 1] = clamp.get_vr(vr_out)
+                    cas[i + 1] = pair.step(pts[i], pts[i + 1] - pts[i], cas[i, 0])
+                    out[i + 1] = pair.outputs()
                     done = i + 1
-            except FMICallException as exc:
-                status, message = "error", f"{who.name}: {_failure(who, exc)}"
+            except FmuCallError as exc:
+                status, message = "error", pair.failure(exc)
             wall = _time.perf_counter() - t_start
         finally:
-            clamp.close()
-            casing.close()
+            pair.close()
         keep = done + 1
         return CoSimResult(pts[:keep], {n: out[:keep, j] for j, n in enumerate(self.outputs)},
                            cas[:keep, 0], cas[:keep, 1], cas[:keep, 2], steps=done, wall_time=wall,
@@ -197,91 +183,32 @@ class CoSimMaster:
             raise ValueError(f"hold must be one of {HOLDS}, not {hold!r}")
         if not (0 < h_min <= h_init <= h_max) or not (t_end > t0) or not (rtol > 0):
             raise ValueError("need 0 < h_min <= h_init <= h_max, t_end > t0 and rtol > 0")
-        order = 2 if hold == "average" else 1
-        casing, clamp = self._open(t0)
+        pair = self._open(t0, hold)
         try:
-            vr_out = [clamp.vr(n) for n in self.outputs]
-            vr_xv = [clamp.vr("x"), clamp.vr("v")]
-            vr_cas = [casing.vr(n) for n in ("a_casing", "theta_shaft", "f_shaft")]
-            vr_in = [clamp.vr("a_base_in")]
-            cas = list(casing.get_vr(vr_cas))
-            clamp.set_vr(vr_in, [cas[0]])
-            times, outs, cass = [t0], [list(clamp.get_vr(vr_out))], [cas]
-            scale = np.array([1e-12, 1e-9])            # m, m/s: floors of the error scale
-            t, h, rejected, forced, status, message = t0, h_init, 0, 0, "ok", ""
-            just_rejected = False                      # no growth in the step after a rejection
-            rejected_at: list[float] = []
-            who = [casing]                             # the FMU of the call under way
-
-            def substep(t_a, h_a, a_start):
-                who[0] = casing
-                casing.do_step(t_a, h_a, may_roll_back=True)
-                c_new = list(casing.get_vr(vr_cas))
-                u = 0.5 * (a_start + c_new[0]) if hold == "average" else a_start
-                who[0] = clamp
-                clamp.set_vr(vr_in, [u])
-                clamp.do_step(t_a, h_a, may_roll_back=True)
-                return c_new
-
-            def restore(states):
-                clamp.set_state(states[0], t)
-                casing.set_state(states[1], t)
-
+            run = _Adaptive(t0, h_init, h_min, h_max, rtol, 2 if hold == "average" else 1)
+            cas0 = list(pair.start())                  # sets the clamp's input: read its outputs after
+            run.accepted(t0, pair.outputs(), cas0)
+            status, message = "ok", ""
             t_start = _time.perf_counter()
             try:
-                while t < t_end - 1e-12 * max(1.0, t_end):
-                    if len(times) - 1 + rejected >= max_steps:
+                while run.t < t_end - 1e-12 * max(1.0, t_end):
+                    if run.trials >= max_steps:
                         raise _Stop(f"more than max_steps = {max_steps} trials before t_end; "
-                                    f"stopped at t = {t:.9g} s with h = {h:.3g} s")
-                    h = min(h, t_end - t)
-                    states = clamp.get_state(), casing.get_state()
-                    try:
-                        a0 = cass[-1][0]
-                        try:
-                            substep(t, h, a0)
-                            y_full = np.array(clamp.get_vr(vr_xv))
-                            restore(states)
-                            c_mid = substep(t, 0.5 * h, a0)
-                            c_end = substep(t + 0.5 * h, 0.5 * h, c_mid[0])
-                            y_half = np.array(clamp.get_vr(vr_xv))
-                            err = float(np.max(np.abs(y_half - y_full) / (rtol * np.maximum(scale, np.abs(y_half)))))
-                        except FMICallException as exc:
-                            if exc.status != 2 or h <= h_min * (1 + 1e-9):   # not a Discard, or no room left
-                                raise
-                            err = np.inf                                      # a discarded trial: reject it
-                        at_min = h <= h_min * (1 + 1e-9)
-                        if err <= 1.0 or at_min:
-                            forced += err > 1.0
-                            scale = np.maximum(scale, np.abs(y_half))
-                            t += h
-                            times.append(t)
-                            outs.append(list(clamp.get_vr(vr_out)))
-                            cass.append(c_end)
-                            grow = 1.5 if err == 0 else min(1.5, 0.8 * err ** (-1.0 / (order + 1)))
-                            h = min(h_max, h * (min(1.0, grow) if just_rejected else grow))
-                            just_rejected = False
-                        else:
-                            rejected += 1
-                            rejected_at.append(t)
-                            restore(states)
-                            h = max(h_min, h * max(0.2, 0.8 * err ** (-1.0 / (order + 1)) if np.isfinite(err) else 0.2))
-                            just_rejected = True
-                    finally:
-                        clamp.free_state(states[0])
-                        casing.free_state(states[1])
-            except FMICallException as exc:
-                status, message = "error", f"{who[0].name}: {_failure(who[0], exc)}"
+                                    f"stopped at t = {run.t:.9g} s with h = {run.h:.3g} s")
+                    run.h = min(run.h, t_end - run.t)
+                    _adaptive_trial(pair, run)
+            except FmuCallError as exc:
+                status, message = "error", pair.failure(exc)
             except _Stop as exc:
                 status, message = "error", str(exc)
             wall = _time.perf_counter() - t_start
         finally:
-            clamp.close()
-            casing.close()
-        out = np.array(outs)
-        cas_arr = np.array(cass)
-        return CoSimResult(np.array(times), {n: out[:, j] for j, n in enumerate(self.outputs)},
-                           cas_arr[:, 0], cas_arr[:, 1], cas_arr[:, 2], steps=len(times) - 1,
-                           rejected=rejected, rejected_at=rejected_at, forced=forced, wall_time=wall,
+            pair.close()
+        out = np.array(run.outs)
+        cas_arr = np.array(run.cass)
+        return CoSimResult(np.array(run.times), {n: out[:, j] for j, n in enumerate(self.outputs)},
+                           cas_arr[:, 0], cas_arr[:, 1], cas_arr[:, 2], steps=len(run.times) - 1,
+                           rejected=run.rejected, rejected_at=run.rejected_at, forced=run.forced, wall_time=wall,
                            status=status, message=message,
                            settings={"hold": hold, "kind": "adaptive", "rtol": rtol, "h_min": h_min,
                                      "h_max": h_max, **self._settings()})
@@ -292,18 +219,151 @@ class CoSimMaster:
                 "tolerance": self.tolerance, "outputs": list(self.outputs)}
 
 
+class _Pair:
+    """The two initialized FMUs of a run, coupled casing -> clamp with the input ``hold``."""
+
+    CASING = ("a_casing", "theta_shaft", "f_shaft")
+
+    def __init__(self, casing: FmuSession, clamp: FmuSession, outputs: Sequence[str], hold: str):
+        self.casing, self.clamp, self.average = casing, clamp, hold == "average"
+        self.vr_out = [clamp.vr(n) for n in outputs]
+        self.vr_xv = [clamp.vr("x"), clamp.vr("v")]
+        self.vr_cas = [casing.vr(n) for n in self.CASING]
+        self.vr_in = [clamp.vr("a_base_in")]
+        self.who = casing                       # the FMU of the call under way
+
+    def start(self) -> list[float]:
+        """The casing's outputs at the start; the clamp's input set from them."""
+        cas = self.casing.get_vr(self.vr_cas)
+        self.clamp.set_vr(self.vr_in, [cas[0]])
+        return cas
+
+    def step(self, t: float, h: float, a_start: float, may_roll_back: bool = False) -> list[float]:
+        """Casing, then clamp, from ``t`` over ``h`` (s), the casing's acceleration at t being ``a_start``
+        (m/s^2); returns the casing's outputs at t + h."""
+        self.who = self.casing
+        self.casing.do_step(t, h, may_roll_back=may_roll_back)
+        c_new = self.casing.get_vr(self.vr_cas)
+        u = 0.5 * (a_start + c_new[0]) if self.average else a_start
+        self.who = self.clamp
+        self.clamp.set_vr(self.vr_in, [u])
+        self.clamp.do_step(t, h, may_roll_back=may_roll_back)
+        return c_new
+
+    def outputs(self) -> list[float]:
+        return list(self.clamp.get_vr(self.vr_out))
+
+    def xv(self) -> np.ndarray:
+        return np.array(self.clamp.get_vr(self.vr_xv))
+
+    def save(self):
+        return self.clamp.get_state(), self.casing.get_state()
+
+    def restore(self, states, t: float) -> None:
+        self.clamp.set_state(states[0], t)
+        self.casing.set_state(states[1], t)
+
+    def free(self, states) -> None:
+        self.clamp.free_state(states[0])
+        self.casing.free_state(states[1])
+
+    def failure(self, exc: FmuCallError) -> str:
+        return f"{self.who.name}: {self.who.failure(exc)}"
+
+    def close(self) -> None:
+        self.clamp.close()
+        self.casing.close()
+
+
+@dataclass
+class _Adaptive:
+    """Where an error-controlled run stands: the accepted points and the step to try next."""
+
+    t: float
+    h: float
+    h_min: float
+    h_max: float
+    rtol: float
+    order: int
+    times: list = field(default_factory=list)
+    outs: list = field(default_factory=list)
+    cass: list = field(default_factory=list)
+    scale: np.ndarray = field(default_factory=lambda: np.array([1e-12, 1e-9]))   # m, m/s: floors of the error scale
+    rejected: int = 0
+    rejected_at: list = field(default_factory=list)
+    forced: int = 0
+    just_rejected: bool = False                 # no growth in the step after a rejection
+
+    @property
+    def trials(self) -> int:
+        return len(self.times) - 1 + self.rejected
+
+    def at_min(self) -> bool:
+        return self.h <= self.h_min * (1 + 1e-9)
+
+    def accepted(self, t: float, outs: list, cas: list) -> None:
+        self.times.append(t)
+        self.outs.append(outs)
+        self.cass.append(cas)
+
+    def accept(self, err: float, y_half: np.ndarray, outs: list, cas: list) -> None:
+        """Keep the trial's two half steps; the next step from the controller."""
+        self.forced += err > 1.0
+        self.scale = np.maximum(self.scale, np.abs(y_half))
+        self.t += self.h
+        self.accepted(self.t, outs, cas)
+        grow = 1.5 if err == 0 else min(1.5, 0.8 * err ** (-1.0 / (self.order + 1)))
+        self.h = min(self.h_max, self.h * (min(1.0, grow) if self.just_rejected else grow))
+        self.just_rejected = False
+
+    def reject(self, err: float) -> None:
+        """Count the rejection; a smaller step from the controller (a fifth for a discarded trial)."""
+        self.rejected += 1
+        self.rejected_at.append(self.t)
+        shrink = 0.8 * err ** (-1.0 / (self.order + 1)) if np.isfinite(err) else 0.2
+        self.h = max(self.h_min, self.h * max(0.2, shrink))
+        self.just_rejected = True
+
+
+def _adaptive_trial(pair: _Pair, run: _Adaptive) -> None:
+    """One trial of step doubling from ``run.t`` over ``run.h``: accepted or rolled back."""
+    states = pair.save()
+    try:
+        err, y_half, c_end = _step_doubling(pair, run, states)
+        if err <= 1.0 or run.at_min():
+            run.accept(err, y_half, pair.outputs(), c_end)
+        else:
+            pair.restore(states, run.t)
+            run.reject(err)
+    finally:
+        pair.free(states)
+
+
+def _step_doubling(pair: _Pair, run: _Adaptive, states):
+    """(error, the half steps' x and v, the casing's outputs at the end) of one step of h against two of
+    h/2 from the saved ``states``; error inf for a trial an FMU discards while h is above h_min."""
+    t, h, a0 = run.t, run.h, run.cass[-1][0]
+    try:
+        pair.step(t, h, a0, may_roll_back=True)
+        y_full = pair.xv()
+        pair.restore(states, t)
+        c_mid = pair.step(t, 0.5 * h, a0, may_roll_back=True)
+        c_end = pair.step(t + 0.5 * h, 0.5 * h, c_mid[0], may_roll_back=True)
+        y_half = pair.xv()
+    except FmuCallError as exc:
+        if exc.status != DISCARD or run.at_min():      # not a Discard, or no room left
+            raise
+        return np.inf, None, None                      # a discarded trial: reject it
+    err = float(np.max(np.abs(y_half - y_full) / (run.rtol * np.maximum(run.scale, np.abs(y_half)))))
+    return err, y_half, list(c_end)
+
+
 class _Stop(Exception):
     """The adaptive master gives up (too many trials)."""
 
 
 class CoSimSetupError(ValueError):
     """An FMU could not be loaded or initialized with the given start values (the FMU's reason included)."""
-
-
-def _failure(slave: Slave, exc: FMICallException) -> str:
-    """The FMU's own Error/Discard message for a failed call, else the call that failed."""
-    bad = [m for status, _, m in slave.messages if status >= 2]
-    return bad[-1] if bad else str(exc)
 
 
 def relative_error(result_values: np.ndarray, reference_values: np.ndarray) -> float:

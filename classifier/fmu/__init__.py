@@ -1,7 +1,14 @@
-"""Build, find and run the ClampPipe FMU. This subpackage is the one place that calls fmpy.
+"""Build, find and run the FMUs. This subpackage is the one place that calls fmpy.
 
-The same build makes the EngineCasing FMU (the engine-casing vibration source that drives
-ClampPipe's ``a_base_in`` in co-simulations): :func:`casing_fmu_path`.
+- :mod:`.build` builds the ClampPipe and EngineCasing FMUs (CMake) and finds them
+  (:func:`fmu_path`, :func:`casing_fmu_path`: the engine-casing vibration source that drives
+  ClampPipe's ``a_base_in`` in co-simulations);
+- :mod:`.session` holds :class:`FmuSession`, one instance of any FMU (FMI 2 or 3, Co-Simulation or
+  Model Exchange): the one place that tells the FMI versions apart; :func:`simulate` runs a
+  Co-Simulation FMU on a fixed step;
+- :mod:`.runner` holds :class:`ClampPipe`, the ClampPipe FMU loaded once for many runs;
+- :mod:`.rig_protocol` runs the rig's protocol through it: a sine sweep (:func:`run_sweep`) or a
+  stepped sine (:func:`run_stepped`), each giving a transmissibility curve.
 
 Example
 -------
@@ -12,7 +19,10 @@ Example
 0.000644...
 """
 from .build import FmuBuildError, build_fmus, casing_fmu_path, fmu_path, fmu_identity, source_dir
-from .runner import ClampPipe, FmuCallError, RunResult
+from .rig_protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
+from .runner import ClampPipe, RunResult
+from .session import FmuCallError, FmuSession, simulate
 
 __all__ = ["FmuBuildError", "build_fmus", "casing_fmu_path", "fmu_path", "fmu_identity", "source_dir", "ClampPipe",
-           "FmuCallError", "RunResult"]
+           "FmuCallError", "FmuSession", "RunResult", "simulate", "SweepProtocol", "SteppedSineProtocol",
+           "run_sweep", "run_stepped"]

@@ -1,9 +1,10 @@
-"""Run the ClampPipe FMU through fmpy: one instance, many experiments.
+"""Run the ClampPipe FMU: one instance, many experiments.
 
-:class:`ClampPipe` loads an FMU once (Co-Simulation, FMI 2 or 3), and :meth:`ClampPipe.run`
-sets parameters, steps the FMU at a fixed communication interval and returns the outputs.
-A run that the FMU stops (a softening response escaping its potential well, a bad value)
-comes back with ``status`` set and the FMU's own message, not as an exception.
+:class:`ClampPipe` loads an FMU once (Co-Simulation, FMI 2 or 3) through an
+:class:`~classifier.fmu.session.FmuSession`, and :meth:`ClampPipe.run` sets parameters, steps the FMU
+at a fixed communication interval and returns the outputs. A run that the FMU stops (a softening
+response escaping its potential well, a bad value) comes back with ``status`` set and the FMU's own
+message, not as an exception.
 """
 from __future__ import annotations
 
@@ -14,16 +15,13 @@ from typing import Callable, Iterable, Mapping
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi1 import FMICallException
 
 from .build import fmu_path
-from .slave import forget, instantiate
+from .session import FmuCallError, FmuSession, record_run
 
-#: An FMI call that returned Error or Discard (raised by the slave's methods, caught by ClampPipe.run).
-FmuCallError = FMICallException
+__all__ = ["ClampPipe", "FmuCallError", "RunResult", "DEFAULT_OUTPUTS"]
 
 DEFAULT_OUTPUTS = ("x", "v", "a_abs", "F_support", "f_drive")
-ENUMERATIONS = ("spring", "excitation")
 
 
 @dataclass
@@ -33,7 +31,7 @@ class RunResult:
     time : communication points (s), starting at the start time.
     values : output name -> array over ``time``.
     status : ``"ok"``, ``"escape"`` (the FMU discarded a step: the response left the
-        potential well) or ``"error"``.
+        potential well; the FMU's Boolean output ``escaped``) or ``"error"``.
     message : the FMU's last log message when status is not ok.
     last_time : last time the FMU reached (s).
     """
@@ -71,32 +69,34 @@ class ClampPipe:
         self.path = str(path) if path else str(fmu_path(fmi_version))
         self.model_description = read_model_description(self.path)
         self.variables = {v.name: v for v in self.model_description.modelVariables}
+        #: (status, category, message) of the FMU's log messages since the last run started.
         self.messages: list[tuple[int, str, str]] = []
         self._logging = logging
         self._unzipdir = extract(self.path)
-        self._slave = None
+        self._session: FmuSession | None = None
         self._fresh = True
 
     # -- life cycle -------------------------------------------------------------------
-    def _instantiate(self):
-        self._slave = instantiate(self.model_description, self._unzipdir, "clamp", self.messages,
-                                  logging=self._logging)
+    @property
+    def session(self) -> FmuSession:
+        """The FMU instance (:class:`~classifier.fmu.session.FmuSession`), instantiated on first use."""
+        if self._session is None:
+            self._session = FmuSession(self.path, "clamp", logging=self._logging, unzipdir=self._unzipdir,
+                                       model_description=self.model_description, messages=self.messages)
+        return self._session
 
     @property
     def slave(self):
-        """The fmpy slave object (FMU2Slave or FMU3Slave), instantiated on first use."""
-        if self._slave is None:
-            self._instantiate()
-        return self._slave
+        """The fmpy object (FMU2Slave or FMU3Slave) of :attr:`session`, for direct FMI calls."""
+        return self.session.fmu
 
     def close(self):
         """Free the instance and remove the extracted FMU."""
-        if self._slave is not None:
+        if self._session is not None:
             try:
-                self._slave.freeInstance()
-                forget(self._slave)
+                self._session.close()
             finally:
-                self._slave = None
+                self._session = None
         shutil.rmtree(self._unzipdir, ignore_errors=True)
 
     def __enter__(self):
@@ -104,6 +104,15 @@ class ClampPipe:
 
     def __exit__(self, *exc):
         self.close()
+
+    def restart(self) -> FmuSession:
+        """The session ready for a new experiment: instantiated on first use, else reset; its messages cleared."""
+        s = self.session
+        if not self._fresh:
+            s.reset()
+        self._fresh = False
+        s.messages.clear()
+        return s
 
     # -- variables --------------------------------------------------------------------
     def vr(self, name: str) -> int:
@@ -114,28 +123,14 @@ class ClampPipe:
 
     def set(self, values: Mapping[str, float]):
         """Set parameters or inputs by name (enumerations as integers)."""
-        s = self._slave
-        for name, value in values.items():
-            vr = [self.vr(name)]
-            if name in ENUMERATIONS:
-                (s.setInteger if self.fmi_version == 2 else s.setInt64)(vr, [int(value)])
-            else:
-                (s.setReal if self.fmi_version == 2 else s.setFloat64)(vr, [float(value)])
+        self.session.set(values)
 
     def escaped(self) -> bool:
-        """Whether the response has left the softening well: the FMU's Boolean output ``escaped`` (readable
-        after the step it discarded; False if the instance cannot answer)."""
-        s = self.slave
-        try:
-            value = s.getBoolean([self.vr("escaped")])[0]
-        except (FMICallException, KeyError):
-            return False
-        return bool(value)
+        """Whether the response has left the softening well: the FMU's Boolean output ``escaped``."""
+        return self.session.escaped()
 
     def get(self, names: Iterable[str]) -> list[float]:
-        s = self._slave
-        getter = s.getReal if self.fmi_version == 2 else s.getFloat64
-        return list(getter([self.vr(n) for n in names]))
+        return self.session.get(names)
 
     # -- a run ------------------------------------------------------------------------
     def run(self, parameters: Mapping[str, float] | None = None, *, stop_time: float,
@@ -160,46 +155,17 @@ class ClampPipe:
         """
         if not (stop_time > start_time) or not (output_interval > 0):
             raise ValueError("need stop_time > start_time and output_interval > 0")
-        if self._slave is None:
-            self._instantiate()
-        elif not self._fresh:
-            self._slave.reset()
-        self._fresh = False
-        self.messages.clear()
-        s = self._slave
+        s = self.restart()
         outputs = list(outputs)
         n = int(round((stop_time - start_time) / output_interval))
         times = start_time + output_interval * np.arange(n + 1)
         times[-1] = stop_time
-        data = np.full((n + 1, len(outputs)), np.nan)
-        vrs = [self.vr(name) for name in outputs]
-        getter = s.getReal if self.fmi_version == 2 else s.getFloat64
-        status, message, last = "ok", "", start_time
-        try:
-            if self.fmi_version == 2:
-                s.setupExperiment(tolerance=tolerance, startTime=start_time)
-                self.set(parameters or {})
-                s.enterInitializationMode()
-                s.exitInitializationMode()
-            else:
-                self.set(parameters or {})
-                s.enterInitializationMode(tolerance=tolerance, startTime=start_time)
-                s.exitInitializationMode()
-            data[0] = getter(vrs)
-            for i in range(n):
-                if inputs is not None:
-                    self.set(inputs(times[i]))
-                s.doStep(currentCommunicationPoint=times[i], communicationStepSize=times[i + 1] - times[i])
-                data[i + 1] = getter(vrs)
-                last = times[i + 1]
-        except FMICallException as exc:
-            status = "escape" if self.escaped() else "error"
-            message = self.messages[-1][2] if self.messages else str(exc)
-            keep = int(np.searchsorted(times, last, side="right"))
-            times, data = times[:keep], data[:keep]
-        try:
-            s.terminate()
-        except FMICallException:
-            pass
+        times, data, error = record_run(s, parameters, times, outputs, tolerance=tolerance, inputs=inputs)
+        status, message = "ok", ""
+        if error is not None:
+            status = "escape" if s.escaped() else "error"
+            message = s.last_message() or str(error)
+        s.terminate()
+        last = float(times[-1]) if error is None or len(times) > 1 else start_time
         values = {name: data[:, j] for j, name in enumerate(outputs)}
-        return RunResult(times, values, status, message, float(last), dict(parameters or {}))
+        return RunResult(times, values, status, message, last, dict(parameters or {}))

@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from ..curves import TransmissibilityCurve
-from .protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
+from ..fmu.rig_protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
 from .sampling import SEVERITY_RANK, draw_assembly
 from .spec import Spec, curve_key
 

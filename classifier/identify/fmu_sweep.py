@@ -126,7 +126,7 @@ class FmuSweeper:
 
     def run(self, model: ClampModel, setup: SweepSetup) -> tuple[TransmissibilityCurve | None, str, str]:
         """One FMU sweep (curve in visit order, status, message)."""
-        from ..generate.protocol import SweepProtocol, run_sweep
+        from ..fmu.rig_protocol import SweepProtocol, run_sweep
 
         proto = SweepProtocol(setup.f_low, setup.f_high, setup.rate, setup.resolution, setup.g_n, self.tolerance)
         self.n_runs += 1

@@ -46,7 +46,7 @@ def fmu_rows(law_at, tolerance=FMU_TOLERANCE) -> np.ndarray:
     110 -> 150 Hz up-sweep at 1 Hz/s, 1 g and 2 g with g = 9.8 m/s^2. ``law_at(torque)`` returns the clamp
     (a ClampParameters-like object). Raises RuntimeError if a sweep fails (e.g. escape from the well)."""
     from classifier.fmu import ClampPipe
-    from classifier.generate.protocol import SweepProtocol, run_sweep
+    from classifier.fmu.rig_protocol import SweepProtocol, run_sweep
 
     out = []
     with ClampPipe(2) as fmu:

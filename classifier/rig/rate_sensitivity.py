@@ -36,7 +36,7 @@ def _curves(fmu, spec, assembly, rate, direction, noise, level_scale=1.0):
     """The stored curves (both levels) of one assembly at one rate and direction, like the generator's; the
     base is driven at ``level_scale`` times each level while the curve keeps the nominal level's label."""
     from ..curves import TransmissibilityCurve
-    from ..generate.protocol import SweepProtocol, run_sweep
+    from ..fmu.rig_protocol import SweepProtocol, run_sweep
 
     p = spec.protocol
     proto = SweepProtocol(p.f_low, p.f_high, rate, p.resolution, spec.excitation.g_n, p.tolerance)

@@ -43,7 +43,7 @@ def write_parquet(frame, path, spec=None):
 def fmu_curves():
     """Curves of 24 scattered assemblies (torques cycling over the three classes), 1 g and 2 g, up and down."""
     from classifier.fmu import ClampPipe
-    from classifier.generate.protocol import SweepProtocol, run_sweep
+    from classifier.fmu.rig_protocol import SweepProtocol, run_sweep
 
     rng = np.random.default_rng(7)
     proto = SweepProtocol(**FAST)

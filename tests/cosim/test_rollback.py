@@ -4,14 +4,14 @@ import pytest
 
 from classifier.cosim.master import CoSimMaster, relative_error
 from classifier.cosim.studies import CONVERGENCE_CASING
-from classifier.fmu.slave import Slave
+from classifier.fmu import FmuSession
 
 from .conftest import T_END, TORQUE
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
 def test_restored_state_reruns_identically(fmus, fmi):
-    casing, clamp = Slave(fmus["casing", fmi], "casing"), Slave(fmus["clamp", fmi], "clamp")
+    casing, clamp = FmuSession(fmus["casing", fmi], "casing"), FmuSession(fmus["clamp", fmi], "clamp")
     try:
         casing.initialize(CONVERGENCE_CASING)
         clamp.initialize({"spring": 3, "excitation": 2, "torque": TORQUE})

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from classifier.fmu import ClampPipe
+from classifier.fmu import FmuSession
 
 UNKNOWNS = ["der(x)", "der(v)", "a_abs", "F_support", "der(q_a_c)", "der(q_F_s)"]
 KNOWNS_ME = ["x", "v"]
@@ -14,22 +14,11 @@ CASES = {
 
 
 def me_instance(version, path, params):
-    from fmpy import extract
-    fmu = ClampPipe(version, path)
-    md = fmu.model_description
-    if version == 2:
-        from fmpy.fmi2 import FMU2Model as Model
-    else:
-        from fmpy.fmi3 import FMU3Model as Model
-    model = Model(guid=md.guid, unzipDirectory=fmu._unzipdir, modelIdentifier="ClampPipe", instanceName="me")
-    model.instantiate()
-    if version == 2:
-        model.setupExperiment(startTime=0.0)
-    fmu._slave = model     # reuse the name-based setters
-    fmu.set(params)
-    model.enterInitializationMode()
-    model.exitInitializationMode()
-    return fmu, model
+    """A Model Exchange instance in continuous-time mode: (session, its fmpy FMU2Model / FMU3Model)."""
+    fmu = FmuSession(path, "me", interface="ModelExchange")
+    assert fmu.fmi_version == version
+    fmu.initialize(params)
+    return fmu, fmu.fmu
 
 
 def set_states(model, x):
@@ -56,7 +45,6 @@ def test_directional_derivatives_match_finite_differences(any_fmu, case):
     version, path = any_fmu
     fmu, model = me_instance(version, path, CASES[case])
     try:
-        model.enterContinuousTimeMode()
         model.setTime(0.0123)
         x0 = np.array([2.1e-4, -0.35, 0, 0, 0, 0, 0, 0])
         set_states(model, x0)
@@ -75,9 +63,6 @@ def test_directional_derivatives_match_finite_differences(any_fmu, case):
             J = np.column_stack([model.getDirectionalDerivative(unknown_vrs, [k], [1.0]) for k in kv])
             np.testing.assert_allclose(adj, J.T @ w, rtol=1e-12)
     finally:
-        model.terminate()
-        model.freeInstance()
-        fmu._slave = None
         fmu.close()
 
 
@@ -85,11 +70,7 @@ def test_input_derivatives(any_fmu):
     version, path = any_fmu
     fmu, model = me_instance(version, path, dict(excitation=1))
     try:
-        model.enterContinuousTimeMode()
         dd = model.getDirectionalDerivative([fmu.vr("der(v)"), fmu.vr("a_abs")], [fmu.vr("F_in")], [1.0])
         assert dd[0] == pytest.approx(1 / 0.162) and dd[1] == pytest.approx(1 / 0.162)
     finally:
-        model.terminate()
-        model.freeInstance()
-        fmu._slave = None
         fmu.close()

@@ -14,16 +14,9 @@ OUT = ["x", "v", "a_abs", "transmissibility"]
 
 
 def start(fmu, params):
-    s = fmu.slave
-    if fmu.fmi_version == 2:
-        s.setupExperiment(startTime=0.0)
-        fmu.set(params)
-        s.enterInitializationMode()
-    else:
-        fmu.set(params)
-        s.enterInitializationMode(startTime=0.0)
-    s.exitInitializationMode()
-    return s
+    """Initialize the ClampPipe's instance at 0 s with ``params``; returns its fmpy object."""
+    fmu.session.initialize(params, start_time=0.0)
+    return fmu.slave
 
 
 def steps(fmu, t0, n, h):

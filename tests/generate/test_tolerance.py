@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from classifier.fmu import ClampPipe
-from classifier.generate.protocol import SweepProtocol, run_sweep
+from classifier.fmu.rig_protocol import SweepProtocol, run_sweep
 from classifier.generate.spec import load_spec
 from classifier.physics.clamp_law import clamp_parameters
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from classifier.fmu import ClampPipe
-from classifier.generate.protocol import SweepProtocol, run_sweep
+from classifier.fmu.rig_protocol import SweepProtocol, run_sweep
 from classifier.identify import ClampModel, identify, law_model
 
 G_N = 9.80665

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from classifier.fmu import ClampPipe
-from classifier.generate.protocol import SweepProtocol, run_sweep
+from classifier.fmu.rig_protocol import SweepProtocol, run_sweep
 from classifier.identify import fit_torque, law_model, severity
 from classifier.identify.model import G_N
 from classifier.identify.torque import physics_torque

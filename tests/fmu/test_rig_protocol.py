@@ -6,7 +6,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from classifier.fmu import ClampPipe
-from classifier.generate.protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
+from classifier.fmu.rig_protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
 
 G = 9.8
 
@@ -87,19 +87,15 @@ def test_stepped_reports_an_escape(fmu):
 def test_retuning_mid_run_keeps_motion_and_phase(fmu):
     """Setting the tunable drive frequency between steps continues the base sine with its phase
     (here mid-period), as a scipy solution of the same two-frequency drive does."""
-    from scipy.integrate import solve_ivp
-
     m, k, c, A, f1, f2, t1, t2 = 0.162, 1.129e5, 9.996, 9.80665, 130.0, 133.0, 0.0537, 0.12
-    s = fmu.slave
+    s = fmu.session
     s.reset()
-    s.setupExperiment(tolerance=1e-10, startTime=0.0)
-    fmu.set({"excitation": 4, "f_start": f1, "f_stop": f1, "amp_g": 1.0, "spring": 1, "b": 0.0})
-    s.enterInitializationMode()
-    s.exitInitializationMode()
-    s.doStep(currentCommunicationPoint=0.0, communicationStepSize=t1)
-    fmu.set({"f_start": f2, "f_stop": f2})
-    s.doStep(currentCommunicationPoint=t1, communicationStepSize=t2 - t1)
-    x_fmu, f_drive = fmu.get(("x", "f_drive"))
+    s.initialize({"excitation": 4, "f_start": f1, "f_stop": f1, "amp_g": 1.0, "spring": 1, "b": 0.0},
+                 tolerance=1e-10)
+    s.do_step(0.0, t1)
+    s.set({"f_start": f2, "f_stop": f2})
+    s.do_step(t1, t2 - t1)
+    x_fmu, f_drive = s.get(("x", "f_drive"))
     s.terminate()
     s.reset()
 

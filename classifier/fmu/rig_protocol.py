@@ -18,9 +18,9 @@ from typing import Mapping
 import numpy as np
 
 from ..curves import TransmissibilityCurve
-from ..fmu import ClampPipe
-
-from ..units import G_PAPER  # noqa: E402 (m/s^2)
+from ..units import G_PAPER  # m/s^2
+from .runner import ClampPipe
+from .session import FmuCallError
 
 
 @dataclass(frozen=True)
@@ -109,44 +109,31 @@ def run_stepped(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, dire
     ...     curve, status, _ = run_stepped(fmu, {"spring": 1}, 1.0, "up",
     ...                                    SteppedSineProtocol(125, 145, step=0.5, dwell=0.3))
     """
-    from ..fmu import FmuCallError as FMICallException
-
     if direction not in ("up", "down"):
         raise ValueError(f"direction must be 'up' or 'down', not {direction!r}")
     freqs = protocol.frequencies(direction)
     params = dict(clamp)
     params.update(excitation=4, amp_g=level_g, f_start=float(freqs[0]), f_stop=float(freqs[0]),
                   sweep_rate=1.0, g_n=protocol.g_n)
-    s = fmu.slave
     T = np.full(len(freqs), np.nan)
-    fmu.messages.clear()
+    s = fmu.session
+    s.messages.clear()
     try:
         s.reset()  # from whatever state a previous run left
-        if fmu.fmi_version == 2:
-            s.setupExperiment(tolerance=protocol.tolerance, startTime=0.0)
-            fmu.set(params)
-            s.enterInitializationMode()
-        else:
-            fmu.set(params)
-            s.enterInitializationMode(tolerance=protocol.tolerance, startTime=0.0)
-        s.exitInitializationMode()
+        s.initialize(params, start_time=0.0, tolerance=protocol.tolerance)
         t = 0.0
         for i, f in enumerate(freqs):
             if i:
-                fmu.set({"f_start": float(f), "f_stop": float(f)})
+                s.set({"f_start": float(f), "f_stop": float(f)})
             periods = max(2, int(np.ceil(protocol.dwell * f - 1e-9)))
-            s.doStep(currentCommunicationPoint=t, communicationStepSize=periods / f)
+            s.do_step(t, periods / f)
             t += periods / f
-            T[i] = fmu.get(("transmissibility",))[0]
-    except FMICallException as exc:
-        status = "escape" if fmu.escaped() else "error"
-        message = fmu.messages[-1][2] if fmu.messages else str(exc)
-        return None, status, message
+            T[i] = s.get(("transmissibility",))[0]
+    except FmuCallError as exc:
+        status = "escape" if s.escaped() else "error"
+        return None, status, s.last_message() or str(exc)
     finally:
-        try:  # leave the instance as ClampPipe.run expects to find it: instantiated
-            s.terminate()
-        except FMICallException:
-            pass
+        s.terminate()  # leave the instance as ClampPipe.run expects to find it: instantiated
         s.reset()
     curve = TransmissibilityCurve(freqs, T, level_g, direction, source="fmu",
                                   meta={"dwell_s": protocol.dwell, "step_hz": protocol.step, "g_n": protocol.g_n})
