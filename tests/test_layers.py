@@ -24,9 +24,9 @@ ALLOWED = {
 }
 #: (file, imported part) pairs that break the rule today (issue 15 lists them); fix one, delete its line.
 KNOWN_DEBT = {
-    ("physics/clamp_law_alt_fit.py", "fmu"), ("physics/clamp_law_alt_fit.py", "generate"),
-    ("identify/fmu_sweep.py", "generate"), ("rig/rate_sensitivity.py", "generate"),
-    ("rig/rate_sensitivity.py", "model"), ("rig/rate_sensitivity.py", "default_model"),
+    ("physics/clamp_law_alt_fit.py", "fmu"),
+    ("rig/rate_sensitivity.py", "generate"), ("rig/rate_sensitivity.py", "model"),
+    ("rig/rate_sensitivity.py", "default_model"),
     ("model/on_demand.py", "default_model"),
 }
 
@@ -81,3 +81,19 @@ def test_nothing_below_the_command_line_imports_it():
 def test_every_part_has_a_layer():
     parts = {_part(f) for f in ROOT.rglob("*.py")} - {"cli", "__init__", "shipped", "_bundled"}
     assert parts <= set(ALLOWED) | BASE, sorted(parts - set(ALLOWED) - BASE)
+
+
+def _absolute_imports(path: Path):
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            yield node.module
+        elif isinstance(node, ast.Import):
+            yield from (n.name for n in node.names)
+
+
+def test_only_the_fmu_part_calls_fmpy():
+    """fmpy is the fmu part's business (docs/architecture.md): every other part runs FMUs through it."""
+    users = sorted(f.relative_to(ROOT).as_posix() for f in ROOT.rglob("*.py") if _part(f) != "fmu"
+                   and any(m.split(".")[0] == "fmpy" for m in _absolute_imports(f)))
+    assert not users, f"fmpy imported outside classifier/fmu/: {users}"
+    assert any(m.split(".")[0] == "fmpy" for m in _absolute_imports(ROOT / "fmu" / "session.py"))
