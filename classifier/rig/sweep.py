@@ -96,6 +96,39 @@ def sweep_to_curve(rec: Recording, *, n_periods: float = N_PERIODS, settle: floa
         channel, no sweep (the frequency spans less than 0.5 Hz), or a frequency that goes both up and down.
     """
     clock = time.perf_counter()
+    band, window, hop = _analysis_windows(rec, n_periods)
+    phase = drive_phase(rec.base, rec.sample_rate, band)
+    tracked = time.perf_counter()
+    w, idx = _usable_windows(rec, phase, window, hop)
+    f = w["frequency"][idx]
+    span = float(f.max() - f.min())
+    if span < MIN_SPAN_HZ:
+        raise RigDataError(rec.source, f"no sweep: the drive frequency stays at {np.median(f):.4g} Hz "
+                                       f"(span {span:.2g} Hz)")
+    T = w["response_amplitude"][idx] / w["base_amplitude"][idx]
+    dwells = _dwells(f, span)
+    f_out, T_out, t_out = _points(f, T, w["time"][idx], dwells, settle)
+    found = _direction(rec, f_out, span)
+    base_amp = w["base_amplitude"][idx]
+    measured = float(np.median(base_amp) / rec.g_n)
+    level = nominal_level(measured) if level_g is None else float(level_g)
+    swept = measure_sweep(w["time"][idx], f, t_start=rec.t0, t_stop=rec.t0 + (rec.n - 1) / rec.sample_rate,
+                          dwell_groups=dwells, direction=found)
+    swept.update(level_g=level, level_g_measured=measured, g_n=float(rec.g_n))
+    meta = _meta(rec, w, idx, swept, "continuous" if dwells is None else "stepped", band, window, hop, t_out)
+    if direction is not None and direction != found:
+        meta["direction_found"] = found
+    if timings is not None:
+        timings["track"] = tracked - clock
+        timings["fit"] = time.perf_counter() - tracked
+    return TransmissibilityCurve(f_out, T_out, level, direction or found,
+                                 source if source is not None else (rec.source or "rig"),
+                                 meta)
+
+
+def _analysis_windows(rec: Recording, n_periods: float) -> tuple[tuple[float, float], int, int]:
+    """Step 1: the drive's band (Hz) and the analysis windows' length and hop (samples); RigDataError for a
+    broadband base channel or a recording too short for the windows."""
     fs = rec.sample_rate
     band = drive_band(rec.base, fs)
     lo = max(band[0], 1.0)
@@ -108,8 +141,13 @@ def sweep_to_curve(rec: Recording, *, n_periods: float = N_PERIODS, settle: floa
     if rec.n < min_len:
         raise RigDataError(rec.source, f"too short for one sweep: {rec.duration:.3g} s; at {lo:.4g} Hz the "
                                        f"analysis needs at least {min_len / fs:.3g} s")
-    phase = drive_phase(rec.base, fs, band)
-    tracked = time.perf_counter()
+    return band, window, hop
+
+
+def _usable_windows(rec: Recording, phase: np.ndarray, window: int, hop: int) -> tuple[dict, np.ndarray]:
+    """Steps 2-3: the fits of every window (frequencies refined) and the indices of the usable ones;
+    RigDataError when fewer than three are usable."""
+    fs = rec.sample_rate
     w = window_fits(phase, rec.base, rec.response, fs, window, hop, rec.t0)
     med_base = np.nanmedian(w["base_amplitude"])
     keep = ((w["valid"] >= MIN_VALID) & (w["phase_rms"] <= MAX_PHASE_RMS) & np.isfinite(w["base_amplitude"])
@@ -126,24 +164,24 @@ def sweep_to_curve(rec: Recording, *, n_periods: float = N_PERIODS, settle: floa
                                            f"{int(inner.sum())} analysis windows usable")
         raise RigDataError(rec.source, f"too short for one sweep: only {idx.size} usable analysis windows "
                                        f"in {rec.duration:.3g} s")
-    f = w["frequency"][idx]
-    span = float(f.max() - f.min())
-    if span < MIN_SPAN_HZ:
-        raise RigDataError(rec.source, f"no sweep: the drive frequency stays at {np.median(f):.4g} Hz "
-                                       f"(span {span:.2g} Hz)")
-    T = w["response_amplitude"][idx] / w["base_amplitude"][idx]
-    mode = "continuous"
-    dwells = _dwells(f, span)
-    if dwells is not None:
-        mode = "stepped"
-        sel = [g[int(np.floor(settle * g.size)):] for g in dwells]
-        sel = [s if s.size else g[-1:] for s, g in zip(sel, dwells)]
-        f_out = np.array([np.mean(f[s]) for s in sel])
-        T_out = np.array([np.median(T[s]) for s in sel])
-        t_out = np.array([np.mean(w["time"][idx][s]) for s in sel])
-    else:
-        f_out, T_out, t_out = f, T, w["time"][idx]
-    # trend: a frequency that reverses by more than 20 % of its span is not one sweep
+    return w, idx
+
+
+def _points(f: np.ndarray, T: np.ndarray, t: np.ndarray, dwells: list[np.ndarray] | None,
+            settle: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Step 4: (frequency Hz, transmissibility, time s) of the curve's points: one per window of a
+    continuous sweep, one per dwell of a stepped sine (over the dwell's settled part)."""
+    if dwells is None:
+        return f, T, t
+    sel = [g[int(np.floor(settle * g.size)):] for g in dwells]
+    sel = [s if s.size else g[-1:] for s, g in zip(sel, dwells)]
+    return (np.array([np.mean(f[s]) for s in sel]), np.array([np.median(T[s]) for s in sel]),
+            np.array([np.mean(t[s]) for s in sel]))
+
+
+def _direction(rec: Recording, f_out: np.ndarray, span: float) -> str:
+    """Step 5: ``"up"`` or ``"down"`` from the frequency trend; RigDataError for a frequency that reverses by
+    more than 20 % of its span (not one sweep)."""
     k = max(1, f_out.size // 20)
     smooth = np.convolve(f_out, np.ones(k) / k, mode="valid")
     d = np.diff(smooth)
@@ -151,17 +189,17 @@ def sweep_to_curve(rec: Recording, *, n_periods: float = N_PERIODS, settle: floa
     if min(up_travel, down_travel) > 0.2 * span:
         raise RigDataError(rec.source, f"the drive frequency goes both up ({up_travel:.3g} Hz) and down "
                                        f"({down_travel:.3g} Hz): one sweep per file")
-    found = "up" if up_travel >= down_travel else "down"
+    return "up" if up_travel >= down_travel else "down"
+
+
+def _meta(rec: Recording, w: dict, idx: np.ndarray, swept: dict, mode: str, band, window: int, hop: int,
+          t_out: np.ndarray) -> dict:
+    """Steps 5-6: ``curve.meta``: the measured level and its spread, the sweep as run, every window's fit."""
+    fs = rec.sample_rate
     base_amp = w["base_amplitude"][idx]
-    measured = float(np.median(base_amp) / rec.g_n)
-    spread = float((np.percentile(base_amp, 95) - np.percentile(base_amp, 5)) / np.median(base_amp))
-    level = nominal_level(measured) if level_g is None else float(level_g)
-    swept = measure_sweep(w["time"][idx], f, t_start=rec.t0, t_stop=rec.t0 + (rec.n - 1) / fs,
-                          dwell_groups=dwells, direction=found)
-    swept.update(level_g=level, level_g_measured=measured, g_n=float(rec.g_n))
-    meta = {
-        "level_g_measured": measured,
-        "level_spread": spread,
+    return {
+        "level_g_measured": swept["level_g_measured"],
+        "level_spread": float((np.percentile(base_amp, 95) - np.percentile(base_amp, 5)) / np.median(base_amp)),
         "g_n": rec.g_n,
         "mode": mode,
         "sweep_rate_hz_s": swept["rate_hz_s"] if mode == "continuous" else float("nan"),
@@ -179,11 +217,3 @@ def sweep_to_curve(rec: Recording, *, n_periods: float = N_PERIODS, settle: floa
         "file": rec.source,
         "windows": {k2: v[idx] for k2, v in w.items()},
     }
-    if direction is not None and direction != found:
-        meta["direction_found"] = found
-    if timings is not None:
-        timings["track"] = tracked - clock
-        timings["fit"] = time.perf_counter() - tracked
-    return TransmissibilityCurve(f_out, T_out, level, direction or found,
-                                 source if source is not None else (rec.source or "rig"),
-                                 meta)
