@@ -75,7 +75,7 @@ def build_container(out_dir: str | os.PathLike, clamp_fmu: str | os.PathLike, ca
     fmi_version : FMI version of the container's own interface (2 or 3); the embedded FMUs
         may be either.
     """
-    from fmu_manipulation_toolbox.assembly import Assembly
+    from fmu_manipulation_toolbox.assembly import Assembly  # not a dependency of the package: only when building
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

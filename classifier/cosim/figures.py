@@ -12,6 +12,7 @@ import numpy as np
 
 
 def _pyplot():
+    # matplotlib (slow to import, and its backend chosen here) only when a figure is drawn
     import matplotlib
 
     matplotlib.use("Agg")

@@ -23,6 +23,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from .container import build_container, simulate_container
 from .master import CoSimMaster, convergence_order, relative_error
 from .orders import order_transmissibility
 from .reference import ReferenceSolution, clamp_coefficients, solve_reference
@@ -82,8 +83,6 @@ def convergence_study(clamp_fmu, casing_fmu, torque: float = 5.0, t_end: float =
     study = {"steps": list(steps), "errors": errors, "wall_time": wall, "torque": torque, "output": output,
              "order": {hold: convergence_order(steps, e) for hold, e in errors.items()}}
     if container_dir and container_steps:
-        from .container import build_container, simulate_container
-
         errs = []
         for h in container_steps:
             fmu = build_container(Path(container_dir) / f"step_{h:g}", clamp_fmu, casing_fmu, torque=torque,

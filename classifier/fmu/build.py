@@ -10,6 +10,7 @@ carries ``fmu_src/`` (:func:`classifier.resources.fmu_sources`) and builds from 
 """
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import os
 import shutil
@@ -19,6 +20,8 @@ import tempfile
 import zipfile
 from pathlib import Path
 from xml.etree import ElementTree
+
+import fmpy
 
 from ..errors import ClampError
 from ..resources import fmu_cache, fmu_sources
@@ -57,7 +60,8 @@ def _sources_hash() -> str:
     return h.hexdigest()
 
 
-def _cmake() -> str:
+def cmake_executable() -> str:
+    """The cmake program: on PATH, else the one the ``cmake`` PyPI package ships; FmuBuildError if neither."""
     exe = shutil.which("cmake")
     if exe is None:
         try:
@@ -69,9 +73,8 @@ def _cmake() -> str:
     return exe
 
 
-def _fmi_headers() -> Path:
-    import fmpy
-
+def fmi_headers() -> Path:
+    """The folder of the FMI 2 and 3 C headers (the copy fmpy ships); FmuBuildError if missing."""
     path = Path(fmpy.__file__).parent / "c-code"
     if not (path / "fmi3Functions.h").is_file():
         raise FmuBuildError(f"FMI headers not found in {path}")
@@ -110,9 +113,9 @@ def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None =
     with tempfile.TemporaryDirectory(prefix="clamp-fmu-build-") as tmp:
         build = Path(build_dir).resolve() if build_dir else Path(tmp) / "cmake"
         staging = Path(tmp) / "fmus"
-        cmake = _cmake()
+        cmake = cmake_executable()
         configure = [cmake, "-S", str(source_dir()), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
-                     f"-DFMI_HEADERS_DIR={_fmi_headers()}", f"-DCLAMP_FMU_OUT={staging}",
+                     f"-DFMI_HEADERS_DIR={fmi_headers()}", f"-DCLAMP_FMU_OUT={staging}",
                      f"-DPython3_EXECUTABLE={sys.executable}"]
         for command in (configure, [cmake, "--build", str(build), "-j", "2"]):
             proc = subprocess.run(command, capture_output=quiet, text=True)
@@ -139,8 +142,6 @@ def fmu_path(fmi_version: int = 2, model: str = "ClampPipe") -> Path:
 
     Safe to call from several processes at once: a file lock serialises the check and the build.
     """
-    import fcntl
-
     if fmi_version not in FMI_VERSIONS:
         raise ValueError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
     if model not in MODELS:

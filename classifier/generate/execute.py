@@ -23,13 +23,15 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from multiprocessing import get_context
 from typing import Iterable, Iterator
 
+from ..fmu import ClampPipe
+from .pairs import simulate_pair
+from .simulate import simulate_sample
+from .spec import parse_spec
+
 _local = threading.local()
 
 
 def _worker_state(spec_text: str, spec_path: str, fmu_file: str, fmu_sha: str):
-    from ..fmu import ClampPipe
-    from .spec import parse_spec
-
     cache = getattr(_local, "cache", None)
     if cache is None:
         cache = _local.cache = {}
@@ -44,9 +46,6 @@ def _worker_state(spec_text: str, spec_path: str, fmu_file: str, fmu_sha: str):
 
 def run_chunk(spec_text: str, spec_path: str, fmu_file: str, fmu_sha: str, i0: int, i1: int) -> list[dict]:
     """Rows of samples i0..i1-1 (pairs of sessions for a spec with ``[pairs]``)."""
-    from .pairs import simulate_pair
-    from .simulate import simulate_sample
-
     spec, fmu = _worker_state(spec_text, spec_path, fmu_file, fmu_sha)
     row_of = simulate_pair if spec.pairs is not None else simulate_sample
     return [row_of(spec, i, fmu) for i in range(i0, i1)]
@@ -108,7 +107,7 @@ def _dask_chunk(spec_text: str, spec_path: str, fmu_bytes: bytes, fmu_sha: str, 
 def run_dask(spec_text: str, spec_path: str, fmu_file: str, chunks: Iterable[tuple[int, int]],
              address) -> Iterator[tuple[int, int, list[dict]]]:
     """Run ``chunks`` on the Dask cluster at ``address`` (a scheduler address or a Cluster object)."""
-    from distributed import Client, as_completed
+    from distributed import Client, as_completed  # the optional "cluster" extra: only for a Dask run
 
     with open(fmu_file, "rb") as f:
         blob = f.read()

@@ -24,7 +24,16 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Callable
 
+from tqdm import tqdm
+
+from .. import __version__
 from ..errors import ClampError
+from ..fmu import fmu_identity, fmu_path
+from .execute import run_dask, run_local
+from .sampling import check_against_law
+from .spec import Spec, load_spec
+from .storage import (done_chunks, merge, parts_dir, read_manifest, read_metadata, schema_for, write_manifest,
+                      write_part)
 
 
 def default_workers() -> int:
@@ -48,18 +57,13 @@ def _user_error(message: str) -> GenerateError:
     return GenerateError(message)
 
 
-def _start(folder: Path, spec, chunk_size: int) -> dict:
+def _start(folder: Path, spec: Spec, chunk_size: int) -> dict:
     """A new run: copy the FMU in, write the manifest."""
-    from .. import __version__
-    from ..fmu import fmu_identity, fmu_path
-
     source = fmu_path(2)     # FmuBuildError (a ClampError) if it cannot be built
     folder.mkdir(parents=True, exist_ok=True)
     fmu_copy = folder / "ClampPipe-fmi2.fmu"
     shutil.copyfile(source, fmu_copy)
     ident = fmu_identity(fmu_copy)
-    from .storage import write_manifest
-
     manifest = {"spec_sha256": spec.sha256, "seed": spec.seed, "samples": spec.samples, "chunk_size": chunk_size,
                 "fmu_file": fmu_copy.name, "fmu_sha256": ident["fmu_sha256"], "fmu_guid": ident["guid"],
                 "fmi_version": ident["fmi_version"], "package_version": __version__,
@@ -85,14 +89,35 @@ def generate(spec_path: str | os.PathLike, out: str | os.PathLike, *, workers: i
     Raises SpecError for a bad spec, GenerateError for bad arguments, FmuBuildError if the FMU cannot
     be built (all :class:`classifier.errors.ClampError`).
     """
-    from .execute import run_dask, run_local
-    from .sampling import check_against_law
-    from .spec import load_spec
-    from .storage import done_chunks, merge, parts_dir, read_manifest, read_metadata, schema_for, write_part
-
     spec = load_spec(spec_path)          # SpecError, one line
     check_against_law(spec)
     out = Path(out)
+    _check_arguments(out, workers, chunk_size)
+    folder = parts_dir(out)
+    manifest = _manifest(spec, spec_path, out, folder, resume, chunk_size)
+    if manifest is None:                 # a finished run, asked to resume: nothing to do
+        counts = json.loads(read_metadata(out).get("status_counts", "{}"))
+        return {"out": str(out), "samples": spec.samples, "status_counts": counts, "seconds": 0.0,
+                "samples_per_s": float("nan"), "resumed_from": spec.samples}
+    size = manifest["chunk_size"]
+    chunks = [(i, min(i + size, spec.samples)) for i in range(0, spec.samples, size)]
+    done = done_chunks(folder)
+    todo = [c for c in chunks if c not in done]
+    resumed_from = sum(i1 - i0 for i0, i1 in done)
+    fmu_file = str(folder / manifest["fmu_file"])
+    if scheduler is not None:
+        stream = run_dask(spec.text, spec.path, fmu_file, todo, scheduler)
+    else:
+        stream = run_local(spec.text, spec.path, fmu_file, todo, workers or default_workers())
+    seconds = _save_chunks(stream, spec, folder, resumed_from, progress, on_chunk)
+    counts = merge(folder, out, spec, manifest)
+    ran = spec.samples - resumed_from
+    return {"out": str(out), "samples": spec.samples, "status_counts": counts, "seconds": seconds,
+            "samples_per_s": ran / seconds if seconds > 0 else float("nan"), "resumed_from": resumed_from}
+
+
+def _check_arguments(out: Path, workers: int | None, chunk_size: int | None) -> None:
+    """GenerateError for an output that cannot be a file or a count below one."""
     if out.parent.exists() and not out.parent.is_dir():
         raise _user_error(f"--out {out}: {out.parent} is a file, not a folder")
     if out.is_dir():
@@ -101,7 +126,11 @@ def generate(spec_path: str | os.PathLike, out: str | os.PathLike, *, workers: i
         raise _user_error(f"--workers {workers}: must be >= 1")
     if chunk_size is not None and chunk_size < 1:
         raise _user_error(f"--chunk-size {chunk_size}: must be >= 1")
-    folder = parts_dir(out)
+
+
+def _manifest(spec: Spec, spec_path, out: Path, folder: Path, resume: bool, chunk_size: int | None) -> dict | None:
+    """The manifest of the run to make or complete (a new run is started here), or None when ``resume``
+    finds ``out`` finished already. GenerateError for a run that cannot go on as asked."""
     manifest = read_manifest(folder)
     if manifest is not None and not resume:
         raise _user_error(f"{folder} holds an unfinished run: add --resume to complete it, or delete the folder")
@@ -109,12 +138,9 @@ def generate(spec_path: str | os.PathLike, out: str | os.PathLike, *, workers: i
         raise _user_error(f"--resume: {spec_path} is not the spec {folder} was started with "
                           f"(SHA-256 {manifest['spec_sha256'][:12]}...); use that spec or delete the folder")
     if manifest is None and resume and out.is_file():
-        meta = read_metadata(out)
-        if meta.get("spec_sha256") != spec.sha256:
+        if read_metadata(out).get("spec_sha256") != spec.sha256:
             raise _user_error(f"--resume: {out} exists and was made from another spec")
-        counts = json.loads(meta.get("status_counts", "{}"))
-        return {"out": str(out), "samples": spec.samples, "status_counts": counts, "seconds": 0.0,
-                "samples_per_s": float("nan"), "resumed_from": spec.samples}
+        return None
     if manifest is None:
         try:
             out.parent.mkdir(parents=True, exist_ok=True)
@@ -123,21 +149,13 @@ def generate(spec_path: str | os.PathLike, out: str | os.PathLike, *, workers: i
         manifest = _start(folder, spec, chunk_size or default_chunk_size(spec.samples))
     for leftover in folder.glob("*.tmp"):  # a write that an interruption cut short
         leftover.unlink()
+    return manifest
 
-    size = manifest["chunk_size"]
-    chunks = [(i, min(i + size, spec.samples)) for i in range(0, spec.samples, size)]
-    done = done_chunks(folder)
-    todo = [c for c in chunks if c not in done]
-    resumed_from = sum(i1 - i0 for i0, i1 in done)
+
+def _save_chunks(stream, spec: Spec, folder: Path, resumed_from: int, progress: bool | None,
+                 on_chunk: Callable[[int, int], None] | None) -> float:
+    """Write each chunk of ``stream`` as a part file as it comes, with a progress bar; returns the seconds."""
     schema = schema_for(spec)
-    fmu_file = str(folder / manifest["fmu_file"])
-    if scheduler is not None:
-        stream = run_dask(spec.text, spec.path, fmu_file, todo, scheduler)
-    else:
-        stream = run_local(spec.text, spec.path, fmu_file, todo, workers or default_workers())
-
-    from tqdm import tqdm
-
     show = sys.stderr.isatty() if progress is None else progress
     t0 = time.perf_counter()
     with tqdm(total=spec.samples, initial=resumed_from, unit="sample", disable=not show, smoothing=0.05,
@@ -150,8 +168,4 @@ def generate(spec_path: str | os.PathLike, out: str | os.PathLike, *, workers: i
                     on_chunk(i0, i1)
         finally:
             stream.close()
-    seconds = time.perf_counter() - t0
-    counts = merge(folder, out, spec, manifest)
-    ran = spec.samples - resumed_from
-    return {"out": str(out), "samples": spec.samples, "status_counts": counts, "seconds": seconds,
-            "samples_per_s": ran / seconds if seconds > 0 else float("nan"), "resumed_from": resumed_from}
+    return time.perf_counter() - t0

@@ -52,7 +52,7 @@ def build_with_defaults(defaults: dict, fmi_version: int, workdir: str | os.Path
     workdir : scratch folder (sources, CMake build and the FMU go under it).
     Raises :class:`classifier.fmu.FmuBuildError` if the build fails.
     """
-    from ..fmu.build import FmuBuildError, _cmake, _fmi_headers, source_dir
+    from ..fmu.build import FmuBuildError, cmake_executable as _cmake, fmi_headers as _fmi_headers, source_dir
 
     work = Path(workdir).resolve()
     out = work / "out"
