@@ -160,12 +160,13 @@ class ClampPipe:
         n = int(round((stop_time - start_time) / output_interval))
         times = start_time + output_interval * np.arange(n + 1)
         times[-1] = stop_time
-        times, data, error = record_run(s, parameters, times, outputs, tolerance=tolerance, inputs=inputs)
+        times, data, error = record_run(s, parameters, times, outputs, tolerance=tolerance, inputs=inputs,
+                                        start_time=start_time)
         status, message = "ok", ""
         if error is not None:
             status = "escape" if s.escaped() else "error"
             message = s.last_message() or str(error)
         s.terminate()
-        last = float(times[-1]) if error is None or len(times) > 1 else start_time
+        last = float(times[-1]) if len(times) > 1 else start_time      # the last time a step reached
         values = {name: data[:, j] for j, name in enumerate(outputs)}
         return RunResult(times, values, status, message, last, dict(parameters or {}))

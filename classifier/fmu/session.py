@@ -327,9 +327,9 @@ class FmuSession:
 
 def record_run(session: FmuSession, start_values: Mapping[str, float] | None, times: Sequence[float],
                outputs: Sequence[str], *, tolerance: float | None = None,
-               inputs: Callable[[float], Mapping[str, float]] | None = None):
-    """Initialize ``session`` at ``times[0]`` (s) with ``start_values``, step it through ``times`` and read
-    the real ``outputs`` after initialization and after every step.
+               inputs: Callable[[float], Mapping[str, float]] | None = None, start_time: float | None = None):
+    """Initialize ``session`` at ``start_time`` (s; default ``times[0]``) with ``start_values``, step it
+    through ``times`` and read the real ``outputs`` after initialization and after every step.
 
     inputs : optional function t -> {input name: value}, set before the step from t (held over it).
 
@@ -342,7 +342,8 @@ def record_run(session: FmuSession, start_values: Mapping[str, float] | None, ti
     data = np.full((len(times), len(vrs)), np.nan)
     done = 0
     try:
-        session.initialize(start_values, start_time=times[0], tolerance=tolerance)
+        session.initialize(start_values, start_time=times[0] if start_time is None else start_time,
+                           tolerance=tolerance)
         data[0] = session.get_vr(vrs)
         for i in range(len(times) - 1):
             if inputs is not None:

@@ -127,7 +127,6 @@ def test_wrong_token_is_refused(any_fmu):
     fmu.model_description.guid = "{00000000-0000-0000-0000-000000000000}"
     with pytest.raises(Exception, match="instantiate"):
         fmu.slave
-    fmu._slave = None
     fmu.close()
 
 
