@@ -344,12 +344,13 @@ def record_run(session: FmuSession, start_values: Mapping[str, float] | None, ti
     try:
         session.initialize(start_values, start_time=times[0] if start_time is None else start_time,
                            tolerance=tolerance)
-        data[0] = session.get_vr(vrs)
+        get, step = session.get_vr, session.do_step          # bound once: the loop runs per sample
+        data[0] = get(vrs)
         for i in range(len(times) - 1):
             if inputs is not None:
                 session.set(inputs(times[i]))
-            session.do_step(times[i], times[i + 1] - times[i])
-            data[i + 1] = session.get_vr(vrs)
+            step(times[i], times[i + 1] - times[i])
+            data[i + 1] = get(vrs)
             done = i + 1
     except FMICallException as exc:
         return times[:done + 1], data[:done + 1], exc
