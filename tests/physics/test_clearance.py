@@ -80,9 +80,11 @@ def test_paper_stiffness_drop_29_61_percent():
 
 
 def fourier_keq(a, k, d):
-    """First Fourier coefficient of the dead-zone force for x = a cos(theta), over a."""
+    """First Fourier coefficient of the dead-zone force for x = a cos(theta), over a; the integral is split at
+    the contact kinks |x| = d so that quad's accuracy does not depend on where they fall."""
     g = lambda th: clearance_force(a * np.cos(th), k, 2 * d) * np.cos(th)
-    return quad(g, 0, np.pi, limit=200)[0] * 2 / (np.pi * a)
+    kink = np.arccos(min(d / a, 1.0))
+    return quad(g, 0, np.pi, points=[kink, np.pi - kink], limit=200, epsabs=0, epsrel=1e-12)[0] * 2 / (np.pi * a)
 
 
 @settings(max_examples=25, deadline=None)
