@@ -26,6 +26,8 @@ import numpy as np
 from sklearn.base import BaseEstimator
 from sklearn.covariance import LedoitWolf
 
+from .domain_check import DomainCheck
+
 
 class DomainGuard(BaseEstimator):
     """Training-domain check for feature vectors.
@@ -70,30 +72,13 @@ class DomainGuard(BaseEstimator):
         Z = (np.atleast_2d(np.asarray(X, dtype=float)) - self.center_) / self.scale_
         return np.sqrt(self._d2(Z))
 
+    def domain_check(self) -> DomainCheck:
+        """The fitted domain as plain arrays (what a model file stores for the numpy prediction path)."""
+        return DomainCheck(list(self.feature_names_), list(self.units_), self.low_, self.high_, self.scale_,
+                           self.center_, self.mean_z_, self.precision_, float(self.tolerance),
+                           float(self.joint_factor), float(self.joint_limit_))
+
     def check(self, x) -> list[str]:
-        """Reasons (one line each) why the feature vector x (p,) is out of domain; [] when in domain."""
-        x = np.asarray(x, dtype=float).ravel()
-        reasons = []
-        for i, name in enumerate(self.feature_names_):
-            v, u = x[i], self.units_[i]
-            unit = f" {u}" if u and u != "-" else ""
-            lo = self.low_[i] - self.tolerance * self.scale_[i]
-            hi = self.high_[i] + self.tolerance * self.scale_[i]
-            if not np.isfinite(v):
-                reasons.append(f"{name} is not finite")
-            elif v < lo or v > hi:
-                side, edge = ("below", self.low_[i]) if v < lo else ("above", self.high_[i])
-                far = abs(v - edge)
-                reasons.append(f"{name} = {v:.4g}{unit} is {side} the training range "
-                               f"[{self.low_[i]:.4g}, {self.high_[i]:.4g}]{unit} by {far:.3g}{unit} "
-                               f"({far / self.scale_[i]:.1f} robust sd)")
-        if not reasons:
-            z = (x - self.center_) / self.scale_ - self.mean_z_
-            contrib = z * (self.precision_ @ z)
-            d = float(np.sqrt(max(contrib.sum(), 0.0)))
-            if d > self.joint_limit_:
-                top = np.argsort(contrib)[::-1][:3]
-                names = ", ".join(f"{self.feature_names_[j]} ({contrib[j] / d ** 2:.0%})" for j in top)
-                reasons.append(f"unusual combination of features: Mahalanobis distance {d:.2f} > {self.joint_limit_:.2f}"
-                               f" ({self.joint_factor:g} x the training 99.5 % quantile); largest shares: {names}")
-        return reasons
+        """Reasons (one line each) why the feature vector x (p,) is out of domain; [] when in domain
+        (:meth:`classifier.model.domain_check.DomainCheck.check`)."""
+        return self.domain_check().check(x)

@@ -5,6 +5,16 @@ Layout of a model file (a zip archive, extension ``.clamp-model`` by convention)
     manifest.json    format name and version, sha256 of the payload, feature names/units/descriptions per
                      feature set, training provenance (data spec hash, files, seed), versions, metrics
     payload.skops    the fitted estimators (skops format: no pickle)
+    predict.json     what prediction needs, as plain values and arrays (:mod:`classifier.model.numpy_file`):
+    predict.npz      read with numpy alone (``allow_pickle=False``), so that predicting imports neither
+                     scikit-learn nor skops; both members' sha256 in the manifest (``numpy_sha256``)
+
+Format versions: 3 (this layout); 2 (no numpy part: loaded through skops, and :func:`load_predictor` says
+so); older ones are refused with a message.
+
+:func:`load_model` gives the fitted estimators (skops); :func:`load_predictor` gives a model fit to predict
+through the numpy part when every feature set has one (families logistic and knn), else through skops,
+recording which in ``model.prediction_path``.
 
 Loading checks, in order: it is a zip with both members; the format name; the format version is not newer
 than :data:`FORMAT_VERSION`; the payload's sha256 matches the manifest (a tampered or damaged file is refused);
@@ -20,6 +30,7 @@ Example
 -------
 >>> save_model(model, "clamp.clamp-model")                       # doctest: +SKIP
 >>> model = load_model("clamp.clamp-model")                      # doctest: +SKIP
+>>> model = load_predictor("clamp.clamp-model")                  # doctest: +SKIP (numpy only)
 >>> read_manifest("clamp.clamp-model")["info"]["data"]["spec_sha256"]   # doctest: +SKIP
 """
 from __future__ import annotations
@@ -32,13 +43,17 @@ from pathlib import Path
 
 from ..errors import ClampError
 from ..features import FEATURE_UNITS, FEATURES
+from . import numpy_file
 from .trained import SetModel, TrainedModel
 
 FORMAT_NAME = "clamp-classifier-model"
 #: Version of the file layout and payload structure; bump on any incompatible change.
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3
+#: The oldest version still read (2: the same payload, no numpy part).
+MIN_FORMAT_VERSION = 2
 MANIFEST = "manifest.json"
 PAYLOAD = "payload.skops"
+NUMPY_MEMBERS = (numpy_file.META, numpy_file.ARRAYS)
 
 #: Types outside skops's default trust that a model payload may contain; nothing else is loaded.
 TRUSTED_TYPES: tuple[str, ...] = (
@@ -96,16 +111,21 @@ def save_model(model: TrainedModel, path: str | os.PathLike) -> Path:
         "coverage": float(model.coverage),
         "info": _json_safe(model.info),
     }
+    members = dict(zip(NUMPY_MEMBERS, numpy_file.export_parts(model)))
+    manifest["numpy_sha256"] = {k: hashlib.sha256(v).hexdigest() for k, v in members.items()}
     path = Path(path)
     tmp = path.with_name(path.name + ".part")
     with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
         z.writestr(MANIFEST, json.dumps(manifest, indent=1, sort_keys=True))
         z.writestr(PAYLOAD, blob)
+        for name, data in members.items():
+            z.writestr(name, data)
     tmp.replace(path)
     return path
 
 
-def _open(path: Path) -> tuple[dict, bytes]:
+def _open(path: Path, members: tuple[str, ...] = (PAYLOAD,)) -> tuple[dict, dict[str, bytes]]:
+    """The manifest and the wanted members present ({name: bytes}); the payload must be there."""
     if not path.is_file():
         raise ModelFileError(f"no such model file: {path}")
     try:
@@ -114,16 +134,16 @@ def _open(path: Path) -> tuple[dict, bytes]:
             if MANIFEST not in names or PAYLOAD not in names:
                 raise ModelFileError(f"{path}: not a clamp model file (missing {MANIFEST} or {PAYLOAD})")
             manifest = json.loads(z.read(MANIFEST))
-            blob = z.read(PAYLOAD)
+            found = {m: z.read(m) for m in members if m in names}
     except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, ValueError) as exc:
         raise ModelFileError(f"{path}: not a clamp model file ({type(exc).__name__}: {exc})") from None
-    return manifest, blob
+    return manifest, found
 
 
 def read_manifest(path: str | os.PathLike) -> dict:
     """The manifest of a model file (no estimators loaded; format name and version checked)."""
     path = Path(path)
-    manifest, _ = _open(path)
+    manifest, _ = _open(path, ())
     _check_manifest(path, manifest)
     return manifest
 
@@ -138,9 +158,9 @@ def _check_manifest(path: Path, manifest: dict) -> None:
     if version > FORMAT_VERSION:
         raise ModelFileError(f"{path}: model format version {version} is newer than this package reads "
                              f"({FORMAT_VERSION}); upgrade clamp-classifier")
-    if version < FORMAT_VERSION:
+    if version < MIN_FORMAT_VERSION:
         raise ModelFileError(f"{path}: model format version {version} predates the torque-distribution models "
-                             f"(version {FORMAT_VERSION}); retrain it with clamp train")
+                             f"(version {MIN_FORMAT_VERSION}); retrain it with clamp train")
 
 
 def _untrusted_names(exc: Exception) -> str:
@@ -151,15 +171,7 @@ def _untrusted_names(exc: Exception) -> str:
     return " ".join(str(exc).split())
 
 
-def load_model(path: str | os.PathLike) -> TrainedModel:
-    """Load and check a model file (see the module docstring for the checks). Raises ModelFileError."""
-    import skops.io as sio
-
-    path = Path(path)
-    manifest, blob = _open(path)
-    _check_manifest(path, manifest)
-    if hashlib.sha256(blob).hexdigest() != manifest.get("payload_sha256"):
-        raise ModelFileError(f"{path}: payload checksum mismatch: the file was modified or damaged")
+def _check_features(path: Path, manifest: dict) -> None:
     for fs in manifest.get("feature_sets", []):
         for f in fs.get("features", []):
             unit = FEATURE_UNITS.get(f.get("name"))
@@ -169,11 +181,38 @@ def load_model(path: str | os.PathLike) -> TrainedModel:
             if unit != f.get("unit"):
                 raise ModelFileError(f"{path}: made for other features: {f['name']} in {f.get('unit')!r}, "
                                      f"this package uses {unit!r}")
+
+
+def _cv_of(manifest: dict, name: str) -> dict:
+    return manifest.get("info", {}).get("metrics", {}).get(name, {})
+
+
+def _check_sets(path: Path, manifest: dict, set_entries) -> None:
+    """The payload's (or numpy part's) feature sets are the manifest's, in order, with the same features."""
+    fs = manifest.get("feature_sets", [])
+    if len(set_entries) != len(fs) or not set_entries:
+        raise ModelFileError(f"{path}: manifest and payload disagree on the feature sets")
+    for sp, f in zip(set_entries, fs):
+        if list(sp["features"]) != [x["name"] for x in f["features"]]:
+            raise ModelFileError(f"{path}: manifest and payload disagree on the features of {sp['name']}")
+
+
+def load_model(path: str | os.PathLike) -> TrainedModel:
+    """Load and check a model file with its fitted estimators (skops; see the module docstring for the
+    checks). Raises ModelFileError."""
+    import skops.io as sio
+    from skops.io.exceptions import UntrustedTypesFoundException
+
+    path = Path(path)
+    manifest, found = _open(path)
+    blob = found[PAYLOAD]
+    _check_manifest(path, manifest)
+    if hashlib.sha256(blob).hexdigest() != manifest.get("payload_sha256"):
+        raise ModelFileError(f"{path}: payload checksum mismatch: the file was modified or damaged")
+    _check_features(path, manifest)
     # One pass over the payload: skops audits the whole tree against its defaults plus TRUSTED_TYPES and
     # refuses the file before constructing anything if a type is on neither list (the same check as
     # get_untrusted_types + a comparison, which would walk the 3,000-node tree a second time).
-    from skops.io.exceptions import UntrustedTypesFoundException
-
     try:
         payload = sio.loads(blob, trusted=list(TRUSTED_TYPES))
     except UntrustedTypesFoundException as exc:
@@ -183,12 +222,48 @@ def load_model(path: str | os.PathLike) -> TrainedModel:
                              f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
     if payload.get("format_version") != manifest["format_version"]:
         raise ModelFileError(f"{path}: manifest and payload disagree on the format version")
-    sets = []
-    for sp, fs in zip(payload["set_models"], manifest["feature_sets"]):
-        if list(sp["features"]) != [f["name"] for f in fs["features"]]:
-            raise ModelFileError(f"{path}: manifest and payload disagree on the features of {sp['name']}")
-        cv = manifest.get("info", {}).get("metrics", {}).get(sp["name"], {})
-        sets.append(SetModel.from_payload(sp, cv))
-    if len(sets) != len(manifest["feature_sets"]) or not sets:
-        raise ModelFileError(f"{path}: manifest and payload disagree on the feature sets")
+    _check_sets(path, manifest, payload["set_models"])
+    sets = [SetModel.from_payload(sp, _cv_of(manifest, sp["name"])) for sp in payload["set_models"]]
     return TrainedModel(sets, coverage=payload["coverage"], info=manifest.get("info", {}))
+
+
+def _numpy_members(path: Path, manifest: dict, found: dict) -> tuple[bytes, bytes] | None:
+    """The checked numpy members, or None when the file has none (format 2)."""
+    sums = manifest.get("numpy_sha256")
+    if manifest["format_version"] < 3 or not sums:
+        return None
+    for name in NUMPY_MEMBERS:
+        if name not in found:
+            raise ModelFileError(f"{path}: the manifest lists {name} but the file lacks it")
+        if hashlib.sha256(found[name]).hexdigest() != sums.get(name):
+            raise ModelFileError(f"{path}: {name} checksum mismatch: the file was modified or damaged")
+    return found[NUMPY_MEMBERS[0]], found[NUMPY_MEMBERS[1]]
+
+
+def load_predictor(path: str | os.PathLike) -> TrainedModel:
+    """A model to predict with: from the file's numpy part when every feature set has one (no scikit-learn or
+    skops imported), else :func:`load_model`. ``model.prediction_path`` says which and why.
+    The same checks as :func:`load_model` (checksums of the members used, format, features). Raises
+    ModelFileError."""
+    path = Path(path)
+    manifest, found = _open(path, NUMPY_MEMBERS)
+    _check_manifest(path, manifest)
+    _check_features(path, manifest)
+    parts = _numpy_members(path, manifest, found)
+    if parts is None:
+        why = f"model format version {manifest['format_version']} has no numpy part"
+    else:
+        missing = numpy_file.missing_numpy_path(json.loads(parts[0]))
+        why = "; ".join(missing)
+    if why:
+        model = load_model(path)
+        model.prediction_path = f"skops (scikit-learn): {why}"
+        return model
+    try:
+        cv = {fs.get("name"): _cv_of(manifest, fs.get("name")) for fs in manifest.get("feature_sets", [])}
+        model = numpy_file.model_from_parts(parts[0], parts[1], cv, manifest.get("info", {}))
+    except (ValueError, KeyError, TypeError, OSError) as exc:
+        raise ModelFileError(f"{path}: the numpy part could not be read ({type(exc).__name__}: {exc})") from None
+    _check_sets(path, manifest, [{"name": s.name, "features": s.features} for s in model.set_models])
+    model.prediction_path = "numpy"
+    return model

@@ -188,6 +188,14 @@ class PredictiveCalibration:
         self.n_ = int(len(t))
         return self
 
+    @classmethod
+    def from_levels(cls, coverage: float, interval_level: float, set_levels) -> "PredictiveCalibration":
+        """A calibration with given levels (as :meth:`fit` left them; e.g. read back from a model file)."""
+        cal = cls(float(coverage))
+        cal.interval_level_ = float(interval_level)
+        cal.set_levels_ = [float(v) for v in set_levels]
+        return cal
+
     @property
     def set_level_(self) -> float:
         """The largest of the class-conditional set levels."""

@@ -15,15 +15,17 @@ Example
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
-from typing import Mapping, Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence
 
 import numpy as np
-import pandas as pd
 
 from ..curves import TransmissibilityCurve
 from ..features import FEATURE_NAMES, FEATURE_UNITS, compute_features
-from .dataset import SEVERITIES, SEVERITY_THRESHOLDS_NM
+from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM
 from .predictive import PredictiveCalibration, TorqueDistribution
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def _num(v) -> float:
@@ -134,6 +136,10 @@ class TrainedModel:
     info : training provenance (data files, spec hashes, versions, protocol) and metrics (CV, held-out).
     """
 
+    #: how predictions are computed: "fitted estimators" (trained or :func:`load_model`), "numpy" (a model
+    #: file's plain arrays, :func:`~classifier.model.persistence.load_predictor`) or "skops ...: <why>".
+    prediction_path: str = "fitted estimators"
+
     def __init__(self, set_models: Sequence[SetModel], coverage: float = 0.9, info: dict | None = None):
         self.set_models = list(set_models)
         self.coverage = coverage
@@ -159,7 +165,7 @@ class TrainedModel:
             x = [x]
         if isinstance(x, (list, tuple)) and x and all(isinstance(c, TransmissibilityCurve) for c in x):
             x = compute_features(x)
-        if isinstance(x, pd.Series):
+        if not isinstance(x, Mapping) and hasattr(x, "to_dict"):      # a pandas Series
             x = x.to_dict()
         if not isinstance(x, Mapping):
             raise TypeError("predict takes a feature dict or a list of TransmissibilityCurve")
@@ -188,7 +194,7 @@ class TrainedModel:
 
     def predict_many(self, rows) -> list[Prediction]:
         """Predictions for a DataFrame (one row per assembly) or an iterable of feature dicts / curve lists."""
-        if isinstance(rows, pd.DataFrame):
+        if hasattr(rows, "to_dict") and hasattr(rows, "columns"):      # a pandas DataFrame
             rows = rows.to_dict(orient="records")
         return [self.predict(r) for r in rows]
 
@@ -196,6 +202,8 @@ class TrainedModel:
         """Predictions as a frame: severity, best_guess, severity_set ('|'-joined), in_set_<class>,
         p_<class>, p_loosened, torque_nm, torque_low_nm, torque_high_nm, ood, reasons ('; '-joined),
         feature_set, confident. Vectorised per feature set."""
+        import pandas as pd     # here, not at the top: predicting one clamp needs no pandas (0.25 s at start-up)
+
         out = pd.DataFrame(index=frame.index)
         out["severity"] = None
         out["best_guess"] = ""
