@@ -14,18 +14,26 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
+from .default_model import default_model
 from .errors import ClampError
+from .features import compute_features, feature_set
+from .generate.spec import SpecError
+from .model.persistence import load_predictor, read_manifest
+from .model.protocol_domain import assess_protocol, crop_to_band
+from .protocol import Protocol
+from .rig.dispatch import load_curves
 
 
 def physics_estimate(curves, classifier_interval) -> dict:
     """The physics torque (:func:`classifier.identify.torque.physics_torque`: the clamp's own parameters
     identified from the curves, then the posterior over torque under the law and its assembly scatter), its
     law-misfit check, and whether it disagrees with the classifier beyond both intervals."""
-    from .identify.torque import physics_torque
+    from .identify.torque import physics_torque     # the FMU and the identification: only when asked for
 
     ph = physics_torque(curves)
     d = ph.as_dict()
@@ -70,10 +78,6 @@ def checked_protocol(curves, model_file: Path, build_model: bool = False):
     files and values, unless ``build_model``: then a model for the recordings' own protocol is generated,
     trained and cached (:func:`classifier.model.on_demand.model_for_protocol`, a few minutes once) and used.
     A model that records no training protocol is used with a warning."""
-    from .generate.spec import SpecError
-    from .model.protocol_domain import assess_protocol, crop_to_band
-    from .protocol import Protocol
-
     try:
         trained = Protocol.from_model(model_file)
     except (ValueError, SpecError) as exc:
@@ -81,7 +85,7 @@ def checked_protocol(curves, model_file: Path, build_model: bool = False):
                                     "warnings": [f"the recordings' protocol is not checked: {exc}"]}
     check = assess_protocol(curves, trained)
     if not check.ok and build_model and check.measured is not None:
-        from .model.on_demand import model_for_protocol
+        from .model.on_demand import model_for_protocol     # generation and training: only when asked for
 
         model_file = Path(model_for_protocol(check.measured))
         trained = Protocol.from_model(model_file)
@@ -94,88 +98,148 @@ def checked_protocol(curves, model_file: Path, build_model: bool = False):
     return crop_to_band(curves, trained), model_file, check.as_dict()
 
 
-def predict_files(paths, model_path=None, physics=True, build_model=False, **overrides) -> dict:
-    """Predict one clamp from its rig files; returns a JSON-ready dict.
+@dataclass
+class CurveSummary:
+    """One measured curve as the answer lists it.
+
+    source : the file (or table) it came from; level_g : base level in g (at the rig boundary);
+    direction : "up" or "down" sweep; resonance_hz : frequency of the peak (Hz);
+    peak_transmissibility : transmissibility at the peak (-).
+    """
+
+    source: str
+    level_g: float
+    direction: str
+    resonance_hz: float
+    peak_transmissibility: float
+
+
+@dataclass
+class PredictResult:
+    """The answer of :func:`predict_files` for one clamp (``to_dict()``: the JSON of ``clamp predict --json``).
+
+    files : the files given. curves : one :class:`CurveSummary` per curve read. levels_g : the distinct base
+    levels (g); single_level : fewer than two levels (the answer rests on fewer features).
+    severity_set : the classes that cannot be excluded at ``coverage`` (a conformal set), e.g.
+    ["severe", "loose"]; severity : the one class when the set has one and the data are in the training
+    domain, else None; best_guess : within the set, the class most probable relative to its training
+    frequency ("" when nothing could be predicted).
+    probabilities : class -> probability (-); p_loosened : P(torque < 7.5 N m) (-).
+    torque_nm : median of the torque distribution (N m); torque_interval_nm : [low, high] at ``coverage``,
+    inside the law's range 0.5-12 N m (None where nothing could be predicted). coverage : stated coverage of
+    the set and the interval (-, e.g. 0.9).
+    in_training_domain : the features lie in the training domain; out_of_domain_reasons : one line each.
+    confident : a single class and in domain.
+    basis : what the answer rests on (:func:`basis_of`). protocol : the check of the recordings' protocol
+    against the model's (``ok``, ``reasons``, ``notes``, ``warnings``).
+    feature_set : the model's feature set used; curves_support : the richest feature set the curves support.
+    features : the inputs used, by name, in ``feature_units`` (name -> unit).
+    model : the model file; prediction_path : "numpy" (the model file's plain arrays) or "skops ...: <why>".
+    physics : the physics torque (:func:`physics_estimate`; with ``physics`` and two levels or more), else None.
+    """
+
+    files: list[str]
+    curves: list[CurveSummary]
+    levels_g: list[float]
+    single_level: bool
+    severity_set: list[str]
+    severity: str | None
+    best_guess: str
+    probabilities: dict[str, float]
+    p_loosened: float | None
+    torque_nm: float | None
+    torque_interval_nm: list[float | None]
+    coverage: float
+    in_training_domain: bool
+    out_of_domain_reasons: list[str]
+    confident: bool
+    basis: dict
+    protocol: dict
+    feature_set: str
+    curves_support: str
+    features: dict[str, float | None]
+    feature_units: dict[str, str]
+    model: str
+    prediction_path: str
+    physics: dict | None = None
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict (``physics`` left out when not computed)."""
+        d = asdict(self)
+        if d["physics"] is None:
+            del d["physics"]
+        return d
+
+
+def _curve_summary(c) -> CurveSummary:
+    f, t = c.peak()
+    return CurveSummary(c.source, round(float(c.level_g), 4), c.direction, round(f, 3), round(t, 3))
+
+
+def model_file_for(model_path=None, build_model: bool = False) -> Path:
+    """The model file to use: ``model_path``, else the default one (:func:`classifier.default_model.default_model`;
+    made only with ``build_model``)."""
+    return Path(model_path) if model_path else default_model(build=build_model)
+
+
+def predict_files(paths, model_path=None, physics=True, build_model=False, **overrides) -> PredictResult:
+    """Predict one clamp from its rig files.
 
     Parameters
     ----------
     paths : rig recordings (CSV, TDMS, UFF 58, MAT) or curve tables of one clamp.
-    model_path : a model file (default: :func:`classifier.default_model.default_model_path`).
+    model_path : a model file (default: the shipped model, :func:`classifier.default_model.default_model`).
     physics : also compute the physics torque (identified parameters, posterior under the law; a few s).
     build_model : when the recordings' protocol is not the model's, build (once, cached) and use a model for
-        their protocol instead of refusing.
+        their protocol instead of refusing; when no default model is installed, build that (explicitly only).
     overrides : reader options (``base_channel``, ``response_channel``, ``units``).
 
     Returns
     -------
-    dict with: ``curves`` (per curve: source, level_g, direction, resonance_hz, peak_transmissibility),
-    ``levels_g``, ``single_level``; ``severity_set`` (the classes that cannot be excluded at ``coverage``),
-    ``severity`` (the one class when the set has one and the data are in the training domain, else None),
-    ``best_guess`` (within the set, the class most probable relative to its training frequency),
-    ``probabilities`` (class -> probability), ``p_loosened`` (P(torque < 7.5 N m)), ``torque_nm`` (median),
-    ``torque_interval_nm`` (at ``coverage``, inside 0.5-12 N m), ``coverage``, ``in_training_domain``,
-    ``out_of_domain_reasons``, ``confident`` (single class and in domain), ``basis`` (what the answer rests
-    on, see :func:`basis_of`), ``protocol`` (the check of the recordings' protocol against the model's,
-    with warnings), ``feature_set``, ``features`` / ``feature_units`` (the inputs used), ``model`` (path)
-    and, with ``physics``, ``physics`` (the physics torque).
+    :class:`PredictResult` (``.to_dict()`` for JSON).
 
     Raises
     ------
     classifier.rig.errors.RigDataError for unreadable or unusable files;
-    classifier.model.persistence.ModelFileError for a bad model file;
+    classifier.model.persistence.ModelFileError for a bad model file; MissingDefaultModel when no model is
+    given and none is installed (and not ``build_model``);
     ProtocolMismatch when the recordings' protocol is not the model's (and not ``build_model``).
     """
-    from .default_model import default_model_path
-    from .features import compute_features, feature_set
-    from .model.persistence import load_model
-    from .rig.dispatch import load_curves
-
-    curves = []
-    for p in paths:
-        curves.extend(load_curves(p, **overrides))
-    model_file = Path(model_path) if model_path else default_model_path()
-    model_curves, model_file, protocol = checked_protocol(curves, model_file, build_model)
-    model = load_model(model_file)
+    curves = [c for p in paths for c in load_curves(p, **overrides)]
+    model_curves, model_file, protocol = checked_protocol(curves, model_file_for(model_path, build_model),
+                                                          build_model)
+    model = load_predictor(model_file)
     features = compute_features(model_curves)
-    fs = feature_set(model_curves)
-    from threadpoolctl import threadpool_limits
-
-    with threadpool_limits(1):          # one sample: threads only add start-up cost
-        p = model.predict(features)
+    p = _predict_one(model, features)
     levels = sorted({round(c.level_g, 3) for c in curves})
-    used = {n: features[n] for n in model.set_models[0].features if n in features}
-    for s in model.set_models:
-        if s.name == p.feature_set:
-            used = {n: features[n] for n in s.features}
-    result = {
-        "files": [str(x) for x in paths],
-        "curves": [{"source": c.source, "level_g": round(float(c.level_g), 4), "direction": c.direction,
-                    "resonance_hz": round(c.peak()[0], 3), "peak_transmissibility": round(c.peak()[1], 3)}
-                   for c in curves],
-        "levels_g": levels,
-        "single_level": len(levels) < 2,
-        "severity_set": list(p.severity_set),
-        "severity": p.severity,
-        "best_guess": p.best_guess,
-        "probabilities": {k: round(v, 4) for k, v in p.probabilities.items()},
-        "p_loosened": _r(p.p_loosened),
-        "torque_nm": _r(p.torque_nm),
-        "torque_interval_nm": [_r(p.torque_interval_nm[0]), _r(p.torque_interval_nm[1])],
-        "coverage": p.coverage,
-        "in_training_domain": not p.ood,
-        "out_of_domain_reasons": list(p.reasons),
-        "confident": p.confident,
-        "basis": basis_of(curves, p.feature_set, model),
-        "protocol": protocol,
-        "feature_set": p.feature_set,
-        "curves_support": fs.name,
-        "features": {k: _r(v) for k, v in used.items()},
-        "feature_units": {k: model.feature_units().get(k, "") for k in used},
-        "model": str(model_file),
-    }
+    chosen = next((s for s in model.set_models if s.name == p.feature_set), model.set_models[0])
+    used = {n: features[n] for n in chosen.features if n in features}
+    units = model.feature_units()
+    result = PredictResult(
+        files=[str(x) for x in paths], curves=[_curve_summary(c) for c in curves], levels_g=levels,
+        single_level=len(levels) < 2, severity_set=list(p.severity_set), severity=p.severity,
+        best_guess=p.best_guess, probabilities={k: round(v, 4) for k, v in p.probabilities.items()},
+        p_loosened=_r(p.p_loosened), torque_nm=_r(p.torque_nm),
+        torque_interval_nm=[_r(p.torque_interval_nm[0]), _r(p.torque_interval_nm[1])], coverage=p.coverage,
+        in_training_domain=not p.ood, out_of_domain_reasons=list(p.reasons), confident=p.confident,
+        basis=basis_of(curves, p.feature_set, model), protocol=protocol, feature_set=p.feature_set,
+        curves_support=feature_set(model_curves).name, features={k: _r(v) for k, v in used.items()},
+        feature_units={k: units.get(k, "") for k in used}, model=str(model_file),
+        prediction_path=model.prediction_path)
     if physics and len(levels) >= 2:
-        result["physics"] = physics_estimate(curves, result["torque_interval_nm"])
+        result.physics = physics_estimate(curves, result.torque_interval_nm)
     return result
+
+
+def _predict_one(model, features):
+    """The model's Prediction for one feature dict. Through scikit-learn (the skops fallback) its threads
+    are limited to one: one sample, threads would only add start-up cost."""
+    if model.prediction_path == "numpy":
+        return model.predict(features)
+    from threadpoolctl import threadpool_limits     # only on the skops path (its import scans the libraries)
+
+    with threadpool_limits(1):
+        return model.predict(features)
 
 
 def _r(v, digits=4):
@@ -183,27 +247,27 @@ def _r(v, digits=4):
     return None if not math.isfinite(v) else round(v, digits)
 
 
-def _text(result: dict) -> str:
-    lines = ["clamp: " + ", ".join(f"{c['source']} ({c['level_g']:g} g, {c['direction']}: "
-                                   f"{c['resonance_hz']:.2f} Hz, T {c['peak_transmissibility']:.2f})"
-                                   for c in result["curves"])]
-    cov = 100 * result["coverage"]
-    members = result["severity_set"]
-    if not result["in_training_domain"]:
+def _text(result: PredictResult) -> str:
+    lines = ["clamp: " + ", ".join(f"{c.source} ({c.level_g:g} g, {c.direction}: "
+                                   f"{c.resonance_hz:.2f} Hz, T {c.peak_transmissibility:.2f})"
+                                   for c in result.curves)]
+    cov = 100 * result.coverage
+    members = result.severity_set
+    if not result.in_training_domain:
         lines.append("severity: not given: the data lie outside the training domain ("
-                     + "; ".join(result["out_of_domain_reasons"]) + ")")
+                     + "; ".join(result.out_of_domain_reasons) + ")")
     elif len(members) == 1:
         lines.append(f"severity: {members[0]} ({cov:.0f} % set: only {members[0]} is consistent with the data)")
     elif members:
         lines.append(f"severity: {' or '.join(members)}: these data cannot tell them apart at {cov:.0f} %")
-    probs = ", ".join(f"{k} {v:.2f}" for k, v in result["probabilities"].items())
-    lines.append(f"probabilities: {probs}; P(torque < 7.5 N m) = {result['p_loosened']:.2f}")
-    lo, hi = result["torque_interval_nm"]
-    if result["torque_nm"] is not None:
-        lines.append(f"torque: {result['torque_nm']:.1f} N m, {cov:.0f} % interval {lo:.1f} - {hi:.1f} N m "
+    probs = ", ".join(f"{k} {v:.2f}" for k, v in result.probabilities.items())
+    lines.append(f"probabilities: {probs}; P(torque < 7.5 N m) = {result.p_loosened:.2f}")
+    lo, hi = result.torque_interval_nm
+    if result.torque_nm is not None:
+        lines.append(f"torque: {result.torque_nm:.1f} N m, {cov:.0f} % interval {lo:.1f} - {hi:.1f} N m "
                      f"(the law's range is 0.5 - 12 N m)")
-    lines.append(f"based on: {result['basis']['text']}")
-    ph = result.get("physics")
+    lines.append(f"based on: {result.basis['text']}")
+    ph = result.physics
     if ph:
         mis = ph["law_misfit"]
         lines.append(f"physics (identified parameters, posterior under the clamp law's scatter): "
@@ -215,11 +279,11 @@ def _text(result: dict) -> str:
         if mis.get("flag"):
             lines.append("  WARNING: the clamp law does not describe this clamp (" + "; ".join(mis.get("reasons", []))
                          + "): both torque estimates rest on a law this clamp does not follow")
-    lines.append("in training domain: " + ("yes" if result["in_training_domain"] else
-                                           "no: " + "; ".join(result["out_of_domain_reasons"])))
-    lines.append(f"features ({result['feature_set']}):")
-    for k, v in result["features"].items():
-        unit = result["feature_units"].get(k, "")
+    lines.append("in training domain: " + ("yes" if result.in_training_domain else
+                                           "no: " + "; ".join(result.out_of_domain_reasons)))
+    lines.append(f"features ({result.feature_set}):")
+    for k, v in result.features.items():
+        unit = result.feature_units.get(k, "")
         lines.append(f"  {k:28s} {v if v is not None else float('nan'):>12.5g} {unit}")
     return "\n".join(lines)
 
@@ -229,9 +293,7 @@ def _training_curves(model_file: Path, torques, curves):
     direction): {(level, direction): [(torque, frequency, transmissibility), ...]}; empty if the data are
     not here."""
 
-    import pyarrow.parquet as pq
-
-    from .model.persistence import read_manifest
+    import pyarrow.parquet as pq          # only for --plot
 
     try:
         sources = read_manifest(model_file).get("info", {}).get("data", {}).get("sources", [])
@@ -268,7 +330,7 @@ def _training_curves(model_file: Path, torques, curves):
 def _fitted_curves(curves):
     """The identified clamp model's curves along the measured sweeps (FMU) as (frequency, T) per curve, or
     None (one level, or the fit failed): what a model with the clamp's own fitted f_n, zeta, b, F_c gives."""
-    from .identify.fit import check_curves, identify
+    from .identify.fit import check_curves, identify       # only for --plot
     from .identify.fmu_sweep import FmuSweeper
 
     if len({round(c.level_g, 3) for c in curves}) < 2:
@@ -282,7 +344,7 @@ def _fitted_curves(curves):
         return None
 
 
-def _plot(result: dict, paths, png: Path, overrides) -> None:
+def _plot(result: PredictResult, paths, png: Path, overrides) -> None:
     """One panel per measured level and direction: the measured curve, the identified model's curve along
     the same sweep, and the training assemblies' curves at the three torques nearest the estimate, each
     labelled with its torque; the title gives the answer (set, median torque, interval)."""
@@ -291,12 +353,10 @@ def _plot(result: dict, paths, png: Path, overrides) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .rig.dispatch import load_curves
-
     curves = [c for p in paths for c in load_curves(p, **overrides)]
-    lo, hi = result["torque_interval_nm"]
-    marks = [v for v in (lo, result["torque_nm"], hi) if v is not None] or [5.0]
-    training = _training_curves(Path(result["model"]), marks, curves)
+    lo, hi = result.torque_interval_nm
+    marks = [v for v in (lo, result.torque_nm, hi) if v is not None] or [5.0]
+    training = _training_curves(Path(result.model), marks, curves)
     fitted = _fitted_curves(curves)
     fig, axes = plt.subplots(1, len(curves), figsize=(4.6 * len(curves), 4.8), squeeze=False, sharey=True)
     for i, (ax, c) in enumerate(zip(axes[0], curves)):
@@ -315,11 +375,11 @@ def _plot(result: dict, paths, png: Path, overrides) -> None:
     axes[0, 0].set_ylabel("transmissibility (-)")
     handles, labels = axes[0, 0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
-    members = " or ".join(result["severity_set"]) or "not given"
-    est = "n/a" if result["torque_nm"] is None else f"{result['torque_nm']:.1f} N m"
-    cov = 100 * result["coverage"]
+    members = " or ".join(result.severity_set) or "not given"
+    est = "n/a" if result.torque_nm is None else f"{result.torque_nm:.1f} N m"
+    cov = 100 * result.coverage
     fig.suptitle(f"severity {members} ({cov:.0f} % set); torque {est}, {cov:.0f} % interval "
-                 f"{lo:.1f} - {hi:.1f} N m" + ("" if result["in_training_domain"] else "; OUTSIDE the training domain"),
+                 f"{lo:.1f} - {hi:.1f} N m" + ("" if result.in_training_domain else "; OUTSIDE the training domain"),
                  fontsize=10)
     fig.tight_layout(rect=(0, 0.1, 1, 1))
     tmp = png.with_name(png.name + ".part.png")

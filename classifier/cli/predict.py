@@ -14,7 +14,8 @@ from .errors import OK, UserError
 
 
 def cmd_predict(args) -> int:
-    # the readers, features and model (numpy, scipy, sklearn, skops): only when predicting
+    # the readers, features and model (numpy, scipy; sklearn and skops only for a model without a numpy
+    # part): only when predicting
     from ..predict import _plot, _text, predict_files
 
     overrides = {k: v for k, v in (("base_channel", args.base_channel), ("response_channel", args.response_channel),
@@ -27,14 +28,18 @@ def cmd_predict(args) -> int:
         return _cmd_baseline(args, overrides)
     result = predict_files(args.files, args.model, physics=not args.no_physics, build_model=args.build_model,
                            **overrides)
-    for w in result.get("protocol", {}).get("warnings", []):
+    for w in result.protocol.get("warnings", []):
         print(f"clamp predict: warning: {w}", file=sys.stderr)
-    if result["single_level"]:
+    if result.single_level:
         print("clamp predict: warning: only one excitation level; the level-to-level features are missing and "
               "the prediction rests on fewer features", file=sys.stderr)
+    if result.prediction_path != "numpy":
+        print(f"clamp predict: note: the model predicts through {result.prediction_path} (a slower start; "
+              f"python -m classifier.model.numpy_file MODEL adds the numpy part when its families allow)",
+              file=sys.stderr)
     if args.plot:
         _plot(result, args.files, Path(args.plot), overrides)
-    print(json.dumps(result, indent=2) if args.json else _text(result))
+    print(json.dumps(result.to_dict(), indent=2) if args.json else _text(result))
     return OK
 
 
