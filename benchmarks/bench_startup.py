@@ -3,26 +3,36 @@
 Every timing is the median of ``--repeat`` fresh processes and is printed with its ratio to the baseline
 measured in the same run: a Python that does nothing (``python -c pass``). Measured:
 
-- ``clamp --help`` (the parser only: every command module imports its heavy modules inside its command);
+- ``clamp --help`` and ``clamp simulate --help`` (the parser only: every command module imports its heavy
+  modules inside its command);
 - ``clamp predict`` on the two protocol recordings of ``datasets/rig_samples`` (1 g and 2 g TDMS) with the
-  default model, end to end, with ``--no-physics`` and (``--physics``) with the clamp law's FMU fit;
-- the default model file's load (``load_model``) in a fresh process, and where it goes: importing skops
-  (which imports all of scikit-learn to list its trusted estimators), the one-pass audited load, and the
-  former two-pass check (``get_untrusted_types`` then ``loads``) measured in the same process for the ratio.
+  shipped model, end to end, ``--no-physics``: through the model file's numpy part (the default), and
+  through skops/scikit-learn (the same model file without its numpy part, as a format-2 file is read), in
+  the same run for the ratio; with ``--physics`` also with the clamp law's FMU fit;
+- the model's load alone in a fresh process: ``load_predictor`` (numpy part) against ``load_model`` (skops);
+- the imports that remain on the prediction path, each alone in a fresh process (minus the baseline): what
+  a lighter path would still have to shed.
 """
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
+import zipfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SAMPLES = ROOT / "datasets" / "rig_samples"
+SHIPPED = ROOT / "classifier" / "shipped" / "default.clamp-model"
 PY = sys.executable
+#: modules imported alone (fresh process each): the prediction path's remaining imports, and what it sheds.
+IMPORTS = ("numpy", "scipy.fft", "scipy.ndimage", "scipy.optimize", "scipy.signal", "pandas",
+           "classifier.features", "classifier.rig", "sklearn.linear_model", "skops.io")
 
 
 def wall(argv, repeat: int, env=None) -> float:
@@ -37,27 +47,37 @@ def wall(argv, repeat: int, env=None) -> float:
     return statistics.median(times)
 
 
-LOAD_BREAKDOWN = r"""
-import time, json
-t0 = time.perf_counter()
-import skops.io as sio
-t1 = time.perf_counter()
-from classifier.default_model import SHIPPED
-from classifier.model.persistence import TRUSTED_TYPES, _open, load_model
-t2 = time.perf_counter()
-load_model(SHIPPED)
-t3 = time.perf_counter()
-_, blob = _open(SHIPPED)
-t4 = time.perf_counter()
-untrusted = sio.get_untrusted_types(data=blob)                 # the former check: a first walk of the tree
-assert not set(untrusted) - set(TRUSTED_TYPES)
-sio.loads(blob, trusted=sorted(untrusted))                      # ... and a second one to load
-t5 = time.perf_counter()
-sio.loads(blob, trusted=list(TRUSTED_TYPES))                    # now: one audited walk
-t6 = time.perf_counter()
-print(json.dumps({"import_skops": t1 - t0, "import_package": t2 - t1, "first_load": t3 - t2,
-                  "two_pass": t5 - t4, "one_pass": t6 - t5, "payload_mb": len(blob) / 1e6}))
-"""
+def without_numpy_part(src: Path, dst: Path) -> Path:
+    """A copy of model file ``src`` without its numpy part (predicted through skops, as a format-2 file)."""
+    with zipfile.ZipFile(src) as z:
+        manifest = json.loads(z.read("manifest.json"))
+        payload = z.read("payload.skops")
+    manifest.pop("numpy_sha256", None)
+    with zipfile.ZipFile(dst, "w") as z:
+        z.writestr("manifest.json", json.dumps(manifest))
+        z.writestr("payload.skops", payload)
+    return dst
+
+
+def load_cmd(fn: str, path: Path) -> list[str]:
+    return [PY, "-c", f"from classifier.model.persistence import {fn}; {fn}({str(path)!r})"]
+
+
+def timings(repeat: int, physics: bool, skops_model: Path, env) -> list[tuple[str, float]]:
+    files = [str(SAMPLES / "protocol_1g_up.tdms"), str(SAMPLES / "protocol_2g_up.tdms")]   # the model's protocol
+    clamp = [PY, "-m", "classifier.cli"]
+    predict = clamp + ["predict", *files, "--no-physics"]
+    wall(predict, 1, env)                                               # warm the disk cache
+    rows = [("python -c pass (baseline)", wall([PY, "-c", "pass"], repeat, env)),
+            ("clamp --help", wall(clamp + ["--help"], repeat, env)),
+            ("clamp simulate --help", wall(clamp + ["simulate", "--help"], repeat, env)),
+            ("clamp predict, 2 files, --no-physics (numpy)", wall(predict, repeat, env)),
+            ("  same through skops/scikit-learn", wall(predict + ["--model", str(skops_model)], repeat, env))]
+    if physics:
+        rows.append(("clamp predict, 2 files, physics fit (numpy)", wall(predict[:-1], max(1, repeat // 2), env)))
+    rows.append(("load_predictor(shipped) (numpy part)", wall(load_cmd("load_predictor", SHIPPED), repeat, env)))
+    rows.append(("load_model(shipped) (skops)", wall(load_cmd("load_model", SHIPPED), repeat, env)))
+    return rows
 
 
 def main(argv=None) -> int:
@@ -66,34 +86,16 @@ def main(argv=None) -> int:
     p.add_argument("--physics", action="store_true", help="also time clamp predict with the physics torque fit")
     a = p.parse_args(argv)
     env = dict(os.environ)
-    files = [str(SAMPLES / "protocol_1g_up.tdms"), str(SAMPLES / "protocol_2g_up.tdms")]  # the model's own protocol
-    clamp = [PY, "-m", "classifier.cli"]
-    wall(clamp + ["predict", *files, "--no-physics"], 1, env)          # warm the disk cache, build the FMU
-
-    base = wall([PY, "-c", "pass"], a.repeat, env)
-    rows = [("python -c pass (baseline)", base)]
-    rows.append(("clamp --help", wall(clamp + ["--help"], a.repeat, env)))
-    rows.append(("clamp simulate --help", wall(clamp + ["simulate", "--help"], a.repeat, env)))
-    rows.append(("clamp predict (2 files, --no-physics)", wall(clamp + ["predict", *files, "--no-physics"], a.repeat, env)))
-    if a.physics:
-        rows.append(("clamp predict (2 files, physics fit)", wall(clamp + ["predict", *files], max(1, a.repeat // 2), env)))
-    rows.append(("python -c 'load_model(default)'",
-                 wall([PY, "-c", "from classifier.default_model import SHIPPED; "
-                       "from classifier.model.persistence import load_model; load_model(SHIPPED)"], a.repeat, env)))
-    print(f"{'what':44s} {'median s':>9s} {'x baseline':>11s}")
+    with tempfile.TemporaryDirectory() as tmp:
+        rows = timings(a.repeat, a.physics, without_numpy_part(SHIPPED, Path(tmp) / "skops.clamp-model"), env)
+    base = rows[0][1]
+    print(f"{'what':48s} {'median s':>9s} {'x baseline':>11s}")
     for name, t in rows:
-        print(f"{name:44s} {t:9.3f} {t / base:11.1f}")
-
-    import json
-
-    out = subprocess.run([PY, "-c", LOAD_BREAKDOWN], capture_output=True, text=True, cwd=ROOT, env=env, check=True)
-    b = json.loads(out.stdout)
-    print(f"\nmodel load, one fresh process ({b['payload_mb']:.1f} MB payload):")
-    print(f"  import skops.io (imports all of scikit-learn)  {b['import_skops']:.3f} s")
-    print(f"  import the package's model modules             {b['import_package']:.3f} s")
-    print(f"  load_model (checks + one audited load)         {b['first_load']:.3f} s")
-    print(f"  payload: former two passes {b['two_pass']:.3f} s, one pass {b['one_pass']:.3f} s "
-          f"({b['two_pass'] / b['one_pass']:.2f}x)")
+        print(f"{name:48s} {t:9.3f} {t / base:11.1f}")
+    print("\nimports alone (fresh process, minus the baseline):")
+    for mod in IMPORTS:
+        t = wall([PY, "-c", f"import {mod}"], a.repeat, env) - base
+        print(f"  {mod:46s} {t:9.3f} {t / base:11.1f}")
     return 0
 
 

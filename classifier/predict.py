@@ -118,23 +118,31 @@ class CurveSummary:
 class PredictResult:
     """The answer of :func:`predict_files` for one clamp (``to_dict()``: the JSON of ``clamp predict --json``).
 
-    files : the files given. curves : one :class:`CurveSummary` per curve read. levels_g : the distinct base
-    levels (g); single_level : fewer than two levels (the answer rests on fewer features).
-    severity_set : the classes that cannot be excluded at ``coverage`` (a conformal set), e.g.
-    ["severe", "loose"]; severity : the one class when the set has one and the data are in the training
-    domain, else None; best_guess : within the set, the class most probable relative to its training
-    frequency ("" when nothing could be predicted).
-    probabilities : class -> probability (-); p_loosened : P(torque < 7.5 N m) (-).
-    torque_nm : median of the torque distribution (N m); torque_interval_nm : [low, high] at ``coverage``,
-    inside the law's range 0.5-12 N m (None where nothing could be predicted). coverage : stated coverage of
-    the set and the interval (-, e.g. 0.9).
-    in_training_domain : the features lie in the training domain; out_of_domain_reasons : one line each.
+    files : the files given.
+    curves : one :class:`CurveSummary` per curve read.
+    levels_g : the distinct base levels (g, at the rig boundary).
+    single_level : fewer than two levels (the answer rests on fewer features).
+    severity_set : the classes that cannot be excluded at ``coverage`` (a conformal set), e.g. ["severe", "loose"].
+    severity : the one class when the set has one and the data are in the training domain, else None.
+    best_guess : within the set, the class most probable relative to its training frequency ("" when nothing
+        could be predicted).
+    probabilities : class -> probability (-), under the training data's torque prior.
+    p_loosened : P(torque < 7.5 N m) (-).
+    torque_nm : median of the torque distribution (N m; None when nothing could be predicted).
+    torque_interval_nm : [low, high] (N m) at ``coverage``, inside the law's range 0.5-12 N m.
+    coverage : the stated coverage of the set and the interval (-, e.g. 0.9).
+    in_training_domain : the features lie in the training domain.
+    out_of_domain_reasons : why not, one line each (which feature, how far).
     confident : a single class and in domain.
-    basis : what the answer rests on (:func:`basis_of`). protocol : the check of the recordings' protocol
-    against the model's (``ok``, ``reasons``, ``notes``, ``warnings``).
-    feature_set : the model's feature set used; curves_support : the richest feature set the curves support.
-    features : the inputs used, by name, in ``feature_units`` (name -> unit).
-    model : the model file; prediction_path : "numpy" (the model file's plain arrays) or "skops ...: <why>".
+    basis : what the answer rests on (:func:`basis_of`: levels, directions, feature set, its CV figures, text).
+    protocol : the check of the recordings' protocol against the model's (``ok``, ``reasons``, ``notes``,
+        ``warnings``).
+    feature_set : the model's feature set used.
+    curves_support : the richest feature set the curves support.
+    features : the inputs used, name -> value (in ``feature_units``; None where not finite).
+    feature_units : name -> unit of each input used.
+    model : the model file used.
+    prediction_path : "numpy" (the model file's plain arrays) or "skops (scikit-learn): <why>".
     physics : the physics torque (:func:`physics_estimate`; with ``physics`` and two levels or more), else None.
     """
 

@@ -251,7 +251,7 @@ def load_predictor(path: str | os.PathLike) -> TrainedModel:
     _check_features(path, manifest)
     parts = _numpy_members(path, manifest, found)
     if parts is None:
-        why = f"model format version {manifest['format_version']} has no numpy part"
+        why = f"the file (model format version {manifest['format_version']}) has no numpy part"
     else:
         missing = numpy_file.missing_numpy_path(json.loads(parts[0]))
         why = "; ".join(missing)

@@ -181,7 +181,7 @@ def test_format_2_files_are_read_through_skops_and_format_1_refused(models, tmp_
     del manifest["numpy_sha256"]
     old = _write(tmp_path / "v2.clamp-model", {MANIFEST: json.dumps(manifest).encode(), PAYLOAD: blob})
     model = load_predictor(old)
-    assert model.prediction_path.startswith("skops") and "version 2 has no numpy part" in model.prediction_path
+    assert model.prediction_path.startswith("skops") and "version 2) has no numpy part" in model.prediction_path
     assert model.feature_sets == load_model(models["logistic"]).feature_sets
     manifest["format_version"] = 1
     older = _write(tmp_path / "v1.clamp-model", {MANIFEST: json.dumps(manifest).encode(), PAYLOAD: blob})
