@@ -1,7 +1,8 @@
 """Start-up and end-to-end times of the command line (issue 16). Run: ``python benchmarks/bench_startup.py``.
 
 Every timing is the median of ``--repeat`` fresh processes and is printed with its ratio to the baseline
-measured in the same run: a Python that does nothing (``python -c pass``). Measured:
+measured in the same run: a Python that does nothing (``python -c pass``); beside the wall time, the CPU time
+of the process (user + system; it varies less than the wall time on a shared machine). Measured:
 
 - ``clamp --help`` and ``clamp simulate --help`` (the parser only: every command module imports its heavy
   modules inside its command);
@@ -18,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -35,16 +37,20 @@ IMPORTS = ("numpy", "scipy.fft", "scipy.ndimage", "scipy.optimize", "scipy.signa
            "classifier.features", "classifier.rig", "sklearn.linear_model", "skops.io")
 
 
-def wall(argv, repeat: int, env=None) -> float:
-    """Median wall time (s) of ``repeat`` runs of ``argv`` in fresh processes (output discarded)."""
-    times = []
+def timed(argv, repeat: int, env=None) -> tuple[float, float]:
+    """Median wall time and median CPU time (user + system), s, of ``repeat`` runs of ``argv`` in fresh
+    processes (output discarded)."""
+    walls, cpus = [], []
     for _ in range(repeat):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t = time.perf_counter()
         proc = subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env, cwd=ROOT)
-        times.append(time.perf_counter() - t)
+        walls.append(time.perf_counter() - t)
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
         if proc.returncode != 0:
             raise SystemExit(f"{' '.join(map(str, argv))} failed: {proc.stderr.decode()[-500:]}")
-    return statistics.median(times)
+    return statistics.median(walls), statistics.median(cpus)
 
 
 def without_numpy_part(src: Path, dst: Path) -> Path:
@@ -63,20 +69,20 @@ def load_cmd(fn: str, path: Path) -> list[str]:
     return [PY, "-c", f"from classifier.model.persistence import {fn}; {fn}({str(path)!r})"]
 
 
-def timings(repeat: int, physics: bool, skops_model: Path, env) -> list[tuple[str, float]]:
+def timings(repeat: int, physics: bool, skops_model: Path, env) -> list[tuple[str, tuple[float, float]]]:
     files = [str(SAMPLES / "protocol_1g_up.tdms"), str(SAMPLES / "protocol_2g_up.tdms")]   # the model's protocol
     clamp = [PY, "-m", "classifier.cli"]
     predict = clamp + ["predict", *files, "--no-physics"]
-    wall(predict, 1, env)                                               # warm the disk cache
-    rows = [("python -c pass (baseline)", wall([PY, "-c", "pass"], repeat, env)),
-            ("clamp --help", wall(clamp + ["--help"], repeat, env)),
-            ("clamp simulate --help", wall(clamp + ["simulate", "--help"], repeat, env)),
-            ("clamp predict, 2 files, --no-physics (numpy)", wall(predict, repeat, env)),
-            ("  same through skops/scikit-learn", wall(predict + ["--model", str(skops_model)], repeat, env))]
+    timed(predict, 1, env)                                              # warm the disk cache
+    rows = [("python -c pass (baseline)", timed([PY, "-c", "pass"], repeat, env)),
+            ("clamp --help", timed(clamp + ["--help"], repeat, env)),
+            ("clamp simulate --help", timed(clamp + ["simulate", "--help"], repeat, env)),
+            ("clamp predict, 2 files, --no-physics (numpy)", timed(predict, repeat, env)),
+            ("  same through skops/scikit-learn", timed(predict + ["--model", str(skops_model)], repeat, env))]
     if physics:
-        rows.append(("clamp predict, 2 files, physics fit (numpy)", wall(predict[:-1], max(1, repeat // 2), env)))
-    rows.append(("load_predictor(shipped) (numpy part)", wall(load_cmd("load_predictor", SHIPPED), repeat, env)))
-    rows.append(("load_model(shipped) (skops)", wall(load_cmd("load_model", SHIPPED), repeat, env)))
+        rows.append(("clamp predict, 2 files, physics fit (numpy)", timed(predict[:-1], max(1, repeat // 2), env)))
+    rows.append(("load_predictor(shipped) (numpy part)", timed(load_cmd("load_predictor", SHIPPED), repeat, env)))
+    rows.append(("load_model(shipped) (skops)", timed(load_cmd("load_model", SHIPPED), repeat, env)))
     return rows
 
 
@@ -88,14 +94,15 @@ def main(argv=None) -> int:
     env = dict(os.environ)
     with tempfile.TemporaryDirectory() as tmp:
         rows = timings(a.repeat, a.physics, without_numpy_part(SHIPPED, Path(tmp) / "skops.clamp-model"), env)
-    base = rows[0][1]
-    print(f"{'what':48s} {'median s':>9s} {'x baseline':>11s}")
-    for name, t in rows:
-        print(f"{name:48s} {t:9.3f} {t / base:11.1f}")
+    base, base_cpu = rows[0][1]
+    print(f"{'what':48s} {'wall s':>8s} {'x baseline':>11s} {'CPU s':>7s} {'x baseline':>11s}")
+    for name, (t, c) in rows:
+        print(f"{name:48s} {t:8.3f} {t / base:11.1f} {c:7.3f} {c / base_cpu:11.1f}")
     print("\nimports alone (fresh process, minus the baseline):")
     for mod in IMPORTS:
-        t = wall([PY, "-c", f"import {mod}"], a.repeat, env) - base
-        print(f"  {mod:46s} {t:9.3f} {t / base:11.1f}")
+        t, c = timed([PY, "-c", f"import {mod}"], a.repeat, env)
+        print(f"  {mod:46s} {t - base:8.3f} {(t - base) / base:11.1f} {c - base_cpu:7.3f} "
+              f"{(c - base_cpu) / base_cpu:11.1f}")
     return 0
 
 

@@ -95,7 +95,7 @@ def main(argv=None) -> int:  # pragma: no cover - a maintenance command, run by 
     """Rewrite model files with their numpy part (load through skops, export, save; no retraining)."""
     import argparse
 
-    from .persistence import load_model, save_model
+    from .persistence import load_model, save_model     # persistence imports this module: not at the top
 
     ap = argparse.ArgumentParser(description=main.__doc__)
     ap.add_argument("models", nargs="+")

@@ -34,6 +34,7 @@ def test_json_result_for_two_levels(model_file, capsys):
     assert 0.5 <= ph["interval_nm"][0] <= ph["torque_nm"] <= ph["interval_nm"][1] <= 12.0
     assert isinstance(ph["disagrees_with_classifier"], bool)
     assert r["levels_g"] == [1.0, 2.0] and not r["single_level"]
+    assert r["prediction_path"] == "numpy"          # a logistic model file predicts from its plain arrays
     assert r["feature_set"].startswith("two_level")
     assert set(r["probabilities"]) == {"severe", "loose", "tight"}
     assert abs(sum(r["probabilities"].values()) - 1) < 1e-3
