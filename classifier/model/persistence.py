@@ -200,6 +200,8 @@ def _check_sets(path: Path, manifest: dict, set_entries) -> None:
 def load_model(path: str | os.PathLike) -> TrainedModel:
     """Load and check a model file with its fitted estimators (skops; see the module docstring for the
     checks). Raises ModelFileError."""
+    # here, not at the top: skops imports all of scikit-learn (2.5 s of CPU in bench_startup.py), which
+    # load_predictor's numpy path must not pay
     import skops.io as sio
     from skops.io.exceptions import UntrustedTypesFoundException
 
