@@ -268,7 +268,7 @@ def _training_curves(model_file: Path, torques, curves):
 def _fitted_curves(curves):
     """The identified clamp model's curves along the measured sweeps (FMU) as (frequency, T) per curve, or
     None (one level, or the fit failed): what a model with the clamp's own fitted f_n, zeta, b, F_c gives."""
-    from .identify.fit import check_curves, identify
+    from .identify.identification import check_curves, identify
     from .identify.fmu_sweep import FmuSweeper
 
     if len({round(c.level_g, 3) for c in curves}) < 2:

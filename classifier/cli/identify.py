@@ -88,7 +88,7 @@ def cmd_identify(args) -> int:
         raise UserError(str(exc).splitlines()[0]) from None
     torque = None
     if not args.no_torque:
-        from ..identify.fit import check_curves
+        from ..identify.identification import check_curves
         from ..identify.torque import physics_torque
 
         # the same physics torque clamp predict prints: this identification, then the law's posterior
@@ -104,7 +104,7 @@ def cmd_identify(args) -> int:
         except FmuBuildError as exc:
             raise UserError(f"--out {args.out}: {str(exc).splitlines()[0]}") from None
     if args.plot:
-        from ..identify.fit import check_curves
+        from ..identify.identification import check_curves
         from ..identify.plot import plot_identification
 
         trimmed = check_curves(curves)

@@ -20,11 +20,13 @@ Example
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import brentq
 
+from ..physics import clamp_law
+from ..physics.clamp import ClampAtTorque
 from ..severity import SEVERITIES, severity_name
 from .spec import SCATTERED, Spec, SpecError
 
@@ -39,38 +41,29 @@ def sample_rng(seed: int, index: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
 
 
-@dataclass(frozen=True)
-class Assembly:
-    """One simulated clamp assembly (SI units): labels and the FMU parameters it runs with.
+#: the order of an assembly's values in a dataset row (as_dict)
+_ROW_ORDER = ("index", "torque", "clearance", "nut_factor", "preload", "unseated", "m", "k", "c", "b", "F_c",
+              "v_eps")
 
-    torque (N m), clearance (m), nut_factor (-), preload (N), unseated (-, the law's lam),
-    m (kg), k (N/m), c (N s/m), b (N/m^3, < 0 softening), F_c (N), v_eps (m/s).
+
+@dataclass(frozen=True, kw_only=True)
+class Assembly(ClampAtTorque):
+    """One simulated clamp assembly (SI units): the law's state at its torque, its scattered parameters
+    (:class:`~classifier.physics.clamp.ClampAtTorque`: torque N m, preload N, unseated -, m kg, k N/m,
+    c N s/m, b N/m^3, F_c N, v_eps m/s, clearance m) and what only a sample has: its ``index`` in the
+    dataset and the nut factor (-) it was tightened with; its severity follows from the torque.
     """
 
     index: int
-    torque: float
-    clearance: float
     nut_factor: float
-    preload: float
-    unseated: float
-    m: float
-    k: float
-    c: float
-    b: float
-    F_c: float
-    v_eps: float
 
     @property
     def severity(self) -> str:
         return severity_of(self.torque)
 
-    def fmu_parameters(self) -> dict:
-        """ClampPipe parameters: the cubic support (spring 1) with explicit, scattered values."""
-        return {"spring": 1, "m": self.m, "k": self.k, "c": self.c, "b": self.b, "F_c": self.F_c,
-                "v_eps": self.v_eps}
-
     def as_dict(self) -> dict:
-        d = asdict(self)
+        """The dataset row's values: index, labels, parameters and severity."""
+        d = {n: getattr(self, n) for n in _ROW_ORDER}
         d["severity"] = self.severity
         return d
 
@@ -78,8 +71,6 @@ class Assembly:
 def _law(spec: Spec | None = None):
     if spec is not None:
         return spec.law_module()
-    from ..physics import clamp_law
-
     return clamp_law
 
 

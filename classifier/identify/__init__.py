@@ -6,9 +6,8 @@ From curves at two or more base levels: f_n, zeta, b (alpha = b/m), F_c with sta
 fit (:func:`identify`: HB1 fit, refined on FMU sweeps), the best-fitting torque of the calibrated clamp law
 (:func:`fit_torque`), and a ClampPipe FMU whose defaults are the identified clamp (:func:`export_fmu`).
 
-Modules: :mod:`.describing` (describing functions), :mod:`.hb1_friction` (HB1 with friction, branch
-following), :mod:`.model` (parameters), :mod:`.fmu_sweep` (the data's sweeps through the FMU), :mod:`.fit`,
-:mod:`.torque`, :mod:`.export` + :mod:`.rebuild` (calibrated FMU), :mod:`.curves_io` (curve-table CSV),
+Modules: :mod:`.identification` (the fit: HB1 least squares refined on FMU sweeps), :mod:`.fmu_sweep` (the
+data's sweeps through the FMU), :mod:`.torque`, :mod:`.export` + :mod:`.rebuild` (calibrated FMU), :mod:`.curves_io` (curve-table CSV),
 :mod:`.plot`; ``clamp identify`` is :mod:`classifier.cli.identify`.
 
 Example
@@ -26,12 +25,11 @@ import numpy as np
 
 from .curves_io import CurveTableError, is_curve_table, read_curve_csv, write_curve_csv
 from .export import export_fmu, read_identification
-from .fit import Estimate, Identification, identify
-from .hb1_friction import hb1_sweep
-from .model import ClampModel
+from ..physics.hb1_friction import hb1_sweep
+from .identification import Estimate, Identification, identify
 from .torque import TorqueFit, fit_torque, law_model, severity
 
-__all__ = ["ClampModel", "CurveTableError", "Estimate", "Identification", "TorqueFit", "export_fmu", "fit_torque",
+__all__ = ["CurveTableError", "Estimate", "Identification", "TorqueFit", "export_fmu", "fit_torque",
            "hb1_sweep", "identify", "identify_files", "law_model", "load_curve_files", "read_curve_csv",
            "read_identification", "severity", "write_curve_csv"]
 

@@ -35,7 +35,7 @@ from importlib import metadata
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
-from .fit import PARAMETERS, Identification
+from .identification import PARAMETERS, Identification
 from .rebuild import CONFIG_DEFAULTS, build_with_defaults
 
 __all__ = ["export_fmu", "read_identification", "TOOL_NAME"]
@@ -135,7 +135,7 @@ def export_fmu(ident: Identification, out: str | os.PathLike, fmi_version: int =
 
     Parameters
     ----------
-    ident : the identification (:func:`classifier.identify.fit.identify`).
+    ident : the identification (:func:`classifier.identify.identification.identify`).
     out : path of the FMU to write (its folder must exist).
     fmi_version : 2 or 3.
     data_files : names of the data files to record (default: the curves' sources).

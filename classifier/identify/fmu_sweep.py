@@ -9,9 +9,9 @@ This keeps the sweep-rate lag and the jumps that steady-state HB1 lacks.
 
 Example
 -------
->>> from classifier.identify.model import ClampModel
+>>> from classifier.physics.clamp import ClampParameters
 >>> with FmuSweeper() as sim:                                           # doctest: +SKIP
-...     T = sim.transmissibility(ClampModel(0.162, 1.2e5, 5.0), curves)
+...     T = sim.transmissibility(ClampParameters(0.162, 1.2e5, 5.0), curves)
 """
 from __future__ import annotations
 
@@ -21,7 +21,8 @@ from typing import Sequence
 import numpy as np
 
 from ..curves import TransmissibilityCurve
-from .model import G_N, ClampModel
+from ..physics.clamp import ClampParameters
+from ..units import G_STANDARD as G_N
 
 __all__ = ["FmuSweeper", "SweepSetup", "sweep_setup", "sweep_rate", "with_sweep_rate", "RATE_DEFAULT"]
 
@@ -124,7 +125,7 @@ class FmuSweeper:
     def __exit__(self, *exc):
         self.close()
 
-    def run(self, model: ClampModel, setup: SweepSetup) -> tuple[TransmissibilityCurve | None, str, str]:
+    def run(self, model: ClampParameters, setup: SweepSetup) -> tuple[TransmissibilityCurve | None, str, str]:
         """One FMU sweep (curve in visit order, status, message)."""
         from ..generate.protocol import SweepProtocol, run_sweep
 
@@ -132,7 +133,7 @@ class FmuSweeper:
         self.n_runs += 1
         return run_sweep(self._fmu, model.fmu_parameters(), setup.level_g, setup.direction, proto)
 
-    def transmissibility(self, model: ClampModel, curves: Sequence[TransmissibilityCurve],
+    def transmissibility(self, model: ClampParameters, curves: Sequence[TransmissibilityCurve],
                          setups: Sequence[SweepSetup] | None = None) -> list[np.ndarray]:
         """FMU transmissibility at each curve's frequencies (NaN for a curve whose run failed)."""
         setups = setups or [sweep_setup(c) for c in curves]

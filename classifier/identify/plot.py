@@ -12,9 +12,9 @@ from typing import Sequence
 import numpy as np
 
 from ..curves import TransmissibilityCurve
-from .fit import Identification, check_curves
-from .hb1_friction import hb1_sweep
-from .model import G_N
+from ..physics.hb1_friction import hb1_sweep
+from ..units import G_STANDARD as G_N
+from .identification import Identification, check_curves
 
 __all__ = ["plot_identification"]
 

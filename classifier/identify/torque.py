@@ -2,7 +2,7 @@
 profile fit of the nominal law.
 
 :func:`physics_torque` (what ``clamp predict`` and ``clamp identify`` report): identify the clamp's parameters
-(:func:`classifier.identify.fit.identify`: f_n, zeta, alpha = b/m, F_c with their covariance; the mass is fixed,
+(:func:`classifier.identify.identification.identify`: f_n, zeta, alpha = b/m, F_c with their covariance; the mass is fixed,
 so only the per-unit-mass quantities k/m = omega_n^2, c/m, b/m, F_c/m are used), then the posterior over torque
 under the generator's scatter model given them (:mod:`classifier.physics.torque_posterior`: the assembly
 scatter at fixed preload, the nut factor's scatter, the identification's own standard errors), with a
@@ -41,6 +41,7 @@ Example
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from typing import Sequence
 
@@ -50,10 +51,13 @@ from scipy.stats import chi2
 
 from ..curves import TransmissibilityCurve
 from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_name
-from .fit import _relative, check_curves
+from ..physics.clamp import ClampParameters
+from ..physics.clamp_law import clamp_parameters
+from ..physics.hb1_friction import hb1_sweep
+from ..physics.torque_posterior import TorquePosterior, observation_from_modal
+from ..units import G_STANDARD as G_N
 from .fmu_sweep import FmuSweeper, sweep_setup, with_sweep_rate
-from .hb1_friction import hb1_sweep
-from .model import G_N, ClampModel
+from .identification import PARAMETERS, check_curves, identify, relative_residuals
 
 __all__ = ["PhysicsTorque", "physics_torque", "TorqueFit", "fit_torque", "law_model", "severity", "TORQUE_RANGE",
            "SEVERITY_LIMITS", "MISFIT_ALPHA"]
@@ -65,16 +69,13 @@ SEVERITY_LIMITS = SEVERITY_THRESHOLDS_NM
 severity = severity_name
 
 
-def law_model(torque: float) -> ClampModel:
-    """The calibrated law's clamp at ``torque`` (N m) as a :class:`ClampModel`.
+def law_model(torque: float) -> ClampParameters:
+    """The calibrated law's clamp at ``torque`` (N m) as a scalar :class:`ClampParameters`.
 
     >>> round(law_model(5.0).k)
     117753
     """
-    from ..physics.clamp_law import clamp_parameters
-
-    p = clamp_parameters(float(torque))
-    return ClampModel(float(p.m), float(p.k), float(p.c), float(p.b), float(p.F_c), float(p.v_eps))
+    return clamp_parameters(float(torque)).scalar()
 
 
 @dataclass
@@ -114,7 +115,7 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
 
     Parameters
     ----------
-    curves : transmissibility curves (>= 2 levels), as for :func:`classifier.identify.fit.identify`.
+    curves : transmissibility curves (>= 2 levels), as for :func:`classifier.identify.identification.identify`.
     method : ``"fmu"`` (residual of FMU sweeps) or ``"hb1"``.
     n_grid : points of the log-spaced scan.
     confidence : level of the profile interval.
@@ -137,7 +138,7 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
             else:
                 T = [hb1_sweep(c.frequency, c.level_g, c.direction, p, float(c.meta.get("g_n", G_N)))[0]
                      for c in curves]
-            r = _relative(T, curves)
+            r = relative_residuals(T, curves)
             cache[tau] = float(r @ r)
         return cache[tau]
 
@@ -227,7 +228,7 @@ class PhysicsTorque:
 def _law_curve_rms(law, torque, nut, curves, fmi_version, sweeper=None):
     """RMS relative residual of the law's nominal clamp at (torque, nut factor) along the data's sweeps."""
     p = law.clamp_parameters(float(torque), nut_factor=nut) if nut is not None else law.clamp_parameters(float(torque))
-    model = ClampModel(float(p.m), float(p.k), float(p.c), float(p.b), float(p.F_c), float(p.v_eps))
+    model = p.scalar()
     own = sweeper is None
     sim = FmuSweeper(fmi_version) if own else sweeper
     try:
@@ -235,7 +236,7 @@ def _law_curve_rms(law, torque, nut, curves, fmi_version, sweeper=None):
     finally:
         if own:
             sim.close()
-    r = _relative(T, curves)
+    r = relative_residuals(T, curves)
     return float(np.sqrt(np.mean(r * r)))
 
 
@@ -258,15 +259,10 @@ def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: flo
         9.80665).
     law_curves : also run the law's nominal curves at the median torque (one FMU sweep per curve) for the
         RMS comparison.
-    identification : an :class:`~classifier.identify.fit.Identification` of these curves already made.
+    identification : an :class:`~classifier.identify.identification.Identification` of these curves already made.
 
-    Raises ValueError (too few levels or points, bad level) like :func:`classifier.identify.fit.identify`.
+    Raises ValueError (too few levels or points, bad level) like :func:`classifier.identify.identification.identify`.
     """
-    import time
-
-    from ..physics.torque_posterior import TorquePosterior, observation_from_modal
-    from .fit import PARAMETERS, identify
-
     t0 = time.perf_counter()
     curves = check_curves(with_sweep_rate(curves, rate))
     if posterior is None:

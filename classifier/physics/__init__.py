@@ -25,7 +25,7 @@ from .harmonic_balance import (
     linear_receptance,
     linear_transmissibility,
 )
-from .identification import (
+from .table2 import (
     G_PAPER,
     PAPER_EQ32,
     PAPER_EQ34,

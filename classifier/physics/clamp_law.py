@@ -1,6 +1,6 @@
 """The calibrated clamp law: tightening torque tau (N m) -> single-DOF clamp-pipe parameters.
 
-Pure numpy; imports nothing else of ``classifier`` (the C FMU ports it 1:1, see docs/clamp-law.md).
+Pure numpy; imports only the parameter type (:mod:`.clamp`) of ``classifier`` (the C FMU ports it 1:1, see docs/clamp-law.md).
 
 Model the law feeds (relative coordinate x = pipe minus base, v = x')::
 
@@ -40,7 +40,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .clamp import ClampAtTorque, ClampParameters, V_EPS_DEFAULT
+
 __all__ = [
+    "ClampAtTorque",
     "ClampParameters",
     "ScatterParameters",
     "clamp_parameters",
@@ -97,7 +100,7 @@ N_LOOSE = 0.73885
 #: velocity amplitude, 0.3 and 0.6 m/s; the describing function then sits a few % below Coulomb's, which the
 #: fitted N_LOOSE absorbs. 0.01 m/s fitted the rows as well but makes the FMU's integrator resolve a 5x
 #: sharper transition at every velocity reversal, about 1.6x the cost of a sweep; refitted for 0.05).
-V_EPS = 0.05
+V_EPS = V_EPS_DEFAULT
 #: m, 7.6e-5. Paper (Fig. 8): clearance at 5 N m relative to 10 N m.
 S_PAPER_5_MINUS_10 = 7.6e-5
 #: N m. Torque range over which the law was calibrated / is claimed valid.
@@ -125,28 +128,6 @@ def _lam_at(tau):
 S_LOOSE = S_PAPER_5_MINUS_10 / (_lam_at(5.0) - _lam_at(10.0))
 
 
-@dataclass(frozen=True)
-class ClampParameters:
-    """Clamp-pipe parameters (numpy arrays shaped like the torque input; 0-d for a scalar)."""
-
-    torque: np.ndarray     # N m
-    preload: np.ndarray    # N
-    unseated: np.ndarray   # -, lam
-    m: np.ndarray          # kg
-    k: np.ndarray          # N/m
-    c: np.ndarray          # N s/m
-    b: np.ndarray          # N/m^3 (< 0 softening)
-    F_c: np.ndarray        # N
-    v_eps: np.ndarray      # m/s
-    clearance: np.ndarray  # m (full clearance s)
-
-    def as_dict(self) -> dict:
-        return {f: getattr(self, f) for f in self.__dataclass_fields__}
-
-    def __getitem__(self, key):  # dict-style access, p["k"]
-        return getattr(self, key)
-
-
 def _check_torque(torque):
     tau = np.asarray(torque, dtype=float)
     if not np.all(np.isfinite(tau)) or np.any(tau <= 0.0):
@@ -154,7 +135,7 @@ def _check_torque(torque):
     return tau
 
 
-def clamp_parameters(torque, nut_factor=K_NUT, bolt_diameter=D_BOLT) -> ClampParameters:
+def clamp_parameters(torque, nut_factor=K_NUT, bolt_diameter=D_BOLT) -> ClampAtTorque:
     """Calibrated clamp law.
 
     Parameters
@@ -168,7 +149,8 @@ def clamp_parameters(torque, nut_factor=K_NUT, bolt_diameter=D_BOLT) -> ClampPar
 
     Returns
     -------
-    ClampParameters with m (kg), k (N/m), c (N s/m), b (N/m^3), F_c (N), v_eps (m/s), clearance (m),
+    :class:`~classifier.physics.clamp.ClampAtTorque` (arrays shaped like ``torque``, 0-d for a scalar)
+    with m (kg), k (N/m), c (N s/m), b (N/m^3), F_c (N), v_eps (m/s), clearance (m),
     preload (N), unseated (-), torque (N m).
 
     Raises
@@ -179,7 +161,7 @@ def clamp_parameters(torque, nut_factor=K_NUT, bolt_diameter=D_BOLT) -> ClampPar
     p = preload(tau, nut_factor, bolt_diameter)
     lam = 1.0 / (1.0 + (p / P_SEAT) ** N_SEAT)
     ones = np.ones_like(tau)
-    return ClampParameters(
+    return ClampAtTorque(
         torque=tau,
         preload=p,
         unseated=lam,

@@ -58,9 +58,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .clamp_law import ClampParameters, ScatterParameters, scatter_at
+from .clamp import ClampAtTorque, ClampParameters
+from .clamp_law import ScatterParameters, scatter_at
 
 __all__ = [
+    "ClampAtTorque",
     "ClampParameters",
     "ScatterParameters",
     "clamp_parameters",
@@ -166,7 +168,7 @@ def unseated_fraction(torque, nut_factor=K_NUT, bolt_diameter=D_BOLT):
     return _fractions(preload(tau, nut_factor, bolt_diameter), constants())[0]
 
 
-def evaluate(torque, C: dict, nut_factor=None, bolt_diameter=None) -> ClampParameters:
+def evaluate(torque, C: dict, nut_factor=None, bolt_diameter=None) -> ClampAtTorque:
     """The law with constants C (a dict of CONSTANT_NAMES); ``clamp_parameters`` is ``evaluate`` with the
     stored constants. nut_factor / bolt_diameter default to C's K_NUT / D_BOLT. The clearance constant is
     derived from C at its nominal K_NUT."""
@@ -176,7 +178,7 @@ def evaluate(torque, C: dict, nut_factor=None, bolt_diameter=None) -> ClampParam
     p = tau / (K * D)
     u, w = _fractions(p, C)
     ones = np.ones_like(tau)
-    return ClampParameters(
+    return ClampAtTorque(
         torque=tau,
         preload=p,
         unseated=u,
@@ -194,7 +196,7 @@ def evaluate(torque, C: dict, nut_factor=None, bolt_diameter=None) -> ClampParam
 S_LOOSE = _s_loose(constants())
 
 
-def clamp_parameters(torque, nut_factor=K_NUT, bolt_diameter=D_BOLT) -> ClampParameters:
+def clamp_parameters(torque, nut_factor=K_NUT, bolt_diameter=D_BOLT) -> ClampAtTorque:
     """The alternative clamp law.
 
     Parameters
@@ -207,7 +209,7 @@ def clamp_parameters(torque, nut_factor=K_NUT, bolt_diameter=D_BOLT) -> ClampPar
 
     Returns
     -------
-    ClampParameters with m (kg), k (N/m), c (N s/m), b (N/m^3), F_c (N), v_eps (m/s), clearance (m),
+    ClampAtTorque with m (kg), k (N/m), c (N s/m), b (N/m^3), F_c (N), v_eps (m/s), clearance (m),
     preload (N), unseated (-, the contact's open fraction u), torque (N m).
 
     Raises

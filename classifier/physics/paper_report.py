@@ -26,7 +26,7 @@ from .harmonic_balance import (
     hb1_is_stable,
     linear_transmissibility,
 )
-from .identification import (
+from .table2 import (
     G_PAPER,
     PAPER_EQ32,
     PAPER_EQ34,

@@ -6,7 +6,8 @@ import pytest
 
 from classifier.fmu import ClampPipe
 from classifier.generate.protocol import SweepProtocol, run_sweep
-from classifier.identify import ClampModel, identify, law_model
+from classifier.identify import identify, law_model
+from classifier.physics.clamp import ClampParameters
 
 G_N = 9.80665
 NOISE = 0.005
@@ -27,15 +28,15 @@ def make_curves(clamp: dict, seed: int, levels=((1.0, 0.1), (2.0, 0.05)), direct
 
 
 @pytest.fixture(scope="session")
-def nonlinear_truth() -> ClampModel:
+def nonlinear_truth() -> ClampParameters:
     """The calibrated law at 1 N m as an explicit cubic + friction clamp: b = -1.234e10 N/m^3, F_c = 0.148 N."""
     return law_model(1.0)
 
 
 @pytest.fixture(scope="session")
-def linear_truth(nonlinear_truth) -> ClampModel:
+def linear_truth(nonlinear_truth) -> ClampParameters:
     p = nonlinear_truth
-    return ClampModel(p.m, p.k, p.c, 0.0, 0.0, p.v_eps)
+    return ClampParameters(p.m, p.k, p.c, 0.0, 0.0, p.v_eps)
 
 
 @pytest.fixture(scope="session")

@@ -1,7 +1,7 @@
 """Smoke tie-in: Table 2's linear identification reproduced from its inputs."""
 import pytest
 
-from classifier.physics.identification import G_PAPER, PAPER_TABLE2 as T2, identify_linear
+from classifier.physics.table2 import G_PAPER, PAPER_TABLE2 as T2, identify_linear
 
 
 def test_table2_from_its_inputs():

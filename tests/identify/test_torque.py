@@ -8,7 +8,7 @@ import pytest
 from classifier.fmu import ClampPipe
 from classifier.generate.protocol import SweepProtocol, run_sweep
 from classifier.identify import fit_torque, law_model, severity
-from classifier.identify.model import G_N
+from classifier.units import G_STANDARD as G_N
 from classifier.identify.torque import physics_torque
 from tests.identify.conftest import make_curves
 

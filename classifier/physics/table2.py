@@ -21,6 +21,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from .clamp import ClampParameters
 from .rayleigh import rayleigh_damping
 
 __all__ = [
@@ -152,35 +153,22 @@ def mass_implied_by_table2(table=None) -> dict:
     return {"from_k": float(m_k), "from_c": float(m_c), "from_F0": float(m_F)}
 
 
-@dataclass(frozen=True)
-class EquationCoefficients:
-    """Coefficients of ``m x'' + c x' + k x + b x^3 = F0 cos(W t)`` and per unit mass.
+@dataclass(frozen=True, kw_only=True)
+class EquationCoefficients(ClampParameters):
+    """The clamp under a harmonic force, ``m x'' + c x' + k x + b x^3 = F0 cos(W t)``: the clamp's
+    parameters (m kg, c N s/m, k N/m, b N/m^3) plus the force amplitude F0 (N) and its angular frequency
+    W (rad/s), which a clamp alone does not have.
 
     ``per_unit_mass`` gives Eq. 34's form ``x'' + (c/m) x' + (k/m) x + (b/m) x^3 = (F0/m) cos``.
     """
 
-    m: float
-    c: float
-    k: float
-    b: float
     F0: float
     W: float
 
     @property
     def per_unit_mass(self) -> dict:
         """``{"c_m": c/m (1/s), "k_m": k/m (1/s^2), "b_m": b/m (1/(m^2 s^2)), "f": F0/m (m/s^2), "W"}``."""
-        return {"c_m": self.c / self.m, "k_m": self.k / self.m, "b_m": self.b / self.m,
-                "f": self.F0 / self.m, "W": self.W}
-
-    @property
-    def w_n(self) -> float:
-        """Linear natural angular frequency sqrt(k/m), rad/s."""
-        return float(np.sqrt(self.k / self.m))
-
-    @property
-    def mu(self) -> float:
-        """c / (2 m), 1/s."""
-        return self.c / (2 * self.m)
+        return {**super().per_unit_mass, "f": self.F0 / self.m, "W": self.W}
 
 
 def equation_coefficients(m, c, k, F0, W, b=0.0) -> EquationCoefficients:
@@ -192,4 +180,4 @@ def equation_coefficients(m, c, k, F0, W, b=0.0) -> EquationCoefficients:
     >>> {k: round(v, 2) for k, v in e.per_unit_mass.items() if k in ("c_m", "f")}
     {'c_m': 61.7, 'f': 39.37}
     """
-    return EquationCoefficients(float(m), float(c), float(k), float(b), float(F0), float(W))
+    return EquationCoefficients(m=float(m), c=float(c), k=float(k), b=float(b), F0=float(F0), W=float(W))

@@ -3,7 +3,7 @@
 Estimated (modal form, m and v_eps fixed): f_n (Hz), zeta (-), alpha = b/m (1/(m^2 s^2)), F_c (N).
 
 1. **HB1 fit** (:func:`fit_hb1`): relative residuals ``(T_model - T_data) / T_data`` of the steady-state
-   single-harmonic balance (:mod:`.hb1_friction`) along every curve, minimised by
+   single-harmonic balance (:mod:`classifier.physics.hb1_friction`) along every curve, minimised by
    ``scipy.optimize.least_squares`` (trust region, F_c >= 0, zeta > 0) from a closed-form start (peak shift
    between levels -> alpha; peak height at two levels -> viscous and Coulomb share) and from a
    friction-free start; the better one is kept.
@@ -32,11 +32,14 @@ from scipy.optimize import least_squares
 
 from ..curves import TransmissibilityCurve
 from .fmu_sweep import RATE_DEFAULT, FmuSweeper, sweep_setup
-from .hb1_friction import EPS_HB1_MAX, hb1_sweep, nonlinearity_eps
-from .model import G_N, M_DEFAULT, V_EPS_DEFAULT, ClampModel
+from ..physics.clamp import V_EPS_DEFAULT, ClampParameters
+from ..physics.clamp_law import M_PIPE as M_DEFAULT
+from ..physics.hb1_friction import EPS_HB1_MAX, hb1_sweep
+from ..physics.validity import nonlinearity_eps
+from ..units import G_STANDARD as G_N
 
 __all__ = ["PARAMETERS", "UNITS", "Estimate", "FitStage", "Identification", "check_curves", "initial_guess",
-           "fit_hb1", "refine_fmu", "identify", "model_of"]
+           "fit_hb1", "refine_fmu", "identify", "model_of", "relative_residuals"]
 
 PARAMETERS = ("f_n", "zeta", "alpha", "F_c")
 UNITS = {"f_n": "Hz", "zeta": "-", "alpha": "1/(m^2 s^2)", "F_c": "N", "k": "N/m", "c": "N s/m",
@@ -87,7 +90,7 @@ class FitStage:
 class Identification:
     """Result of :func:`identify`.
 
-    model : the identified :class:`ClampModel` (the final stage's).
+    model : the identified :class:`ClampParameters` (the final stage's).
     method : ``"fmu"`` (HB1 start refined on FMU sweeps) or ``"hb1"``.
     estimates : name -> :class:`Estimate` for f_n, zeta, alpha, F_c, k, c, b (and m, v_eps fixed, sigma 0).
     covariance : 4x4 of (f_n, zeta, alpha, F_c).
@@ -97,7 +100,7 @@ class Identification:
     linear : |b| < 2 sigma_b and F_c < 2 sigma_F. messages : plain-language findings.
     """
 
-    model: ClampModel
+    model: ClampParameters
     method: str
     estimates: dict
     covariance: np.ndarray
@@ -132,10 +135,10 @@ class Identification:
         }
 
 
-def model_of(theta, mass: float, v_eps: float) -> ClampModel:
-    """:class:`ClampModel` of theta = (f_n Hz, zeta, alpha 1/(m^2 s^2), F_c N) at mass (kg), v_eps (m/s)."""
+def model_of(theta, mass: float, v_eps: float) -> ClampParameters:
+    """:class:`ClampParameters` of theta = (f_n Hz, zeta, alpha 1/(m^2 s^2), F_c N) at mass (kg), v_eps (m/s)."""
     f_n, zeta, alpha, F_c = map(float, theta)
-    return ClampModel.from_modal(f_n, zeta, alpha, max(F_c, 0.0), m=mass, v_eps=v_eps)
+    return ClampParameters.from_modal(f_n, zeta, alpha, max(F_c, 0.0), m=mass, v_eps=v_eps)
 
 
 def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2) -> list[TransmissibilityCurve]:
@@ -210,18 +213,19 @@ def initial_guess(curves, mass: float = M_DEFAULT, g_n: float = G_N) -> np.ndarr
     return np.array([w_n / (2 * np.pi), zeta, alpha, F])
 
 
-def _relative(models: list[np.ndarray], curves) -> np.ndarray:
+def relative_residuals(models: list[np.ndarray], curves) -> np.ndarray:
+    """(T_model - T_data) / T_data (-) over every curve, concatenated; a non-finite model value counts as -1."""
     r = np.concatenate([(Tm - c.transmissibility) / c.transmissibility for Tm, c in zip(models, curves)])
     return np.where(np.isfinite(r), r, -1.0)
 
 
 def _goodness(models: list[np.ndarray], curves) -> tuple[float, float, list]:
-    rel = _relative(models, curves)
+    rel = relative_residuals(models, curves)
     T = np.concatenate([c.transmissibility for c in curves])
     Tm = np.concatenate(models)
     Tm = np.where(np.isfinite(Tm), Tm, 0.0)
     r2 = 1.0 - float(np.sum((Tm - T) ** 2) / np.sum((T - T.mean()) ** 2))
-    per = [float(np.sqrt(np.mean(_relative([m], [c]) ** 2))) for m, c in zip(models, curves)]
+    per = [float(np.sqrt(np.mean(relative_residuals([m], [c]) ** 2))) for m, c in zip(models, curves)]
     return float(np.sqrt(np.mean(rel**2))), r2, per
 
 
@@ -262,7 +266,7 @@ def fit_hb1(curves, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT, g_n: 
     ub = np.array([2.0 * fmax, 0.5, np.inf, np.inf]) / _SCALE
 
     def fun(u):
-        return _relative(_hb1_curves(u * _SCALE, curves, mass, v_eps, g_n), curves)
+        return relative_residuals(_hb1_curves(u * _SCALE, curves, mass, v_eps, g_n), curves)
 
     def jac(u):  # forward differences with absolute steps (a relative step vanishes at F_c = 0)
         return _forward_jacobian(fun, u, ub, HB1_STEP)
@@ -310,7 +314,7 @@ def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = 
         return cache[key]
 
     def fun(u):
-        return _relative(curves_at(u), curves)
+        return relative_residuals(curves_at(u), curves)
 
     def jac(u):  # forward differences of FD_STEP standard errors (absolute, in whitened units)
         return _forward_jacobian(fun, u, ub, FD_STEP)
@@ -411,7 +415,7 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
     eps_max = 0.0
     for c in curves:
         _, a = hb1_sweep(c.frequency, c.level_g, c.direction, model, float(c.meta.get("g_n", gn)))
-        eps_max = max(eps_max, float(np.nanmax(nonlinearity_eps(a, model))))
+        eps_max = max(eps_max, float(np.nanmax(nonlinearity_eps(a, model.w_n, model.alpha))))
     b, F = est["b"], est["F_c"]
     b_zero = abs(b.value) < 2 * b.sigma
     F_zero = F.value < 2 * F.sigma

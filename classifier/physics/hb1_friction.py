@@ -17,14 +17,14 @@ follows is picked by continuation in the order the sweep visits the frequencies:
 stable root (from rest), then the stable root nearest (in ln a) to the previous one; when that branch ends
 at a fold, the only remaining root is the jump. HB1 is steady state: it has no sweep-rate lag.
 
-Validity: eps = |b/m| a^2 / w_n^2 (see :func:`nonlinearity_eps`); HB1 is within 1 % of the exact softening
+Validity: eps = |b/m| a^2 / w_n^2 (:func:`classifier.physics.validity.nonlinearity_eps`); HB1 is within 1 % of the exact softening
 backbone up to eps ~ 0.5 (classifier/physics/validity.py); this package calls it outside its range above
 :data:`EPS_HB1_MAX` = 0.3.
 
 Example
 -------
->>> from classifier.identify.model import ClampModel
->>> p = ClampModel(m=0.162, k=1.1757e5, c=4.665, b=-1.234e10, F_c=0.1478)
+>>> from classifier.physics.clamp import ClampParameters
+>>> p = ClampParameters(m=0.162, k=1.1757e5, c=4.665, b=-1.234e10, F_c=0.1478)
 >>> f = np.arange(125.0, 145.0, 0.1)
 >>> T, a = hb1_sweep(f, 1.0, "up", p)
 >>> round(float(f[np.argmax(T)]), 1), round(float(T.max()), 1)
@@ -34,11 +34,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..units import G_STANDARD
+from .clamp import ClampParameters
 from .describing import friction_gain
-from .model import G_N, ClampModel
 
-__all__ = ["EPS_HB1_MAX", "amplitude_roots", "follow_branch", "hb1_sweep", "hb1_transmissibility",
-           "nonlinearity_eps"]
+__all__ = ["EPS_HB1_MAX", "amplitude_roots", "follow_branch", "hb1_sweep", "hb1_transmissibility"]
 
 #: -, largest eps = |alpha| a^2 / w_n^2 at which this package trusts HB1.
 EPS_HB1_MAX = 0.3
@@ -46,7 +46,7 @@ _N_GRID = 200
 _N_ILLINOIS = 8
 
 
-def _phi(a, W, p: ClampModel, A):
+def _phi(a, W, p: ClampParameters, A):
     """ln(h + A^2) - ln(A^2): the sign of h, and nearly linear in ln a (exactly so for a linear clamp)."""
     w2 = p.k / p.m
     g = 0.75 * p.b / p.m
@@ -55,14 +55,14 @@ def _phi(a, W, p: ClampModel, A):
         return np.log(a * a * (w2 - W * W + g * a * a) ** 2 + damp * damp) - 2.0 * np.log(A)
 
 
-def amplitude_roots(W, A, p: ClampModel, n_grid: int = _N_GRID) -> np.ndarray:
+def amplitude_roots(W, A, p: ClampParameters, n_grid: int = _N_GRID) -> np.ndarray:
     """All HB1 amplitudes (m) at angular frequencies ``W`` (rad/s) under base acceleration ``A`` (m/s^2).
 
     Returns an array (len(W), n_max), ascending along axis 1, NaN-padded (n_max >= 1).
     Requires c > 0 and F_c >= 0.
 
-    >>> from classifier.identify.model import ClampModel
-    >>> r = amplitude_roots([2 * np.pi * 100.0], 9.80665, ClampModel(0.162, 1.2e5, 5.0))
+    >>> from classifier.physics.clamp import ClampParameters
+    >>> r = amplitude_roots([2 * np.pi * 100.0], 9.80665, ClampParameters(0.162, 1.2e5, 5.0))
     >>> r.shape, bool(abs(r[0, 0] - 9.80665 / abs(1.2e5 / 0.162 - (200 * np.pi) ** 2 + 200j * np.pi * 5.0 / 0.162)) < 1e-12)
     ((1, 1), True)
     """
@@ -125,7 +125,7 @@ def follow_branch(roots: np.ndarray) -> np.ndarray:
     return a
 
 
-def hb1_transmissibility(a, W, p: ClampModel, A):
+def hb1_transmissibility(a, W, p: ClampParameters, A):
     """Transmissibility (-) of the HB1 state of amplitude ``a`` (m) at ``W`` (rad/s), base acceleration A (m/s^2)."""
     a = np.asarray(a, float)
     W = np.asarray(W, float)
@@ -135,7 +135,7 @@ def hb1_transmissibility(a, W, p: ClampModel, A):
     return np.sqrt(a * a * (w2 + g * a * a) ** 2 + damp * damp) / A
 
 
-def hb1_sweep(frequency, level_g, direction, p: ClampModel, g_n: float = G_N):
+def hb1_sweep(frequency, level_g, direction, p: ClampParameters, g_n: float = G_STANDARD):
     """HB1 transmissibility and amplitude along a sweep.
 
     Parameters
@@ -144,8 +144,8 @@ def hb1_sweep(frequency, level_g, direction, p: ClampModel, g_n: float = G_N):
         (``"up"``: increasing frequency, ``"down"``: decreasing) and results returned in the given order.
     level_g : base acceleration amplitude (g); A = level_g * g_n.
     direction : ``"up"`` or ``"down"``.
-    p : :class:`ClampModel`.
-    g_n : m/s^2 per g.
+    p : :class:`ClampParameters`.
+    g_n : m/s^2 per g (default standard gravity).
 
     Returns
     -------
@@ -166,13 +166,3 @@ def hb1_sweep(frequency, level_g, direction, p: ClampModel, g_n: float = G_N):
     T[order] = T_visit
     a[order] = a_visit
     return T, a
-
-
-def nonlinearity_eps(a, p: ClampModel):
-    """eps = |b/m| a^2 / w_n^2 (-) at amplitude a (m): the cubic's share of the restoring force.
-
-    >>> from classifier.identify.model import ClampModel
-    >>> round(float(nonlinearity_eps(3.5e-4, ClampModel(0.162, 1.2e5, 5.0, b=-1.2e10))), 4)
-    0.0123
-    """
-    return abs(p.b / p.m) * np.asarray(a, float) ** 2 / (p.k / p.m)

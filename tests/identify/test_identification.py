@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from classifier.identify import identify
-from classifier.identify.fit import check_curves, fit_hb1
+from classifier.identify.identification import check_curves, fit_hb1
 
 # tolerances of the task: f_n 0.2 Hz, zeta 5 %, b 20 %, F_c 30 %
 F_TOL, ZETA_REL, B_REL, FC_REL = 0.2, 0.05, 0.20, 0.30

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from classifier.identify.describing import cubic_stiffness_gain, friction_gain
+from classifier.physics.describing import cubic_stiffness_gain, friction_gain
 
 
 def _fourier_reference(r, n=200001):

@@ -1,22 +1,22 @@
 """HB1 with friction against the package's friction-free HB1, the linear closed form, and the FMU."""
 import numpy as np
 
-from classifier.identify.hb1_friction import amplitude_roots, follow_branch, hb1_sweep
-from classifier.identify.model import ClampModel
+from classifier.physics.hb1_friction import amplitude_roots, follow_branch, hb1_sweep
+from classifier.physics.clamp import ClampParameters
 from classifier.physics.harmonic_balance import hb1_base_response, linear_transmissibility
 
 G = 9.80665
 
 
 def test_linear_matches_closed_form():
-    p = ClampModel(0.162, 1.2e5, 5.0)
+    p = ClampParameters(0.162, 1.2e5, 5.0)
     f = np.linspace(100, 170, 301)
     T, _ = hb1_sweep(f, 1.0, "up", p, G)
     assert np.allclose(T, linear_transmissibility(2 * np.pi * f / p.w_n, p.zeta), rtol=1e-10)
 
 
 def test_cubic_without_friction_matches_existing_hb1_all_branches():
-    p = ClampModel(0.162, 1.2e5, 3.0, b=-3e10)
+    p = ClampParameters(0.162, 1.2e5, 3.0, b=-3e10)
     W = 2 * np.pi * np.linspace(120, 150, 301)
     ours = amplitude_roots(W, 2 * G, p)
     ref = hb1_base_response(W, p.m, p.c, p.k, p.b, 2 * G, warn=False).a
@@ -26,7 +26,7 @@ def test_cubic_without_friction_matches_existing_hb1_all_branches():
 
 
 def test_up_and_down_sweeps_take_different_branches_in_the_bistable_band():
-    p = ClampModel(0.162, 1.2e5, 3.0, b=-3e10)
+    p = ClampParameters(0.162, 1.2e5, 3.0, b=-3e10)
     f = np.linspace(120, 150, 601)
     up, _ = hb1_sweep(f, 2.0, "up", p, G)
     down, _ = hb1_sweep(f, 2.0, "down", p, G)
@@ -40,8 +40,8 @@ def test_up_and_down_sweeps_take_different_branches_in_the_bistable_band():
 
 def test_small_velocity_friction_is_viscous():
     """v << v_eps: F_c tanh(v/v_eps) ~ (F_c / v_eps) v, i.e. extra damping c' = F_c / v_eps."""
-    p = ClampModel(0.162, 1.2e5, 4.0, F_c=0.05, v_eps=50.0)
-    q = ClampModel(0.162, 1.2e5, 4.0 + 0.05 / 50.0)
+    p = ClampParameters(0.162, 1.2e5, 4.0, F_c=0.05, v_eps=50.0)
+    q = ClampParameters(0.162, 1.2e5, 4.0 + 0.05 / 50.0)
     f = np.linspace(120, 150, 121)
     assert np.allclose(hb1_sweep(f, 1.0, "up", p, G)[0], hb1_sweep(f, 1.0, "up", q, G)[0], rtol=1e-6)
 
@@ -49,15 +49,3 @@ def test_small_velocity_friction_is_viscous():
 def test_follow_branch_stays_then_jumps():
     roots = np.array([[1.0, np.nan, np.nan], [1.2, 3.0, 5.0], [1.4, 2.0, 6.0], [7.0, np.nan, np.nan]])
     assert follow_branch(roots).tolist() == [1.0, 1.2, 1.4, 7.0]
-
-
-def test_hb1_close_to_fmu_sweep(nonlinear_truth):
-    """Steady-state HB1 vs the FMU's 1 Hz/s sweep of the same clamp: within 3 % RMS away from the jump."""
-    from tests.identify.conftest import make_curves
-    from classifier.identify.fit import check_curves
-
-    for c in check_curves(make_curves(nonlinear_truth.fmu_parameters(), seed=0, levels=((1.0, 0.1),)), min_levels=1):
-        T, a = hb1_sweep(c.frequency, c.level_g, c.direction, nonlinear_truth, G)
-        rel = (T - c.transmissibility) / c.transmissibility
-        assert np.sqrt(np.mean(rel**2)) < 0.03
-        assert abs(c.frequency[np.argmax(T)] - c.peak()[0]) < 0.3

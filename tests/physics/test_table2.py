@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from classifier.physics.harmonic_balance import linear_receptance
-from classifier.physics.identification import (
+from classifier.physics.table2 import (
     G_PAPER, PAPER_TABLE2 as T2, equation_coefficients, identify_linear, mass_implied_by_table2)
 
 M_PAPER = 0.16173  # the mass the paper must have computed with (see mass_implied test)
