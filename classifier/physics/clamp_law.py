@@ -56,7 +56,7 @@ __all__ = [
 ]
 
 # --------------------------------------------------------------------------------------------------
-# Constants. Unit, value, origin. "fitted" = calibrated by classifier/physics/clamp_law_fit.py against
+# Constants. Unit, value, origin. "fitted" = calibrated by classifier/calibration/default_law.py against
 # the paper's Tables 3-5 (time-domain 1 Hz/s up-sweep 110->150 Hz, g = 9.8 m/s^2).
 # --------------------------------------------------------------------------------------------------
 

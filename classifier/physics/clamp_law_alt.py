@@ -78,7 +78,7 @@ __all__ = [
 ]
 
 # --------------------------------------------------------------------------------------------------
-# Constants. "fitted" = calibrated by classifier/physics/clamp_law_alt_fit.py against the paper's Tables 3-5
+# Constants. "fitted" = calibrated by classifier/calibration/alt_law.py against the paper's Tables 3-5
 # through the FMU (spring 1, 110 -> 150 Hz up-sweep at 1 Hz/s, g = 9.8 m/s^2); "chosen" = set where the
 # data say nothing (the fit's worst row hardly depends on it: see the profile in docs/clamp-law.md).
 # --------------------------------------------------------------------------------------------------

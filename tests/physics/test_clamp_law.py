@@ -1,12 +1,9 @@
-"""Tests of the calibrated clamp law (classifier/physics/clamp_law.py) and its calibration."""
-
-import math
+"""Tests of the calibrated clamp law (classifier/physics/clamp_law.py); its calibration: tests/calibration/."""
 
 import numpy as np
 import pytest
 
 from classifier.physics import clamp_law as L
-from classifier.physics import clamp_law_fit as F
 
 TAU = np.linspace(L.TORQUE_MIN, L.TORQUE_MAX, 2001)
 
@@ -73,14 +70,6 @@ def test_extrapolation_finite():
     assert float(p.k[-1]) == pytest.approx(L.K_TIGHT, rel=1e-6)
 
 
-def test_fit_module_law_matches_stored_law():
-    C = F.stored_constants()
-    for tq in (0.5, 1.0, 5.0, 10.0, 12.0):
-        a, b = F.law_with(tq, C), L.clamp_parameters(tq)
-        for name in ("m", "k", "c", "b", "F_c", "v_eps"):
-            assert float(a[name]) == pytest.approx(float(b[name]), rel=1e-12)
-
-
 def test_scatter_wider_when_loose():
     s = L.scatter_parameters(TAU)
     for name in ("k", "c", "b", "clearance", "F_c"):
@@ -91,49 +80,3 @@ def test_scatter_wider_when_loose():
     assert np.all(s.nut_factor == L.SIGMA_NUT_FACTOR)
 
 
-def test_friction_describing_function_limits():
-    assert F.friction_df(1e-3) == pytest.approx(1e-3, rel=1e-3)
-    assert F.friction_df(1e4) == pytest.approx(4 / math.pi, rel=1e-3)
-    r = np.geomspace(1e-3, 1e4, 50)
-    assert np.allclose(F.friction_df(r), F.friction_df_quadrature(r), atol=1e-5)
-
-
-def test_hb_linear_matches_closed_form():
-    m, zeta, fn = 0.162, 0.02, 136.0
-    wn = 2 * math.pi * fn
-    k, c = m * wn * wn, 2 * m * wn * zeta
-    r = F.steady_state_sweep(m, k, c, 0.0, 0.0, 0.01, 9.8, f=np.arange(130, 142, 0.01))
-    fr = r["f"] / fn
-    T = np.sqrt(1 + (2 * zeta * fr) ** 2) / np.sqrt((1 - fr ** 2) ** 2 + (2 * zeta * fr) ** 2)
-    assert np.allclose(r["T"], T, rtol=1e-6)
-
-
-def _check_rows(rows):
-    tgt = np.array([[t[2], t[3]] for t in F.TARGETS])
-    err = rows - tgt
-    assert np.all(np.abs(err[:, 0]) <= F.TOL_F), err
-    assert np.all(np.abs(err[:, 1]) <= F.TOL_T), err
-    shift = rows[1::2, 0] - rows[::2, 0]
-    rise = rows[1::2, 1] - rows[::2, 1]
-    assert np.all(shift < 0), shift           # resonance falls 1 g -> 2 g
-    assert np.all(rise > 0), rise             # transmissibility rises 1 g -> 2 g
-    assert rise[0] >= rise[1] > rise[2], rise  # ordered 1 N m >= 5 N m > 10 N m
-
-
-def test_six_rows_steady_state():
-    _check_rows(F.steady_state_rows())
-
-
-def test_steady_state_single_valued_and_bounded():
-    for tq, ag, _, _ in F.TARGETS:
-        _, _, r = F.steady_state_peak(L.clamp_parameters(tq), ag)
-        assert r["multi"] == 1 and not r["escaped"]
-
-
-def test_six_rows_time_domain_sweep():
-    """The rig protocol (110 -> 150 Hz at 1 Hz/s from rest, RK4 dt = 1e-4 s): ~7-10 s for the six sweeps."""
-    td = F.time_domain_rows()
-    _check_rows(td)
-    ss = F.steady_state_rows()
-    lag = td[:, 0] - ss[:, 0]
-    assert np.all((lag > 0.0) & (lag < 0.5)), lag  # an up-sweep lags the steady-state peak slightly

@@ -1,14 +1,14 @@
 """Calibration of the alternative clamp law (classifier/physics/clamp_law_alt.py) against Tables 3-5.
 
-Run ``python -m classifier.physics.clamp_law_alt_fit`` to print the six rig rows of the stored law through
+Run ``python -m classifier.calibration.alt_law`` to print the six rig rows of the stored law through
 the ClampPipe FMU (spring 1 with the law's explicit m, k, c, b, F_c, v_eps: how the generator runs every
 assembly), beside HB1 and the default law, plus the parameter table of both laws. ``--fit`` recalibrates
 (HB1 least squares, then two rounds of correcting the targets by the FMU sweep's lag; ~1 min) and prints the
 constants to paste into clamp_law_alt.py. ``--profile`` refits over a range of the chosen contact scale
 P_CONTACT and prints the worst row of each: what the data say about it.
 
-The optimiser, the HB1 steady state and the objective are those of classifier/physics/clamp_law_fit.py
-(``calibrate``); only the law, its fit vector and the sweep (the FMU instead of the RK4 mirror) differ.
+The optimiser and the objective are those of :mod:`.least_squares`, the HB1 steady state that of
+:mod:`.rig_rows`; only the law, its fit vector and the sweep (the FMU instead of the RK4 mirror) differ.
 """
 
 from __future__ import annotations
@@ -19,12 +19,13 @@ import time
 
 import numpy as np
 
-from classifier.physics import clamp_law as default_law
-from classifier.physics import clamp_law_alt as alt
-from classifier.physics import clamp_law_fit as base_fit
-
-TARGETS = base_fit.TARGETS
-G_PAPER = base_fit.G_PAPER
+from ..fmu import ClampPipe
+from ..generate.protocol import SweepProtocol, run_sweep
+from ..physics import clamp_law as default_law
+from ..physics import clamp_law_alt as alt
+from ..units import G_PAPER
+from .least_squares import calibrate
+from .rig_rows import TARGETS, steady_state_peak
 #: relative tolerance of the FMU integrator for the calibration sweeps (as tests/fmu/test_clamp_law_fmu.py)
 FMU_TOLERANCE = 1e-8
 #: the fitted constants, in the order of the fit vector
@@ -32,26 +33,15 @@ FIT_NAMES = ("K_LOOSE", "K_RISE", "C_TIGHT", "C_DROP", "B_TIGHT", "B_LOOSE")
 #: torques (N m) of the comparison table (docs/clamp-law.md)
 TABLE_TORQUES = (0.5, 1.0, 2.0, 3.0, 5.0, 7.5, 10.0, 12.0)
 
-_FMU_KEYS = ("m", "k", "c", "b", "F_c", "v_eps")
-
-
-def fmu_clamp(p) -> dict:
-    """ClampPipe parameters of one clamp (a ClampParameters-like object, scalar torque): spring 1 (cubic)
-    with explicit m, k, c, b, F_c, v_eps, as classifier.generate.sampling.Assembly.fmu_parameters."""
-    return {"spring": 1, **{n: float(p[n]) for n in _FMU_KEYS}}
-
-
 def fmu_rows(law_at, tolerance=FMU_TOLERANCE) -> np.ndarray:
     """Six rows (resonance Hz, peak transmissibility) of the rig protocol run through the FMU (FMI 2):
     110 -> 150 Hz up-sweep at 1 Hz/s, 1 g and 2 g with g = 9.8 m/s^2. ``law_at(torque)`` returns the clamp
-    (a ClampParameters-like object). Raises RuntimeError if a sweep fails (e.g. escape from the well)."""
-    from classifier.fmu import ClampPipe
-    from classifier.generate.protocol import SweepProtocol, run_sweep
-
+    (a :class:`~classifier.physics.clamp.ClampParameters`, scalar torque). Raises RuntimeError if a sweep fails
+    (e.g. escape from the well)."""
     out = []
     with ClampPipe(2) as fmu:
         for tq, ag, _, _ in TARGETS:
-            curve, status, message = run_sweep(fmu, fmu_clamp(law_at(tq)), ag, "up",
+            curve, status, message = run_sweep(fmu, law_at(tq).fmu_parameters(), ag, "up",
                                                SweepProtocol(tolerance=tolerance, g_n=G_PAPER))
             if status != "ok":
                 raise RuntimeError(f"FMU sweep at {tq} N m, {ag} g: {status}: {message}")
@@ -61,7 +51,7 @@ def fmu_rows(law_at, tolerance=FMU_TOLERANCE) -> np.ndarray:
 
 def hb1_rows(C) -> np.ndarray:
     """Six rows from the HB1 up-sweep branch for alternative-law constants C."""
-    return np.array([base_fit.steady_state_peak(alt.evaluate(tq, C), ag)[:2] for tq, ag, _, _ in TARGETS])
+    return np.array([steady_state_peak(alt.evaluate(tq, C), ag)[:2] for tq, ag, _, _ in TARGETS])
 
 
 def _unpack(q, base) -> dict:
@@ -89,7 +79,7 @@ def fit(p_contact=None, rounds=2, verbose=True):
     def sweep(C):
         return fmu_rows(lambda tq: alt.evaluate(tq, C))
 
-    _, C, offset = base_fit.calibrate(lambda q: _unpack(q, base), hb1_rows, sweep, starts, lb, ub, xs,
+    _, C, offset = calibrate(lambda q: _unpack(q, base), hb1_rows, sweep, starts, lb, ub, xs,
                                       rounds=rounds, verbose=verbose)
     return C, offset
 

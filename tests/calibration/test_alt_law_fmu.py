@@ -8,7 +8,7 @@ import pytest
 
 from classifier.physics import clamp_law as default_law
 from classifier.physics import clamp_law_alt as alt_law
-from classifier.physics import clamp_law_alt_fit as AF
+from classifier.calibration import alt_law as AF
 
 from ..paper_rows import assert_measured_signs_and_order, assert_rows_within_tolerance, rows_through_fmu
 
