@@ -5,7 +5,9 @@ from .errors import OK
 
 
 def run(args) -> int:
-    from ..physics.paper_report import write_report  # numpy, scipy, matplotlib and the FMU: only here
+    # imported here: classifier.paper.report (matplotlib, scipy) takes ~2.5 s to import against ~0.04-0.07 s
+    # for the whole command line (python -X importtime), which every other command would pay
+    from ..paper.report import write_report
 
     path = write_report(args.out)
     print(f"wrote {path} and its figures")

@@ -1,14 +1,20 @@
-"""The paper's formulas and analytic frequency responses (imports nothing else of the package).
+"""The paper's formulas, analytic frequency responses and the clamp laws (imports only the package's base).
 
 Modules
 -------
 rayleigh          Eq. 1-2, Rayleigh damping
 clearance         Eq. 4/31 clearance spring, Eq. 32 cubic fit, dead-zone describing function
-identification    Table 2 linear identification, Eq. 30/33/34 coefficients
+clamp             the clamp-parameter type (ClampParameters, ClampAtTorque) and its modal conversions
+table2            Table 2 linear identification, Eq. 30/33/34 coefficients
 multiple_scales   Eq. 28/29/35 primary resonance by multiple scales
 harmonic_balance  single-harmonic balance (HB1), linear receptance and transmissibility
+describing        describing functions of the tanh friction and the cubic spring
+hb1_friction      HB1 of the clamp with cubic spring and tanh friction, base excited, branch following
 validity          eps = |b/m| a^2 / w_n^2, WeakNonlinearityWarning, softening-well escape
-paper_report      ``python -m classifier.physics.paper_report --out docs``
+clamp_law(_alt)   the calibrated clamp laws (calibration: classifier/calibration/)
+torque_posterior  posterior over torque given identified parameters
+
+The paper's reproduction is classifier/paper/.
 """
 from .clearance import CubicFit, EQ31_GAP, EQ31_K, clearance_force, cubic_fit, describing_stiffness, fit_range_for
 from .harmonic_balance import (

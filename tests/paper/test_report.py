@@ -4,7 +4,7 @@ import sys
 
 import pytest
 
-from classifier.physics.paper_report import write_report
+from classifier.paper.report import write_report
 
 
 @pytest.fixture(scope="module")
@@ -43,6 +43,6 @@ def test_report_states_fit_ranges_and_inconsistencies(report):
 
 
 def test_command_line(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "classifier.physics.paper_report", "--help"],
+    r = subprocess.run([sys.executable, "-m", "classifier.paper.report", "--help"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 0 and "--out" in r.stdout

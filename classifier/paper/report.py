@@ -2,11 +2,11 @@
 
 Usage::
 
-    python -m classifier.physics.paper_report --out docs
+    python -m classifier.paper.report --out docs      (or ``clamp paper --out docs``)
 
-Every number in the document is computed here, at generation time, from
-:mod:`classifier.physics`; nothing is typed in except the paper's printed values
-(quoted as "paper") and the measured Tables 3-5.
+Every number in the document is computed here, at generation time, from :mod:`classifier.physics`
+(:mod:`.computations`, :mod:`.figures`); nothing is typed in except the paper's printed values (quoted as
+"paper") and the measured Tables 3-5.
 """
 from __future__ import annotations
 
@@ -15,46 +15,18 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-from scipy.integrate import quad
-from scipy.optimize import brentq, minimize_scalar
 
-from .clearance import EQ31_GAP, EQ31_K, clearance_force, cubic_fit, describing_stiffness, fit_range_for
-from .harmonic_balance import (
-    hb1_amplitude,
-    hb1_base_response,
-    hb1_frequencies_of_amplitude,
-    hb1_is_stable,
-    linear_transmissibility,
-)
-from .table2 import (
-    G_PAPER,
-    PAPER_EQ32,
-    PAPER_EQ34,
-    PAPER_RESPONSE_G,
-    PAPER_TABLE2,
-    equation_coefficients,
-    identify_linear,
-    mass_implied_by_table2,
-)
-from .multiple_scales import ms_amplitude, ms_detuning, ms_hysteresis_onset, ms_is_stable, ms_kappa
-from .rayleigh import rayleigh_damping_ratio
-from .validity import (
-    HB1_EPS_MAX_SOFTENING,
-    MS_EPS_MAX,
-    WeakNonlinearityWarning,
-    nonlinearity_eps,
-    simulate_until_escape,
-    softening_well,
-)
+from ..physics.clearance import EQ31_GAP, EQ31_K, cubic_fit, describing_stiffness
+from ..physics.multiple_scales import ms_hysteresis_onset, ms_kappa
+from ..physics.rayleigh import rayleigh_damping_ratio
+from ..physics.table2 import (G_PAPER, PAPER_EQ32, PAPER_EQ34, PAPER_RESPONSE_G, PAPER_TABLE2,
+                              equation_coefficients, mass_implied_by_table2)
+from ..physics.validity import HB1_EPS_MAX_SOFTENING, MS_EPS_MAX, WeakNonlinearityWarning, nonlinearity_eps
+from .computations import (eq32_fits, escape_scan, rig_implied, softening_sweep, table2_reproduced,
+                           validity_checks)
+from .figures import write_figures
 
-__all__ = ["write_report", "main", "RIG_TABLES"]
-
-#: Tables 3-5: torque (N m) -> [(level g, first natural frequency Hz, transmissibility)].
-RIG_TABLES = {
-    1: [(1, 135.7, 25.70), (2, 132.8, 26.87)],
-    5: [(1, 134.4, 26.24), (2, 132.8, 27.28)],
-    10: [(1, 136.5, 25.62), (2, 134.4, 25.88)],
-}
+__all__ = ["write_report", "main"]
 
 
 def _pct(ours, paper):
@@ -67,246 +39,23 @@ def _fmt(v, sig=4):
     return f"{v:.{sig}g}"
 
 
-# ----------------------------------------------------------------------------- computations
-def _table2():
-    t = PAPER_TABLE2
-    # c and F0 are printed to 4 digits and pin m to +-1e-5 kg; k (1.129e5) only to +-7e-5 kg
-    m_star = round(mass_implied_by_table2()["from_c"], 5)
-    printed = identify_linear(t["w_n"], t["W"], t["a"], t["m"], t["alpha"], t["beta"])
-    implied = identify_linear(t["w_n"], t["W"], t["a"], m_star, t["alpha"], t["beta"])
-    return printed, implied, m_star
+def _compute(fig_dir: Path) -> dict:
+    """Every computation and figure of the report, in the report's order, with the validity warnings they
+    raise recorded (``caught``: the messages)."""
+    with warnings.catch_warnings(record=True) as wlist:
+        warnings.simplefilter("always", WeakNonlinearityWarning)
+        printed, implied, m_star = table2_reproduced()
+        r = {"printed": printed, "implied": implied, "m_star": m_star, "masses": mass_implied_by_table2()}
+        r["eq32_fits"], r["one_sided"] = eq32_fits()
+        r["esc"] = escape_scan()
+        r["rig"] = rig_implied()
+        r["soft"] = softening_sweep()
+        r["figs"] = write_figures(fig_dir, r["eq32_fits"], r["soft"])
+        r["checks"] = validity_checks()
+        r["caught"] = [str(w.message) for w in wlist if issubclass(w.category, WeakNonlinearityWarning)]
+    return r
 
 
-def _eq32():
-    X_k1 = fit_range_for(EQ31_K, EQ31_GAP, k1=PAPER_EQ32["k1"])
-    X_b = fit_range_for(EQ31_K, EQ31_GAP, b=PAPER_EQ32["b"])
-    X_10 = 10 * EQ31_GAP / 2
-    fits = {name: cubic_fit(EQ31_K, EQ31_GAP, X) for name, X in
-            (("X_k1", X_k1), ("X_b", X_b), ("X_10d", X_10))}
-    # a variant the paper may have used: full cubic polynomial on the one-sided range [0, X]
-    def one_sided(X):
-        x = np.linspace(0.0, X, 4001)
-        return np.polyfit(x, clearance_force(x, EQ31_K, EQ31_GAP), 3)
-    X_os = brentq(lambda X: one_sided(X)[2] - PAPER_EQ32["k1"], 3e-4, 8e-4)
-    p_os = one_sided(X_os)
-    return fits, {"X": X_os, "k1": p_os[2], "b": p_os[0], "p2": p_os[1], "p0": p_os[3]}
-
-
-def _escape():
-    k, b, m, c, F0 = PAPER_EQ32["k1"], PAPER_EQ32["b"], PAPER_TABLE2["m"], PAPER_TABLE2["c"], PAPER_TABLE2["F0"]
-    well = softening_well(k, b)
-    w_lin = np.sqrt(k / m)
-    scan = []
-    for W in np.arange(450.0, 901.0, 25.0):
-        r = simulate_until_escape(m, c, k, -b, F0, float(W), 0.3)
-        scan.append((float(W), r))
-    W_paper = PAPER_TABLE2["W"]
-    r_paper = simulate_until_escape(m, c, k, -b, F0, W_paper, 0.3)
-    return {
-        "well": well,
-        "w_lin": w_lin,
-        "a_res": F0 / (c * w_lin),
-        "a_res_W": F0 / (c * W_paper),
-        "scan": scan,
-        "paper_W": r_paper,
-        "a_lin_paper_W": F0 / abs(k - m * W_paper**2 + 1j * c * W_paper),
-    }
-
-
-def _rig():
-    """Damping ratio from peak transmissibility; b/m from the resonance shifts (HB1 backbone)."""
-    def zeta_for(T):
-        def peak(z):
-            return -minimize_scalar(lambda r: -linear_transmissibility(r, z), bounds=(0.8, 1.1),
-                                    method="bounded", options={"xatol": 1e-10}).fun
-        return brentq(lambda z: peak(z) - T, 1e-3, 0.2, xtol=1e-12)
-
-    rows = []
-    for torque, ((g1, f1, T1), (g2, f2, T2)) in RIG_TABLES.items():
-        w1, w2 = 2 * np.pi * f1, 2 * np.pi * f2
-        z1 = T1 * g1 * G_PAPER / w1**2  # relative displacement at resonance ~ T A_b / w^2
-        z2 = T2 * g2 * G_PAPER / w2**2
-        alpha = 4.0 / 3.0 * (w2**2 - w1**2) / (z2**2 - z1**2)
-        rows.append({"torque": torque, "f1": f1, "f2": f2, "T1": T1, "T2": T2,
-                     "zeta1": zeta_for(T1), "zeta2": zeta_for(T2), "z1": z1, "z2": z2,
-                     "alpha": alpha, "eps2": nonlinearity_eps(z2, w2, alpha)})
-    return rows
-
-
-def _softening_sweep(alpha=-8e10, zeta=0.019, f_n=136.4, m=0.162):
-    """Peak of HB1 transmissibility for a softening cubic at constant base acceleration."""
-    wn = 2 * np.pi * f_n
-    W = 2 * np.pi * np.linspace(125.0, 145.0, 8001)
-    out = []
-    for level in (1e-3, 1.0, 2.0):
-        Ab = level * G_PAPER
-        r = hb1_base_response(W, m, 2 * m * zeta * wn, m * wn**2, m * alpha, Ab)
-        T = np.nanmax(np.where(r.stable, r.T, np.nan), axis=1)
-        i = int(np.nanargmax(T))
-        out.append({"level": level, "f_peak": W[i] / (2 * np.pi), "T_peak": T[i],
-                    "a_peak": float(np.nanmax(np.where(r.stable[i], r.a[i], np.nan))),
-                    "W": W, "T": T})
-    return {"alpha": alpha, "zeta": zeta, "f_n": f_n, "levels": out}
-
-
-def _exact_backbone_ratio(eps, sign):
-    """Exact w/w_n of the undamped Duffing oscillator at amplitude 1, alpha = sign * eps."""
-    al = sign * eps
-
-    def V(x):
-        return 0.5 * x**2 + 0.25 * al * x**4
-
-    g = lambda th: np.cos(th) / np.sqrt(2 * (V(1.0) - V(np.sin(th))))
-    return 2 * np.pi / (4 * quad(g, 0, np.pi / 2, limit=200)[0])
-
-
-def _validity_checks():
-    """Evaluate the analytic solutions where the paper did, so that their warnings are recorded."""
-    wn = np.sqrt(PAPER_EQ34["k_m"])
-    mu = PAPER_EQ34["c_m"] / 2
-    out = []
-    for sgn in (+1, -1):
-        al = sgn * PAPER_EQ34["b_m"]
-        ms = ms_amplitude([PAPER_EQ34["W"]], wn, mu, al, PAPER_EQ34["f"])
-        hb = hb1_amplitude([PAPER_EQ34["W"]], wn, mu, al, PAPER_EQ34["f"])
-        out.append({"sign": sgn, "ms_a": ms.a[0], "ms_eps": ms.eps[0], "hb_a": hb.a[0], "hb_eps": hb.eps[0],
-                    "hb_stable": hb.stable[0]})
-    return out
-
-
-# ----------------------------------------------------------------------------- figures
-
-def _save(fig, fig_dir: Path, names: list, name: str) -> None:
-    """Lay out, write ``fig_dir/name`` (PNG, 120 dpi), record the name and close the figure."""
-    import matplotlib.pyplot as plt
-
-    fig.tight_layout()
-    fig.savefig(fig_dir / name, dpi=120)
-    names.append(name)
-    plt.close(fig)
-
-def _figures(fig_dir: Path, eq32_fits, soft):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig_dir.mkdir(parents=True, exist_ok=True)
-    names = []
-
-    # Fig. 9-10: Eq. 31 and its cubic fits
-    x = np.linspace(-5e-4, 5e-4, 1001)
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    ax[0].plot(x * 1e3, clearance_force(x, EQ31_K, EQ31_GAP), "k", lw=2, label="Eq. 31 (clearance)")
-    ax[0].plot(x * 1e3, EQ31_K * x, "k:", label="k x (tight)")
-    for key, style in (("X_k1", "C0--"), ("X_b", "C1-.")):
-        f = eq32_fits[key]
-        ax[0].plot(x * 1e3, f.k1 * x + f.b * x**3, style,
-                   label=f"fit on +-{f.x_range[1]*1e3:.3f} mm: k1={f.k1:.4g}, b={f.b:.4g}")
-    ax[0].plot(x * 1e3, PAPER_EQ32["k1"] * x + PAPER_EQ32["b"] * x**3, "C2", lw=1, label="Eq. 32 (+b, paper)")
-    ax[0].set(xlabel="displacement x (mm)", ylabel="support force F (N)",
-              title="Eq. 31 and cubic fits, x within +-0.5 mm (paper Fig. 9)")
-    ax[0].legend(fontsize=7)
-    ax[0].grid(alpha=0.3)
-    xx = np.linspace(-8e-4, 8e-4, 1001)
-    ax[1].plot(xx * 1e3, PAPER_EQ32["k1"] * xx + PAPER_EQ32["b"] * xx**3, "C3", label="k1 x + b x^3")
-    ax[1].plot(xx * 1e3, PAPER_EQ32["k1"] * xx - PAPER_EQ32["b"] * xx**3, "C0", label="k1 x - b x^3")
-    well = softening_well(PAPER_EQ32["k1"], PAPER_EQ32["b"])
-    for xv in (well.x_star, well.x_barrier):
-        ax[1].axvline(xv * 1e3, color="gray", ls=":")
-    ax[1].set(xlabel="displacement x (mm)", ylabel="support force F (N)",
-              title="Eq. 32 with both signs, x within +-0.8 mm (paper Fig. 10)")
-    ax[1].text(well.x_star * 1e3, 0, " x*", fontsize=8)
-    ax[1].text(well.x_barrier * 1e3, 0, " barrier", fontsize=8)
-    ax[1].legend(fontsize=8)
-    ax[1].grid(alpha=0.3)
-    _save(fig, fig_dir, names, "eq31_cubic_fit.png")
-
-    # Fig. 11: frequency response with Eq. 34's coefficients, MS (Eq. 35) and HB1
-    wn = np.sqrt(PAPER_EQ34["k_m"])
-    mu = PAPER_EQ34["c_m"] / 2
-    f = PAPER_EQ34["f"]
-    a = np.linspace(1e-6, f / (2 * mu * wn) * 0.99999, 4000)
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", WeakNonlinearityWarning)
-        for j, sgn in enumerate((+1, -1)):
-            al = sgn * PAPER_EQ34["b_m"]
-            lo, hi = ms_detuning(a, wn, mu, al, f, warn=False)
-            for s_ in (lo, hi):
-                W = wn + s_
-                st = ms_is_stable(a, W, wn, mu, al)
-                ax[j].plot(np.where(st, W, np.nan), a * 1e3, "C0", lw=1.5)
-                ax[j].plot(np.where(~st, W, np.nan), a * 1e3, "C0--", lw=1)
-            aa = np.linspace(1e-6, 1.2e-3, 4000)
-            for W in hb1_frequencies_of_amplitude(aa, wn, mu, al, f):
-                st = hb1_is_stable(aa, W, wn, mu, al)
-                ax[j].plot(np.where(st, W, np.nan), aa * 1e3, "C3", lw=1.5)
-                ax[j].plot(np.where(~st, W, np.nan), aa * 1e3, "C3--", lw=1)
-            ax[j].axvline(PAPER_EQ34["W"], color="gray", ls=":", lw=1)
-            ax[j].set(xlabel="drive frequency W (rad/s)",
-                      title=f"Eq. 34, {'hardening' if sgn > 0 else 'softening'}: b/m = "
-                            f"{sgn * PAPER_EQ34['b_m']:+.4g} 1/(m^2 s^2)")
-            ax[j].grid(alpha=0.3)
-            ax[j].set_xlim(0, 1600)
-    ax[1].axhline(well.x_barrier * 1e3, color="k", ls=":", lw=1)
-    ax[1].text(20, well.x_barrier * 1e3, "softening barrier sqrt(k/b)", fontsize=8, va="bottom")
-    ax[0].set_ylabel("amplitude a (mm)")
-    for a_ in ax:          # the same legend on both panels
-        a_.plot([], [], "C0", label="multiple scales, Eq. 35 (stable)")
-        a_.plot([], [], "C0--", label="multiple scales (unstable)")
-        a_.plot([], [], "C3", label="harmonic balance, 1 term (stable)")
-        a_.plot([], [], "C3--", label="harmonic balance (unstable)")
-        a_.plot([], [], color="gray", ls=":", lw=1, label=f"paper's drive, W = {PAPER_EQ34['W']:g} rad/s")
-        a_.legend(fontsize=7, loc="upper left" if a_ is ax[0] else "upper right")
-    eps_pk = float(nonlinearity_eps(f / (2 * mu * wn), wn, PAPER_EQ34["b_m"]))
-    fig.suptitle(f"Paper Fig. 11 recomputed, W from 0 to 1600 rad/s (nonlinearity eps = |b/m| a^2 / w_n^2 "
-                 f"reaches {eps_pk:.2f}: both methods outside their range)", fontsize=9)
-    _save(fig, fig_dir, names, "frequency_response_eq34.png")
-
-    # weak softening, base excitation: transmissibility at 1 g and 2 g
-    fig, ax = plt.subplots(figsize=(6.5, 4))
-    styles = {0: ("C7", ":", None), 1: ("C0", "-", "o"), 2: ("C3", "--", "s")}
-    for lv in soft["levels"]:
-        key = 0 if lv["level"] < 0.01 else int(round(lv["level"]))
-        color, ls, marker = styles.get(key, ("C2", "-.", "^"))
-        lab = "linear (0 g)" if key == 0 else f"base {lv['level']:.0f} g"
-        ax.plot(lv["W"] / (2 * np.pi), lv["T"], color=color, ls=ls,
-                label=f"{lab}: peak {lv['T_peak']:.2f} at {lv['f_peak']:.2f} Hz")
-        if marker:
-            ax.plot(lv["f_peak"], lv["T_peak"], marker, color=color, mfc="white" if key == 2 else color, ms=7)
-    ax.set(xlabel="frequency f (Hz)", ylabel="transmissibility (largest stable branch)",
-           title=f"Softening cubic b/m = {soft['alpha']:.0e} 1/(m^2 s^2), damping ratio {soft['zeta']}:\n"
-                 f"the peak falls as the level rises (1-term harmonic balance, 128-140 Hz)")
-    ax.title.set_fontsize(10)
-    ax.set_xlim(128, 140)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    _save(fig, fig_dir, names, "transmissibility_softening.png")
-
-    # backbones
-    eps = np.linspace(0.0, 2.0, 201)
-    fig, ax = plt.subplots(figsize=(9.5, 4))
-    for sgn, col in ((1, "C3"), (-1, "C0")):
-        e = eps if sgn > 0 else eps[eps < 0.98]
-        ex = [_exact_backbone_ratio(v, sgn) if v > 0 else 1.0 for v in e]
-        ax.plot(e, ex, col, lw=2, label=f"exact ({'hardening' if sgn > 0 else 'softening'})")
-        hb = np.sqrt(np.clip(1 + 0.75 * sgn * e, 0, None))
-        ax.plot(e, hb, col + "--", label=f"harmonic balance sqrt(1 {'+' if sgn > 0 else '-'} 3/4 eps)")
-        ax.plot(e, 1 + 3 / 8 * sgn * e, col + ":", label=f"multiple scales 1 {'+' if sgn > 0 else '-'} 3/8 eps")
-    ax.axvline(MS_EPS_MAX, color="gray", ls=":", label=f"multiple scales valid up to eps = {MS_EPS_MAX:g}")
-    ax.axvline(HB1_EPS_MAX_SOFTENING, color="gray", ls="-.",
-               label=f"harmonic balance (softening) valid up to eps = {HB1_EPS_MAX_SOFTENING:g}")
-    ax.set(xlabel="nonlinearity eps = |b/m| a^2 / w_n^2", ylabel="backbone frequency / natural frequency",
-           title="Backbone curves, eps from 0 to 2")
-    ax.set_xlim(0, 2)
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
-    ax.grid(alpha=0.3)
-    _save(fig, fig_dir, names, "backbone.png")
-    return names
-
-
-# ----------------------------------------------------------------------------- document
 def write_report(out_dir) -> Path:
     """Compute everything, write ``out_dir/paper-reproduction.md`` and ``out_dir/figures/*.png``.
 
@@ -327,27 +76,25 @@ def write_report(out_dir) -> Path:
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    caught = []
-    with warnings.catch_warnings(record=True) as wlist:
-        warnings.simplefilter("always", WeakNonlinearityWarning)
-        printed, implied, m_star = _table2()
-        masses = mass_implied_by_table2()
-        eq32_fits, one_sided = _eq32()
-        esc = _escape()
-        rig = _rig()
-        soft = _softening_sweep()
-        figs = _figures(out_dir / "figures", eq32_fits, soft)
-        checks = _validity_checks()
-        caught = [str(w.message) for w in wlist if issubclass(w.category, WeakNonlinearityWarning)]
-
-    t = PAPER_TABLE2
+    r = _compute(out_dir / "figures")
     L = []
     add = L.append
     add("# Reproduction of Lin et al. (IEEE Access 9, 2021), Table 2 and Eq. 30-35\n")
-    add("*Generated by `python -m classifier.physics.paper_report --out docs`; do not edit by hand.* "
+    add("*Generated by `python -m classifier.paper.report --out docs`; do not edit by hand.* "
         "All numbers below are computed by `classifier.physics` at generation time. "
         f"g = {G_PAPER} m/s^2 as in the paper.\n")
+    for section in (_table2_section, _equations_section, _escape_section, _multiple_scales_section, _rig_section,
+                    _softening_section, _clearance_section, _figures_section, _warnings_section):
+        section(add, r)
+    path = out_dir / "paper-reproduction.md"
+    path.write_text("\n".join(L) + "\n", encoding="utf-8")
+    return path
 
+
+def _table2_section(add, r) -> None:
+    """Section 1: Table 2 reproduced with the printed and the implied mass."""
+    t = PAPER_TABLE2
+    printed, implied, m_star, masses = r["printed"], r["implied"], r["m_star"], r["masses"]
     # ---- Table 2
     add("## 1. Table 2 (linear identification at 5 N m)\n")
     add("Procedure reconstructed: k = m w_n^2; c = alpha m + beta k (Eq. 1); A = a / W^2; "
@@ -386,6 +133,11 @@ def write_report(out_dir) -> Path:
             f"{_pct(o2, pv):+.3f} % | {why} |")
     add("")
 
+
+def _equations_section(add, r) -> None:
+    """Section 2: Eq. 30-34."""
+    t = PAPER_TABLE2
+    implied, m_star, eq32_fits, one_sided = r["implied"], r["m_star"], r["eq32_fits"], r["one_sided"]
     # ---- Eq. 30-34
     eq30 = equation_coefficients(t["m"], t["c"], t["k"], t["F0"], t["W"])
     eq33 = equation_coefficients(t["m"], t["c"], PAPER_EQ32["k1"], t["F0"], t["W"], b=PAPER_EQ32["b"])
@@ -417,6 +169,11 @@ def write_report(out_dir) -> Path:
     add("")
     add("Eq. 34 is Eq. 33 divided by the printed m = 0.162 kg (all four to the printed digits).\n")
 
+
+def _escape_section(add, r) -> None:
+    """Section 3.1: Eq. 33/34 with the minus sign escapes."""
+    t = PAPER_TABLE2
+    esc, checks = r["esc"], r["checks"]
     # ---- inconsistencies
     well = esc["well"]
     wl = esc["w_lin"]
@@ -442,6 +199,11 @@ def write_report(out_dir) -> Path:
         "resonance lies (table above). "
         "`validity.simulate_until_escape` detects this and always terminates.\n")
 
+
+def _multiple_scales_section(add, r) -> None:
+    """Section 3.2: multiple scales outside its range."""
+    t = PAPER_TABLE2
+    wl = r["esc"]["w_lin"]
     add("### 3.2 Multiple scales is used far outside its range\n")
     eps_A = nonlinearity_eps(t["A"], wl, PAPER_EQ34["b_m"])
     eps_A_t2 = nonlinearity_eps(t["A"], t["w_n"], PAPER_EQ34["b_m"])
@@ -455,6 +217,11 @@ def write_report(out_dir) -> Path:
         f"Critical forcing for hysteresis f_c = {ms_hysteresis_onset(wl, mu34, PAPER_EQ34['b_m'])[1]:.3g} m/s^2 vs "
         f"f = {PAPER_EQ34['f']} m/s^2: Fig. 11 is deep in the bistable regime, see figure 2.\n")
 
+
+def _rig_section(add, r) -> None:
+    """Section 3.3: Tables 3-5 imply other parameters than Table 2."""
+    t = PAPER_TABLE2
+    rig = r["rig"]
     add("### 3.3 Tables 3-5 imply other parameters than Table 2\n")
     add("Damping ratio from the peak transmissibility (exact maximum of the linear base transmissibility); "
         "b/m from the resonance shift between 1 g and 2 g via the HB1 backbone "
@@ -470,6 +237,11 @@ def write_report(out_dir) -> Path:
         "opposite sign to a clearance fit. The rig's nonlinearity is weak (eps < 0.1), so multiple scales and HB1 "
         "are both adequate for it - with these parameters, not the paper's.\n")
 
+
+def _softening_section(add, r) -> None:
+    """Section 3.4: a softening cubic alone lowers the peak transmissibility."""
+    t = PAPER_TABLE2
+    soft = r["soft"]
     add("### 3.4 A softening cubic alone lowers the peak transmissibility\n")
     lv = soft["levels"]
     add(f"HB1 under constant base acceleration, b/m = {soft['alpha']:.1e}, zeta = {soft['zeta']}, "
@@ -484,6 +256,10 @@ def write_report(out_dir) -> Path:
         "the peak frequency. The measured rise of T with level (+1.17, +1.04, +0.26) needs damping whose share falls "
         "with amplitude (e.g. dry friction in a loose liner), not a cubic spring.\n")
 
+
+def _clearance_section(add, r) -> None:
+    """Section 3.5: a clearance spring is hardening."""
+    t = PAPER_TABLE2
     add("### 3.5 A clearance spring is hardening\n")
     add("The cubic fit of the dead-zone force of Eq. 31 has b > 0 for every range:\n")
     add("| X / d | k1 (N/m) | b (N/m^3) |")
@@ -499,6 +275,11 @@ def write_report(out_dir) -> Path:
         "the resonance would rise with level, whereas Tables 3-5 show it falling. The paper's '-' sign in Eq. 32-34 "
         "is not a result of the fit; the softening must come from the loosening law.\n")
 
+
+def _figures_section(add, r) -> None:
+    """Section 4: the figures with their captions."""
+    t = PAPER_TABLE2
+    figs = r["figs"]
     add("## 4. Figures\n")
     caps = {
         "eq31_cubic_fit.png": "Eq. 31 with cubic fits at the two ranges (paper Fig. 9-10); right: Eq. 32 with both signs, "
@@ -512,6 +293,11 @@ def write_report(out_dir) -> Path:
     for n in figs:
         add(f"![{n}](figures/{n})\n\n*{caps[n]}*\n")
 
+
+def _warnings_section(add, r) -> None:
+    """Section 5: the validity warnings raised while computing."""
+    t = PAPER_TABLE2
+    checks, caught = r["checks"], r["caught"]
     add("## 5. Validity warnings raised while generating this report\n")
     add("Steady states at the paper's W = 854.513 rad/s with Eq. 34 (all branches, amplitudes in m):\n")
     add("| sign of b | multiple scales a | eps | HB1 a | eps | HB1 stable |")
@@ -527,13 +313,10 @@ def write_report(out_dir) -> Path:
     for msg in uniq[:12]:
         add(f"- {msg}")
     add("")
-    path = out_dir / "paper-reproduction.md"
-    path.write_text("\n".join(L) + "\n", encoding="utf-8")
-    return path
 
 
 def main(argv=None) -> int:
-    """Command line: ``python -m classifier.physics.paper_report --out docs``."""
+    """Command line: ``python -m classifier.paper.report --out docs``."""
     p = argparse.ArgumentParser(description="Generate the paper-reproduction document and figures.")
     p.add_argument("--out", default="docs", help="output directory (default: docs)")
     args = p.parse_args(argv)
