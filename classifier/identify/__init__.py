@@ -7,8 +7,8 @@ fit (:func:`identify`: HB1 fit, refined on FMU sweeps), the best-fitting torque 
 (:func:`fit_torque`), and a ClampPipe FMU whose defaults are the identified clamp (:func:`export_fmu`).
 
 Modules: :mod:`.identification` (the fit: HB1 least squares refined on FMU sweeps), :mod:`.fmu_sweep` (the
-data's sweeps through the FMU), :mod:`.torque`, :mod:`.export` + :mod:`.rebuild` (calibrated FMU), :mod:`.curves_io` (curve-table CSV),
-:mod:`.plot`; ``clamp identify`` is :mod:`classifier.cli.identify`.
+data's sweeps through the FMU), :mod:`.torque`, :mod:`.export` + :mod:`.rebuild` (calibrated FMU),
+:mod:`.plot`; curve tables and recordings are read by :mod:`classifier.rig`; ``clamp identify`` is :mod:`classifier.cli.identify`.
 
 Example
 -------
@@ -21,43 +21,28 @@ from __future__ import annotations
 import os
 from typing import Sequence
 
-import numpy as np
-
-from .curves_io import CurveTableError, is_curve_table, read_curve_csv, write_curve_csv
-from .export import export_fmu, read_identification
 from ..physics.hb1_friction import hb1_sweep
+from ..rig import RigDataError, load_curves
+from .export import export_fmu, read_identification
 from .identification import Estimate, Identification, identify
 from .torque import TorqueFit, fit_torque, law_model, severity
 
-__all__ = ["CurveTableError", "Estimate", "Identification", "TorqueFit", "export_fmu", "fit_torque",
-           "hb1_sweep", "identify", "identify_files", "law_model", "load_curve_files", "read_curve_csv",
-           "read_identification", "severity", "write_curve_csv"]
+__all__ = ["Estimate", "Identification", "TorqueFit", "export_fmu", "fit_torque", "hb1_sweep", "identify",
+           "identify_files", "law_model", "load_curve_files", "read_identification", "severity"]
 
 
 def load_curve_files(paths: Sequence[str | os.PathLike]) -> list:
-    """Curves of the files: curve tables read here, anything else through ``classifier.rig.load_curves``.
-
-    A rig curve's ``meta["sweep_rate_hz_s"]`` is taken as its sweep rate. Raises ValueError (a
-    :class:`CurveTableError` or the rig's ``RigDataError``) naming the file.
+    """Curves of the files (curve tables or rig recordings) through ``classifier.rig.load_curves``; a curve
+    keeps the sweep rate its file states or its recording shows (``meta["sweep_rate_hz_s"]``, read by
+    :func:`classifier.identify.fmu_sweep.sweep_rate`). Raises :class:`classifier.rig.RigDataError` naming the
+    file.
     """
     curves = []
     for path in paths:
         path = os.fspath(path)
         if not os.path.isfile(path):
-            raise CurveTableError(f"{path}: no such file")
-        if is_curve_table(path):
-            curves.extend(read_curve_csv(path))
-            continue
-        try:
-            from ..rig import load_curves
-        except ImportError:
-            raise CurveTableError(f"{path}: not a curve table (frequency_hz, transmissibility, level_g) and "
-                                  "the rig readers (classifier.rig) are not available") from None
-        for c in load_curves(path):
-            rate = (c.meta or {}).get("sweep_rate_hz_s")
-            if rate is not None and np.isfinite(rate) and rate > 0:
-                c.meta.setdefault("rate_hz_per_s", float(rate))
-            curves.append(c)
+            raise RigDataError(path, "no such file")
+        curves.extend(load_curves(path))
     return curves
 
 

@@ -50,7 +50,8 @@ class SweepSetup:
 
 def sweep_rate(curve: TransmissibilityCurve, default: float = RATE_DEFAULT) -> tuple[float, str]:
     """(rate in Hz/s, where it came from) of ``curve``: ``meta["rate_hz_per_s"]`` (a curve table's or the
-    user's), else ``meta["sweep_rate_hz_s"]`` (measured by the rig readers, :mod:`classifier.rig.sweep`), else
+    user's), else ``meta["sweep_rate_hz_s"]`` (measured by the rig readers, :mod:`classifier.rig.sweep`, or stated
+    in a curve table, :mod:`classifier.rig.curve_table`), else
     ``default``. Every path that re-runs a curve's sweep (identification, torque fits, predict) reads it here.
 
     >>> from classifier.curves import TransmissibilityCurve
@@ -59,7 +60,8 @@ def sweep_rate(curve: TransmissibilityCurve, default: float = RATE_DEFAULT) -> t
     (2.0, 'measured by the rig reader')
     """
     meta = curve.meta or {}
-    for key, where in (("rate_hz_per_s", "given"), ("sweep_rate_hz_s", "measured by the rig reader")):
+    read = "stated in the curve table" if meta.get("format") == "curve_table" else "measured by the rig reader"
+    for key, where in (("rate_hz_per_s", "given"), ("sweep_rate_hz_s", read)):
         v = meta.get(key)
         try:
             v = abs(float(v))

@@ -14,7 +14,7 @@ measured by the rig reader, else 1 Hz/s), the same in every command.
 :func:`fit_torque` (legacy): which torque of the *nominal* law fits the curves best.
 
 The law (:func:`classifier.physics.clamp_law.clamp_parameters`) maps the tightening torque tau (N m) to
-m, k, c, b, F_c, v_eps; the only unknown is tau. The residual is the one of :mod:`.fit` (relative,
+m, k, c, b, F_c, v_eps; the only unknown is tau. The residual is the one of :mod:`.identification` (relative,
 over every curve, the first 0.5 s of each sweep left out), computed with the FMU along the data's sweeps
 (``method="fmu"``, default) or with HB1 (``"hb1"``). Its profile over tau is scanned on a log grid over the
 law's range 0.5-12 N m, the minimum refined by Brent's method, and the 95 % interval is where

@@ -9,7 +9,7 @@ Layout::
 
 ``direction`` is optional (default ``up``); so is ``sweep_rate_hz_s`` (Hz/s, one value per curve), also given
 as a comment line ``# sweep_rate_hz_s: 1.0``; ``# g_n: 9.8`` states m/s^2 per g; other columns are ignored.
-Rows with the same level and direction form one curve, in the order of the file (the sweep order). Every
+Values are written with 8 significant digits. Rows with the same level and direction form one curve, in the order of the file (the sweep order). Every
 curve's ``meta["protocol"]`` (:func:`classifier.rig.sweep_law.table_protocol`) holds its range, direction
 and level; without a stated rate its ``kind`` and ``rate_hz_s`` are None (unknown: a table has no time).
 
@@ -25,6 +25,7 @@ Example
 from __future__ import annotations
 
 import os
+from pathlib import Path
 from typing import Iterable
 
 import numpy as np
@@ -33,6 +34,7 @@ import pandas as pd
 from ..curves import TransmissibilityCurve
 from .errors import RigDataError
 from .sweep_law import table_protocol
+from .textfile import delimiter_of, parse_meta, split_header
 
 COLUMNS = ("frequency_hz", "transmissibility", "level_g")
 
@@ -113,8 +115,6 @@ def _meta_number(path: str, meta: dict, key: str) -> float | None:
 
 def read_table_any(path):
     """Like :func:`classifier.rig.csv_io.read_table` but keeping text columns (direction)."""
-    from .textfile import delimiter_of, parse_meta, split_header
-
     comments, header, line_no = split_header(path)
     sep = delimiter_of(header)
     try:
@@ -128,12 +128,20 @@ def read_table_any(path):
     return df, parse_meta(comments), comments
 
 
-def write_curve_table(curves: Iterable[TransmissibilityCurve], path) -> None:
-    """Write curves in the layout of this module (one block of rows per curve). The sweep rate (Hz/s) of
-    ``meta["protocol"]`` goes into a ``sweep_rate_hz_s`` column when every curve knows it, and a common g_n
-    (m/s^2) into a ``# g_n:`` line, so that reading the table back keeps them."""
+def _known_rate(curve: TransmissibilityCurve) -> float | None:
+    """The sweep rate (Hz/s) a curve knows: its protocol's, else the rate it was swept at
+    (``meta["rate_hz_per_s"]``, FMU-made curves), else None."""
+    meta = curve.meta or {}
+    rate = (meta.get("protocol") or {}).get("rate_hz_s")
+    return rate if rate is not None else meta.get("rate_hz_per_s")
+
+
+def write_curve_table(curves: Iterable[TransmissibilityCurve], path) -> Path:
+    """Write curves in the layout of this module (one block of rows per curve). The sweep rate (Hz/s)
+    (:func:`_known_rate`) goes into a ``sweep_rate_hz_s`` column when every curve knows it, and a common g_n
+    (m/s^2) into a ``# g_n:`` line, so that reading the table back keeps them. Returns the path written."""
     curves = list(curves)
-    rates = [(c.meta.get("protocol") or {}).get("rate_hz_s") for c in curves]
+    rates = [_known_rate(c) for c in curves]
     g_ns = {(c.meta.get("protocol") or {}).get("g_n", c.meta.get("g_n")) for c in curves}
     rows = []
     for c, rate in zip(curves, rates):
@@ -147,3 +155,4 @@ def write_curve_table(curves: Iterable[TransmissibilityCurve], path) -> None:
         if len(g_ns) == 1 and None not in g_ns:
             fh.write(f"# g_n: {g_ns.pop():.8g}\n")
         pd.concat(rows).to_csv(fh, index=False, float_format="%.8g")
+    return Path(path)

@@ -39,7 +39,7 @@ import numpy as np
 
 from ..curves import TransmissibilityCurve
 from .errors import RigDataError
-from .fit import refine_frequency, window_fits
+from .window_fits import refine_frequency, window_fits
 from .recording import Recording
 from .sweep_law import measure_sweep
 from .tracking import drive_band, drive_phase

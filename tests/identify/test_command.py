@@ -2,10 +2,11 @@
 import argparse
 import json
 
+import numpy as np
 import pytest
 
 from classifier.errors import ClampError as UserError
-from classifier.identify import read_curve_csv, write_curve_csv
+from classifier.rig import read_curve_table, write_curve_table
 from classifier.cli.identify import add_identify_parser
 
 
@@ -19,13 +20,15 @@ def run(argv):
 @pytest.fixture(scope="module")
 def tables(linear_curves, tmp_path_factory):
     d = tmp_path_factory.mktemp("tables")
-    return [str(write_curve_csv([c], d / f"lin_{c.level_g:g}g.csv")) for c in linear_curves]
+    return [str(write_curve_table([c], d / f"lin_{c.level_g:g}g.csv")) for c in linear_curves]
 
 
 def test_round_trip_of_curve_table(linear_curves, tables):
-    [c] = read_curve_csv(tables[0])
+    [c] = read_curve_table(tables[0])
     assert c.level_g == linear_curves[0].level_g and c.direction == "up"
-    assert (c.frequency == linear_curves[0].frequency).all()
+    assert np.allclose(c.frequency, linear_curves[0].frequency, rtol=1e-8, atol=0)   # 8 significant digits
+    assert np.allclose(c.transmissibility, linear_curves[0].transmissibility, rtol=1e-7, atol=0)
+    assert c.meta["sweep_rate_hz_s"] == linear_curves[0].meta["rate_hz_per_s"]
 
 
 def test_identify_json_fmu_and_plot(tables, tmp_path, capsys):
