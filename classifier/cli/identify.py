@@ -12,6 +12,7 @@ Example
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -68,15 +69,20 @@ def _text(ident, torque) -> str:
 
 def cmd_identify(args) -> int:
     """Run ``clamp identify``; returns the exit code (user mistakes raise UserError)."""
-    import numpy as np  # numpy, scipy and the FMU tooling: only when identifying
-
+    # imported here, not at the top: classifier.identify (scipy, pandas, fmpy) takes ~2.5-3.9 s to import
+    # (python -X importtime, shared 2-core machine) against ~0.09-0.19 s for the whole command line, which
+    # every other command would pay
+    from ..fmu import FmuBuildError
     from ..identify import identify_files
+    from ..identify.export import export_fmu
     from ..identify.fmu_sweep import FmuSweeper
+    from ..identify.identification import check_curves
+    from ..identify.torque import physics_torque
 
-    if not (np.isfinite(args.mass) and args.mass > 0):
+    if not (math.isfinite(args.mass) and args.mass > 0):
         raise UserError(f"--mass {args.mass}: must be a positive number of kg")
     for flag, v in (("--sweep-rate", args.sweep_rate), ("--g-n", args.g_n)):
-        if v is not None and not (np.isfinite(v) and v > 0):
+        if v is not None and not (math.isfinite(v) and v > 0):
             raise UserError(f"{flag} {v}: must be a positive number")
     for flag, target in (("--out", args.out), ("--plot", args.plot)):
         if target and not Path(target).resolve().parent.is_dir():
@@ -84,28 +90,21 @@ def cmd_identify(args) -> int:
     try:
         ident, curves = identify_files(args.files, mass=args.mass, method=args.method, fmi_version=args.fmi,
                                        g_n=args.g_n, rate=args.sweep_rate)
-    except ValueError as exc:  # CurveTableError, RigDataError, too few levels ...
+    except ValueError as exc:  # RigDataError, too few levels ...
         raise UserError(str(exc).splitlines()[0]) from None
     torque = None
     if not args.no_torque:
-        from ..identify.identification import check_curves
-        from ..identify.torque import physics_torque
-
         # the same physics torque clamp predict prints: this identification, then the law's posterior
         torque = physics_torque(check_curves(list(curves)), identification=ident, fmi_version=args.fmi,
                                 rate=args.sweep_rate, g_n=args.g_n)
     written = {}
     if args.out:
-        from ..fmu import FmuBuildError
-        from ..identify.export import export_fmu
-
         try:
             written["fmu"] = str(export_fmu(ident, args.out, args.fmi, data_files=args.files))
         except FmuBuildError as exc:
             raise UserError(f"--out {args.out}: {str(exc).splitlines()[0]}") from None
     if args.plot:
-        from ..identify.identification import check_curves
-        from ..identify.plot import plot_identification
+        from ..identify.plot import plot_identification  # matplotlib (~1-1.5 s more): only with --plot
 
         trimmed = check_curves(curves)
         with FmuSweeper(args.fmi) as sim:

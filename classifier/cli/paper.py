@@ -5,7 +5,7 @@ from .errors import OK
 
 
 def run(args) -> int:
-    # imported here: classifier.paper.report (matplotlib, scipy) takes ~2.5 s to import against ~0.04-0.07 s
+    # imported here: classifier.paper.report (matplotlib, scipy) takes ~2.5-2.9 s to import against ~0.04-0.19 s
     # for the whole command line (python -X importtime), which every other command would pay
     from ..paper.report import write_report
 

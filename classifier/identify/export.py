@@ -35,6 +35,7 @@ from importlib import metadata
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
+from ..fmu import fmu_path
 from .identification import PARAMETERS, Identification
 from .rebuild import CONFIG_DEFAULTS, build_with_defaults
 
@@ -155,8 +156,6 @@ def export_fmu(ident: Identification, out: str | os.PathLike, fmi_version: int =
             defaults.update(SPRING="SPRING_CUBIC", EXCITATION="EXCITATION_BASE_SWEEP")
             source = build_with_defaults(defaults, fmi_version, work)
         elif source is None:
-            from ..fmu import fmu_path
-
             source = fmu_path(fmi_version)
         _write(ident, out, fmi_version, data_files, source, ref, starts)
     return out

@@ -21,6 +21,8 @@ from typing import Sequence
 import numpy as np
 
 from ..curves import TransmissibilityCurve
+from ..fmu import ClampPipe
+from ..generate.protocol import SweepProtocol, run_sweep
 from ..physics.clamp import ClampParameters
 from ..units import G_STANDARD as G_N
 
@@ -111,8 +113,6 @@ class FmuSweeper:
     """
 
     def __init__(self, fmi_version: int = 2, tolerance: float = 1e-7, path=None):
-        from ..fmu import ClampPipe
-
         self._fmu = ClampPipe(fmi_version, path=path)
         self.tolerance = tolerance
         self.n_runs = 0
@@ -129,8 +129,6 @@ class FmuSweeper:
 
     def run(self, model: ClampParameters, setup: SweepSetup) -> tuple[TransmissibilityCurve | None, str, str]:
         """One FMU sweep (curve in visit order, status, message)."""
-        from ..generate.protocol import SweepProtocol, run_sweep
-
         proto = SweepProtocol(setup.f_low, setup.f_high, setup.rate, setup.resolution, setup.g_n, self.tolerance)
         self.n_runs += 1
         return run_sweep(self._fmu, model.fmu_parameters(), setup.level_g, setup.direction, proto)

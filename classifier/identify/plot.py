@@ -9,12 +9,16 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Sequence
 
-import numpy as np
+import matplotlib
 
-from ..curves import TransmissibilityCurve
-from ..physics.hb1_friction import hb1_sweep
-from ..units import G_STANDARD as G_N
-from .identification import Identification, check_curves
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402 (after choosing the file backend)
+import numpy as np  # noqa: E402
+
+from ..curves import TransmissibilityCurve  # noqa: E402
+from ..physics.hb1_friction import hb1_sweep  # noqa: E402
+from ..units import G_STANDARD as G_N  # noqa: E402
+from .identification import Identification, check_curves  # noqa: E402
 
 __all__ = ["plot_identification"]
 
@@ -26,11 +30,6 @@ def plot_identification(curves: Sequence[TransmissibilityCurve], ident: Identifi
     fmu_curves : FMU transmissibility at each (trimmed) curve's frequencies, e.g. from
         :meth:`classifier.identify.fmu_sweep.FmuSweeper.transmissibility`.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     curves = check_curves(curves)
     fig, (ax, axr) = plt.subplots(2, 1, figsize=(8, 7), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
     for i, c in enumerate(curves):

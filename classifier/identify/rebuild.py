@@ -20,6 +20,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+# private names of fmu/build.py: fmu/ is to export them as public names (cmake_executable, fmi_headers_dir)
+from ..fmu.build import FmuBuildError, _cmake, _fmi_headers, source_dir
+
 __all__ = ["build_with_defaults", "CONFIG_DEFAULTS"]
 
 #: config.h macro suffix (DEFAULT_<name>) for each FMU parameter this package sets.
@@ -30,8 +33,6 @@ CONFIG_DEFAULTS = {"m": "M", "k": "K", "c": "C", "b": "B", "F_c": "F_C", "v_eps"
 
 def _definitions(defaults: dict) -> str:
     """The CMake list ``NAME=VALUE;...``; every NAME must be a ``DEFAULT_NAME`` of config.h."""
-    from ..fmu.build import source_dir
-
     config = (source_dir() / "ClampPipe" / "config.h").read_text()
     items = []
     for name, value in defaults.items():
@@ -52,8 +53,6 @@ def build_with_defaults(defaults: dict, fmi_version: int, workdir: str | os.Path
     workdir : scratch folder (sources, CMake build and the FMU go under it).
     Raises :class:`classifier.fmu.FmuBuildError` if the build fails.
     """
-    from ..fmu.build import FmuBuildError, _cmake, _fmi_headers, source_dir
-
     work = Path(workdir).resolve()
     out = work / "out"
     cmake = _cmake()

@@ -43,13 +43,15 @@ Example
 """
 from __future__ import annotations
 
-import inspect
 import math
 from dataclasses import dataclass, field
 from types import ModuleType
 
 import numpy as np
 from scipy.special import logsumexp
+
+from ..severity import SEVERITY_THRESHOLDS_NM
+from . import clamp_law
 
 __all__ = ["OBSERVABLES", "LABELS", "TorquePosterior", "PosteriorResult", "observation", "severity_thresholds",
            "observation_from_modal"]
@@ -67,8 +69,6 @@ _H_MAX, _H_MIN = 0.02, 0.001
 
 def severity_thresholds() -> tuple[float, float]:
     """The class boundaries in N m, severe < t0 <= loose < t1 <= tight (``classifier.model.dataset``)."""
-    from ..severity import SEVERITY_THRESHOLDS_NM
-
     return tuple(float(t) for t in SEVERITY_THRESHOLDS_NM)
 
 
@@ -118,21 +118,11 @@ def observation_from_modal(theta, cov, mass: float, max_relative_se: float = 0.3
     return y, R, mask, notes
 
 
-def _default_law():
-    from . import clamp_law
-
-    return clamp_law
-
-
 def _nominal_nut_factor(law) -> float | None:
-    """The default of ``law.clamp_parameters(..., nut_factor=)``, or None when the law has no nut factor."""
-    try:
-        p = inspect.signature(law.clamp_parameters).parameters.get("nut_factor")
-    except (TypeError, ValueError):
-        p = None
-    if p is None or p.default is inspect.Parameter.empty:
-        return None
-    return float(p.default)
+    """The law's nominal nut factor ``K_NUT`` (the default of its ``clamp_parameters(..., nut_factor=)``), or
+    None when the law has no nut factor."""
+    k = getattr(law, "K_NUT", None)
+    return None if k is None else float(k)
 
 
 @dataclass
@@ -230,7 +220,7 @@ class TorquePosterior:
                  scatter_scale: float = 1.0, scales: dict | None = None, sigmas: dict | None = None,
                  nut_sigma: float | None = None, label: str = "torque", z_max: float = 4.0,
                  law_discrepancy: dict | float | None = None):
-        self.law = law if law is not None else _default_law()
+        self.law = law if law is not None else clamp_law
         lo, hi = (float(v) for v in torque_range)
         if not (0.0 < lo < hi and math.isfinite(hi)):
             raise ValueError(f"torque_range must be 0 < low < high N m, got {torque_range!r}")

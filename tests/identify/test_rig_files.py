@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 from classifier.identify import identify_files, law_model
+from classifier.identify.fmu_sweep import sweep_rate
 
 rig = pytest.importorskip("classifier.rig")
 
@@ -17,7 +18,7 @@ def test_recordings_identified(tmp_path):
         rig.write_csv(rec, paths[-1])
     ident, curves = identify_files(paths, method="hb1")
     assert [c.level_g for c in curves] == [1.0, 2.0]
-    assert all(c.meta["rate_hz_per_s"] == pytest.approx(1.0, rel=0.03) for c in curves)
+    assert all(sweep_rate(c) == (pytest.approx(1.0, rel=0.03), "measured by the rig reader") for c in curves)
     e = ident.estimates
     assert ident.method == "hb1"
     assert abs(e["f_n"].value - p.f_n) < 0.2
