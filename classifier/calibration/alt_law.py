@@ -89,8 +89,7 @@ def summary(law_module, torques=TABLE_TORQUES) -> dict:
     """f_n (Hz), zeta (viscous, -), b/m (m^-2 s^-2), F_c/m (m/s^2) and the open/unseated fraction of a law
     module at ``torques``."""
     p = law_module.clamp_parameters(np.asarray(torques, dtype=float))
-    wn = np.sqrt(p.k / p.m)
-    return {"f_n": wn / (2 * math.pi), "zeta": p.c / (2 * p.m * wn), "b/m": p.b / p.m, "F_c/m": p.F_c / p.m,
+    return {"f_n": p.f_n, "zeta": p.zeta, "b/m": p.alpha, "F_c/m": p.F_c / p.m,
             "unseated": p.unseated, "clearance": p.clearance}
 
 

@@ -240,6 +240,23 @@ def _law_curve_rms(law, torque, nut, curves, fmi_version, sweeper=None):
     return float(np.sqrt(np.mean(r * r)))
 
 
+def _classes(median: float, lo: float, hi: float, thr) -> tuple[str, list]:
+    """The class of the median torque (N m) and the classes the interval (lo, hi) overlaps, for class
+    boundaries ``thr`` (N m, severe < thr[0] <= loose < thr[1] <= tight)."""
+    median_class = SEVERITIES[int(np.searchsorted(np.asarray(thr), median, side="right"))]
+    in_iv = [c for i, c in enumerate(SEVERITIES)
+             if (i == 0 and lo < thr[0]) or (i == 1 and lo < thr[1] and hi >= thr[0]) or (i == 2 and hi >= thr[1])]
+    return median_class, in_iv
+
+
+def _method(law, posterior, quantity: str) -> str:
+    """One line on how the physics torque was made."""
+    return (f"identified parameters (FMU-refined fit) -> posterior over {quantity} under the law "
+            f"{getattr(law, '__name__', 'law')!r} with its assembly scatter (x{posterior.scatter_scale:g}) and "
+            f"nut-factor scatter, prior {posterior.prior} {posterior.torque_range[0]:g}-"
+            f"{posterior.torque_range[1]:g} N m")
+
+
 def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: float = 0.9,
                    label: str = "torque", misfit_alpha: float = MISFIT_ALPHA, posterior=None,
                    rate: float | None = None, g_n: float | None = None, fmi_version: int = 2,
@@ -292,17 +309,8 @@ def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: flo
     med = float(res.median()[0])
     lo, hi = (float(v) for v in res.interval(level)[0])
     P = res.class_probabilities()[0]
-    thr = posterior.thresholds
-
-    def cls(t):
-        return SEVERITIES[int(np.searchsorted(np.asarray(thr), t, side="right"))]
-
-    in_iv = [c for i, c in enumerate(SEVERITIES)
-             if (i == 0 and lo < thr[0]) or (i == 1 and lo < thr[1] and hi >= thr[0]) or (i == 2 and hi >= thr[1])]
-    rms_law = None
-    if law_curves:
-        rms_law = _law_curve_rms(law, med, posterior.k_nominal, curves,
-                                 fmi_version)
+    median_class, in_iv = _classes(med, lo, hi, posterior.thresholds)
+    rms_law = _law_curve_rms(law, med, posterior.k_nominal, curves, fmi_version) if law_curves else None
     t3 = time.perf_counter()
     rms_free = float(ident.fmu_rms_relative)
     misfit = {"statistic": stat, "p_value": pval, "flag": bool(reasons), "alpha": float(misfit_alpha),
@@ -313,10 +321,7 @@ def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: flo
     observed = [names[i] for i in range(4) if mask[i]]
     sweeps = [{"level_g": float(c.level_g), "direction": c.direction, "rate_hz_per_s": float(c.meta["rate_hz_per_s"]),
                "rate_source": c.meta.get("rate_source", "")} for c in curves]
-    method = (f"identified parameters (FMU-refined fit) -> posterior over {res.quantity} under the law "
-              f"{getattr(law, '__name__', 'law')!r} with its assembly scatter (x{posterior.scatter_scale:g}) and "
-              f"nut-factor scatter, prior {posterior.prior} {posterior.torque_range[0]:g}-"
-              f"{posterior.torque_range[1]:g} N m")
     seconds = {"identification": t1 - t0, "posterior": t2 - t1, "law_curves": t3 - t2, "total": t3 - t0}
-    return PhysicsTorque(med, (lo, hi), float(level), dict(zip(SEVERITIES, map(float, P))), cls(med), in_iv,
-                         res.quantity, misfit, params, observed, notes, sweeps, method, seconds, ident, res)
+    return PhysicsTorque(med, (lo, hi), float(level), dict(zip(SEVERITIES, map(float, P))), median_class, in_iv,
+                         res.quantity, misfit, params, observed, notes, sweeps, _method(law, posterior, res.quantity),
+                         seconds, ident, res)
