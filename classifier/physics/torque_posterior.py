@@ -200,7 +200,8 @@ class TorquePosterior:
     Parameters
     ----------
     law : a clamp-law module (default ``classifier.physics.clamp_law``) with ``clamp_parameters(torque,
-        nut_factor=)`` and ``scatter_parameters(torque)``; another law with the same functions works.
+        nut_factor=)``, ``scatter_parameters(torque)`` and its nominal nut factor ``K_NUT`` (-; a law without
+        ``K_NUT`` has no nut-factor scatter); another law with the same names works.
     torque_range : (low, high) N m of the prior (default (0.5, 12)).
     prior : ``"log-uniform"`` (default) or ``"uniform"`` on ``torque_range``.
     scatter_scale : multiplies every law sigma (the spec's ``[scatter] scale``).

@@ -18,7 +18,7 @@ Example
 >>> import numpy as np, tempfile, os
 >>> from classifier.curves import TransmissibilityCurve
 >>> f = np.linspace(130, 140, 11); c = TransmissibilityCurve(f, 1 + f / 100, 1.0, "down")
->>> path = os.path.join(tempfile.mkdtemp(), "curves.csv"); write_curve_table([c], path)
+>>> path = write_curve_table([c], os.path.join(tempfile.mkdtemp(), "curves.csv"))
 >>> [(x.level_g, x.direction, x.frequency.size) for x in read_curve_table(path)]
 [(1.0, 'down', 11)]
 """

@@ -32,7 +32,7 @@ def _power_law(sig_F=0.3, sig_m=0.05, sig_K=0.2):
         return SimpleNamespace(k=0.0 * one, c=0.0 * one, b=0.0 * one, F_c=sig_F * one, m=sig_m * one,
                                nut_factor=sig_K * one)
 
-    law = SimpleNamespace(clamp_parameters=clamp_parameters, scatter_parameters=scatter_parameters,
+    law = SimpleNamespace(clamp_parameters=clamp_parameters, scatter_parameters=scatter_parameters, K_NUT=K0,
                           __name__="power_law")
     c0 = math.log(F0 * P0 * D * K0 / 0.2)  # log(F_c/m) = c0 - log tau + log(K/K0)
     return law, c0
