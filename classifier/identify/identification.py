@@ -31,7 +31,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from ..curves import TransmissibilityCurve
-from .fmu_sweep import RATE_DEFAULT, FmuSweeper, sweep_setup
+from .fmu_sweep import FmuSweeper, sweep_rate, sweep_setup
 from ..physics.clamp import V_EPS_DEFAULT, ClampParameters
 from ..physics.clamp_law import M_PIPE as M_DEFAULT
 from ..physics.hb1_friction import EPS_HB1_MAX, hb1_sweep
@@ -146,7 +146,7 @@ def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2) -
 
     Needs >= ``min_levels`` distinct levels, >= 8 finite positive points per curve, finite positive level_g.
     Non-finite or non-positive points are dropped, and so are the points of the first SETTLE_S = 0.5 s of
-    the sweep (its start transient, ~7 time constants at zeta = 0.017); the sweep start and stop are kept
+    the sweep at its rate (:func:`classifier.identify.fmu_sweep.sweep_rate`; its start transient, ~7 time constants at zeta = 0.017); the sweep start and stop are kept
     in ``meta["f_start_hz"]``, ``meta["f_stop_hz"]`` so the FMU re-runs the whole sweep from rest.
     Returns copies (``meta["trimmed"] = True``); a curve already trimmed passes through.
     """
@@ -165,7 +165,7 @@ def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2) -
             start = float(f.min() if c.direction == "up" else f.max())
             meta.setdefault("f_start_hz", start)
             meta.setdefault("f_stop_hz", float(f.max() if c.direction == "up" else f.min()))
-            settle = SETTLE_S * float(meta.get("rate_hz_per_s", RATE_DEFAULT))
+            settle = SETTLE_S * sweep_rate(c)[0]
             keep = np.abs(f - float(meta["f_start_hz"])) > settle
             f, T = f[keep], T[keep]
         if f.size < 8:
