@@ -17,6 +17,8 @@ ALLOWED = {
     "model": {"physics", "features", "fmu", "rig", "generate", "identify", "protocol"},
     "protocol": {"generate", "model", "rig"},
     "cosim": {"physics", "fmu"},
+    "paper": {"physics"},
+    "calibration": {"physics", "fmu"},
     "default_model": {"model", "generate"},
     "predict": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol", "default_model"},
     "predict_baseline": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol",
@@ -24,7 +26,6 @@ ALLOWED = {
 }
 #: (file, imported part) pairs that break the rule today (issue 15 lists them); fix one, delete its line.
 KNOWN_DEBT = {
-    ("physics/clamp_law_alt_fit.py", "fmu"),
     ("rig/rate_sensitivity.py", "generate"), ("rig/rate_sensitivity.py", "model"),
     ("rig/rate_sensitivity.py", "default_model"),
     ("model/on_demand.py", "default_model"),

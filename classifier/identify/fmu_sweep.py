@@ -9,9 +9,9 @@ This keeps the sweep-rate lag and the jumps that steady-state HB1 lacks.
 
 Example
 -------
->>> from classifier.identify.model import ClampModel
+>>> from classifier.physics.clamp import ClampParameters
 >>> with FmuSweeper() as sim:                                           # doctest: +SKIP
-...     T = sim.transmissibility(ClampModel(0.162, 1.2e5, 5.0), curves)
+...     T = sim.transmissibility(ClampParameters(0.162, 1.2e5, 5.0), curves)
 """
 from __future__ import annotations
 
@@ -21,7 +21,10 @@ from typing import Sequence
 import numpy as np
 
 from ..curves import TransmissibilityCurve
-from .model import G_N, ClampModel
+from ..fmu import ClampPipe
+from ..fmu.rig_protocol import SweepProtocol, run_sweep
+from ..physics.clamp import ClampParameters
+from ..units import G_STANDARD as G_N
 
 __all__ = ["FmuSweeper", "SweepSetup", "sweep_setup", "sweep_rate", "with_sweep_rate", "RATE_DEFAULT"]
 
@@ -49,7 +52,8 @@ class SweepSetup:
 
 def sweep_rate(curve: TransmissibilityCurve, default: float = RATE_DEFAULT) -> tuple[float, str]:
     """(rate in Hz/s, where it came from) of ``curve``: ``meta["rate_hz_per_s"]`` (a curve table's or the
-    user's), else ``meta["sweep_rate_hz_s"]`` (measured by the rig readers, :mod:`classifier.rig.sweep`), else
+    user's), else ``meta["sweep_rate_hz_s"]`` (measured by the rig readers, :mod:`classifier.rig.sweep`, or stated
+    in a curve table, :mod:`classifier.rig.curve_table`), else
     ``default``. Every path that re-runs a curve's sweep (identification, torque fits, predict) reads it here.
 
     >>> from classifier.curves import TransmissibilityCurve
@@ -58,7 +62,8 @@ def sweep_rate(curve: TransmissibilityCurve, default: float = RATE_DEFAULT) -> t
     (2.0, 'measured by the rig reader')
     """
     meta = curve.meta or {}
-    for key, where in (("rate_hz_per_s", "given"), ("sweep_rate_hz_s", "measured by the rig reader")):
+    read = "stated in the curve table" if meta.get("format") == "curve_table" else "measured by the rig reader"
+    for key, where in (("rate_hz_per_s", "given"), ("sweep_rate_hz_s", read)):
         v = meta.get(key)
         try:
             v = abs(float(v))
@@ -108,8 +113,6 @@ class FmuSweeper:
     """
 
     def __init__(self, fmi_version: int = 2, tolerance: float = 1e-7, path=None):
-        from ..fmu import ClampPipe
-
         self._fmu = ClampPipe(fmi_version, path=path)
         self.tolerance = tolerance
         self.n_runs = 0
@@ -124,15 +127,13 @@ class FmuSweeper:
     def __exit__(self, *exc):
         self.close()
 
-    def run(self, model: ClampModel, setup: SweepSetup) -> tuple[TransmissibilityCurve | None, str, str]:
+    def run(self, model: ClampParameters, setup: SweepSetup) -> tuple[TransmissibilityCurve | None, str, str]:
         """One FMU sweep (curve in visit order, status, message)."""
-        from ..fmu.rig_protocol import SweepProtocol, run_sweep
-
         proto = SweepProtocol(setup.f_low, setup.f_high, setup.rate, setup.resolution, setup.g_n, self.tolerance)
         self.n_runs += 1
         return run_sweep(self._fmu, model.fmu_parameters(), setup.level_g, setup.direction, proto)
 
-    def transmissibility(self, model: ClampModel, curves: Sequence[TransmissibilityCurve],
+    def transmissibility(self, model: ClampParameters, curves: Sequence[TransmissibilityCurve],
                          setups: Sequence[SweepSetup] | None = None) -> list[np.ndarray]:
         """FMU transmissibility at each curve's frequencies (NaN for a curve whose run failed)."""
         setups = setups or [sweep_setup(c) for c in curves]

@@ -5,9 +5,9 @@ Steps (all SI inside; g only for ``level_g``):
 1. **track** the drive from the base channel: band (spectrum), phase of the band-passed analytic signal
    (:mod:`classifier.rig.tracking`);
 2. **fit** the fundamental of both channels over windows of ``n_periods`` drive periods at the lowest drive
-   frequency, overlapping by half (:func:`classifier.rig.fit.window_fits`): amplitudes by least squares of
+   frequency, overlapping by half (:func:`classifier.rig.window_fits.window_fits`): amplitudes by least squares of
    sine + cosine + DC at the tracked phase; drive frequency at the window centre from the fitted phase of the
-   base's fundamental (:func:`classifier.rig.fit.refine_frequency`);
+   base's fundamental (:func:`classifier.rig.window_fits.refine_frequency`);
 3. drop windows with under 80 % of their samples present, a phase residual over 0.5 rad (a frequency step
    inside the window, or no clean drive), a base amplitude under 20 % of the median (a dropout), or a centre
    within two windows of either end of the record (the tracking's band-pass rings there);
@@ -39,7 +39,7 @@ import numpy as np
 
 from ..curves import TransmissibilityCurve
 from .errors import RigDataError
-from .fit import refine_frequency, window_fits
+from .window_fits import refine_frequency, window_fits
 from .recording import Recording
 from .sweep_law import measure_sweep
 from .tracking import drive_band, drive_phase

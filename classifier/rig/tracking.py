@@ -4,7 +4,7 @@
 peak); :func:`drive_phase` returns the unwrapped phase (rad) of the base channel's analytic signal after a
 band-pass to that band, computed with one FFT and two inverse FFTs (zero-padded, so that the filter does not
 wrap around; it rings for a few periods at the record's ends, where the sweep processing drops its windows). The
-instantaneous drive frequency is the phase's derivative over 2 pi; :mod:`classifier.rig.fit` smooths it by a
+instantaneous drive frequency is the phase's derivative over 2 pi; :mod:`classifier.rig.window_fits` smooths it by a
 quadratic fit of the phase over each analysis window.
 
 Missing samples (NaN) are bridged by linear interpolation for the tracking only; the fits leave them out.
