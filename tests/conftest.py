@@ -17,3 +17,7 @@ def fmu3():
 @pytest.fixture(scope="session", params=[2, 3], ids=["fmi2", "fmi3"])
 def any_fmu(request):
     return request.param, str(fmu_path(request.param))
+
+
+# the datasets of the features, model and predict tests (tests/feature_data.py), shared by their folders
+from tests.feature_data import fmu_curves, fmu_dataset, synthetic_model, synthetic_paths  # noqa: E402,F401

@@ -13,7 +13,7 @@ from classifier.model.ood import DomainGuard
 from classifier.model.predictive import TORQUE_EDGES_NM, PredictiveCalibration, TorqueDistribution, torque_bin
 from classifier.model.torque_model import TorqueBinClassifier, choose_family, distribution_families
 
-from .conftest import synthetic_frame
+from tests.feature_data import synthetic_frame
 
 
 def test_severity_thresholds():

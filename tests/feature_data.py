@@ -1,4 +1,5 @@
-"""Fixtures: a tiny FMU-generated dataset (Parquet, generator contract) and a synthetic feature frame."""
+"""Data for the tests of features, models and prediction: a tiny FMU-generated dataset (Parquet, generator
+contract) and a synthetic feature frame; the fixtures are registered in tests/conftest.py."""
 import hashlib
 import json
 
