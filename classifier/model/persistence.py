@@ -30,8 +30,11 @@ Example
 -------
 >>> save_model(model, "clamp.clamp-model")                       # doctest: +SKIP
 >>> model = load_model("clamp.clamp-model")                      # doctest: +SKIP
->>> model = load_predictor("clamp.clamp-model")                  # doctest: +SKIP (numpy only)
->>> read_manifest("clamp.clamp-model")["info"]["data"]["spec_sha256"]   # doctest: +SKIP
+>>> shipped = "classifier/shipped/default.clamp-model"
+>>> load_predictor(shipped).prediction_path      # numpy only, no scikit-learn imported
+'numpy'
+>>> read_manifest(shipped)["info"]["data"]["rows"]         # rows it was trained on
+10000
 """
 from __future__ import annotations
 

@@ -19,8 +19,11 @@ Example
 >>> X = np.log(t)[:, None] + rng.normal(0, 0.2, (600, 1))
 >>> m = TorqueBinClassifier(distribution_families()["logistic"]).fit(X, t)
 >>> d = m.predict_distribution(np.log([[1.0], [10.0]]))
->>> [round(float(v), 1) for v in d.median()]
-[1.0, 9.6]
+>>> lo, hi = d.interval(0.9)           # N m: each interval holds its clamp's torque
+>>> bool(lo[0] < 1.0 < hi[0] and lo[1] < 10.0 < hi[1])
+True
+>>> d.class_probabilities().argmax(axis=1)        # severe (< 3 N m), tight (>= 7.5 N m)
+array([0, 2])
 """
 from __future__ import annotations
 
