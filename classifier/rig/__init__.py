@@ -15,21 +15,42 @@ move with sweep rate, direction and level),
 :mod:`.synthesize` (FMU recordings), :mod:`.samples` (the example files). Layouts:
 ``datasets/rig_samples/README.md``. Every problem with a file is a :class:`RigDataError` (a ValueError)
 whose one-line message starts with the file name.
-"""
-from .csv_io import read_csv, write_csv
-from .curve_table import read_curve_table, write_curve_table
-from .dispatch import detect_format, load_curves, read_recording
-from .errors import RigDataError
-from .mat_io import read_mat, write_mat
-from .recording import Recording, make_recording
-from .sweep import sweep_to_curve
-from .synthesize import (add_sensor_effects, fmu_reference_peak, synthesize_recording,
-                         synthesize_stepped_recording)
-from .tdms_io import read_tdms, write_tdms
-from .uff_io import read_uff58, write_uff58
-from .units import G_N
 
-__all__ = ["G_N", "Recording", "RigDataError", "add_sensor_effects", "detect_format", "fmu_reference_peak",
-           "load_curves", "make_recording", "read_csv", "read_curve_table", "read_mat", "read_recording",
-           "read_tdms", "read_uff58", "sweep_to_curve", "synthesize_recording", "synthesize_stepped_recording",
-           "write_csv", "write_curve_table", "write_mat", "write_tdms", "write_uff58"]
+The names below are imported on first use (PEP 562), not with the package: a TDMS recording then costs the
+TDMS reader's imports only, not pandas' (about 0.3 s of ``clamp predict``'s start-up;
+``benchmarks/bench_startup.py``).
+"""
+from __future__ import annotations
+
+import importlib
+
+#: public name -> the module of this package that defines it
+_EXPORTS = {
+    "read_csv": "csv_io", "write_csv": "csv_io",
+    "read_curve_table": "curve_table", "write_curve_table": "curve_table",
+    "detect_format": "dispatch", "load_curves": "dispatch", "read_recording": "dispatch",
+    "RigDataError": "errors",
+    "read_mat": "mat_io", "write_mat": "mat_io",
+    "Recording": "recording", "make_recording": "recording",
+    "sweep_to_curve": "sweep",
+    "add_sensor_effects": "synthesize", "fmu_reference_peak": "synthesize",
+    "synthesize_recording": "synthesize", "synthesize_stepped_recording": "synthesize",
+    "read_tdms": "tdms_io", "write_tdms": "tdms_io",
+    "read_uff58": "uff_io", "write_uff58": "uff_io",
+    "G_N": "units",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))

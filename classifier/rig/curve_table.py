@@ -34,15 +34,7 @@ import pandas as pd
 from ..curves import TransmissibilityCurve
 from .errors import RigDataError
 from .sweep_law import table_protocol
-from .textfile import delimiter_of, parse_meta, split_header
-
-COLUMNS = ("frequency_hz", "transmissibility", "level_g")
-
-
-def is_curve_header(header: str) -> bool:
-    """True when a CSV header line names the curve-table columns."""
-    h = header.lower()
-    return all(c in h for c in COLUMNS)
+from .textfile import CURVE_COLUMNS as COLUMNS, delimiter_of, is_curve_header, parse_meta, split_header
 
 
 def read_curve_table(path) -> list[TransmissibilityCurve]:

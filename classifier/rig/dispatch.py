@@ -28,10 +28,10 @@ from __future__ import annotations
 
 import os
 
-from .curve_table import is_curve_header, read_curve_table
 from .errors import RigDataError
 from .recording import Recording
-from .textfile import looks_binary, read_head, split_header
+from .sweep import sweep_to_curve
+from .textfile import is_curve_header, looks_binary, read_head, split_header
 
 EXTENSIONS = {".csv": "csv", ".tsv": "csv", ".tdms": "tdms", ".uff": "uff58",
               ".unv": "uff58", ".uf": "uff58", ".58": "uff58", ".mat": "mat"}
@@ -90,6 +90,8 @@ def read_recording(path, **overrides) -> Recording:
     if fmt == "curves":
         raise RigDataError(path, "is a processed curve table (frequency_hz, transmissibility, level_g), not a "
                                  "recording: use load_curves")
+    # each format's reader is imported when a file of that format comes: pandas (CSV, about 0.3 s), npTDMS,
+    # pyuff and h5py would otherwise all load at every start-up (benchmarks/bench_startup.py)
     if fmt == "csv":
         from .csv_io import read_csv as reader
     elif fmt == "tdms":
@@ -111,9 +113,9 @@ def load_curves(path, *, level_g=None, direction=None, n_periods=None, **overrid
     """
     path = os.fspath(path)
     if detect_format(path) == "curves":
-        return read_curve_table(path)
-    from .sweep import sweep_to_curve
+        from .curve_table import read_curve_table     # pandas: imported only for curve tables (see above)
 
+        return read_curve_table(path)
     rec = read_recording(path, **overrides)
     kw = {"n_periods": n_periods} if n_periods is not None else {}
     return [sweep_to_curve(rec, level_g=level_g, direction=direction, source=os.path.basename(path), **kw)]

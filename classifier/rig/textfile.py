@@ -80,6 +80,16 @@ def parse_units(text: str):
     return out
 
 
+#: the columns that make a CSV file a processed curve table (:mod:`classifier.rig.curve_table`)
+CURVE_COLUMNS = ("frequency_hz", "transmissibility", "level_g")
+
+
+def is_curve_header(header: str) -> bool:
+    """True when a CSV header line names the curve-table columns."""
+    h = header.lower()
+    return all(c in h for c in CURVE_COLUMNS)
+
+
 def delimiter_of(header: str) -> str | None:
     """``','``, ``';'``, tab, or None (whitespace) for a header line."""
     counts = {d: header.count(d) for d in (",", ";", "\t")}
