@@ -44,7 +44,7 @@ def is_hdf5(head: bytes) -> bool:
 
 # -- loading into plain python objects ---------------------------------------------------------------------
 def _load_v5(path) -> dict:
-    from scipy.io import loadmat
+    from scipy.io import loadmat  # readers load their library when their format comes (start-up)
 
     try:
         d = loadmat(path, squeeze_me=True, simplify_cells=True)
@@ -54,7 +54,7 @@ def _load_v5(path) -> dict:
 
 
 def _h5_value(f, obj):
-    import h5py
+    import h5py  # only for v7.3 files (HDF5); ~0.2 s at start-up otherwise
 
     if isinstance(obj, h5py.Group):
         return {k: _h5_value(f, obj[k]) for k in obj.keys() if not k.startswith("#")}
@@ -74,7 +74,7 @@ def _h5_value(f, obj):
 
 
 def _load_v73(path) -> dict:
-    import h5py
+    import h5py  # only for v7.3 files (HDF5); ~0.2 s at start-up otherwise
 
     try:
         with h5py.File(path, "r") as f:
@@ -206,7 +206,7 @@ def write_mat(rec: Recording, path, *, units: str = "g", version: str = "5") -> 
         return
     if version != "7.3":
         raise ValueError("version must be '5' or '7.3'")
-    import h5py
+    import h5py  # only for v7.3 files (HDF5); ~0.2 s at start-up otherwise
 
     with h5py.File(path, "w", userblock_size=512) as f:
         for name, value in v.items():

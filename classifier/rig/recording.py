@@ -25,6 +25,7 @@ from typing import Mapping
 import numpy as np
 
 from .errors import RigDataError
+from .grid import to_uniform_grid
 from .units import G_N, to_si_factor
 from .validate import check_signals
 
@@ -136,8 +137,6 @@ def make_recording(source, fmt: str, *, base, response, units: Mapping[str, str 
         raise RigDataError(source, f"base and response have different lengths "
                                    f"({values['base'].size} and {values['response'].size})")
     if time is not None:
-        from .grid import to_uniform_grid
-
         sample_rate, t0, (values["base"], values["response"]), notes = to_uniform_grid(
             source, time, values["base"], values["response"])
         extra.update(notes)

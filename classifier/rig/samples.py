@@ -42,7 +42,7 @@ def _rec(level_g, direction, f_low, f_high, fmu, seed):
 
 def write_samples(out_dir) -> list[Path]:
     """Write the example files into ``out_dir``; returns their paths."""
-    from ..fmu import ClampPipe
+    from ..fmu import ClampPipe  # fmpy and the FMU build: only when samples are made
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

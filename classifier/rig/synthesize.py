@@ -21,6 +21,7 @@ from typing import Mapping
 import numpy as np
 from scipy.signal import hilbert
 
+from ..curves import peak_of
 from .recording import Recording
 from .units import G_N
 
@@ -119,8 +120,6 @@ def synthesize_recording(clamp_params: Mapping[str, float], level_g: float, dire
 
 def fmu_reference_peak(rec: Recording) -> tuple[float, float]:
     """Peak (Hz, -) of the FMU's own per-period transmissibility output stored in a synthetic recording."""
-    from ..curves import peak_of
-
     f = rec.meta["fmu_frequency_hz"]
     T = rec.meta["fmu_transmissibility"]
     ok = T > 0

@@ -42,7 +42,7 @@ def read_tdms(path, *, base_channel=None, response_channel=None, units=None, g_n
               sample_rate=None) -> Recording:
     """Read a TDMS recording into a :class:`Recording` (m/s^2). Overrides as in
     :func:`classifier.rig.csv_io.read_csv`."""
-    from nptdms import TdmsFile
+    from nptdms import TdmsFile  # only when a TDMS file comes (start-up of every other command)
 
     path = os.fspath(path)
     logs = [logging.getLogger(n) for n in ("nptdms.reader", "nptdms.tdms_segment")]
@@ -111,7 +111,7 @@ def write_tdms(rec: Recording, path, *, units: str = "g", group: str = "rig") ->
 
     units : ``"g"`` (with the recording's g_n) or ``"m/s^2"``.
     """
-    from nptdms import ChannelObject, GroupObject, RootObject, TdmsWriter
+    from nptdms import ChannelObject, GroupObject, RootObject, TdmsWriter  # as above
 
     k = 1.0 / to_si_factor(units, rec.g_n)
     root = RootObject({"description": "clamp rig recording (classifier.rig.tdms_io)", "g_n": float(rec.g_n)})

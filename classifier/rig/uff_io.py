@@ -51,7 +51,7 @@ def read_uff58(path, *, base_channel=None, response_channel=None, units=None, g_
                sample_rate=None) -> Recording:
     """Read a UFF 58 recording into a :class:`Recording` (m/s^2). Overrides as in
     :func:`classifier.rig.csv_io.read_csv`."""
-    import pyuff
+    import pyuff  # only when a UFF file comes (start-up of every other command)
 
     path = os.fspath(path)
     try:
@@ -106,7 +106,7 @@ def write_uff58(rec: Recording, path, *, units: str = "g", binary: bool = False,
     (smaller files). Overwrites ``path``. Note: ASCII 58 keeps 6 significant digits of the time step.
     Missing (NaN) samples are left out and the abscissa is written uneven (the times of the samples kept).
     """
-    import pyuff
+    import pyuff  # only when a UFF file comes (start-up of every other command)
 
     k = 1.0 / to_si_factor(units, rec.g_n)
     if os.path.exists(path):
