@@ -79,12 +79,19 @@ def interval_width_by_class(true_nm, low_nm, high_nm) -> dict:
             for k, s in enumerate(SEVERITIES) if np.any(cls == k)}
 
 
+def below_decision(p_below, prior_below: float) -> np.ndarray:
+    """The balanced decision "below the threshold" from P(below): p / prior > (1 - p) / (1 - prior)
+    (the rule that maximises balanced accuracy when the probabilities are calibrated)."""
+    p = np.asarray(p_below, dtype=float)
+    return p / max(prior_below, 1e-12) > (1 - p) / max(1 - prior_below, 1e-12)
+
+
 def binary_metrics(true_nm, p_below, prior_below: float, threshold_nm: float) -> dict:
     """The loosened / tight decision (torque below ``threshold_nm`` or not) from P(below): balanced accuracy
     of the rule p / prior (the rule that maximises it), recall of each side."""
-    t, p = np.asarray(true_nm, dtype=float), np.asarray(p_below, dtype=float)
+    t = np.asarray(true_nm, dtype=float)
     y = t < threshold_nm
-    pred = p / max(prior_below, 1e-12) > (1 - p) / max(1 - prior_below, 1e-12)
+    pred = below_decision(p_below, prior_below)
     rec_pos = float(np.mean(pred[y])) if y.any() else float("nan")
     rec_neg = float(np.mean(~pred[~y])) if (~y).any() else float("nan")
     return {"threshold_nm": threshold_nm, "balanced_accuracy": float(np.nanmean([rec_pos, rec_neg])),

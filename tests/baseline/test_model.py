@@ -7,8 +7,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from classifier.model.baseline import (BaselineModel, baseline_metrics, conformal_quantile, load_baseline_model,
-                                       save_baseline_model)
+from classifier.model.baseline import BaselineModel, conformal_quantile
+from classifier.model.baseline_figures import baseline_metrics
+from classifier.model.baseline_file import load_baseline_model, save_baseline_model
 from classifier.model.persistence import ModelFileError
 
 

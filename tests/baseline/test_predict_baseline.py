@@ -6,7 +6,8 @@ import pytest
 from classifier.generate.command import generate
 from classifier.generate.sampling import assembly_from_draws
 from classifier.generate.spec import SCATTERED, load_spec
-from classifier.model.baseline import BaselineModel, save_baseline_model
+from classifier.model.baseline import BaselineModel
+from classifier.model.baseline_file import save_baseline_model
 from classifier.predict_baseline import BaselineInputError, predict_with_baseline
 
 from ..generate.conftest import REPO

@@ -1,0 +1,79 @@
+"""The baseline model's file: a zip of ``manifest.json`` and ``payload.skops`` (format
+``clamp-classifier-baseline-model`` version 1, unchanged since the model moved to this module).
+
+The manifest holds the format, the payload's SHA-256, the input names, the cross-validated figures and
+``info`` (provenance, held-out figures); the payload is skops (no pickle) of the fitted state
+(:data:`STATE`), loaded only with the types of :data:`classifier.model.persistence.TRUSTED_TYPES` beside
+skops's defaults.
+
+Example
+-------
+>>> save_baseline_model(model, "out/baseline.clamp-baseline", info={"data": ...})   # doctest: +SKIP
+>>> load_baseline_model("classifier/shipped/baseline.clamp-baseline").change_threshold_   # doctest: +SKIP
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import zipfile
+from pathlib import Path
+
+import skops.io as sio
+
+from .baseline import BaselineModel
+from .persistence import TRUSTED_TYPES, ModelFileError, _json_safe
+
+BASELINE_FORMAT = "clamp-classifier-baseline-model"
+BASELINE_FORMAT_VERSION = 1
+#: the fitted attributes of a BaselineModel the payload holds
+STATE = ("view", "coverage", "false_alarm", "families", "n_splits", "random_state", "columns", "family_",
+         "family_scores_", "calibration_", "distribution_", "class_prior_", "prior_loosened_", "loss_widen_nm_",
+         "loss_models_", "detector", "change_model_", "change_threshold_", "n_", "n_unchanged_", "guard_", "dropped_")
+
+
+def save_baseline_model(model: BaselineModel, path, info: dict | None = None):
+    """Write a fitted :class:`BaselineModel` to ``path``: a zip of ``manifest.json`` (format, payload SHA-256,
+    inputs, cross-validated figures, ``info``) and ``payload.skops`` (skops, no pickle; only the types of
+    :data:`classifier.model.persistence.TRUSTED_TYPES` beside skops's defaults). Atomic."""
+    blob = sio.dumps({k: getattr(model, k) for k in STATE})
+    extra = sorted(set(sio.get_untrusted_types(data=blob)) - set(TRUSTED_TYPES))
+    if extra:
+        raise ModelFileError(f"the baseline model contains types not on TRUSTED_TYPES: {', '.join(extra)}")
+    manifest = {"format": BASELINE_FORMAT, "format_version": BASELINE_FORMAT_VERSION,
+                "payload_sha256": hashlib.sha256(blob).hexdigest(), "inputs": model.input_names,
+                "cv": _json_safe(model.cv_), "info": _json_safe(info or {})}
+    path = Path(path)
+    tmp = path.with_name(path.name + ".part")
+    with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
+        z.writestr("manifest.json", json.dumps(manifest, indent=1, sort_keys=True))
+        z.writestr("payload.skops", blob)
+    tmp.replace(path)
+    return path
+
+
+def load_baseline_model(path) -> BaselineModel:
+    """Read a file of :func:`save_baseline_model`; :class:`~classifier.model.persistence.ModelFileError`
+    (one line) when it is not one, is damaged or holds untrusted types."""
+    path = Path(path)
+    try:
+        with zipfile.ZipFile(path) as z:
+            manifest = json.loads(z.read("manifest.json"))
+            blob = z.read("payload.skops")
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile) as exc:
+        raise ModelFileError(f"{path}: not a baseline model file ({type(exc).__name__}: {exc})") from None
+    if manifest.get("format") != BASELINE_FORMAT:
+        raise ModelFileError(f"{path}: not a baseline model file (format {manifest.get('format')!r})")
+    if manifest.get("format_version") != BASELINE_FORMAT_VERSION:
+        raise ModelFileError(f"{path}: baseline model format version {manifest.get('format_version')!r}; this "
+                             f"package reads {BASELINE_FORMAT_VERSION}")
+    if hashlib.sha256(blob).hexdigest() != manifest.get("payload_sha256"):
+        raise ModelFileError(f"{path}: the payload does not match its checksum (damaged or altered)")
+    untrusted = sorted(set(sio.get_untrusted_types(data=blob)) - set(TRUSTED_TYPES))
+    if untrusted:
+        raise ModelFileError(f"{path}: untrusted types in the payload: {', '.join(untrusted)}")
+    state = sio.loads(blob, trusted=list(TRUSTED_TYPES))
+    model = BaselineModel.__new__(BaselineModel)
+    for k in STATE:
+        setattr(model, k, state[k])
+    model.cv_ = manifest.get("cv", {})
+    return model
