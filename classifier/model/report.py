@@ -6,7 +6,8 @@ Files written by :func:`write_report`::
     metrics.json                 provenance, chosen families, grouped-CV metrics per feature set, held-out
                                  metrics (if test data were given) beside the ceilings and trivial baselines,
                                  the paper's Tables 3-5 classified
-    report.md                    the held-out figures beside the ceilings, and the pictures
+    report.md                    the held-out figures beside the ceilings, and the pictures; with paired
+                                 data, the baseline mode's section (:mod:`classifier.model.baseline_report`)
     confusion_<set>.png          grouped-CV (out-of-fold) confusion matrix of the richest feature set
     calibration_<set>.png        reliability curves, one per class (out-of-fold probabilities)
     importance_<set>.png         permutation importance (rise of the ranked probability score), grouped CV
@@ -25,8 +26,12 @@ from pathlib import Path
 import numpy as np
 
 from ..features import FEATURES, features_of_peak_table
+from ..paper_data import rig_tables
+from .against_ceiling import compare, markdown as ceiling_markdown
+from .baseline_report import baseline_markdown, baseline_section
 from .dataset import SEVERITIES, Dataset, severity_of, shared_assemblies
 from .evaluate import evaluate_model
+from .law_shift import markdown as shift_markdown, physical_vs_curves
 from .torque_model import TorqueBinClassifier
 
 _COLORS = {"severe": "tab:red", "loose": "tab:orange", "tight": "tab:green"}
@@ -62,8 +67,6 @@ def _plt():
 
 def paper_predictions(model) -> list[dict]:
     """The paper's Tables 3-5 (1, 5, 10 N m; peaks at 1 g and 2 g, g = 9.8 m/s^2) through ``model``."""
-    from ..paper_data import rig_tables
-
     out = []
     for torque, x in features_of_peak_table(rig_tables(), g_n=9.8).items():
         p = model.predict(x)
@@ -192,7 +195,7 @@ def plot_features_vs_torque(frame, features: list[str], path: Path, paper: dict 
 
 def write_report(model, out_dir: str | os.PathLike, train_data: Dataset | None = None,
                  test: Dataset | None = None, importance_repeats: int = 3, extra_tests: dict | None = None,
-                 log=None) -> dict:
+                 log=None, pairs=None) -> dict:
     """Write metrics.json, report.md and the figures for ``model`` (trained with ``keep_oof``) into ``out_dir``.
 
     Parameters
@@ -205,25 +208,51 @@ def write_report(model, out_dir: str | os.PathLike, train_data: Dataset | None =
     importance_repeats : permutation repeats per fold.
     extra_tests : name -> Dataset, other held-out sets (e.g. from another clamp law) reported beside it.
     log : progress lines.
+    pairs : a :class:`~classifier.model.baseline_report.BaselinePairs` (the fitted baseline model, its
+        training and held-out pairs): adds the baseline mode's section (``metrics.json["baseline_mode"]``).
 
     Raises ValueError when a test set shares assemblies with the training data (the figures would leak).
     Returns the metrics dict written.
     """
-    from ..paper_data import rig_tables
-    from .against_ceiling import compare, markdown
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    oof = getattr(model, "oof", None)
     metrics = {"info": model.info, "feature_sets": model.feature_sets}
-    md = ["# Training report", ""]
     tests = dict({"held_out": test} if test is not None else {}, **(extra_tests or {}))
+    _refuse_leaks(train_data, tests)
+    md = ["# Training report", ""]
+    md += _held_out_sections(model, train_data, tests, out, metrics, log)
+    md += _law_shift_section(model, train_data, tests, metrics, log)
+    metrics["paper_tables"] = paper_predictions(model)
+    cv_md, top = _cross_validation_section(model, out, metrics, importance_repeats)
+    md += cv_md
     if train_data is not None:
-        for name, t in tests.items():
-            shared = shared_assemblies(train_data, t)
-            if shared:
-                raise ValueError(f"test set {name} shares {len(shared)} assemblies with the training data (e.g. "
-                                 f"{shared[0]}): made with the same seed; generate it with another seed")
+        paper = features_of_peak_table(rig_tables(), g_n=9.8)
+        plot_features_vs_torque(train_data.frame, top, out / "features_vs_torque.png", paper)
+        md += ["![features against torque](features_vs_torque.png)", ""]
+    if pairs is not None:
+        section = baseline_section(pairs, single=model, single_held_out=metrics.get("held_out"), log=log)
+        metrics["baseline_mode"] = section
+        md += [baseline_markdown(section), ""]
+    with open(out / "metrics.json", "w") as f:
+        json.dump(metrics, f, indent=1, default=lambda o: o.item() if hasattr(o, "item") else str(o))
+    (out / "report.md").write_text("\n".join(md))
+    return metrics
+
+
+def _refuse_leaks(train_data: Dataset | None, tests: dict) -> None:
+    if train_data is None:
+        return
+    for name, t in tests.items():
+        shared = shared_assemblies(train_data, t)
+        if shared:
+            raise ValueError(f"test set {name} shares {len(shared)} assemblies with the training data (e.g. "
+                             f"{shared[0]}): made with the same seed; generate it with another seed")
+
+
+def _held_out_sections(model, train_data, tests: dict, out: Path, metrics: dict, log) -> list[str]:
+    """Per test set: its figures (into ``metrics``), predictions CSV, confusion picture, and the table
+    beside the ceilings (with the training data)."""
+    md = []
     for name, t in tests.items():
         held, frame = evaluate_model(model, t)
         metrics[name] = held
@@ -234,48 +263,49 @@ def write_report(model, out_dir: str | os.PathLike, train_data: Dataset | None =
         if train_data is not None:
             rows = compare(model, train_data, t, held_out=held, log=log)
             metrics[f"{name}_against_ceiling"] = rows
-            md += [markdown(rows), ""]
+            md += [ceiling_markdown(rows), ""]
         md += [f"![confusion](confusion_{name}.png)", ""]
-    if train_data is not None and len(tests) > 1:
-        from .law_shift import markdown as shift_markdown, physical_vs_curves
+    return md
 
-        try:
-            shift = physical_vs_curves(model, train_data, tests, log=log)
-        except ValueError as exc:          # e.g. too few rows with both levels
-            shift = {"skipped": str(exc)}
-        metrics["curves_vs_physical"] = shift
-        if "skipped" not in shift:
-            md += ["## Curve features against physical parameters, on every test set", "",
-                   "The main model (curve features) beside one trained on the two-level physical parameters "
-                   "and the paper's loosening signature (`two_level_physical`): which inputs travel to a clamp "
-                   "law neither was trained on.", "", shift_markdown(shift), ""]
-    metrics["paper_tables"] = paper_predictions(model)
+
+def _law_shift_section(model, train_data, tests: dict, metrics: dict, log) -> list[str]:
+    """With two or more test sets: the curve features beside the physical parameters on each."""
+    if train_data is None or len(tests) < 2:
+        return []
+    try:
+        shift = physical_vs_curves(model, train_data, tests, log=log)
+    except ValueError as exc:          # e.g. too few rows with both levels
+        shift = {"skipped": str(exc)}
+    metrics["curves_vs_physical"] = shift
+    if "skipped" in shift:
+        return []
+    return ["## Curve features against physical parameters, on every test set", "",
+            "The main model (curve features) beside one trained on the two-level physical parameters "
+            "and the paper's loosening signature (`two_level_physical`): which inputs travel to a clamp "
+            "law neither was trained on.", "", shift_markdown(shift), ""]
+
+
+def _cross_validation_section(model, out: Path, metrics: dict, importance_repeats: int) -> tuple[list[str], list]:
+    """The richest feature set's out-of-fold confusion, calibration and permutation importance (with
+    ``model.oof``). Returns the Markdown and the features to plot against torque (the most important)."""
+    oof = getattr(model, "oof", None)
     top_set = model.set_models[0]
+    if not (oof and top_set.name in oof):
+        return [], top_set.features[:9]
     label = set_label(top_set.name)
-    if oof and top_set.name in oof:
-        o = oof[top_set.name]
-        cv = top_set.cv["cv"] if "cv" in top_set.cv else top_set.cv
-        plot_confusion(cv["confusion"], f"{label}: grouped CV, {top_set.family}, "
-                       f"bal. acc. {cv['balanced_accuracy']:.3f}", out / f"confusion_{top_set.name}.png")
-        plot_calibration(o["rank"], o["proba"], f"{label}: out-of-fold calibration",
-                         out / f"calibration_{top_set.name}.png")
-        imp = permutation_importance_oof(top_set, o, n_repeats=importance_repeats)
-        metrics["permutation_importance"] = {top_set.name: imp}
-        plot_importance(imp, f"{label}: permutation importance (grouped CV)", out / f"importance_{top_set.name}.png")
-        top = [n for n, _ in sorted(imp.items(), key=lambda kv: -kv[1])[:9]]
-        md += [f"## Grouped cross-validation ({label})", "",
-               f"![confusion](confusion_{top_set.name}.png) ![calibration](calibration_{top_set.name}.png) "
-               f"![importance](importance_{top_set.name}.png)", ""]
-    else:
-        top = top_set.features[:9]
-    if train_data is not None:
-        paper = features_of_peak_table(rig_tables(), g_n=9.8)
-        plot_features_vs_torque(train_data.frame, top, out / "features_vs_torque.png", paper)
-        md += ["![features against torque](features_vs_torque.png)", ""]
-    with open(out / "metrics.json", "w") as f:
-        json.dump(metrics, f, indent=1, default=lambda o: o.item() if hasattr(o, "item") else str(o))
-    (out / "report.md").write_text("\n".join(md))
-    return metrics
+    o = oof[top_set.name]
+    cv = top_set.cv["cv"] if "cv" in top_set.cv else top_set.cv
+    plot_confusion(cv["confusion"], f"{label}: grouped CV, {top_set.family}, "
+                   f"bal. acc. {cv['balanced_accuracy']:.3f}", out / f"confusion_{top_set.name}.png")
+    plot_calibration(o["rank"], o["proba"], f"{label}: out-of-fold calibration",
+                     out / f"calibration_{top_set.name}.png")
+    imp = permutation_importance_oof(top_set, o, n_repeats=importance_repeats)
+    metrics["permutation_importance"] = {top_set.name: imp}
+    plot_importance(imp, f"{label}: permutation importance (grouped CV)", out / f"importance_{top_set.name}.png")
+    top = [n for n, _ in sorted(imp.items(), key=lambda kv: -kv[1])[:9]]
+    return [f"## Grouped cross-validation ({label})", "",
+            f"![confusion](confusion_{top_set.name}.png) ![calibration](calibration_{top_set.name}.png) "
+            f"![importance](importance_{top_set.name}.png)", ""], top
 
 
 def metrics_markdown(m: dict, title: str = "") -> str:

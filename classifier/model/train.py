@@ -34,6 +34,8 @@ import pandas as pd
 from sklearn.model_selection import GroupKFold
 
 from ..features import EXTRA_FEATURE_SETS, FEATURE_SETS, FEATURE_UNITS
+from .baseline import BaselineModel
+from .baseline_data import PairData
 from .dataset import SEVERITIES, Dataset, dataset_from_frame, load_dataset
 from .evaluate import prediction_metrics, trivial_baselines
 from .ood import DomainGuard
@@ -214,4 +216,36 @@ def _train(data, wanted, families, n_splits, coverage, min_rows, guard_params, r
     model = TrainedModel(set_models, coverage=coverage, info=info)
     if keep_oof:
         model.oof = oofs
+    return model
+
+
+#: the families the baseline model compares by default (the shipped baseline model's: logistic alone, the
+#: others not better on 2,500 pairs at several times the cost)
+BASELINE_FAMILIES = ("logistic",)
+
+
+def train_baseline(pairs: PairData, *, families: Sequence[str] | None = BASELINE_FAMILIES, n_splits: int = 5,
+                   coverage: float = 0.9, false_alarm: float = 0.02, random_state: int = 0, n_jobs: int = 1,
+                   log: Callable[[str], None] | None = None) -> BaselineModel:
+    """Train the baseline-referenced model (:class:`~classifier.model.baseline.BaselineModel`, the
+    ``measured`` view) on paired files read by :func:`~classifier.model.baseline_data.load_pairs`.
+
+    The model's ``info`` holds the provenance (files, their spec hashes, rows), the settings, the
+    versions and the training time; :func:`~classifier.model.baseline_file.save_baseline_model` writes it.
+    Raises ValueError (one line) when the pairs are too few (see
+    :func:`~classifier.model.baseline_data.pairs_shortfall`)."""
+    log = log or (lambda s: None)
+    t0 = time.perf_counter()
+    model = BaselineModel(coverage=coverage, false_alarm=false_alarm, families=list(families) if families else None,
+                          n_splits=n_splits, random_state=random_state).fit(pairs.frame, log=log, n_jobs=n_jobs)
+    model.info = {
+        "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "versions": _versions(),
+        "data": {"files": [s["path"] for s in pairs.sources], "rows": int(len(pairs.frame)),
+                 "spec_sha256": sorted({s["metadata"].get("spec_sha256", "") for s in pairs.sources}),
+                 "sources": pairs.sources},
+        "settings": {"view": model.view, "families": model.families, "n_splits": n_splits, "coverage": coverage,
+                     "false_alarm": false_alarm, "detector": model.detector, "random_state": random_state},
+        "trained_seconds": round(time.perf_counter() - t0, 1),
+    }
     return model
