@@ -9,7 +9,11 @@
    five families on five folds);
 5. writes sample rig recordings (CSV, 5 kHz, with sensor noise and offsets) of three clamps at
    1 g and 2 g, and predicts their severity from the files, as ``clamp predict`` does;
-6. leaves the pictures and a summary (``summary.md``, ``summary.json``) in DIR.
+6. the baseline mode: a small paired set (``datasets/specs/pairs_small.toml`` at 120 pairs, half of them
+   unchanged), the baseline model trained on it (its section in the report, cross-validated), and one
+   clamp measured at installation (10 N m) and again unchanged and after a loss (to 4 N m), predicted
+   against its own baseline as ``clamp predict --baseline`` does;
+7. leaves the pictures and a summary (``summary.md``, ``summary.json``) in DIR.
 """
 from __future__ import annotations
 
@@ -26,6 +30,12 @@ BACKBONE_LEVELS_G = (0.5, 1.0, 1.5, 2.0, 2.5)
 DEMO_SPEC = data_file("specs/demo.toml")
 #: What the demo trains: enough to show family comparison, calibration and the report, in about a minute.
 DEMO_TRAINING = dict(families=["logistic"], n_splits=3)
+PAIRS_SPEC = data_file("specs/pairs_small.toml")
+#: the demo's paired set: pairs_small.toml with more pairs, half unchanged (>= 49 unchanged pairs give the
+#: 2 % false-alarm threshold a finite value)
+DEMO_PAIRS = {"samples = 8": "samples = 120", "unchanged_share = 0.3": "unchanged_share = 0.5"}
+#: the clamp of the baseline stage: installed at 10 N m, re-measured unchanged and after a loss to 4 N m
+BASELINE_CLAMP = {"installation": 10.0, "unchanged": 10.0, "after a loss": 4.0}
 
 
 class _Stages:
@@ -131,29 +141,95 @@ def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
     return points
 
 
-def _train(out: Path, stages: _Stages) -> tuple[Path, dict]:
+def _fresh_dataset(spec, data: Path) -> dict:
+    """Generate ``data`` from ``spec`` anew (an earlier run's file and parts removed)."""
     from ..generate.run import generate
-    from ..model import train
-    from ..model.persistence import save_model
-    from ..model.report import write_report
 
-    stages.start(f"generating the demo dataset ({DEMO_SPEC.name})")
-    data = out / "train.parquet"
     if data.exists():
         data.unlink()
-    shutil.rmtree(out / "train.parquet.parts", ignore_errors=True)
-    gen = generate(str(DEMO_SPEC), str(data))
+    shutil.rmtree(data.with_name(data.name + ".parts"), ignore_errors=True)
+    return generate(str(spec), str(data))
+
+
+def _train(out: Path, stages: _Stages):
+    from ..model import train
+    from ..model.persistence import save_model
+
+    stages.start(f"generating the demo dataset ({DEMO_SPEC.name})")
+    gen = _fresh_dataset(DEMO_SPEC, out / "train.parquet")
     stages.done()
     stages.start("training (one family, 3-fold cross-validation grouped by assembly, conformal calibration)")
-    model = train([str(data)], **DEMO_TRAINING)
+    model = train([str(out / "train.parquet")], **DEMO_TRAINING)
     model_path = out / "demo.clamp-model"
     save_model(model, model_path)
-    write_report(model, out / "report", importance_repeats=1)
+    stages.done()
+    return model, model_path, {"generate": gen}
+
+
+def _train_baseline(out: Path, stages: _Stages):
+    """The small paired set and the baseline model trained on it (saved as DIR/demo.clamp-baseline)."""
+    from ..model.baseline_data import load_pairs
+    from ..model.baseline_file import save_baseline_model
+    from ..model.train import train_baseline
+
+    stages.start(f"generating the paired set ({PAIRS_SPEC.name} at 120 pairs) and training the baseline model")
+    text = PAIRS_SPEC.read_text()
+    for old, new in DEMO_PAIRS.items():
+        if old not in text:
+            raise RuntimeError(f"{PAIRS_SPEC}: no line {old!r} to set for the demo's paired set")
+        text = text.replace(old, new)
+    (out / "pairs.toml").write_text(text)
+    gen = _fresh_dataset(out / "pairs.toml", out / "pairs.parquet")
+    pairs = load_pairs(out / "pairs.parquet")
+    baseline = train_baseline(pairs, n_splits=DEMO_TRAINING["n_splits"])
+    path = save_baseline_model(baseline, out / "demo.clamp-baseline", info=baseline.info)
+    stages.done()
+    return baseline, pairs, path, gen
+
+
+def _report(out: Path, model, baseline, pairs, stages: _Stages) -> dict:
+    from ..model.baseline_report import BaselinePairs
+    from ..model.report import write_report
+
+    stages.start("report (grouped cross-validation of both modes, the baseline mode beside its ceilings)")
+    write_report(model, out / "report", importance_repeats=1, pairs=BaselinePairs(baseline, pairs))
     stages.done()
     for png in sorted((out / "report").glob("confusion_*.png"))[:1]:
         shutil.copy(png, out / "confusion_matrix.png")
-    metrics = json.loads((out / "report" / "metrics.json").read_text()) if (out / "report" / "metrics.json").exists() else {}
-    return model_path, {"generate": gen, "metrics": metrics}
+    return json.loads((out / "report" / "metrics.json").read_text())
+
+
+def _baseline_predictions(out: Path, baseline_path: Path, stages: _Stages) -> list[dict]:
+    """One clamp recorded in the paired set's protocol at installation and twice later, against its baseline."""
+    from ..fmu import ClampPipe
+    from ..generate.spec import load_spec
+    from ..predict_baseline import predict_with_baseline
+    from ..rig.csv_io import write_csv
+    from ..rig.synthesize import synthesize_recording
+
+    stages.start("a clamp against its own baseline: installation, unchanged, after a loss (CSV recordings)")
+    proto = load_spec(out / "pairs.toml").protocol
+    rec_dir = out / "recordings"
+    rec_dir.mkdir(exist_ok=True)
+    sessions = {}
+    with ClampPipe(2) as fmu:
+        for k, (name, torque) in enumerate(BASELINE_CLAMP.items()):
+            sessions[name] = []
+            for level in (1.0, 2.0):
+                rec = synthesize_recording({"spring": 3, "torque": torque}, level, "up", sample_rate=2000.0,
+                                           f_low=proto.f_low, f_high=proto.f_high, rate=proto.rate, noise=0.002,
+                                           seed=100 + 10 * k + int(level), fmu=fmu)
+                path = rec_dir / f"baseline_clamp_{name.replace(' ', '_')}_{level:g}g_up.csv"
+                write_csv(rec, path)
+                sessions[name].append(path)
+    results = []
+    for name in ("unchanged", "after a loss"):
+        r = predict_with_baseline(sessions["installation"], sessions[name], baseline_path)
+        r.update(session=name, true_torque_now_nm=BASELINE_CLAMP[name],
+                 true_preload_loss_nm=BASELINE_CLAMP["installation"] - BASELINE_CLAMP[name])
+        results.append(r)
+    stages.done()
+    return results
 
 
 def _recordings_and_predictions(out: Path, model_path: Path, stages: _Stages) -> list[dict]:
@@ -183,7 +259,31 @@ def _recordings_and_predictions(out: Path, model_path: Path, stages: _Stages) ->
     return results
 
 
-def _summary(out: Path, rows, backbone, training, predictions, stages: _Stages) -> str:
+def _baseline_summary(baseline_results: list[dict], metrics: dict) -> list[str]:
+    """The baseline stage in the summary: the clamp's two answers, the report's section pointer."""
+    lines = ["", "## Against the clamp's own baseline (a small paired set)", "",
+             "One clamp installed at 10 N m (the law's nominal assembly), recorded at installation and later in "
+             "the paired set's protocol, answered by the baseline model trained on 120 pairs "
+             "(`demo.clamp-baseline`; `clamp predict --baseline B1 B2 -- C1 C2` does the same):", "",
+             "| today | true preload lost (N m) | change beyond repeatability | preload lost (N m), 90 % interval | "
+             "severity now (90 % set) |", "|---|---|---|---|---|"]
+    for r in baseline_results:
+        lo, hi = r["preload_loss_interval_nm"]
+        lines.append(f"| {r['session']} ({r['true_torque_now_nm']:g} N m) | {r['true_preload_loss_nm']:g} | "
+                     f"{'yes' if r['change_exceeds_repeatability'] else 'no'} | {r['preload_loss_nm']:.2f} "
+                     f"({lo:.2f} - {hi:.2f}) | {' or '.join(r['severity_set']) or 'not given'} |")
+    section = metrics.get("baseline_mode", {})
+    fig = section.get("figures", {}).get("model")
+    if fig:
+        lines += ["", f"Cross-validated on the {section['n_train']} complete pairs: loosened balanced accuracy "
+                  f"{fig['loosened_balanced_accuracy']:.3f}, preload-loss MAE {fig['loss_mae_nm']:.2f} N m, false "
+                  f"alarms {fig['false_alarm_rate']:.3f}; the report's baseline section puts them beside the "
+                  "targets and the ceilings. The shipped baseline model (2,500 pairs) and its held-out figures are in "
+                  "docs/default-model/report.md."]
+    return lines
+
+
+def _summary(out: Path, rows, backbone, training, predictions, baseline_results, stages: _Stages) -> str:
     from ..fmu import fmu_identity, fmu_path
 
     lines = ["# clamp demo", "", "## The rig protocol through the FMU (calibrated clamp law) beside Tables 3-5", "",
@@ -222,13 +322,15 @@ def _summary(out: Path, rows, backbone, training, predictions, stages: _Stages) 
     lines += ["![confusion](confusion_matrix.png) ![calibration](report/" +
               next((q.name for q in sorted((out / "report").glob("calibration_*.png"))), "") + ")", "",
               "The demo trains on 600 assemblies to show the steps; the shipped model (10,000 assemblies) and its "
-              "held-out figures beside the ceiling are in docs/default-model/.", "",
-              "Stage times (s): " + ", ".join(f"{k}: {v}" for k, v in stages.times.items()), ""]
+              "held-out figures beside the ceiling are in docs/default-model/."]
+    lines += _baseline_summary(baseline_results, m)
+    lines += ["", "Stage times (s): " + ", ".join(f"{k}: {v}" for k, v in stages.times.items()), ""]
     text = "\n".join(lines)
     (out / "summary.md").write_text(text)
     (out / "summary.json").write_text(json.dumps(
         {"fmu": fmu_identity(fmu_path(2)), "rig_protocol": rows, "backbone": backbone,
-         "predictions": predictions, "training": training, "stage_seconds": stages.times}, indent=2, default=str))
+         "predictions": predictions, "baseline_predictions": baseline_results, "training": training,
+         "stage_seconds": stages.times}, indent=2, default=str))
     return text
 
 
@@ -248,9 +350,12 @@ def run_demo(out: Path) -> int:
     with ClampPipe(2, path) as fmu:
         rows = _rig_protocol(fmu, out, stages, plt)
         backbone = _backbone(fmu, out, stages, plt)
-    model_path, training = _train(out, stages)
+    model, model_path, training = _train(out, stages)
+    baseline, pairs, baseline_path, training["generate_pairs"] = _train_baseline(out, stages)
+    training["metrics"] = _report(out, model, baseline, pairs, stages)
     predictions = _recordings_and_predictions(out, model_path, stages)
-    text = _summary(out, rows, backbone, training, predictions, stages)
+    baseline_results = _baseline_predictions(out, baseline_path, stages)
+    text = _summary(out, rows, backbone, training, predictions, baseline_results, stages)
     print(text.split("## Training")[0])
     print(f"pictures and summary in {out}/ ({time.time() - stages.t0:.0f} s)")
     return OK if all(r["status"] == "ok" for r in rows) else FLAGGED

@@ -31,6 +31,7 @@ import pandas as pd
 
 from ..features import FEATURE_NAMES
 from ..generate.pairs import LOOSENED_BELOW_NM
+from ..generate.spec import SpecError, parse_spec
 from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM
 from .baseline import BaselineModel
 from .baseline_data import PairData, complete_rows
@@ -118,6 +119,33 @@ def single_session_on_pairs(single, frame) -> dict | None:
             "set_mean_size": float(np.mean(sets.sum(axis=1)))}
 
 
+def _measured_as(sources) -> tuple | None:
+    """(protocol, excitation) of the spec the first source file was made with; None when unknown."""
+    for src in sources or []:
+        text = src.get("metadata", {}).get("spec")
+        if text:
+            try:
+                spec = parse_spec(text, src.get("path", "<spec>"))
+            except SpecError:
+                return None
+            return spec.protocol, spec.excitation
+    return None
+
+
+def _other_protocol(single, pairs: PairData) -> str | None:
+    """Why the single-session model cannot be fed today's sessions (measured another way), or None."""
+    a = _measured_as(single.info.get("data", {}).get("sources"))
+    b = _measured_as(pairs.sources)
+    if a is None or b is None or a == b:
+        return None
+    def words(m):
+        return (f"{m[0].kind} {m[0].f_low:g}-{m[0].f_high:g} Hz {'/'.join(m[0].directions)} at {m[0].rate:g} Hz/s, "
+                f"{' and '.join(f'{v:g}' for v in m[1].levels_g)} g")
+
+    return (f"the single-session model was trained on another protocol ({words(a)}) than the pairs were "
+            f"measured with ({words(b)})")
+
+
 def _trivial(model_metrics: dict) -> dict:
     b = model_metrics["baselines"]
     return {"loosened_balanced_accuracy": 0.5, "loss_mae_nm": b["loss_mae_constant_median_nm"],
@@ -135,9 +163,11 @@ def baseline_section(pairs: BaselinePairs, single=None, single_held_out: dict | 
     models, skipped = _ceiling_models(pairs, log)
     for view, vm in models.items():
         figures[view] = headline(_figures(vm, pairs))
-    if single is not None:
-        figures["single_session"] = single_session_on_pairs(
-            single, pairs.test.frame if pairs.test is not None else pairs.train.frame)
+    evaluated = pairs.test if pairs.test is not None else pairs.train
+    if single is not None and _other_protocol(single, evaluated):
+        skipped["single_session"] = _other_protocol(single, evaluated)
+    elif single is not None:
+        figures["single_session"] = single_session_on_pairs(single, evaluated.frame)
     figures["trivial"] = _trivial(full)
     out = {"evaluated_on": "held_out" if pairs.test is not None else "cross_validated",
            "n_train": m.n_, "n_train_unchanged": m.n_unchanged_, "n_evaluated": full["n"],
@@ -217,4 +247,6 @@ def baseline_markdown(section: dict) -> str:
              "beside its own ceilings (the same pipeline on noise-free pairs and on the true drawn parameters "
              "of both sessions), today's session alone and the single-session model "
              "(`classifier/model/baseline_report.py` says how each column is made).", ""]
-    return "\n".join(lines + _table(section) + [""] + _reading(section))
+    skipped = [f"{name}: {why}" for name, why in section.get("skipped_views", {}).items()]
+    notes = ["", "Not shown: " + "; ".join(skipped) + "."] if skipped else []
+    return "\n".join(lines + _table(section) + [""] + _reading(section) + notes)
