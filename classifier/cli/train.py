@@ -66,6 +66,8 @@ def _check_arguments(args, known_families) -> dict[str, str]:
         raise _user_error("--extra-test needs --report DIR (its figures go into the report)")
     if (args.pairs_test or args.baseline_out or args.pairs_families) and not args.pairs:
         raise _user_error("--pairs-test, --baseline-out and --pairs-families need --pairs FILE (paired training data)")
+    if args.pairs_test and not args.report:
+        raise _user_error("--pairs-test needs --report DIR (its figures go into the report)")
     out = Path(args.out)
     if out.is_dir():
         raise _user_error(f"--out {out} is a directory; give a file name, e.g. {out / 'clamp.clamp-model'}")

@@ -117,8 +117,9 @@ def test_without_pairs_no_baseline_model(data, tmp_path):
     assert "Baseline mode" not in (tmp_path / "r" / "report.md").read_text()
 
 
-def _refused(argv, tmp_path, capsys):
-    code = main(["train", *argv, "--out", str(tmp_path / "o" / "m.clamp-model"), "--report", str(tmp_path / "o" / "r"),
+def _refused(argv, tmp_path, capsys, with_report=True):
+    report = ["--report", str(tmp_path / "o" / "r")] if with_report else []
+    code = main(["train", *argv, "--out", str(tmp_path / "o" / "m.clamp-model"), *report,
                  "--families", "logistic", "--splits", "3", "--quiet"])
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1
@@ -133,6 +134,8 @@ def _refused(argv, tmp_path, capsys):
     ("too_few", "complete pairs .* unchanged"),
     ("spec", "a spec, not data"),
     ("test_without_pairs", "need --pairs"),
+    ("unknown_pairs_family", "--pairs-families: unknown family deep_net"),
+    ("pairs_test_without_report", "--pairs-test needs --report"),
 ])
 def test_bad_paired_input_is_one_line_and_writes_nothing(data, tmp_path, capsys, case, message):
     single, pairs = str(data["single"]), str(data["pairs"])
@@ -141,8 +144,11 @@ def test_bad_paired_input_is_one_line_and_writes_nothing(data, tmp_path, capsys,
             "same_pairs": ["--data", single, "--pairs", pairs, "--pairs-test", pairs],
             "too_few": ["--data", single, "--pairs", str(data["few"])],
             "spec": ["--data", single, "--pairs", str(SPECS / "pairs_small.toml")],
-            "test_without_pairs": ["--data", single, "--pairs-test", pairs]}[case]
-    assert re.search(message, _refused(argv, tmp_path, capsys))
+            "test_without_pairs": ["--data", single, "--pairs-test", pairs],
+            "unknown_pairs_family": ["--data", single, "--pairs", pairs, "--pairs-families", "deep_net"],
+            "pairs_test_without_report": ["--data", single, "--pairs", pairs, "--pairs-test",
+                                          str(data["pairs_test"])]}[case]
+    assert re.search(message, _refused(argv, tmp_path, capsys, with_report=case != "pairs_test_without_report"))
 
 
 def test_a_failure_while_writing_leaves_nothing_half_written(data, tmp_path, monkeypatch, capsys):
