@@ -5,12 +5,14 @@ Columns of the table (:func:`baseline_markdown`), all on the same pairs (the hel
 ``--pairs-test``; without them the grouped cross-validated figures of the training pairs):
 
 * **baseline model**: the ``measured`` view (what ``clamp predict --baseline`` uses);
-* **ceiling: noise-free pairs**: the same pipeline on the features of the curves before sensor gain and
-  noise (the generator's ``clean_*`` columns): what the two sessions' curves carry;
-* **ceiling: true parameters**: the same pipeline on the true drawn parameters of both sessions (log ratios
-  and the baseline's logs): what the physics carries under the repeatability assumptions;
-* **today's session alone**: the same pipeline on today's session only (``current_only``): what the
-  baseline adds;
+* **ceiling: noise-free pairs**: the same pipeline (every torque-distribution family compared) on the
+  features of the curves before sensor gain and noise (the generator's ``clean_*`` columns): what the two
+  sessions' curves carry;
+* **ceiling: true parameters**: the same pipeline (every family compared) on the true drawn parameters of
+  both sessions (log ratios and the baseline's logs): what the physics carries under the repeatability
+  assumptions;
+* **today's session alone**: the same pipeline (the model's families) on today's session only
+  (``current_only``): what the baseline adds;
 * **single-session model on today's session**: the single-session model of the same ``clamp train`` fed
   today's session of each pair; "flagged" = its balanced loosened decision, the preload lost = the
   installation torque (recorded) minus its torque now;
@@ -40,6 +42,8 @@ from .evaluate import below_decision, binary_metrics
 
 #: the views trained beside the model: its two ceilings and the session alone
 CEILING_VIEWS = ("noise_free", "true_parameters", "current_only")
+#: the two ceilings (every family compared); ``current_only`` keeps the model's families (like for like)
+CEILINGS = ("noise_free", "true_parameters")
 COLUMNS = (("model", "baseline model"), ("noise_free", "ceiling: noise-free pairs"),
            ("true_parameters", "ceiling: true parameters"), ("current_only", "today's session alone"),
            ("single_session", "single-session model on today's session"), ("trivial", "trivial"))
@@ -69,15 +73,17 @@ def _figures(m: BaselineModel, pairs: BaselinePairs) -> dict:
 
 
 def _ceiling_models(pairs: BaselinePairs, log) -> dict:
-    """The pipeline of ``pairs.model`` retrained on each of :data:`CEILING_VIEWS` (same settings).
+    """The pipeline of ``pairs.model`` retrained on each of :data:`CEILING_VIEWS` (same settings; the
+    ceilings compare every torque-distribution family, the best the pipeline reaches on their inputs).
     Returns (view -> model, view -> why it could not be trained)."""
     m = pairs.model
     out, skipped = {}, {}
     for view in CEILING_VIEWS:
         log(f"baseline mode: {view} view (same pipeline, other inputs)")
         try:
+            families = None if view in CEILINGS else m.families
             out[view] = BaselineModel(view=view, coverage=m.coverage, false_alarm=m.false_alarm,
-                                      families=m.families, n_splits=m.n_splits, random_state=m.random_state,
+                                      families=families, n_splits=m.n_splits, random_state=m.random_state,
                                       detector=m.detector).fit(pairs.train.frame, log=log)
         except ValueError as exc:          # e.g. pairs without the noise-free columns, or too few complete
             skipped[view] = str(exc).splitlines()[0]
@@ -244,8 +250,8 @@ def baseline_markdown(section: dict) -> str:
              f"({section['n_train_unchanged']} unchanged; {', '.join(section['train_files'])}): torque-now family "
              f"{v['family']}, change threshold {v['change_threshold']:.3f} N m of predicted loss (at most "
              f"{100 * TARGETS['false_alarm_rate']:g} % of unchanged training pairs above it). Figures on {where}, "
-             "beside its own ceilings (the same pipeline on noise-free pairs and on the true drawn parameters "
-             "of both sessions), today's session alone and the single-session model "
+             "beside its own ceilings (the same pipeline, every family compared, on noise-free pairs and on the "
+             "true drawn parameters of both sessions), today's session alone and the single-session model "
              "(`classifier/model/baseline_report.py` says how each column is made).", ""]
     skipped = [f"{name}: {why}" for name, why in section.get("skipped_views", {}).items()]
     notes = ["", "Not shown: " + "; ".join(skipped) + "."] if skipped else []
