@@ -252,7 +252,7 @@ def _recordings_and_predictions(out: Path, model_path: Path, stages: _Stages) ->
                 path = rec_dir / f"clamp_{torque:g}Nm_{level:g}g_up.csv"
                 write_csv(rec, path)
                 files.append(path)
-            r = predict_files(files, model_path)
+            r = predict_files(files, model_path).to_dict()
             r["true_torque_nm"] = torque
             results.append(r)
     stages.done()
