@@ -12,11 +12,8 @@ import sys
 from pathlib import Path
 
 from .errors import ClampError
-from .resources import data_file, user_cache
+from .resources import SHIPPED_BASELINE, SHIPPED_MODEL as SHIPPED, data_file, installed_model, user_cache
 
-SHIPPED = Path(__file__).resolve().parent / "shipped" / "default.clamp-model"
-#: The baseline model ``clamp predict --baseline`` uses (2,500 pairs of datasets/specs/pairs.toml).
-SHIPPED_BASELINE = Path(__file__).resolve().parent / "shipped" / "baseline.clamp-baseline"
 DEFAULT_SPEC = data_file("specs/default.toml")
 
 
@@ -32,12 +29,10 @@ def cache_dir() -> Path:
 def default_model_path(build: bool = False) -> Path:
     """Path of the default model file: the shipped one, else the cached one (which may not exist); with
     ``build``, a missing one is trained and cached first."""
-    if SHIPPED.is_file():
-        return SHIPPED
-    cached = cache_dir() / "default.clamp-model"
-    if cached.is_file() or not build:
-        return cached
-    return _train_default(cached)
+    path = installed_model()
+    if path.is_file() or not build:
+        return path
+    return _train_default(path)
 
 
 def default_model(build: bool = False) -> Path:

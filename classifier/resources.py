@@ -60,6 +60,17 @@ def user_cache() -> Path:
     return Path(env) if env else Path.home() / ".cache" / "clamp"
 
 
+#: the model files that ship with the package: the single-session model and the baseline model
+SHIPPED_MODEL = PACKAGE / "shipped" / "default.clamp-model"
+SHIPPED_BASELINE = PACKAGE / "shipped" / "baseline.clamp-baseline"
+
+
+def installed_model() -> Path:
+    """The default model file as installed: the shipped one, else the one cached by ``clamp predict
+    --build-model`` in the user cache (which may not exist; nothing is built here)."""
+    return SHIPPED_MODEL if SHIPPED_MODEL.is_file() else user_cache() / "default.clamp-model"
+
+
 def fmu_cache() -> Path:
     """Where the package's own FMUs are built: ``$CLAMP_FMU_DIR``; else ``build/fmus`` of a writable
     checkout; else ``<user cache>/fmus``."""

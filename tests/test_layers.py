@@ -25,11 +25,7 @@ ALLOWED = {
                          "default_model", "predict"},
 }
 #: (file, imported part) pairs that break the rule today (issue 15 lists them); fix one, delete its line.
-KNOWN_DEBT = {
-    ("rig/rate_sensitivity.py", "generate"), ("rig/rate_sensitivity.py", "model"),
-    ("rig/rate_sensitivity.py", "default_model"),
-    ("model/on_demand.py", "default_model"),
-}
+KNOWN_DEBT: set[tuple[str, str]] = set()
 
 
 def _part(path: Path) -> str:

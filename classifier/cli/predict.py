@@ -45,7 +45,7 @@ def cmd_predict(args) -> int:
 
 def _cmd_baseline(args, overrides) -> int:
     """``clamp predict --baseline B1 B2 -- C1 C2``: today's sessions against the clamp's own baseline."""
-    from ..default_model import SHIPPED_BASELINE
+    from ..resources import SHIPPED_BASELINE
     from ..predict_baseline import predict_with_baseline
 
     model = args.baseline_model or str(SHIPPED_BASELINE)

@@ -24,6 +24,7 @@ Example
 """
 from __future__ import annotations
 
+import argparse
 import contextlib
 import hashlib
 import json
@@ -32,12 +33,22 @@ import os
 import shutil
 import sys
 import tempfile
+import time
 import tomllib
 from pathlib import Path
 from typing import Callable
 
+from .. import __version__
 from ..errors import ClampError
+from ..fmu import fmu_identity, fmu_path
+from ..generate.run import generate
+from ..generate.spec import SpecError, parse_spec
 from ..protocol import Protocol
+from ..resources import installed_model
+from ..rig import load_curves
+from .persistence import save_model
+from .protocol_domain import assess_protocol
+from .train import train
 
 #: Samples of an on-demand training set. Measured on the 2 shared cores of the build machine, default spec at
 #: 2 Hz/s (110-150 Hz, 1 and 2 g): 1000 samples generate in 81 s (173 s while other jobs ran) and train in
@@ -137,7 +148,6 @@ def protocol_spec_text(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
     header = (f"# made by classifier.model.on_demand for: {protocol.describe()}\n"
               f"# base spec: {Path(base_spec).name} (sha256 {hashlib.sha256(base_text.encode()).hexdigest()[:16]})\n")
     text = header + dump_toml(data)
-    from ..generate.spec import SpecError, parse_spec
 
     try:
         parse_spec(text, "<on-demand spec>")
@@ -148,9 +158,6 @@ def protocol_spec_text(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
 
 def cache_key(spec_text: str) -> str:
     """SHA-256 (hex, 24 digits kept) of the spec text, the package version and the FMU's GUID."""
-    from .. import __version__
-    from ..fmu import fmu_identity, fmu_path
-
     guid = fmu_identity(fmu_path(2))["guid"]
     h = hashlib.sha256()
     for part in (spec_text, __version__, guid):
@@ -161,7 +168,7 @@ def cache_key(spec_text: str) -> str:
 
 @contextlib.contextmanager
 def _locked(path: Path):
-    import fcntl
+    import fcntl  # POSIX only: imported where the lock is taken
 
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "a") as fh:
@@ -174,8 +181,6 @@ def _locked(path: Path):
 
 def _generate(spec_path: str, out: str, progress: bool, workers: int | None) -> dict:
     """The one call of the dataset generator."""
-    from ..generate.run import generate
-
     return generate(spec_path, out, workers=workers, progress=progress)
 
 
@@ -200,9 +205,6 @@ def model_for_protocol(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
     OnDemandError : the protocol cannot be written as a spec (too narrow a band, a level out of range...), or
         no model can be trained on its data (e.g. a band that misses most resonances).
     """
-    from .persistence import save_model
-    from .train import train
-
     say = log or ((lambda s: print(s, file=sys.stderr, flush=True)) if progress else (lambda s: None))
     text = protocol_spec_text(protocol, base_spec, samples)
     root = cache_root(cache_dir)
@@ -239,12 +241,6 @@ def model_for_protocol(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
 def main(argv=None) -> int:  # pragma: no cover - a measurement and a convenience, run by hand
     """``python -m classifier.model.on_demand FILE... [--samples N] [--cache DIR]``: the files' protocol, the
     shipped model's reasons to refuse them, and the model for their protocol (built once, timed)."""
-    import argparse
-    import time
-
-    from ..default_model import default_model_path
-    from ..rig import load_curves
-    from .protocol_domain import assess_protocol
 
     ap = argparse.ArgumentParser(description=main.__doc__.splitlines()[0])
     ap.add_argument("files", nargs="+")
@@ -252,7 +248,7 @@ def main(argv=None) -> int:  # pragma: no cover - a measurement and a convenienc
     ap.add_argument("--cache", default=None)
     a = ap.parse_args(argv)
     curves = [c for f in a.files for c in load_curves(f)]
-    check = assess_protocol(curves, Protocol.from_model(default_model_path(build=False)))
+    check = assess_protocol(curves, Protocol.from_model(installed_model()))
     print("measured:", check.measured.describe() if check.measured else "; ".join(check.notes))
     for line in check.reasons + check.warnings:
         print("  " + line)

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+import classifier.resources as resources
 from classifier.cli import main
 from classifier.predict import CurveSummary, PredictResult, predict_files
 
@@ -57,9 +58,7 @@ def test_result_type_is_documented_and_round_trips_to_json():
 
 
 def test_a_missing_default_model_is_not_trained_inside_predict(monkeypatch, tmp_path, capsys):
-    import classifier.default_model as dm
-
-    monkeypatch.setattr(dm, "SHIPPED", tmp_path / "absent.clamp-model")
+    monkeypatch.setattr(resources, "SHIPPED_MODEL", tmp_path / "absent.clamp-model")
     monkeypatch.setenv("CLAMP_CACHE", str(tmp_path / "cache"))
     code = main(["predict", *FULL, "--no-physics"])
     err = capsys.readouterr().err.strip()

@@ -58,10 +58,8 @@ def test_cache_key(monkeypatch):
     b = protocol_spec_text(Protocol(**{**FAST.__dict__, "rate": 2.0}), BASE, 60)
     assert cache_key(a) == cache_key(a) != cache_key(b)
     assert cache_key(a) != cache_key(protocol_spec_text(FAST, BASE, 61))
-    import classifier
-
     before = cache_key(a)
-    monkeypatch.setattr(classifier, "__version__", "999")      # another package version: another model
+    monkeypatch.setattr(on_demand, "__version__", "999")      # another package version: another model
     assert cache_key(a) != before
 
 
@@ -116,10 +114,6 @@ def test_second_call_is_a_cache_hit(built, monkeypatch):
 def test_nothing_left_behind_on_failure(tmp_path, monkeypatch, failure):
     """A failure after the data were written (in training), or Ctrl-C while generating: no model, no spec,
     no build folder."""
-    import sys
-
-    train_module = sys.modules["classifier.model.train"]    # (classifier.model.train is also the function)
-
     if isinstance(failure, KeyboardInterrupt):
         def gen(spec_path, out, progress, workers):
             Path(out).write_bytes(b"half a parquet file")
@@ -128,7 +122,7 @@ def test_nothing_left_behind_on_failure(tmp_path, monkeypatch, failure):
     else:
         def boom(*a, **k):
             raise failure
-        monkeypatch.setattr(train_module, "train", boom)
+        monkeypatch.setattr(on_demand, "train", boom)
     with pytest.raises(type(failure)):
         model_for_protocol(FAST, BASE, cache_dir=tmp_path, **TINY)
     assert _leftovers(tmp_path) == []

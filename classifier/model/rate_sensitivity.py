@@ -1,6 +1,6 @@
 """How much the curve features, and a model's answers, move with the sweep rate and direction.
 
-``python -m classifier.rig.rate_sensitivity [--assemblies N] [--model MODEL]`` draws N assemblies of the
+``python -m classifier.model.rate_sensitivity [--assemblies N] [--model MODEL]`` draws N assemblies of the
 default spec (``datasets/specs/default.toml``), runs each through the FMU at 1 and 2 g on the spec's band at
 several sweep rates (Hz/s), up and down, puts every curve on the spec's grid with one fixed draw of the
 spec's sensor noise (so that a difference between two rates is the rate's alone), and reports per rate
@@ -26,18 +26,25 @@ import argparse
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
+
+from ..curves import TransmissibilityCurve
+from ..features import compute_features
+from ..fmu import ClampPipe
+from ..fmu.rig_protocol import SweepProtocol, run_sweep
+from ..generate.sampling import draw_assembly
+from ..generate.spec import load_spec
+from ..resources import data_file, installed_model
+from .persistence import load_model
 
 MAIN = ("f_res_lo_hz", "f_res_hi_hz", "T_peak_lo", "T_peak_hi", "df_res_hz", "dT_peak")
 RELATIVE = ("T_peak_lo", "T_peak_hi")        # reported as relative changes; the others in their own unit
-DEFAULT_SPEC = Path(__file__).resolve().parents[2] / "datasets" / "specs" / "default.toml"
+DEFAULT_SPEC = data_file("specs/default.toml")
 
 
 def _curves(fmu, spec, assembly, rate, direction, noise, level_scale=1.0):
     """The stored curves (both levels) of one assembly at one rate and direction, like the generator's; the
     base is driven at ``level_scale`` times each level while the curve keeps the nominal level's label."""
-    from ..curves import TransmissibilityCurve
-    from ..fmu.rig_protocol import SweepProtocol, run_sweep
-
     p = spec.protocol
     proto = SweepProtocol(p.f_low, p.f_high, rate, p.resolution, spec.excitation.g_n, p.tolerance)
     out = []
@@ -61,17 +68,10 @@ def rate_sensitivity(n_assemblies: int = 60, rates=(0.5, 0.8, 0.9, 0.95, 1.05, 1
     90th percentile) of the absolute change, and with a model ``class_flips`` (share) and
     ``torque_change_nm`` (median |change|).
     """
-    import pandas as pd
-
-    from ..features import compute_features
-    from ..fmu import ClampPipe
-    from ..generate.sampling import draw_assembly
-    from ..generate.spec import load_spec
 
     spec = load_spec(spec_path)
     model = None
     if model_path is not None:
-        from ..model.persistence import load_model
         model = load_model(model_path)
     trained = spec.protocol.rate
     rng = np.random.default_rng(seed)
@@ -144,8 +144,7 @@ def main(argv=None) -> int:  # pragma: no cover - a measurement, run by hand
     ap.add_argument("--spec", default=str(DEFAULT_SPEC))
     a = ap.parse_args(argv)
     if a.model is None:
-        from ..default_model import default_model_path
-        a.model = str(default_model_path(build=False))
+        a.model = str(installed_model())
     print(format_table(rate_sensitivity(a.assemblies, spec_path=a.spec, model_path=a.model)))
     return 0
 
