@@ -48,6 +48,7 @@ def default_model(build: bool = False) -> Path:
 
 
 def _train_default(target: Path) -> Path:
+    # generation and training, only with --build-model: prediction never imports them otherwise
     from .generate.run import generate
     from .model import train
     from .model.persistence import save_model

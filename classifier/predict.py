@@ -338,7 +338,7 @@ def _training_curves(model_file: Path, torques, curves):
 def _fitted_curves(curves):
     """The identified clamp model's curves along the measured sweeps (FMU) as (frequency, T) per curve, or
     None (one level, or the fit failed): what a model with the clamp's own fitted f_n, zeta, b, F_c gives."""
-    from .identify.identification import check_curves, identify
+    from .identify.identification import check_curves, identify     # only for --plot (FMU, identification)
     from .identify.fmu_sweep import FmuSweeper
 
     if len({round(c.level_g, 3) for c in curves}) < 2:
@@ -356,7 +356,7 @@ def _plot(result: PredictResult, paths, png: Path, overrides) -> None:
     """One panel per measured level and direction: the measured curve, the identified model's curve along
     the same sweep, and the training assemblies' curves at the three torques nearest the estimate, each
     labelled with its torque; the title gives the answer (set, median torque, interval)."""
-    import matplotlib
+    import matplotlib  # ~1 s: only for --plot
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -23,8 +23,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..features import FEATURE_NAMES
+from ..generate.spec import SpecError, parse_spec
+from .ceiling import ceiling_from_parameters
 from .dataset import Dataset, dataset_from_frame
 from .evaluate import evaluate_model, trivial_baselines
+from .train import train as train_model
 
 #: (key, label, higher is better) of the compared figures.
 FIGURES = (
@@ -57,7 +60,6 @@ def clean_dataset(data: Dataset) -> Dataset | None:
 
 def noise_free_figures(model, train: Dataset, test: Dataset, log=None) -> dict | None:
     """Held-out figures of the same pipeline on noise-free features (None without them)."""
-    from .train import train as train_model
 
     ctr, cte = clean_dataset(train), clean_dataset(test)
     if ctr is None or cte is None:
@@ -72,7 +74,6 @@ def noise_free_figures(model, train: Dataset, test: Dataset, log=None) -> dict |
 
 def _spec_of(data: Dataset):
     """The generator spec the data were made with (from the first file's metadata), or None."""
-    from ..generate.spec import SpecError, parse_spec
 
     for src in data.sources:
         text = src.get("metadata", {}).get("spec")
@@ -87,7 +88,6 @@ def _spec_of(data: Dataset):
 def parameter_figures(test: Dataset) -> dict | None:
     """The Bayes figures from the true drawn parameters, under the generative model (prior, scatter and
     clamp law) of the spec the test set was made with; None when the frame lacks the parameters."""
-    from .ceiling import ceiling_from_parameters
 
     need = ("m", "k", "c", "b", "F_c")
     if not all(c in test.frame.columns for c in need):

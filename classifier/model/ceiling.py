@@ -25,6 +25,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.stats import rankdata
+
+from ..physics.torque_posterior import TorquePosterior, observation
+from .dataset import SEVERITY_THRESHOLDS_NM
 
 __all__ = ["CEILING_KEYS", "DECISION_THRESHOLDS_NM", "ceiling_from_parameters", "ceiling_from_posterior",
            "balanced_accuracy", "frame_observation"]
@@ -69,7 +73,6 @@ def balanced_accuracy(truth: np.ndarray, pred: np.ndarray, n_classes: int) -> tu
 
 
 def _auc(score: np.ndarray, positive: np.ndarray) -> float:
-    from scipy.stats import rankdata
 
     n1, n0 = int(positive.sum()), int((~positive).sum())
     if n1 == 0 or n0 == 0:
@@ -80,7 +83,6 @@ def _auc(score: np.ndarray, positive: np.ndarray) -> float:
 
 def frame_observation(frame) -> np.ndarray:
     """Log per-unit-mass observation (n, 4) of a frame's true parameters (columns m, k, c, b, F_c)."""
-    from ..physics.torque_posterior import observation
 
     missing = [c for c in ("m", "k", "c", "b", "F_c") if c not in frame]
     if missing:
@@ -106,7 +108,6 @@ def ceiling_from_posterior(result, truth: np.ndarray, prior_classes: np.ndarray,
     """The figures of :data:`CEILING_KEYS` from a :class:`PosteriorResult` and the true labels (N m).
 
     prior_classes : (3,) prior class probabilities; prior_cdf : T -> prior P(label < T)."""
-    from .dataset import SEVERITY_THRESHOLDS_NM
 
     truth = np.asarray(truth, dtype=float)
     out: dict = {"n": float(truth.size)}
@@ -161,7 +162,6 @@ def ceiling_from_parameters(frame, posterior=None, spec=None, law=None, label: s
     -------
     dict of floats, keys :data:`CEILING_KEYS`.
     """
-    from ..physics.torque_posterior import TorquePosterior
 
     if posterior is None:
         posterior = TorquePosterior.from_spec(spec, law=law, label=label) if spec is not None \

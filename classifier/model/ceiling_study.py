@@ -20,6 +20,10 @@ import time
 from pathlib import Path
 
 import numpy as np
+from threadpoolctl import threadpool_limits
+
+from ..physics import clamp_law as law
+from ..physics.torque_posterior import TorquePosterior, observation
 
 from .ceiling import ceiling_from_posterior
 
@@ -30,11 +34,9 @@ LABELS = ("torque", "preload")
 
 
 def _run(scatter_scale, scales, n, seed, label, thresholds=(7.5,)):
-    from ..physics.torque_posterior import TorquePosterior
 
     tp = TorquePosterior(scatter_scale=scatter_scale, scales=scales, label=label)
     d = tp.draw(n, np.random.default_rng(seed))
-    from ..physics.torque_posterior import observation
 
     y = observation(d["m"], d["k"], d["c"], d["b"], d["F_c"])
     truth = d["torque"] if label == "torque" else d["torque_eff"]
@@ -64,7 +66,6 @@ def run_study(n: int = 6000, seed: int = 20210407, progress=None) -> dict:
 
 
 def _law_sigma_rows() -> list[str]:
-    from ..physics import clamp_law as law
 
     out = ["| quantity | sigma tight | sigma loose | where the value comes from (docs/clamp-law.md, clamp_law.py) |",
            "|---|---|---|---|"]
@@ -237,7 +238,6 @@ def main(argv=None) -> int:
     if a.samples < 100:
         print(f"--samples {a.samples}: needs at least 100", file=sys.stderr)
         return 2
-    from threadpoolctl import threadpool_limits
 
     with threadpool_limits(1):
         study = run_study(a.samples, a.seed, progress=lambda s: print(s, file=sys.stderr, flush=True))

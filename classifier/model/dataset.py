@@ -34,6 +34,7 @@ from typing import Sequence
 
 import numpy as np
 import pandas as pd
+import pyarrow.parquet as pq
 
 from ..features import FEATURE_NAMES
 from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_of, severity_rank  # noqa: F401 (re-exported)
@@ -74,8 +75,6 @@ class Dataset:
 
 def file_metadata(path: str | os.PathLike) -> dict[str, str]:
     """The Parquet key-value metadata of ``path`` as str -> str (pandas' own schema key left out)."""
-    import pyarrow.parquet as pq
-
     raw = pq.read_metadata(path).metadata or {}
     out = {}
     for k, v in raw.items():
@@ -136,8 +135,6 @@ def load_dataset(paths: Sequence[str | os.PathLike] | str | os.PathLike) -> Data
     FileNotFoundError for a missing file; ValueError (one line) for a file that breaks the contract
     (missing columns, unknown severity, severity inconsistent with torque, no usable rows).
     """
-    import pyarrow.parquet as pq
-
     if isinstance(paths, (str, os.PathLike)):
         paths = [paths]
     frames, sources = [], []

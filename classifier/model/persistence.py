@@ -89,7 +89,7 @@ def save_model(model: TrainedModel, path: str | os.PathLike) -> Path:
 
     Raises ModelFileError if the payload would need a type not on TRUSTED_TYPES (it could not be loaded).
     """
-    import skops.io as sio
+    import skops.io as sio  # all of scikit-learn (~2 s): only on the skops path, never for predict
 
     payload = {
         "format": FORMAT_NAME,
@@ -205,7 +205,7 @@ def load_model(path: str | os.PathLike) -> TrainedModel:
     checks). Raises ModelFileError."""
     # here, not at the top: skops imports all of scikit-learn (2.5 s of CPU in bench_startup.py), which
     # load_predictor's numpy path must not pay
-    import skops.io as sio
+    import skops.io as sio  # all of scikit-learn (~2 s): only on the skops path, never for predict
     from skops.io.exceptions import UntrustedTypesFoundException
 
     path = Path(path)

@@ -57,7 +57,7 @@ def feature_label(name: str, width: int = 48) -> str:
 
 
 def _plt():
-    import matplotlib
+    import matplotlib  # ~1 s: only when the report draws its pictures
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

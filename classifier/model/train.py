@@ -27,11 +27,15 @@ from __future__ import annotations
 import datetime as _dt
 import platform
 import time
+from importlib.metadata import version
 from typing import Callable, Sequence
 
 import numpy as np
 import pandas as pd
+import sklearn
+import skops
 from sklearn.model_selection import GroupKFold
+from threadpoolctl import threadpool_limits
 
 from ..features import EXTRA_FEATURE_SETS, FEATURE_SETS, FEATURE_UNITS
 from .baseline import BaselineModel
@@ -45,11 +49,7 @@ from .trained import SetModel, TrainedModel
 
 
 def _versions() -> dict[str, str]:
-    import sklearn
-    import skops
-
     try:
-        from importlib.metadata import version
         pkg = version("clamp-classifier")
     except Exception:
         pkg = "unknown"
@@ -167,8 +167,6 @@ def train(data_paths: Sequence[str] | str | None = None, *, data: Dataset | None
     if len(data.frame) < min_rows:
         raise ValueError(f"{len(data.frame)} usable rows: training needs at least {min_rows} (and {n_splits} "
                          f"assemblies); generate more samples")
-    from threadpoolctl import threadpool_limits
-
     with threadpool_limits(limits=max(1, n_jobs)):  # no oversubscription in the many small fits
         return _train(data, wanted, {n: all_fams[n] for n in names}, n_splits, coverage, min_rows,
                       {"tolerance": ood_tolerance, "joint_factor": ood_joint_factor}, random_state, log,
