@@ -358,7 +358,7 @@ def _fill_peaks(x: dict, levels: list[float], f_res: list[float], t_peak: list[f
     # equivalent viscous damping of Coulomb friction: zeta_f = 2 F_c / (pi m w^2 a), so
     # zeta(a) = zeta_v + K / a with K = 2 (F_c/m) / (pi w^2): a line in 1 / a through every level
     zeta_v, kf = _line(1.0 / amp, zeta)
-    w_mean = float(np.mean(w)) if len(levels) > 2 else 0.5 * (w[0] + w[-1])
+    w_mean = float(np.mean(w))                                    # rad/s; two levels: (w_lo + w_hi) / 2
     x["friction_est"] = float(kf * np.pi * w_mean ** 2 / 2.0)
     x["zeta_viscous_est"] = float(zeta_v)
     x["f0_backbone_hz"] = float(np.sqrt(w0sq) / (2 * np.pi)) if w0sq > 0 else float("nan")
