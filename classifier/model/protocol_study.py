@@ -28,15 +28,15 @@ from typing import Callable, Sequence
 from .protocol_study_data import ROOT, Sizes, ensure_data
 from .protocol_study_eval import evaluate_pairs, evaluate_single
 from .protocol_study_report import recommend, write_markdown
-from .protocol_study_specs import CANDIDATES, DEFAULT_CANDIDATES, SEEDS, SETTLING_S, rig_minutes
+from .protocol_study_specs import CANDIDATES, DEFAULT_CANDIDATES, Candidate, SEEDS, SETTLING_S, rig_minutes
 from .protocol_study_stats import N_BOOT, bootstrap, paired_difference
 
 #: assemblies per file of the default study (single train/test, pairs train/test)
 DEFAULT_SIZES = Sizes(400, 400, 400, 400)
 
 
-def _study_one(name: str, sizes: Sizes, root, workers: int, n_boot: int, log) -> tuple[dict, dict]:
-    c = CANDIDATES[name]
+def _study_one(c: Candidate, sizes: Sizes, root, workers: int, n_boot: int, log) -> tuple[dict, dict]:
+    name = c.name
     t0 = time.perf_counter()
     paths = ensure_data(c, sizes, root, workers=workers, log=log)
     t1 = time.perf_counter()
@@ -52,21 +52,24 @@ def _study_one(name: str, sizes: Sizes, root, workers: int, n_boot: int, log) ->
     return res, {"single": srows, "pairs": prows["measured"]}
 
 
-def run_study(names: Sequence[str] = DEFAULT_CANDIDATES, sizes: Sizes = DEFAULT_SIZES, root=ROOT,
+def run_study(candidates: Sequence[str | Candidate] = DEFAULT_CANDIDATES, sizes: Sizes = DEFAULT_SIZES, root=ROOT,
               workers: int = 2, n_boot: int = N_BOOT, log: Callable[[str], None] | None = None) -> dict:
-    """Run the study over candidates ``names`` (the first is the reference of the paired differences).
+    """Run the study over ``candidates`` (names of CANDIDATES or Candidate values; the first is the
+    reference of the paired differences).
 
     Returns {"settings", "candidates": {name: figures}, "differences": {name: vs the reference},
     "recommendation"} (JSON-able)."""
     log = log or (lambda s: None)
-    unknown = [n for n in names if n not in CANDIDATES]
+    unknown = [n for n in candidates if isinstance(n, str) and n not in CANDIDATES]
     if unknown:
         raise ValueError(f"unknown candidate(s) {', '.join(unknown)}; known: {', '.join(CANDIDATES)}")
-    if len(names) < 2:
-        raise ValueError("the study compares at least two candidates")
+    cands = [CANDIDATES[n] if isinstance(n, str) else n for n in candidates]
+    names = [c.name for c in cands]
+    if len(set(names)) != len(names) or len(names) < 2:
+        raise ValueError(f"the study compares at least two candidates with different names, got {names}")
     results, rows = {}, {}
-    for n in names:
-        results[n], rows[n] = _study_one(n, sizes, root, workers, n_boot, log)
+    for c in cands:
+        results[c.name], rows[c.name] = _study_one(c, sizes, root, workers, n_boot, log)
     ref = names[0]
     diffs = {n: {mode: paired_difference(rows[ref][mode], rows[n][mode], n_boot) for mode in ("single", "pairs")}
              for n in names[1:]}
