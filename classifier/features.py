@@ -7,10 +7,13 @@ in :data:`FEATURES` (in that order); a feature that the curves cannot give is ``
 :func:`peak_features` builds the same dict from a peak table (resonance and peak per level, the paper's
 Tables 3-5), with every curve-shape feature ``NaN``.
 
-Levels. The lowest level present is ``lo``, the highest ``hi`` (the rig: 1 g and 2 g). Per-level features
-are read from the up-sweep where there is one, else from the down-sweep; up- vs down-sweep differences go
-into the hysteresis features. Curves at the same level (within 1e-3 g) and direction are averaged on a common
-grid before anything is measured.
+Levels. The lowest level present is ``lo``, the highest ``hi`` (the rig: 1 g and 2 g); per-level features and
+the ``d*`` changes are taken at those two. The across-level fits (the backbone ``backbone_*`` and
+``f0_backbone_hz``, the damping's fall with amplitude ``friction_est`` and ``zeta_viscous_est``) are
+least-squares lines through every level measured, which through two levels are the two-point formulas
+(tests/features/test_multilevel.py). Per-level features are read from the up-sweep where there is one, else
+from the down-sweep; up- vs down-sweep differences go into the hysteresis features. Curves at the same level
+(within 1e-3 g) and direction are averaged on a common grid before anything is measured.
 
 Which features travel from simulation to a rig. Ratios, shifts and damping ratios (``*_rel``, ``zeta_*``,
 ``d*``) depend far less on the particular pipe than absolute frequencies do; absolute values
@@ -96,16 +99,21 @@ FEATURES: list[Feature] = [
     Feature("dT_peak", "-", "peak transmissibility change T_peak_hi - T_peak_lo", "peak", 2),
     Feature("dT_peak_rel", "-", "relative peak transmissibility change dT_peak / T_peak_lo", "peak", 2),
     Feature("dzeta_peak_rel", "-", "relative change of the peak damping ratio, hi over lo minus 1", "peak", 2),
-    Feature("backbone_hz_per_g", "Hz/g", "resonance shift per g of base level", "peak", 2),
-    Feature("backbone_hz_per_um", "Hz/um", "resonance shift per um of resonant response amplitude", "peak", 2),
+    Feature("backbone_hz_per_g", "Hz/g",
+            "resonance shift per g of base level (least-squares slope through every level)", "peak", 2),
+    Feature("backbone_hz_per_um", "Hz/um",
+            "resonance shift per um of resonant response amplitude (least-squares slope through every level)",
+            "peak", 2),
     Feature("backbone_alpha", "1e9/(m^2 s^2)",
-            "cubic coefficient b/m of the backbone w^2 = w0^2 + 3/4 alpha a^2 through both levels", "peak", 2),
+            "cubic coefficient b/m of the backbone w^2 = w0^2 + 3/4 alpha a^2, least squares through every level",
+            "peak", 2),
     Feature("f0_backbone_hz", "Hz", "backbone extrapolated to zero amplitude (linear natural frequency)",
             "peak", 2),
     Feature("friction_est", "m/s^2",
-            "Coulomb friction over mass F_c/m from the damping's fall with amplitude, zeta = zeta_v + K / a",
+            "Coulomb friction over mass F_c/m from the damping's fall with amplitude, zeta = zeta_v + K / a, least "
+            "squares through every level",
             "peak", 2),
-    Feature("zeta_viscous_est", "-", "amplitude-independent part zeta_v of that two-level damping fit",
+    Feature("zeta_viscous_est", "-", "amplitude-independent part zeta_v of that damping fit",
             "peak", 2),
     Feature("dbw_rel", "-", "relative bandwidth change bw_hi / bw_lo - 1", "curve", 2),
     Feature("dasym", "-", "asymmetry change asym_hi - asym_lo", "curve", 2),

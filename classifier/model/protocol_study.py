@@ -25,6 +25,8 @@ import time
 from pathlib import Path
 from typing import Callable, Sequence
 
+from . import protocol_study_cache as evaluation_cache
+from .protocol_study_cache import cache_key
 from .protocol_study_data import ROOT, Sizes, ensure_data
 from .protocol_study_eval import evaluate_pairs, evaluate_single
 from .protocol_study_report import recommend, write_markdown
@@ -39,6 +41,11 @@ def _study_one(c: Candidate, sizes: Sizes, root, workers: int, n_boot: int, log)
     name = c.name
     t0 = time.perf_counter()
     paths = ensure_data(c, sizes, root, workers=workers, log=log)
+    key = cache_key(paths, n_boot)
+    cached = evaluation_cache.load(Path(root) / name, key)
+    if cached is not None:
+        log(f"{name}: figures from the cache")
+        return cached
     t1 = time.perf_counter()
     single, srows = evaluate_single(paths["train"], paths["test"])
     pairs, prows = evaluate_pairs(paths["pairs_train"], paths["pairs_test"])
@@ -49,7 +56,9 @@ def _study_one(c: Candidate, sizes: Sizes, root, workers: int, n_boot: int, log)
         f"loosened BA {single['loosened_balanced_accuracy']['model']:.3f}; baseline loosened BA "
         f"{pairs['measured']['loosened_balanced_accuracy']:.3f}, loss MAE {pairs['measured']['loss_mae_nm']:.2f} N m, "
         f"false alarms {pairs['measured']['false_alarm_rate']:.3f} ({res['seconds']})")
-    return res, {"single": srows, "pairs": prows["measured"]}
+    rows = {"single": srows, "pairs": prows["measured"]}
+    evaluation_cache.save(Path(root) / name, key, res, rows)
+    return json.loads(json.dumps(res, default=float)), rows
 
 
 def run_study(candidates: Sequence[str | Candidate] = DEFAULT_CANDIDATES, sizes: Sizes = DEFAULT_SIZES, root=ROOT,

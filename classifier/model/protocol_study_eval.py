@@ -4,8 +4,8 @@ beside its ceilings, with the per-row answers kept for the bootstrap.
 Nothing is re-implemented here: the single-session model is :func:`classifier.model.train.train` (every
 feature set the data support, the default families), its figures and ceilings are
 :func:`classifier.model.against_ceiling.compare` (noise-free features, Bayes on the true parameters); the
-baseline model is :class:`classifier.model.baseline.BaselineModel` (families :data:`PAIR_FAMILIES`) per view (``measured``; the ceilings
-``noise_free`` and ``true_parameters``) with :func:`classifier.model.baseline.baseline_metrics`.
+baseline model is :class:`classifier.model.baseline.BaselineModel` (families :data:`PAIR_FAMILIES`) per view
+(``measured``; the ceilings ``noise_free`` and ``true_parameters``) with :func:`classifier.model.baseline.baseline_metrics`.
 
 The per-row answers (:class:`SingleRows`, :class:`PairRows`) carry each row's assembly id (the same across
 candidates: the study's files of every candidate share their seeds), so :mod:`.protocol_study_stats` can
