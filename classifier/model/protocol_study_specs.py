@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 import numpy as np
 
@@ -158,3 +159,17 @@ def with_changes(c: Candidate, **kw) -> Candidate:
 #: the candidates of the default study (``python -m classifier.model.protocol_study``), in table order
 DEFAULT_CANDIDATES: tuple[str, ...] = ("paper", "rate_2", "four_levels_rate_2", "narrow", "rate_0.5",
                                        "four_levels", "up_down", "stepped")
+
+
+def write_specs(folder="datasets/specs/protocol_study", samples: int = 400, pairs: int = 400) -> list[str]:
+    """Write every candidate's single-session and paired training spec into ``folder`` (``NAME.toml``,
+    ``NAME_pairs.toml``, the default study's sizes and seeds); returns the paths."""
+    out = []
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    for name, c in CANDIDATES.items():
+        for suffix, text in (("", spec_text(c, samples, SEEDS["train"])),
+                             ("_pairs", spec_text(c, pairs, SEEDS["pairs_train"], paired=True))):
+            p = Path(folder) / f"{name}{suffix}.toml"
+            p.write_text(text, encoding="utf-8")
+            out.append(str(p))
+    return out
