@@ -45,7 +45,10 @@ def _study_one(c: Candidate, sizes: Sizes, root, workers: int, n_boot: int, log)
     cached = evaluation_cache.load(Path(root) / name, key)
     if cached is not None:
         log(f"{name}: figures from the cache")
-        return cached
+        figures, rows = cached
+        # the description and the rig time are the candidate's own (not part of the cached evaluation)
+        figures.update(protocol=c.describe(), why=c.why, rig_minutes=rig_minutes(c))
+        return figures, rows
     t1 = time.perf_counter()
     single, srows = evaluate_single(paths["train"], paths["test"])
     pairs, prows = evaluate_pairs(paths["pairs_train"], paths["pairs_test"])

@@ -77,7 +77,8 @@ def _c(name, why, **kw) -> Candidate:
     return Candidate(name=name, why=why, **kw)
 
 
-#: the candidates, the paper's rig protocol first (the reference of every paired comparison)
+#: the candidates, the paper's rig protocol first (the reference of every paired comparison). ``why`` is written
+#: into the spec text (and so its hash): changing it regenerates the cached data of the study
 CANDIDATES: dict[str, Candidate] = {c.name: c for c in (
     _c("paper", "the paper's rig protocol (Sec. III): the reference"),
     _c("four_levels", "levels 0.5, 1, 2, 4 g: the backbone and the damping's amplitude law over a wider range",
