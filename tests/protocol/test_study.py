@@ -88,8 +88,10 @@ def test_a_tiny_study_end_to_end(tmp_path):
     # cached: the second call reuses every file (nothing rewritten)
     stamps = {p: p.stat().st_mtime_ns for p in tmp_path.glob("*/*.parquet")}
     assert len(stamps) == 8
-    ensure_data(a, sizes, tmp_path, workers=1)
+    again = run_study([a, b], sizes, tmp_path, workers=1, n_boot=50)   # data and figures from the cache
     assert {p: p.stat().st_mtime_ns for p in tmp_path.glob("*/*.parquet")} == stamps
+    assert again["candidates"] == study["candidates"] and again["differences"] == study["differences"]
+    assert again["recommendation"] == study["recommendation"]
 
 
 def test_committed_candidate_specs_are_what_the_study_runs():
