@@ -162,7 +162,7 @@ DEFAULT_CANDIDATES: tuple[str, ...] = ("paper", "rate_2", "four_levels_rate_2", 
                                        "four_levels", "up_down", "stepped")
 
 
-def write_specs(folder="datasets/specs/protocol_study", samples: int = 400, pairs: int = 400) -> list[str]:
+def write_specs(folder="out/protocol_study_specs", samples: int = 400, pairs: int = 400) -> list[str]:
     """Write every candidate's single-session and paired training spec into ``folder`` (``NAME.toml``,
     ``NAME_pairs.toml``, the default study's sizes and seeds); returns the paths."""
     out = []

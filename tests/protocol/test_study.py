@@ -93,18 +93,3 @@ def test_a_tiny_study_end_to_end(tmp_path):
     assert again["candidates"] == study["candidates"] and again["differences"] == study["differences"]
     assert again["recommendation"] == study["recommendation"]
 
-
-def test_committed_candidate_specs_are_what_the_study_runs():
-    """datasets/specs/protocol_study/ holds the default study's training specs of every candidate, as
-    spec_text writes them (regenerate with protocol_study_specs.write_specs() when a candidate changes)."""
-    from pathlib import Path
-
-    from classifier.model.protocol_study import DEFAULT_SIZES
-    from classifier.model.protocol_study_specs import SEEDS
-
-    folder = Path(__file__).resolve().parents[2] / "datasets" / "specs" / "protocol_study"
-    for name, c in CANDIDATES.items():
-        assert (folder / f"{name}.toml").read_text() == spec_text(c, DEFAULT_SIZES.train, SEEDS["train"])
-        assert (folder / f"{name}_pairs.toml").read_text() == spec_text(c, DEFAULT_SIZES.pairs_train,
-                                                                        SEEDS["pairs_train"], paired=True)
-    assert len(list(folder.glob("*.toml"))) == 2 * len(CANDIDATES)
