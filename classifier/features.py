@@ -38,8 +38,6 @@ from dataclasses import dataclass
 from typing import Iterable, Mapping, Sequence
 
 import numpy as np
-from scipy.optimize import brentq
-from scipy.signal import savgol_filter
 
 from .curves import TransmissibilityCurve, peak_of
 
@@ -211,7 +209,44 @@ def zeta_from_peak(t_peak: float) -> float:
         return lo
     if t <= _t_max(hi):
         return float("nan")
-    return float(brentq(lambda z: _t_max(z) - t, lo, hi, xtol=1e-12))
+    return _bisect(lambda z: _t_max(z) - t, lo, hi, xtol=1e-12)
+
+
+# scipy.optimize's brentq and scipy.signal's savgol_filter would cost 0.9 s of imports (scipy.signal pulls in
+# scipy.stats), most of `clamp predict`'s start-up (benchmarks/bench_startup.py); the two small numerical jobs
+# below stand in for them, tested against scipy in tests/features/test_numerics.py.
+
+def _bisect(fn, lo: float, hi: float, xtol: float) -> float:
+    """Root of ``fn`` on [lo, hi] (fn(lo) and fn(hi) of opposite signs) by bisection to ``xtol``."""
+    f_lo = fn(lo)
+    while hi - lo > xtol:
+        mid = 0.5 * (lo + hi)
+        f_mid = fn(mid)
+        if (f_mid > 0) == (f_lo > 0):
+            lo, f_lo = mid, f_mid
+        else:
+            hi = mid
+    return float(0.5 * (lo + hi))
+
+
+def savgol(x: np.ndarray, window: int, order: int) -> np.ndarray:
+    """Savitzky-Golay smoothing of ``x`` (odd ``window`` > ``order`` points), the same as
+    ``scipy.signal.savgol_filter(x, window, order)`` (its default ``mode="interp"``: the first and last
+    ``window // 2`` points from the polynomial fitted to the first and last window).
+
+    >>> x = np.arange(10.0) ** 2
+    >>> np.allclose(savgol(x, 5, 2), x)      # a polynomial of the filter's order passes unchanged
+    True
+    """
+    x = np.asarray(x, float)
+    half = window // 2
+    pos = np.arange(-half, half + 1, dtype=float)
+    weights = np.linalg.pinv(pos[:, None] ** np.arange(order + 1))[0]      # value at the window's centre
+    y = np.convolve(x, weights[::-1], mode="same")
+    j = np.arange(window, dtype=float)
+    y[:half] = np.polyval(np.polyfit(j, x[:window], order), j[:half])
+    y[-half:] = np.polyval(np.polyfit(j, x[-window:], order), j[-half:])
+    return y
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -261,7 +296,7 @@ def _smooth(f: np.ndarray, t: np.ndarray, width_hz: float) -> np.ndarray:
     n = int(round(width_hz / step)) | 1
     if n < 5 or n >= len(t):
         return t
-    return savgol_filter(t, n, 3)
+    return savgol(t, n, 3)
 
 
 def _shape(curve: TransmissibilityCurve, smooth_fraction: float) -> _Shape | None:
