@@ -18,6 +18,7 @@ True
 """
 from __future__ import annotations
 
+import hashlib
 import os
 from pathlib import Path
 
@@ -58,6 +59,16 @@ def user_cache() -> Path:
     """The user cache folder: ``$CLAMP_CACHE``, else ``~/.cache/clamp`` (not created here)."""
     env = os.environ.get("CLAMP_CACHE")
     return Path(env) if env else Path.home() / ".cache" / "clamp"
+
+
+def file_sha256(path: str | os.PathLike) -> str:
+    """SHA-256 (hex) of a file's bytes, read in 1 MiB blocks: the identity recorded for data, FMU and model
+    files."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
 
 
 #: the model files that ship with the package: the single-session model and the baseline model

@@ -24,6 +24,7 @@ from multiprocessing import get_context
 from typing import Iterable, Iterator
 
 from ..fmu import ClampPipe
+from ..resources import file_sha256
 from .pairs import simulate_pair
 from .simulate import simulate_sample
 from .spec import parse_spec
@@ -56,16 +57,11 @@ def _ignore_sigint():
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def sha256_file(path: str) -> str:
-    with open(path, "rb") as f:
-        return hashlib.sha256(f.read()).hexdigest()
-
-
 def run_local(spec_text: str, spec_path: str, fmu_file: str, chunks: Iterable[tuple[int, int]],
               workers: int = 1) -> Iterator[tuple[int, int, list[dict]]]:
     """Run ``chunks`` here (workers == 1) or on ``workers`` spawned processes."""
     chunks = list(chunks)
-    sha = sha256_file(fmu_file)
+    sha = file_sha256(fmu_file)
     if workers <= 1:
         for i0, i1 in chunks:
             yield i0, i1, run_chunk(spec_text, spec_path, fmu_file, sha, i0, i1)

@@ -33,7 +33,7 @@ import pyarrow.parquet as pq
 
 from ..features import FEATURE_SETS
 from ..generate.pairs import PAIR_FEATURE_NAMES
-from .dataset import assembly_identity, file_metadata
+from .dataset import assembly_identity, file_metadata, read_parquet
 
 #: the baseline session's own features the model sees beside the changes (its two-level curve set)
 BASELINE_SESSION_FEATURES: list[str] = next(fs for fs in FEATURE_SETS if fs.name == "two_level_curve").features
@@ -133,10 +133,7 @@ def _read_pair_file(p: Path) -> pd.DataFrame:
                          f"pairs.parquet) and give the Parquet file")
     if not p.is_file():
         raise FileNotFoundError(f"no such data file: {p}")
-    try:
-        df = pq.read_table(p).to_pandas()
-    except Exception as exc:  # pyarrow raises several types for a non-Parquet file
-        raise ValueError(f"{p}: not a readable Parquet file ({type(exc).__name__})") from None
+    df = read_parquet(p)
     missing = [c for c in PAIR_LABEL_COLUMNS if c not in df.columns]
     if missing:
         single = "torque" in df.columns or "torque_nm" in df.columns

@@ -26,7 +26,6 @@ Example
 """
 from __future__ import annotations
 
-import hashlib
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -37,6 +36,7 @@ import pandas as pd
 import pyarrow.parquet as pq
 
 from ..features import FEATURE_NAMES
+from ..resources import file_sha256
 from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_of, severity_rank  # noqa: F401 (re-exported)
 
 LABEL_COLUMNS = ("torque_nm", "severity", "group", "sample_id", "status")
@@ -115,12 +115,12 @@ def shared_assemblies(a: "Dataset", b: "Dataset") -> list[str]:
     return sorted(set(a.groups) & set(b.groups))
 
 
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
+def read_parquet(path: Path) -> pd.DataFrame:
+    """A generated Parquet file as a frame; ValueError (one line) when it is not readable Parquet."""
+    try:
+        return pq.read_table(path).to_pandas()
+    except Exception as exc:  # pyarrow raises several types for a non-Parquet file
+        raise ValueError(f"{path}: not a readable Parquet file ({type(exc).__name__})") from None
 
 
 def load_dataset(paths: Sequence[str | os.PathLike] | str | os.PathLike) -> Dataset:
@@ -141,11 +141,7 @@ def load_dataset(paths: Sequence[str | os.PathLike] | str | os.PathLike) -> Data
     for p in map(Path, paths):
         if not p.is_file():
             raise FileNotFoundError(f"no such data file: {p}")
-        try:
-            df = pq.read_table(p).to_pandas()
-        except Exception as exc:  # pyarrow raises several types for a non-Parquet file
-            raise ValueError(f"{p}: not a readable Parquet file ({type(exc).__name__})") from None
-        df = _canonical(df, p.name)
+        df = _canonical(read_parquet(p), p.name)
         missing = [c for c in ("torque_nm", "status") if c not in df.columns]
         if missing:
             raise ValueError(f"{p}: missing column(s) {', '.join(missing)} (see classifier.model.dataset)")
@@ -157,7 +153,7 @@ def load_dataset(paths: Sequence[str | os.PathLike] | str | os.PathLike) -> Data
         meta = file_metadata(p)
         df["group"] = assembly_identity(meta, df["group"], p.name)
         df["source_file"] = p.name
-        sources.append({"path": str(p), "sha256": _sha256(p), "rows": int(len(df)), "metadata": meta})
+        sources.append({"path": str(p), "sha256": file_sha256(p), "rows": int(len(df)), "metadata": meta})
         frames.append(df)
     df = pd.concat(frames, ignore_index=True)
     status = df["status"].astype(str)

@@ -7,30 +7,22 @@ else is recomputed. Bump :data:`VERSION` when the evaluation changes.
 """
 from __future__ import annotations
 
-import hashlib
 import json
 from dataclasses import fields
 from pathlib import Path
 
 import numpy as np
 
+from ..resources import file_sha256
 from .protocol_study_eval import PairRows, SingleRows
 
 #: version of the evaluation whose results are cached
 VERSION = 1
 
 
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
-
-
 def cache_key(paths: dict, n_boot: int) -> dict:
     """What an entry must match: the data files' SHA-256, the bootstrap size, the version."""
-    return {"version": VERSION, "n_boot": int(n_boot), "data": {k: _sha256(Path(p)) for k, p in sorted(paths.items())}}
+    return {"version": VERSION, "n_boot": int(n_boot), "data": {k: file_sha256(p) for k, p in sorted(paths.items())}}
 
 
 def _save_rows(path: Path, rows: dict) -> None:
