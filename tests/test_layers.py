@@ -94,3 +94,49 @@ def test_only_the_fmu_part_calls_fmpy():
                    and any(m.split(".")[0] == "fmpy" for m in _absolute_imports(f)))
     assert not users, f"fmpy imported outside classifier/fmu/: {users}"
     assert any(m.split(".")[0] == "fmpy" for m in _absolute_imports(ROOT / "fmu" / "session.py"))
+
+
+def _module_name(path: Path) -> str:
+    rel = ("classifier",) + path.relative_to(ROOT).with_suffix("").parts
+    return ".".join(rel[:-1] if rel[-1] == "__init__" else rel)
+
+
+def _top_level_graph() -> dict[str, set[str]]:
+    """Module -> the package modules it imports when it is imported (module-level imports; a package's
+    ``__init__`` counts as a module, ``from . import x`` of a submodule as that submodule)."""
+    files = {_module_name(f): f for f in ROOT.rglob("*.py") if "_bundled" not in f.parts}
+    graph = {}
+    for name, path in files.items():
+        here = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
+        deps = set()
+        for node in ast.parse(path.read_text()).body:
+            if isinstance(node, ast.ImportFrom):
+                base = here[:len(here) - node.level + 1] if node.level else []
+                prefix = ".".join(base + ([node.module] if node.module else []))
+                for alias in node.names:
+                    sub = f"{prefix}.{alias.name}"
+                    deps.add(sub if sub in files else prefix)
+            elif isinstance(node, ast.Import):
+                deps.update(a.name for a in node.names)
+        graph[name] = {d for d in deps if d in files and d != name}
+    return graph
+
+
+def test_no_import_circle():
+    """No module imports, at its top, a module that imports it back (directly or through others)."""
+    graph = _top_level_graph()
+    state: dict[str, int] = {}          # 1 on the current path, 2 done
+
+    def visit(node, path):
+        state[node] = 1
+        for nxt in sorted(graph[node]):
+            if state.get(nxt) == 1:
+                raise AssertionError("import circle: " + " -> ".join(path[path.index(nxt):] + [nxt]))
+            if nxt not in state:
+                visit(nxt, path + [nxt])
+        state[node] = 2
+
+    for start in sorted(graph):
+        if start not in state:
+            visit(start, [start])
+    assert len(graph) > 100 and graph["classifier.predict"]       # the graph was read

@@ -35,7 +35,7 @@ def cmd_predict(args) -> int:
               "the prediction rests on fewer features", file=sys.stderr)
     if result.prediction_path != "numpy":
         print(f"clamp predict: note: the model predicts through {result.prediction_path} (a slower start; "
-              f"python -m classifier.model.numpy_file MODEL adds the numpy part when its families allow)",
+              f"python -m classifier.model.persistence MODEL adds the numpy part when its families allow)",
               file=sys.stderr)
     if args.plot:
         _plot(result, args.files, Path(args.plot), overrides)

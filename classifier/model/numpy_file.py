@@ -16,7 +16,7 @@ a :class:`~classifier.model.trained.TrainedModel` whose sub-models predict with 
 
 Add the numpy part to a model file without retraining (load through skops, export, save)::
 
-    python -m classifier.model.numpy_file MODEL [MODEL...]
+    python -m classifier.model.persistence MODEL [MODEL...]
 """
 from __future__ import annotations
 
@@ -89,21 +89,3 @@ def model_from_parts(meta_bytes: bytes, npz_bytes: bytes, cv_by_set: dict, info:
             DomainCheck.from_parts(e["guard"], a), e["family"], np.asarray(a["class_prior"], float),
             cv_by_set.get(e["name"], {})))
     return TrainedModel(sets, coverage=meta["coverage"], info=info)
-
-
-def main(argv=None) -> int:  # pragma: no cover - a maintenance command, run by hand
-    """Rewrite model files with their numpy part (load through skops, export, save; no retraining)."""
-    import argparse
-
-    from .persistence import load_model, save_model     # persistence imports this module: not at the top
-
-    ap = argparse.ArgumentParser(description=main.__doc__)
-    ap.add_argument("models", nargs="+")
-    for path in ap.parse_args(argv).models:
-        save_model(load_model(path), path)
-        print(f"{path}: numpy part written")
-    return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    raise SystemExit(main())

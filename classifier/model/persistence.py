@@ -38,6 +38,7 @@ Example
 """
 from __future__ import annotations
 
+import argparse
 import hashlib
 import json
 import os
@@ -272,3 +273,18 @@ def load_predictor(path: str | os.PathLike) -> TrainedModel:
     _check_sets(path, manifest, [{"name": s.name, "features": s.features} for s in model.set_models])
     model.prediction_path = "numpy"
     return model
+
+
+def main(argv=None) -> int:  # pragma: no cover - a maintenance command, run by hand
+    """``python -m classifier.model.persistence MODEL...``: rewrite model files with their numpy part (load
+    through skops, export, save; no retraining)."""
+    ap = argparse.ArgumentParser(description=main.__doc__.splitlines()[0])
+    ap.add_argument("models", nargs="+")
+    for path in ap.parse_args(argv).models:
+        save_model(load_model(path), path)
+        print(f"{path}: numpy part written")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())
