@@ -26,10 +26,15 @@ Example
 from __future__ import annotations
 
 import json
+import math
 import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Iterable
+
+from .generate.spec import Spec, load_spec, parse_spec
+from .model.persistence import read_manifest
+from .rig.sweep_law import table_protocol
 
 KINDS = ("sweep", "stepped")
 DIRECTIONS = ("up", "down", "both")
@@ -101,8 +106,6 @@ class Protocol:
     def from_spec(cls, spec) -> "Protocol":
         """From a generator spec: a :class:`classifier.generate.spec.Spec`, a path to a spec file, or a spec's
         TOML text. Raises :class:`classifier.generate.spec.SpecError` for a bad spec."""
-        from .generate.spec import Spec, load_spec, parse_spec
-
         if not isinstance(spec, Spec):
             text = str(spec)
             spec = parse_spec(text) if "\n" in text or "[" in text else load_spec(text)
@@ -122,8 +125,6 @@ class Protocol:
         Raises ValueError when the manifest records no spec, or its sources were made with different
         protocols (one line naming the file).
         """
-        from .model.persistence import read_manifest
-
         info = read_manifest(path).get("info", {})
         found = []
         for src in info.get("data", {}).get("sources", []):
@@ -183,13 +184,9 @@ def curve_protocol(curve) -> dict:
     """The ``meta["protocol"]`` of a curve (:mod:`classifier.rig.sweep_law` keys); for a curve without one
     (the generator's, or made by hand) what it shows: its range, direction and level, and a rate stated in
     ``meta["rate_hz_per_s"]`` or ``meta["sweep_rate_hz_s"]`` (else None)."""
-    import math
-
     meta = curve.meta or {}
     if isinstance(meta.get("protocol"), dict):
         return meta["protocol"]
-    from .rig.sweep_law import table_protocol
-
     rate = meta.get("rate_hz_per_s", meta.get("sweep_rate_hz_s"))
     rate = float(rate) if rate is not None and math.isfinite(float(rate)) and float(rate) > 0 else None
     p = table_protocol(curve.frequency, curve.direction, float(curve.level_g), meta.get("g_n"), rate)

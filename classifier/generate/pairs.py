@@ -36,8 +36,9 @@ import numpy as np
 import pyarrow as pa
 
 from ..curves import TransmissibilityCurve
+from ..features import FEATURE_NAMES, compute_features
 from .sampling import SEVERITY_RANK, assembly_from_draws, sample_rng, severity_of
-from .simulate import features_hook, feature_names, measure_session
+from .simulate import measure_session
 from .spec import SCATTERED, Spec
 
 #: N m: a clamp is loosened when its torque now is below this (the tight class's lower edge)
@@ -139,7 +140,7 @@ def pair_schema(spec: Spec) -> pa.Schema:
     for name, unit in PAIR_LABELS.items():
         kind = pa.int64() if name in _INTS else pa.string() if name in _STRINGS else pa.float64()
         fields.append(pa.field(name, kind, metadata={"unit": unit}))
-    names = feature_names() or []
+    names = FEATURE_NAMES
     for s in SESSIONS:
         for name, unit in SESSION_COLUMNS.items():
             fields.append(pa.field(f"{s}_{name}", pa.float64(), metadata={"unit": unit, "session": s}))
@@ -210,8 +211,8 @@ def simulate_pair(spec: Spec, index: int, fmu) -> dict:
         return row
     try:
         for s in SESSIONS:
-            feats[s] = features_hook(measured[s])
-            clean_feats[s] = features_hook(clean_curves[s])
+            feats[s] = compute_features(measured[s])
+            clean_feats[s] = compute_features(clean_curves[s])
             row.update({f"{s}_feat_{k}": float(v) for k, v in feats[s].items()})
             row.update({f"{s}_clean_feat_{k}": float(v) for k, v in clean_feats[s].items()})
         row.update(pair_features(feats["a"], feats["b"], measured["a"], measured["b"]))

@@ -20,31 +20,13 @@ import math
 import numpy as np
 
 from ..curves import TransmissibilityCurve
+from ..features import compute_features
 from ..fmu.rig_protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
 from .sampling import SEVERITY_RANK, draw_assembly
 from .spec import Spec, curve_key
 
 ASSEMBLY_COLUMNS = ("torque", "severity", "severity_rank", "clearance", "nut_factor", "preload", "unseated",
                     "m", "k", "c", "b", "F_c", "v_eps")
-
-
-def feature_names() -> list[str] | None:
-    """Names of the features of ``classifier.features`` (in its order), or None while that module is
-    unavailable (then rows carry curves and peaks only: the features hook is empty)."""
-    try:
-        from ..features import FEATURE_NAMES
-    except ImportError:
-        return None
-    return list(FEATURE_NAMES)
-
-
-def features_hook(curves: list[TransmissibilityCurve]) -> dict[str, float]:
-    """FEATURES HOOK: ``classifier.features.compute_features(curves)``; {} if the module is missing."""
-    try:
-        from ..features import compute_features
-    except ImportError:
-        return {}
-    return compute_features(curves)
 
 
 def _protocol(spec: Spec):
@@ -121,9 +103,9 @@ def simulate_sample(spec: Spec, index: int, fmu) -> dict:
         row["message"] = "; ".join(m for _, m in problems)
         return row
     try:
-        row.update({f"feat_{k}": float(v) for k, v in features_hook(curves).items()})
+        row.update({f"feat_{k}": float(v) for k, v in compute_features(curves).items()})
         # the same features without sensor noise: the report's "noise-free curves" ceiling
-        row.update({f"clean_feat_{k}": float(v) for k, v in features_hook(clean).items()})
+        row.update({f"clean_feat_{k}": float(v) for k, v in compute_features(clean).items()})
     except Exception as exc:  # noqa: BLE001
         row.update(status="failed", message=f"features: {type(exc).__name__}: {exc}")
     return row

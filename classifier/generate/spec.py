@@ -12,6 +12,8 @@ Example
 """
 from __future__ import annotations
 
+import importlib
+
 import hashlib
 import math
 import tomllib
@@ -125,8 +127,6 @@ class Spec:
 
     def law_module(self):
         """The clamp-law module of :data:`LAWS` this spec names (imported on use)."""
-        import importlib
-
         return importlib.import_module(LAWS[self.law])
 
     @property

@@ -31,7 +31,8 @@ from pathlib import Path
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .simulate import feature_names
+from ..features import FEATURE_NAMES
+from .pairs import pair_schema
 from .spec import Spec
 
 PART = re.compile(r"^part-(\d{8})-(\d{8})\.parquet$")
@@ -48,8 +49,6 @@ def schema_for(spec: Spec) -> pa.Schema:
     """The columns of a dataset made from ``spec`` (fixed before any sample runs); a paired spec
     (``[pairs]``) has the columns of :func:`classifier.generate.pairs.pair_schema`."""
     if spec.pairs is not None:
-        from .pairs import pair_schema
-
         return pair_schema(spec)
     fields = []
     for name, unit in UNITS.items():
@@ -61,9 +60,9 @@ def schema_for(spec: Spec) -> pa.Schema:
                    pa.field(f"f_res_{key}", pa.float64(), metadata={"unit": "Hz"}),
                    pa.field(f"T_peak_{key}", pa.float64(), metadata={"unit": "-"}),
                    pa.field(f"status_{key}", pa.string(), metadata={"unit": "-"})]
-    for name in feature_names() or []:
+    for name in FEATURE_NAMES:
         fields.append(pa.field(f"feat_{name}", pa.float64(), metadata={"unit": "see classifier.features"}))
-    for name in feature_names() or []:
+    for name in FEATURE_NAMES:
         fields.append(pa.field(f"clean_feat_{name}", pa.float64(),
                                metadata={"unit": "see classifier.features", "noise": "none (ceiling only)"}))
     return pa.schema(fields)
@@ -124,7 +123,7 @@ def file_metadata(spec: Spec, manifest: dict, status_counts: dict) -> dict[str, 
         "fmu_sha256": manifest["fmu_sha256"], "created_utc": manifest["created_utc"],
         "frequency_grid_hz": json.dumps([float(f) for f in spec.grid]),
         "curve_keys": json.dumps(spec.curve_keys()),
-        "features": "classifier.features" if feature_names() is not None else "unavailable",
+        "features": "classifier.features",
         "status_counts": json.dumps(status_counts, sort_keys=True),
     }
     return {f"clamp.{k}": v for k, v in meta.items()}

@@ -54,9 +54,7 @@ def test_from_the_shipped_model():
 
 
 def test_from_model_without_spec(tmp_path, monkeypatch):
-    import classifier.model.persistence as persistence
-
-    monkeypatch.setattr(persistence, "read_manifest", lambda path: {"info": {"data": {"sources": []}}})
+    monkeypatch.setattr(protocol_module, "read_manifest", lambda path: {"info": {"data": {"sources": []}}})
     with pytest.raises(ValueError, match="records no training spec"):
         Protocol.from_model(tmp_path / "m.clamp-model")
 
