@@ -226,7 +226,7 @@ def predict_files(paths, model_path=None, physics=True, build_model=False, **ove
     result = PredictResult(
         files=[str(x) for x in paths], curves=[_curve_summary(c) for c in curves], levels_g=levels,
         single_level=len(levels) < 2, severity_set=list(p.severity_set), severity=p.severity,
-        best_guess=p.best_guess, probabilities={k: round(v, 4) for k, v in p.probabilities.items()},
+        best_guess=p.best_guess, probabilities={k: _r(v) for k, v in p.probabilities.items()},
         p_loosened=_r(p.p_loosened), torque_nm=_r(p.torque_nm),
         torque_interval_nm=[_r(p.torque_interval_nm[0]), _r(p.torque_interval_nm[1])], coverage=p.coverage,
         in_training_domain=not p.ood, out_of_domain_reasons=list(p.reasons), confident=p.confident,
@@ -255,6 +255,11 @@ def _r(v, digits=4):
     return None if not math.isfinite(v) else round(v, digits)
 
 
+def _fmt(v, digits=2) -> str:
+    """A figure for the text answer: ``n/a`` when there is none (no feature set complete, no interval)."""
+    return "n/a" if v is None else f"{v:.{digits}f}"
+
+
 def _text(result: PredictResult) -> str:
     lines = ["clamp: " + ", ".join(f"{c.source} ({c.level_g:g} g, {c.direction}: "
                                    f"{c.resonance_hz:.2f} Hz, T {c.peak_transmissibility:.2f})"
@@ -268,8 +273,8 @@ def _text(result: PredictResult) -> str:
         lines.append(f"severity: {members[0]} ({cov:.0f} % set: only {members[0]} is consistent with the data)")
     elif members:
         lines.append(f"severity: {' or '.join(members)}: these data cannot tell them apart at {cov:.0f} %")
-    probs = ", ".join(f"{k} {v:.2f}" for k, v in result.probabilities.items())
-    lines.append(f"probabilities: {probs}; P(torque < 7.5 N m) = {result.p_loosened:.2f}")
+    probs = ", ".join(f"{k} {_fmt(v)}" for k, v in result.probabilities.items())
+    lines.append(f"probabilities: {probs}; P(torque < 7.5 N m) = {_fmt(result.p_loosened)}")
     lo, hi = result.torque_interval_nm
     if result.torque_nm is not None:
         lines.append(f"torque: {result.torque_nm:.1f} N m, {cov:.0f} % interval {lo:.1f} - {hi:.1f} N m "
@@ -387,7 +392,7 @@ def _plot(result: PredictResult, paths, png: Path, overrides) -> None:
     est = "n/a" if result.torque_nm is None else f"{result.torque_nm:.1f} N m"
     cov = 100 * result.coverage
     fig.suptitle(f"severity {members} ({cov:.0f} % set); torque {est}, {cov:.0f} % interval "
-                 f"{lo:.1f} - {hi:.1f} N m" + ("" if result.in_training_domain else "; OUTSIDE the training domain"),
+                 f"{_fmt(lo, 1)} - {_fmt(hi, 1)} N m" + ("" if result.in_training_domain else "; OUTSIDE the training domain"),
                  fontsize=10)
     fig.tight_layout(rect=(0, 0.1, 1, 1))
     tmp = png.with_name(png.name + ".part.png")

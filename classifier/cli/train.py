@@ -194,7 +194,6 @@ class Staging:
     def discard(self) -> None:
         for tmp, _ in self.files:
             tmp.unlink(missing_ok=True)
-            tmp.with_name(tmp.name + ".part").unlink(missing_ok=True)
         for tmp, _ in self.folders:
             shutil.rmtree(tmp, ignore_errors=True)
 

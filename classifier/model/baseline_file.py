@@ -44,10 +44,14 @@ def save_baseline_model(model: BaselineModel, path, info: dict | None = None):
                 "cv": _json_safe(model.cv_), "info": _json_safe(info or {})}
     path = Path(path)
     tmp = path.with_name(path.name + ".part")
-    with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
-        z.writestr("manifest.json", json.dumps(manifest, indent=1, sort_keys=True))
-        z.writestr("payload.skops", blob)
-    tmp.replace(path)
+    try:
+        with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
+            z.writestr("manifest.json", json.dumps(manifest, indent=1, sort_keys=True))
+            z.writestr("payload.skops", blob)
+        tmp.replace(path)
+    except BaseException:               # a failed or interrupted write leaves nothing behind
+        tmp.unlink(missing_ok=True)
+        raise
     return path
 
 
@@ -68,12 +72,17 @@ def load_baseline_model(path) -> BaselineModel:
                              f"package reads {BASELINE_FORMAT_VERSION}")
     if hashlib.sha256(blob).hexdigest() != manifest.get("payload_sha256"):
         raise ModelFileError(f"{path}: the payload does not match its checksum (damaged or altered)")
-    untrusted = sorted(set(sio.get_untrusted_types(data=blob)) - set(TRUSTED_TYPES))
-    if untrusted:
-        raise ModelFileError(f"{path}: untrusted types in the payload: {', '.join(untrusted)}")
-    state = sio.loads(blob, trusted=list(TRUSTED_TYPES))
-    model = BaselineModel.__new__(BaselineModel)
-    for k in STATE:
-        setattr(model, k, state[k])
+    try:
+        untrusted = sorted(set(sio.get_untrusted_types(data=blob)) - set(TRUSTED_TYPES))
+        if untrusted:
+            raise ModelFileError(f"{path}: untrusted types in the payload: {', '.join(untrusted)}")
+        state = sio.loads(blob, trusted=list(TRUSTED_TYPES))
+        model = BaselineModel.__new__(BaselineModel)
+        for k in STATE:
+            setattr(model, k, state[k])
+    except ModelFileError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - skops raises many types for a payload it cannot read
+        raise ModelFileError(f"{path}: the payload could not be read ({type(exc).__name__}: {exc})") from None
     model.cv_ = manifest.get("cv", {})
     return model

@@ -4,7 +4,11 @@ A fitted :class:`~classifier.model.torque_model.TorqueBinClassifier` of family `
 multinomial logistic regression) or ``knn`` (standardise, k nearest neighbours, distance-weighted) is read
 into plain arrays by :func:`export_bins` and predicted by :class:`NumpyTorqueBins` with the same arithmetic
 as scikit-learn (softmax of the linear scores; inverse-distance votes of the k nearest training rows in the
-standardised space), so the two agree to rounding (~1e-15). Family ``hist_gb`` (tree ensembles) has no
+standardised space), so the two agree to rounding (~1e-15); with one exception for ``knn``: when training
+rows tie in distance at the k-th neighbour, scikit-learn's tree keeps one of them by its own order and this
+module the lower training index, so the two can differ there (a tie needs exactly equal distances, which
+continuous features from noisy curves do not give; features rounded to 0.5 moved a bin probability by 0.04).
+Family ``hist_gb`` (tree ensembles) has no
 numpy path: :func:`export_bins` raises :class:`NotExportable` and the model file's skops payload is used.
 
 Reading the fitted estimators (:func:`export_bins`) touches only their attributes; this module imports

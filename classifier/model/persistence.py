@@ -119,12 +119,16 @@ def save_model(model: TrainedModel, path: str | os.PathLike) -> Path:
     manifest["numpy_sha256"] = {k: hashlib.sha256(v).hexdigest() for k, v in members.items()}
     path = Path(path)
     tmp = path.with_name(path.name + ".part")
-    with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
-        z.writestr(MANIFEST, json.dumps(manifest, indent=1, sort_keys=True))
-        z.writestr(PAYLOAD, blob)
-        for name, data in members.items():
-            z.writestr(name, data)
-    tmp.replace(path)
+    try:
+        with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as z:
+            z.writestr(MANIFEST, json.dumps(manifest, indent=1, sort_keys=True))
+            z.writestr(PAYLOAD, blob)
+            for name, data in members.items():
+                z.writestr(name, data)
+        tmp.replace(path)
+    except BaseException:               # a failed or interrupted write leaves nothing behind
+        tmp.unlink(missing_ok=True)
+        raise
     return path
 
 
@@ -259,7 +263,10 @@ def load_predictor(path: str | os.PathLike) -> TrainedModel:
     if parts is None:
         why = f"the file (model format version {manifest['format_version']}) has no numpy part"
     else:
-        missing = numpy_file.missing_numpy_path(json.loads(parts[0]))
+        try:
+            missing = numpy_file.missing_numpy_path(json.loads(parts[0]))
+        except (ValueError, KeyError, TypeError) as exc:
+            raise ModelFileError(f"{path}: the numpy part could not be read ({type(exc).__name__}: {exc})") from None
         why = "; ".join(missing)
     if why:
         model = load_model(path)
