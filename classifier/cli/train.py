@@ -198,13 +198,15 @@ class Staging:
             shutil.rmtree(tmp, ignore_errors=True)
 
     def commit(self) -> None:
-        for tmp, target in self.folders:   # each file of the folder renamed into place (others there kept)
+        """Rename everything into place: the model files first (each one rename, so each is whole), then the
+        report's files (others already in its folder are kept)."""
+        for tmp, target in self.files:
+            os.replace(tmp, target)
+        for tmp, target in self.folders:
             target.mkdir(parents=True, exist_ok=True)
             for f in sorted(tmp.iterdir()):
                 os.replace(f, target / f.name)
             tmp.rmdir()
-        for tmp, target in self.files:
-            os.replace(tmp, target)
 
 
 def _print_summary(args, model, baseline) -> None:

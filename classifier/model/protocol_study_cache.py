@@ -8,6 +8,7 @@ else is recomputed. Bump :data:`VERSION` when the evaluation changes.
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import fields
 from pathlib import Path
 
@@ -30,16 +31,18 @@ def _save_rows(path: Path, rows: dict) -> None:
     for mode, r in rows.items():
         for f in fields(r):
             arrays[f"{mode}.{f.name}"] = np.asarray(getattr(r, f.name))
-    np.savez(path, **arrays)
+    tmp = path.with_name(path.name + ".part.npz")
+    np.savez(tmp, **arrays)
+    os.replace(tmp, path)
 
 
 def _load_rows(path: Path) -> dict:
-    z = np.load(path, allow_pickle=False)
     out = {}
-    for mode, cls in (("single", SingleRows), ("pairs", PairRows)):
-        kw = {f.name: z[f"{mode}.{f.name}"] for f in fields(cls)}
-        kw["prior"] = float(kw["prior"])
-        out[mode] = cls(**kw)
+    with np.load(path, allow_pickle=False) as z:
+        for mode, cls in (("single", SingleRows), ("pairs", PairRows)):
+            kw = {f.name: z[f"{mode}.{f.name}"] for f in fields(cls)}
+            kw["prior"] = float(kw["prior"])
+            out[mode] = cls(**kw)
     return out
 
 
@@ -48,14 +51,19 @@ def load(folder: Path, key: dict):
     meta, npz = folder / "evaluation.json", folder / "evaluation_rows.npz"
     if not (meta.is_file() and npz.is_file()):
         return None
-    entry = json.loads(meta.read_text(encoding="utf-8"))
-    if entry.get("key") != key:
+    try:
+        entry = json.loads(meta.read_text(encoding="utf-8"))
+        if entry.get("key") != key:
+            return None
+        return entry["figures"], _load_rows(npz)
+    except (ValueError, KeyError, OSError):      # an entry left unreadable by an interrupted run: recompute
         return None
-    return entry["figures"], _load_rows(npz)
 
 
 def save(folder: Path, key: dict, figures: dict, rows: dict) -> None:
     """Store one candidate's figures and rows in ``folder``."""
     _save_rows(folder / "evaluation_rows.npz", rows)
     text = json.dumps({"key": key, "figures": figures}, indent=1, default=float)
-    (folder / "evaluation.json").write_text(text, encoding="utf-8")
+    tmp = folder / "evaluation.json.part"
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, folder / "evaluation.json")
