@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 from .errors import ClampError
-from .resources import SHIPPED_BASELINE, SHIPPED_MODEL as SHIPPED, data_file, installed_model, user_cache
+from .resources import SHIPPED_MODEL as SHIPPED, data_file, installed_model, user_cache
 
 DEFAULT_SPEC = data_file("specs/default.toml")
 

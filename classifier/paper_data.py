@@ -1,8 +1,6 @@
 """The paper's published numbers, read from ``datasets/paper/`` (the only measured data)."""
 from __future__ import annotations
 
-from pathlib import Path
-
 import pandas as pd
 
 from .resources import data_file

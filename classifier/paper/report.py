@@ -172,7 +172,6 @@ def _equations_section(add, r) -> None:
 
 def _escape_section(add, r) -> None:
     """Section 3.1: Eq. 33/34 with the minus sign escapes."""
-    t = PAPER_TABLE2
     esc, checks = r["esc"], r["checks"]
     # ---- inconsistencies
     well = esc["well"]
@@ -220,7 +219,6 @@ def _multiple_scales_section(add, r) -> None:
 
 def _rig_section(add, r) -> None:
     """Section 3.3: Tables 3-5 imply other parameters than Table 2."""
-    t = PAPER_TABLE2
     rig = r["rig"]
     add("### 3.3 Tables 3-5 imply other parameters than Table 2\n")
     add("Damping ratio from the peak transmissibility (exact maximum of the linear base transmissibility); "
@@ -240,7 +238,6 @@ def _rig_section(add, r) -> None:
 
 def _softening_section(add, r) -> None:
     """Section 3.4: a softening cubic alone lowers the peak transmissibility."""
-    t = PAPER_TABLE2
     soft = r["soft"]
     add("### 3.4 A softening cubic alone lowers the peak transmissibility\n")
     lv = soft["levels"]
@@ -278,7 +275,6 @@ def _clearance_section(add, r) -> None:
 
 def _figures_section(add, r) -> None:
     """Section 4: the figures with their captions."""
-    t = PAPER_TABLE2
     figs = r["figs"]
     add("## 4. Figures\n")
     caps = {
@@ -296,7 +292,6 @@ def _figures_section(add, r) -> None:
 
 def _warnings_section(add, r) -> None:
     """Section 5: the validity warnings raised while computing."""
-    t = PAPER_TABLE2
     checks, caught = r["checks"], r["caught"]
     add("## 5. Validity warnings raised while generating this report\n")
     add("Steady states at the paper's W = 854.513 rad/s with Eq. 34 (all branches, amplitudes in m):\n")

@@ -113,7 +113,6 @@ def follow_branch(roots: np.ndarray) -> np.ndarray:
     >>> follow_branch(np.array([[1.0, 2.0, 3.0], [1.1, 2.0, 3.3], [4.0, np.nan, np.nan]])).tolist()
     [1.0, 1.1, 4.0]
     """
-    n = roots.shape[0]
     finite = np.isfinite(roots)
     count = finite.sum(axis=1)
     a = np.where(count > 0, roots[:, 0], np.nan)  # a single root (or the smallest: the start from rest)

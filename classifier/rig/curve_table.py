@@ -34,7 +34,7 @@ import pandas as pd
 from ..curves import TransmissibilityCurve
 from .errors import RigDataError
 from .sweep_law import table_protocol
-from .textfile import CURVE_COLUMNS as COLUMNS, delimiter_of, is_curve_header, parse_meta, split_header
+from .textfile import CURVE_COLUMNS as COLUMNS, delimiter_of, parse_meta, split_header
 
 
 def read_curve_table(path) -> list[TransmissibilityCurve]:

@@ -86,7 +86,6 @@ def test_saved_model_predicts_the_same(fitted, tmp_path):
     for k in ("torque_now_nm", "torque_now_low_nm", "loss_nm", "loss_high_nm", "change", "p_loosened"):
         np.testing.assert_array_equal(a[k], b[k])
     assert loaded.cv_["false_alarm_rate"] == pytest.approx(fitted.cv_["false_alarm_rate"])
-    blob = bytearray(path.read_bytes())
     bad = tmp_path / "bad.clamp-baseline"
     bad.write_bytes(b"not a zip")
     with pytest.raises(ModelFileError, match="not a baseline model file"):

@@ -9,6 +9,8 @@ from fmpy.fmi1 import FMICallException
 
 from classifier.fmu import ClampPipe
 
+from .state_damage import KINDS, damaged
+
 SWEEP = dict(spring=1, k=1.129e5, c=9.996, b=-1e10, excitation=4, amp_g=2.0, f_start=120.0, f_stop=140.0)
 OUT = ["x", "v", "a_abs", "transmissibility"]
 
@@ -44,8 +46,8 @@ def test_save_run_restore_rerun_is_identical(any_fmu):
 RESUME = textwrap.dedent("""
     import sys, numpy as np
     from classifier.fmu import ClampPipe
-    sys.path.insert(0, {tests!r})
-    from test_state import start, steps, SWEEP
+    sys.path.insert(0, {root!r})
+    from tests.fmu.test_state import start, steps, SWEEP
     version = int(sys.argv[1]); blob = open(sys.argv[2], 'rb').read()
     with ClampPipe(version, sys.argv[3]) as fmu:
         s = start(fmu, SWEEP)
@@ -67,32 +69,24 @@ def test_serialized_state_resumes_in_a_new_process(any_fmu, tmp_path):
         expected = steps(fmu, 0.5, 300, 1e-3)
     (tmp_path / "state.bin").write_bytes(blob)
     script = tmp_path / "resume.py"
-    script.write_text(RESUME.format(tests=str(__import__("pathlib").Path(__file__).parent)))
+    script.write_text(RESUME.format(root=str(__import__("pathlib").Path(__file__).parents[2])))
     subprocess.run([sys.executable, str(script), str(version), str(tmp_path / "state.bin"), path,
                     str(tmp_path / "out.npy")], check=True, timeout=120)
     assert np.array_equal(np.load(tmp_path / "out.npy"), expected)
 
 
-@pytest.mark.parametrize("damage", ["truncate", "flip", "version", "magic"])
+@pytest.mark.parametrize("damage", KINDS)
 def test_damaged_serialized_state_is_rejected(any_fmu, damage):
     version, path = any_fmu
     with ClampPipe(version, path) as fmu:
         s = start(fmu, SWEEP)
         state = s.getFMUstate() if version == 2 else s.getFMUState()
-        blob = bytearray(s.serializeFMUstate(state) if version == 2 else s.serializeFMUState(state))
-        if damage == "truncate":
-            blob = blob[:-9]
-        elif damage == "flip":
-            blob[100] ^= 0x01
-        elif damage == "version":
-            blob[4] = 99
-        else:
-            blob[0:4] = b"XXXX"
+        blob = damaged(s.serializeFMUstate(state) if version == 2 else s.serializeFMUState(state), damage, 100)
         with pytest.raises(FMICallException):
             if version == 2:
-                s.deSerializeFMUstate(bytes(blob))
+                s.deSerializeFMUstate(blob)
             else:
-                s.deserializeFMUState(bytes(blob))
+                s.deserializeFMUState(blob)
     text = " ".join(m for _, _, m in fmu.messages)
     assert {"truncate": "bytes given", "flip": "checksum", "version": "format version",
             "magic": "not a serialized"}[damage] in text

@@ -2,7 +2,6 @@
 chunkings, resume after an interruption, failed samples recorded, a Dask cluster."""
 import hashlib
 import json
-import os
 import signal
 import subprocess
 import sys

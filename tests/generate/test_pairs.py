@@ -9,7 +9,7 @@ from scipy import stats
 
 from classifier.generate.command import generate
 from classifier.generate.pairs import PAIR_FEATURE_NAMES, draw_pair, frac, pair_features
-from classifier.generate.sampling import draw_assembly, sample_rng
+from classifier.generate.sampling import draw_assembly
 from classifier.generate.spec import SCATTERED, SpecError, load_spec, parse_spec
 from classifier.generate.storage import parts_dir, read_metadata
 from classifier.curves import TransmissibilityCurve

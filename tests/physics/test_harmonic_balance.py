@@ -8,7 +8,7 @@ from scipy.optimize import brentq
 
 from classifier.physics.harmonic_balance import (
     hb1_amplitude, hb1_backbone, hb1_base_response, hb1_fold_frequencies, hb1_force_response,
-    hb1_is_stable, hb1_phase, hb1_transmissibility, linear_receptance, linear_transmissibility,
+    hb1_is_stable, hb1_phase, linear_transmissibility,
     positive_real_roots)
 from classifier.physics.validity import WeakNonlinearityWarning
 

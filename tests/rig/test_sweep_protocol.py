@@ -3,7 +3,6 @@
 References: the synthesiser's own inputs (FMU sweep rate and band), the closed-form phase of analytic chirps
 (linear and exponential) and stepped sines, and the sample files' README table and stated metadata.
 """
-import os
 from pathlib import Path
 
 import numpy as np

@@ -11,6 +11,7 @@ import pytest
 from classifier.cosim.casing import casing_acceleration
 from classifier.fmu import FmuCallError
 
+from ..state_damage import damaged
 from .casing_instance import RUN_UP, Casing, rel_error
 
 def test_save_run_restore_rerun_is_identical(casing):
@@ -61,15 +62,7 @@ def test_damaged_serialized_state_is_rejected(casing, damage, words):
     version, path = casing
     with Casing(version, path) as c:
         c.start()
-        blob = bytearray(c.serialize_state(c.get_state()))
-        if damage == "truncate":
-            blob = blob[:-9]
-        elif damage == "flip":
-            blob[60] ^= 0x01
-        elif damage == "version":
-            blob[4] = 99
-        else:
-            blob[0:4] = b"XXXX"
+        blob = damaged(c.serialize_state(c.get_state()), damage, 60)
         with pytest.raises(FmuCallError):
-            c.deserialize_state(bytes(blob))
+            c.deserialize_state(blob)
         assert words in c.text()
