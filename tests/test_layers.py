@@ -3,9 +3,12 @@ package's parts points down the layers, except the debts listed here, which may 
 import ast
 from pathlib import Path
 
+from .import_graph import circles, edges_of, graph, module_files, part_of
+
 ROOT = Path(__file__).resolve().parents[1] / "classifier"
 
-BASE = {"lazy", "errors", "severity", "units", "curves", "resources", "paper_data", "__version__"}
+#: the package root (``classifier/__init__``: its version) belongs to the base too
+BASE = {"lazy", "errors", "severity", "units", "curves", "resources", "paper_data", "__init__"}
 #: part -> the parts it may import (besides itself and BASE)
 ALLOWED = {
     "physics": set(),
@@ -28,43 +31,27 @@ ALLOWED = {
 KNOWN_DEBT: set[tuple[str, str]] = set()
 
 
-def _part(path: Path) -> str:
-    rel = path.relative_to(ROOT).with_suffix("")
-    return rel.parts[0]
+#: circles that pass through an import inside a function or a lazy export (issue 24 item 2 removes them);
+#: each entry is the sorted group of modules; may only shrink.
+KNOWN_CIRCLES: set[tuple[str, ...]] = {
+    ("classifier.model.baseline", "classifier.model.baseline_file", "classifier.model.baseline_study"),
+}
 
 
-def _imports(path: Path):
-    mod = list(path.relative_to(ROOT).with_suffix("").parts)
-    for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.ImportFrom):
-            if node.level == 0:
-                if node.module and node.module.startswith("classifier."):
-                    yield node.module.split(".")[1]
-                continue
-            base = mod[:-1][: len(mod) - node.level] if node.level > 1 else mod[:-1]
-            full = base + (node.module.split(".") if node.module else [n.name for n in node.names][:1])
-            if full:
-                yield full[0]
-        elif isinstance(node, ast.Import):
-            for n in node.names:
-                if n.name.startswith("classifier."):
-                    yield n.name.split(".")[1]
-
-
-def _edges():
+def _violations(root: Path) -> set[tuple[str, str]]:
+    """(file, imported part) for every import of ``root`` (top level, inside functions, dynamic or lazy)
+    that points up the layers or sideways."""
     out = set()
-    for f in ROOT.rglob("*.py"):
-        src = _part(f)
-        if src in ("cli", "__init__"):
+    for e in edges_of(root):
+        src, tgt = part_of(e.source), part_of(e.target)
+        if src in ("cli", "__init__") or tgt == src or tgt in BASE or tgt in ALLOWED.get(src, set()):
             continue
-        for tgt in _imports(f):
-            if tgt != src:
-                out.add((f.relative_to(ROOT).as_posix(), src, tgt))
+        out.add((module_files(root)[e.source].relative_to(root).as_posix(), tgt))
     return out
 
 
 def test_imports_point_down_the_layers():
-    broken = {(f, t) for f, s, t in _edges() if t not in BASE and t not in ALLOWED.get(s, set())}
+    broken = _violations(ROOT)
     new = sorted(broken - KNOWN_DEBT)
     assert not new, f"imports against the layer rule (docs/architecture.md): {new}"
     gone = sorted(KNOWN_DEBT - broken)
@@ -72,12 +59,16 @@ def test_imports_point_down_the_layers():
 
 
 def test_nothing_below_the_command_line_imports_it():
-    assert not [(f, s) for f, s, t in _edges() if t == "cli"]
+    assert not [e for e in edges_of(ROOT) if part_of(e.target) == "cli" and part_of(e.source) != "cli"]
 
 
 def test_every_part_has_a_layer():
-    parts = {_part(f) for f in ROOT.rglob("*.py")} - {"cli", "__init__", "shipped", "_bundled"}
+    parts = {part_of(m) for m in module_files(ROOT)} - {"cli", "__init__", "shipped"}
     assert parts <= set(ALLOWED) | BASE, sorted(parts - set(ALLOWED) - BASE)
+
+
+def _module_of(path: Path) -> str:
+    return next(m for m, f in module_files(ROOT).items() if f == path)
 
 
 def _absolute_imports(path: Path):
@@ -90,53 +81,81 @@ def _absolute_imports(path: Path):
 
 def test_only_the_fmu_part_calls_fmpy():
     """fmpy is the fmu part's business (docs/architecture.md): every other part runs FMUs through it."""
-    users = sorted(f.relative_to(ROOT).as_posix() for f in ROOT.rglob("*.py") if _part(f) != "fmu"
+    users = sorted(f.relative_to(ROOT).as_posix() for f in ROOT.rglob("*.py") if part_of(_module_of(f)) != "fmu"
                    and any(m.split(".")[0] == "fmpy" for m in _absolute_imports(f)))
     assert not users, f"fmpy imported outside classifier/fmu/: {users}"
     assert any(m.split(".")[0] == "fmpy" for m in _absolute_imports(ROOT / "fmu" / "session.py"))
 
 
-def _module_name(path: Path) -> str:
-    rel = ("classifier",) + path.relative_to(ROOT).with_suffix("").parts
-    return ".".join(rel[:-1] if rel[-1] == "__init__" else rel)
-
-
-def _top_level_graph() -> dict[str, set[str]]:
-    """Module -> the package modules it imports when it is imported (module-level imports; a package's
-    ``__init__`` counts as a module, ``from . import x`` of a submodule as that submodule)."""
-    files = {_module_name(f): f for f in ROOT.rglob("*.py") if "_bundled" not in f.parts}
-    graph = {}
-    for name, path in files.items():
-        here = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
-        deps = set()
-        for node in ast.parse(path.read_text()).body:
-            if isinstance(node, ast.ImportFrom):
-                base = here[:len(here) - node.level + 1] if node.level else []
-                prefix = ".".join(base + ([node.module] if node.module else []))
-                for alias in node.names:
-                    sub = f"{prefix}.{alias.name}"
-                    deps.add(sub if sub in files else prefix)
-            elif isinstance(node, ast.Import):
-                deps.update(a.name for a in node.names)
-        graph[name] = {d for d in deps if d in files and d != name}
-    return graph
-
-
 def test_no_import_circle():
-    """No module imports, at its top, a module that imports it back (directly or through others)."""
-    graph = _top_level_graph()
-    state: dict[str, int] = {}          # 1 on the current path, 2 done
+    """No module imports, at its top, a module that imports it back, directly or through others."""
+    found = circles(graph(edges_of(ROOT), top_only=True))
+    assert not found, f"import circles at import time: {found}"
+    assert len(module_files(ROOT)) > 100                  # the package was read
 
-    def visit(node, path):
-        state[node] = 1
-        for nxt in sorted(graph[node]):
-            if state.get(nxt) == 1:
-                raise AssertionError("import circle: " + " -> ".join(path[path.index(nxt):] + [nxt]))
-            if nxt not in state:
-                visit(nxt, path + [nxt])
-        state[node] = 2
 
-    for start in sorted(graph):
-        if start not in state:
-            visit(start, [start])
-    assert len(graph) > 100 and graph["classifier.predict"]       # the graph was read
+def test_no_circle_through_function_level_imports():
+    """Nor through an import inside a function or a lazy export (a circle tied by a late import is still a
+    circle: the two modules cannot be understood, tested or moved apart)."""
+    found = set(circles(graph(edges_of(ROOT), top_only=False)))
+    new = sorted(found - KNOWN_CIRCLES)
+    assert not new, f"import circles through late imports: {new}"
+    gone = sorted(KNOWN_CIRCLES - found)
+    assert not gone, f"circles no longer there, still listed in KNOWN_CIRCLES (delete them): {gone}"
+
+
+# -- the test of the test: a small package with one violation of each kind the reader must see
+
+def _write_package(tmp_path: Path, files: dict[str, str]) -> Path:
+    root = tmp_path / "classifier"
+    for rel, text in {"__init__.py": "", "physics/__init__.py": "", "fmu/__init__.py": "", "rig/__init__.py": "",
+                      "model/__init__.py": "", "features.py": "", **files}.items():
+        (root / rel).parent.mkdir(parents=True, exist_ok=True)
+        (root / rel).write_text(text)
+    return root
+
+
+import pytest  # noqa: E402  (the injected cases below)
+
+
+@pytest.mark.parametrize("rel, text", [
+    ("physics/law.py", "from classifier import model\n"),                       # package imported by name
+    ("rig/read.py", "from .. import features, model\n"),                          # second name of a from-import
+    ("fmu/run.py", "import importlib\nM = importlib.import_module('classifier.model')\n"),   # importlib
+    ("fmu/lazy_run.py", "def f():\n    from ..model import x\n"),               # inside a function
+    ("physics/named.py", "import importlib\nLAWS = {'a': 'classifier.model'}\n"
+                         "def law(k):\n    return importlib.import_module(LAWS[k])\n"),  # a name held as text
+])
+def test_the_reader_sees_each_kind_of_import(tmp_path, rel, text):
+    root = _write_package(tmp_path, {rel: text})
+    assert _violations(root) == {(rel, "model")}
+
+
+def test_the_reader_sees_a_clean_package_as_clean(tmp_path):
+    root = _write_package(tmp_path, {"rig/read.py": "from .. import features\nfrom ..fmu import x\n"})
+    assert _violations(root) == set()
+
+
+def test_the_circle_tests_see_a_circle_tied_by_a_late_import(tmp_path):
+    root = _write_package(tmp_path, {"model/a.py": "from . import b\n",
+                                     "model/b.py": "def f():\n    from . import a\n"})
+    edges = edges_of(root)
+    assert circles(graph(edges, top_only=True)) == []
+    assert circles(graph(edges, top_only=False)) == [("classifier.model.a", "classifier.model.b")]
+
+
+def test_the_circle_tests_see_a_circle_through_a_lazy_export(tmp_path):
+    root = _write_package(tmp_path, {
+        "model/__init__.py": "from ..lazy import lazy_exports\n"
+                             "__getattr__, __dir__ = lazy_exports(__name__, {'thing': 'a'})\n",
+        "model/a.py": "from classifier.model import other\n"})
+    edges = edges_of(root)
+    assert circles(graph(edges, top_only=True)) == []
+    assert circles(graph(edges, top_only=False)) == [("classifier.model", "classifier.model.a")]
+
+
+def test_the_circle_tests_see_a_long_circle_at_import_time(tmp_path):
+    root = _write_package(tmp_path, {"model/a.py": "from .b import x\n", "model/b.py": "from .c import y\n",
+                                     "model/c.py": "import classifier.model.a\n"})
+    assert circles(graph(edges_of(root), top_only=True)) == [
+        ("classifier.model.a", "classifier.model.b", "classifier.model.c")]
