@@ -8,7 +8,7 @@ from .import_graph import circles, edges_of, graph, module_files, part_of
 ROOT = Path(__file__).resolve().parents[1] / "classifier"
 
 #: the package root (``classifier/__init__``: its version) belongs to the base too
-BASE = {"lazy", "errors", "severity", "units", "curves", "resources", "paper_data", "__init__"}
+BASE = {"lazy", "errors", "severity", "units", "curves", "resources", "paper_data", "fmu_enums", "__init__"}
 #: part -> the parts it may import (besides itself and BASE)
 ALLOWED = {
     "physics": set(),

@@ -32,12 +32,13 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ..fmu_enums import Excitation, Spring
 from ..fmu.session import DISCARD, FmuCallError, FmuSession
 
 #: ClampPipe outputs recorded by default.
 CLAMP_OUTPUTS = ("x", "v", "a_abs", "F_support")
 #: ClampPipe start values for a casing-driven clamp: calibrated law, base-acceleration input.
-CLAMP_COUPLED = {"spring": 3, "excitation": 2}
+CLAMP_COUPLED = {"spring": Spring.CLAMP_LAW, "excitation": Excitation.BASE_INPUT}
 HOLDS = ("zoh", "average")
 
 

@@ -18,6 +18,7 @@ from typing import Mapping
 import numpy as np
 
 from ..curves import TransmissibilityCurve
+from ..fmu_enums import Excitation
 from ..units import G_PAPER  # m/s^2
 from .runner import ClampPipe
 from .session import FmuCallError
@@ -46,8 +47,8 @@ def run_sweep(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, direct
               protocol: SweepProtocol = SweepProtocol()) -> tuple[TransmissibilityCurve | None, str, str]:
     """Run one sweep; return (curve or None, status, message).
 
-    clamp : FMU parameters that define the clamp, e.g. ``{"spring": 3, "torque": 5.0}`` or
-        ``{"spring": 1, "k": ..., "c": ..., "b": ..., "F_c": ...}``.
+    clamp : FMU parameters that define the clamp, e.g. ``{"spring": Spring.CLAMP_LAW, "torque": 5.0}`` or
+        ``{"spring": Spring.CUBIC, "k": ..., "c": ..., "b": ..., "F_c": ...}`` (:mod:`classifier.fmu_enums`).
     level_g : base acceleration amplitude (g).
     direction : ``"up"`` (f_low -> f_high) or ``"down"``.
     """
@@ -56,7 +57,7 @@ def run_sweep(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, direct
     f0, f1 = (protocol.f_low, protocol.f_high) if direction == "up" else (protocol.f_high, protocol.f_low)
     duration = abs(f1 - f0) / protocol.rate
     params = dict(clamp)
-    params.update(excitation=4, amp_g=level_g, f_start=f0, f_stop=f1, sweep_rate=protocol.rate, g_n=protocol.g_n)
+    params.update(excitation=Excitation.BASE_SWEEP, amp_g=level_g, f_start=f0, f_stop=f1, sweep_rate=protocol.rate, g_n=protocol.g_n)
     dt = protocol.resolution / protocol.rate
     result = fmu.run(params, stop_time=duration, output_interval=dt, outputs=("f_drive", "transmissibility"),
                      tolerance=protocol.tolerance)
@@ -113,7 +114,7 @@ def run_stepped(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, dire
         raise ValueError(f"direction must be 'up' or 'down', not {direction!r}")
     freqs = protocol.frequencies(direction)
     params = dict(clamp)
-    params.update(excitation=4, amp_g=level_g, f_start=float(freqs[0]), f_stop=float(freqs[0]),
+    params.update(excitation=Excitation.BASE_SWEEP, amp_g=level_g, f_start=float(freqs[0]), f_stop=float(freqs[0]),
                   sweep_rate=1.0, g_n=protocol.g_n)
     T = np.full(len(freqs), np.nan)
     s = fmu.session

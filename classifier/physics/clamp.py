@@ -26,6 +26,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from ..fmu_enums import Spring
+
 __all__ = ["ClampParameters", "ClampAtTorque", "V_EPS_DEFAULT", "FMU_PARAMETERS"]
 
 #: m/s, the regularisation velocity of the tanh friction when none is given (the calibrated law's V_EPS).
@@ -97,7 +99,7 @@ class ClampParameters:
     def fmu_parameters(self) -> dict:
         """ClampPipe FMU parameters of this clamp: the cubic support (spring = 1) with m, k, c, b, F_c, v_eps
         as floats (one clamp only)."""
-        return {"spring": 1, **{n: float(getattr(self, n)) for n in FMU_PARAMETERS}}
+        return {"spring": Spring.CUBIC, **{n: float(getattr(self, n)) for n in FMU_PARAMETERS}}
 
     def as_dict(self) -> dict:
         """Field values as a plain dict (field order)."""

@@ -23,6 +23,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..fmu_enums import Spring
 from .csv_io import write_csv
 from .curve_table import write_curve_table
 from .mat_io import write_mat
@@ -31,7 +32,7 @@ from .synthesize import synthesize_recording
 from .tdms_io import write_tdms
 from .uff_io import write_uff58
 
-CLAMP = {"spring": 3, "torque": 5.0}
+CLAMP = {"spring": Spring.CLAMP_LAW, "torque": 5.0}
 FS = 5000.0
 
 

@@ -21,6 +21,7 @@ from typing import Mapping
 import numpy as np
 from scipy.signal import hilbert
 
+from ..fmu_enums import Excitation
 from ..curves import peak_of
 from .recording import Recording
 from .units import G_N
@@ -87,8 +88,8 @@ def synthesize_recording(clamp_params: Mapping[str, float], level_g: float, dire
 
     Parameters
     ----------
-    clamp_params : FMU parameters of the clamp, e.g. ``{"spring": 3, "torque": 5.0}`` (the calibrated
-        law) or ``{"spring": 1, "b": 0.0}`` (linear).
+    clamp_params : FMU parameters of the clamp, e.g. ``{"spring": Spring.CLAMP_LAW, "torque": 5.0}`` (the calibrated
+        law) or ``{"spring": Spring.CUBIC, "b": 0.0}`` (linear); :mod:`classifier.fmu_enums` names the values.
     level_g : base acceleration amplitude (g).
     direction : ``"up"`` (f_low -> f_high) or ``"down"``.
     sample_rate : Hz; f_low, f_high : Hz; rate : sweep rate (Hz/s).
@@ -103,7 +104,7 @@ def synthesize_recording(clamp_params: Mapping[str, float], level_g: float, dire
         raise ValueError("direction must be 'up' or 'down'")
     f_start, f_stop = (f_low, f_high) if direction == "up" else (f_high, f_low)
     params = dict(clamp_params)
-    params.update(excitation=4, amp_g=float(level_g), f_start=float(f_start), f_stop=float(f_stop),
+    params.update(excitation=Excitation.BASE_SWEEP, amp_g=float(level_g), f_start=float(f_start), f_stop=float(f_stop),
                   sweep_rate=float(rate))
     g_n = float(params.get("g_n", G_N))
     stop = abs(f_high - f_low) / rate
@@ -151,7 +152,7 @@ def synthesize_stepped_recording(clamp_params: Mapping[str, float], level_g: flo
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     change = {int(i): float(f) for i, f in zip(starts[1:], freqs[1:])}
     params = dict(clamp_params)
-    params.update(excitation=4, amp_g=float(level_g), f_start=float(freqs[0]), f_stop=float(freqs[0]),
+    params.update(excitation=Excitation.BASE_SWEEP, amp_g=float(level_g), f_start=float(freqs[0]), f_stop=float(freqs[0]),
                   sweep_rate=1.0)
     g_n = float(params.get("g_n", G_N))
 
