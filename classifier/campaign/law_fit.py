@@ -1,0 +1,110 @@
+"""The rig's clamp law: the mean of each identified parameter against torque, fitted to the campaign's labelled
+clamps as a departure from the shipped law and shrunk toward it where the campaign is thin.
+
+Per parameter, in its fit scale (:mod:`.identified`)::
+
+    y_i = shipped(tau_i) + d(tau_i) + u_i + e_i
+
+d is the departure, piecewise linear in ln(tau) between the :data:`KNOTS` (constant beyond them), its values at
+the knots with a Gaussian-process prior about 0: standard deviation :data:`PRIOR_SD` (departures a rig may
+plausibly show) and correlation ``exp(-(ln t_k - ln t_l)^2 / (2 LENGTH^2))``, so that a departure the campaign
+sees at 2 and 5 N m carries smoothly to 3 N m, and a torque range no labelled clamp covers stays near the
+shipped law with the prior's width. u_i is the clamp's scatter at that torque (variance from :mod:`.scatter`:
+the rig's own where the campaign estimates it, else the default world's), e_i the identification error. The
+posterior mean and covariance of the knot values give the law and its uncertainty at every torque.
+
+Example
+-------
+>>> law = fit_law([], {})                    # no labelled clamp: the shipped law, with the prior's uncertainty
+>>> from classifier.campaign.shipped_world import law_value
+>>> bool(abs(law.mean("f_n", 5.0) - law_value("f_n", 5.0)) < 1e-9), law.n_clamps
+(True, 0)
+>>> round(float(law.sd_scale("f_n", 5.0)), 3)
+0.02
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .identified import PARAMETERS, IdentifiedSession, from_scale
+from .random_effects import gls
+from .scatter import ScatterFit, first_sessions
+from .shipped_world import law_scale, scatter_sd
+
+__all__ = ["KNOTS", "LENGTH", "PRIOR_SD", "LawFit", "fit_law", "basis"]
+
+#: N m; knots of the departure (log-spaced over the shipped law's calibrated range)
+KNOTS = np.array([0.5, 1.0, 2.0, 3.0, 5.0, 7.5, 10.0, 12.0])
+#: correlation length of the prior in ln(torque) (0.8: a factor 2.2 in torque)
+LENGTH = 0.8
+#: prior standard deviation of the departure per parameter in its fit scale: f_n 2 % (~3 Hz; Tables 3-5 sit
+#: within 1 Hz of the shipped law), zeta 30 % (another liner's damping), alpha 3e10 m^-2 s^-2 (the shipped
+#: softening is 3.4e10 tight ... 7.6e10 loose), F_c 0.1 N (the shipped 0 ... 0.15 N).
+PRIOR_SD = {"f_n": 0.02, "zeta": 0.3, "alpha": 3.0, "F_c": 0.1}
+
+
+def basis(torque) -> np.ndarray:
+    """(n, len(KNOTS)) hat functions in ln(torque) at the :data:`KNOTS` (constant beyond the end knots)."""
+    x = np.log(np.clip(np.atleast_1d(np.asarray(torque, float)), KNOTS[0], KNOTS[-1]))
+    return np.column_stack([np.interp(x, np.log(KNOTS), np.eye(len(KNOTS))[k]) for k in range(len(KNOTS))])
+
+
+def prior_cov(name: str) -> np.ndarray:
+    """The prior covariance of the departure's knot values for parameter ``name``."""
+    d = np.log(KNOTS)[:, None] - np.log(KNOTS)[None, :]
+    return PRIOR_SD[name] ** 2 * np.exp(-d ** 2 / (2 * LENGTH ** 2)) + 1e-12 * np.eye(len(KNOTS))
+
+
+@dataclass
+class LawFit:
+    """The fitted law: per parameter the departure's knot values ``beta`` and their covariance ``cov``."""
+
+    beta: dict
+    cov: dict
+    n_clamps: int
+    torques: list = field(default_factory=list)
+
+    def mean_scale(self, name: str, torque) -> np.ndarray:
+        """The rig law's mean of ``name`` at ``torque`` in the fit scale."""
+        return law_scale(name, torque) + (basis(torque) @ self.beta[name]).reshape(np.shape(torque))
+
+    def sd_scale(self, name: str, torque) -> np.ndarray:
+        """Standard deviation of that mean (the law's own uncertainty, not the clamps' scatter)."""
+        B = basis(torque)
+        return np.sqrt(np.einsum("ij,jk,ik->i", B, self.cov[name], B)).reshape(np.shape(torque))
+
+    def mean(self, name: str, torque):
+        """The rig law's mean of ``name`` at ``torque`` (f_n Hz, zeta -, alpha m^-2 s^-2, F_c N)."""
+        return from_scale(name, self.mean_scale(name, torque))
+
+    def interval(self, name: str, torque, z: float = 1.645):
+        """The law's interval at ``torque`` (default 90 %), in the parameter's unit."""
+        m, s = self.mean_scale(name, torque), self.sd_scale(name, torque)
+        return from_scale(name, m - z * s), from_scale(name, m + z * s)
+
+    def as_dict(self) -> dict:
+        return {"departure": "piecewise linear in ln(torque) between the knots, Gaussian-process prior",
+                "knots_nm": KNOTS.tolist(), "length_ln_torque": LENGTH, "prior_sd": dict(PRIOR_SD),
+                "n_clamps": self.n_clamps, "torques_nm": self.torques,
+                "beta": {p: self.beta[p].tolist() for p in PARAMETERS},
+                "cov": {p: self.cov[p].tolist() for p in PARAMETERS}}
+
+
+def fit_law(rows: list[IdentifiedSession], scatter: dict[str, ScatterFit]) -> LawFit:
+    """Fit the rig's law to the labelled clamps of ``rows`` (module docstring); ``scatter`` from
+    :func:`.scatter.fit_scatter` (an entry without a scale uses the default world's scatter)."""
+    use = first_sessions(rows)
+    tau = np.array([r.torque_nm for r in use], float)
+    beta, cov = {}, {}
+    for p in PARAMETERS:
+        if not use:
+            beta[p], cov[p] = np.zeros(len(KNOTS)), prior_cov(p)
+            continue
+        fit = scatter.get(p)
+        s = 1.0 if fit is None or fit.scale is None else max(fit.scale, 0.05)
+        y = np.array([r.y(p) for r in use]) - law_scale(p, tau)
+        var = np.array([r.y_se(p) for r in use]) ** 2 + (s * scatter_sd(p, tau)) ** 2
+        beta[p], cov[p] = gls(y, basis(tau), var, prior_cov=prior_cov(p))
+    return LawFit(beta, cov, len(use), sorted({float(t) for t in tau}))
