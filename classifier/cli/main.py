@@ -6,6 +6,7 @@
     clamp train --data FILE... --out MODEL [--report DIR]
     clamp predict FILE... [--model MODEL] [--json] [--plot PNG]
     clamp identify FILE... [--out FMU] [--plot PNG] [--json]
+    clamp calibrate MANIFEST --out RIG   calibrate to your rig from a campaign of recordings
     clamp paper [--out DIR]          regenerate docs/paper-reproduction.md and its figures
     clamp demo [--out DIR]           the main job
 
@@ -20,12 +21,12 @@ import os
 import sys
 
 from ..errors import ClampError
-from . import demo, fmu_build, generate, identify, paper, predict, simulate, train
+from . import calibrate, demo, fmu_build, generate, identify, paper, predict, simulate, train
 from .errors import INTERRUPTED, UserError, report_internal, report_user_error
 from .parser import ClampParser, parse
 
 #: The sub-command modules, in the order ``clamp --help`` lists them; each has ``add_parser(subparsers)``.
-COMMANDS = (fmu_build, simulate, generate, train, predict, identify, paper, demo)
+COMMANDS = (fmu_build, simulate, generate, train, predict, identify, calibrate, paper, demo)
 
 EPILOG = ("exit status: 0 success; 1 the result is flagged (simulate stopped early, a demo run failed); "
           "2 bad input (one line naming the file, variable or value); 3 internal failure (one line with "

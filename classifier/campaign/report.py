@@ -1,0 +1,137 @@
+"""The rig calibration's report (``RIG/report.md``) and its picture (``RIG/law.png``): the fitted law beside the
+shipped one with the campaign's identified clamps, the scatter and the repeatability with their intervals, the
+prior, and the warnings of what the campaign cannot support.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .calibrate import RigCalibration
+from .identified import PARAMETERS, SCALES
+from .law_fit import KNOTS
+from .scatter import LEVEL, first_sessions
+from .shipped_world import law_value
+
+__all__ = ["write_report", "plot_law"]
+
+_UNITS = {"f_n": "Hz", "zeta": "-", "alpha": "m^-2 s^-2", "F_c": "N"}
+_TABLE_TORQUES = (1.0, 3.0, 5.0, 7.5, 10.0, 12.0)
+
+
+def _g(x, digits=4) -> str:
+    return "n/a" if x is None or not np.isfinite(x) else f"{x:.{digits}g}"
+
+
+def plot_law(cal: RigCalibration, png: Path) -> None:
+    """Four panels (f_n, zeta, alpha, F_c against torque): the shipped law, the rig's fitted law with its 90 %
+    band, and every identified clamp session with its standard error."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = np.geomspace(KNOTS[0], KNOTS[-1], 120)
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    for ax, p in zip(axes.flat, PARAMETERS):
+        lo, hi = cal.law.interval(p, t)
+        ax.fill_between(t, lo, hi, color="tab:blue", alpha=0.2, label="rig law, 90 % band")
+        ax.plot(t, cal.law.mean(p, t), color="tab:blue", label="rig law (fitted)")
+        ax.plot(t, law_value(p, t), color="k", ls="--", label="shipped law")
+        rows = [r for r in cal.rows if r.torque_nm is not None]
+        if rows:
+            ax.errorbar([r.torque_nm for r in rows], [r.value[p] for r in rows],
+                        yerr=[1.645 * r.sigma[p] for r in rows], fmt="o", ms=3, color="tab:red", alpha=0.7,
+                        label="identified clamp sessions")
+        ax.set_xscale("log")
+        ax.set_ylabel(f"{p} ({_UNITS[p]})")
+        for thr in (3.0, 7.5):
+            ax.axvline(thr, color="0.7", lw=0.8)
+    for ax in axes[1]:
+        ax.set_xlabel("tightening torque (N m); grey: the 3 and 7.5 N m thresholds")
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle("The rig's clamp law fitted to the campaign, beside the shipped law")
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+
+def _law_table(cal: RigCalibration) -> list[str]:
+    lines = ["| parameter | torque (N m) | shipped law | rig law | rig law 90 % interval |", "|---|---|---|---|---|"]
+    for p in PARAMETERS:
+        for t in _TABLE_TORQUES:
+            lo, hi = cal.law.interval(p, t)
+            lines.append(f"| {p} ({_UNITS[p]}) | {t:g} | {_g(float(law_value(p, t)))} | "
+                         f"{_g(float(cal.law.mean(p, t)))} | {_g(float(lo))} - {_g(float(hi))} |")
+    return lines
+
+
+def _scatter_table(cal: RigCalibration) -> list[str]:
+    lines = [f"| parameter (fit scale) | scatter x default | {LEVEL:.0%} interval | clamps beyond one per torque |",
+             "|---|---|---|---|"]
+    for p, f in cal.scatter.items():
+        ci = "cannot be estimated" if f.interval is None else f"{f.interval[0]:.3g} - {f.interval[1]:.3g}"
+        lines.append(f"| {p} ({SCALES[p][0]}) | {_g(f.scale, 3)} | {ci} | {f.df} |")
+    return lines
+
+
+def _repeat_table(cal: RigCalibration) -> list[str]:
+    rep = cal.repeatability
+    lines = [f"Clamps measured in two or more sessions: {rep['n_clamps']}.", "",
+             f"| quantity | session-to-session SD | {LEVEL:.0%} interval | repeat pairs (df) |", "|---|---|---|---|"]
+    for kind in ("parameters", "features"):
+        for name, r in rep[kind].items():
+            ci = "n/a" if r.interval is None else f"{r.interval[0]:.3g} - {r.interval[1]:.3g}"
+            label = f"{name} ({SCALES[name][0]})" if kind == "parameters" else name
+            lines.append(f"| {label} | {_g(r.sd, 3)} | {ci} | {r.df} |")
+    return lines
+
+
+def _identified_table(cal: RigCalibration) -> list[str]:
+    lines = ["| clamp | session | torque (N m) | f_n (Hz) | zeta | alpha (m^-2 s^-2) | F_c (N) | RMS rel. residual |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in cal.rows:
+        vals = " | ".join(f"{_g(r.value[p])} +- {_g(r.sigma[p], 2)}" for p in PARAMETERS)
+        lines.append(f"| {r.clamp} | {r.session} | {_g(r.torque_nm)} | {vals} | {r.rms_relative:.4f} |")
+    return lines
+
+
+def write_report(cal: RigCalibration, out_dir: Path, identity: dict) -> Path:
+    """Write ``report.md`` and ``law.png`` into ``out_dir``; returns the report's path."""
+    plot_law(cal, out_dir / "law.png")
+    c = identity["campaign"]
+    labelled = first_sessions(cal.rows)
+    lines = [f"# Rig calibration: {c['name']}", "",
+             f"Campaign `{c['manifest']}` (sha256 `{c['sha256'][:12]}`), {len(c['files'])} recordings, "
+             f"{len(cal.rows)} clamp sessions identified, {len(labelled)} labelled clamps at "
+             f"{len({r.torque_nm for r in labelled})} torques; clamp-classifier {identity['software']['clamp-classifier']}, "
+             f"FMU {identity['fmu'].get('guid', '?')}.", ""]
+    lines += ["## What the campaign cannot support", ""]
+    lines += [f"- {w}" for w in cal.warnings] or ["- nothing flagged"]
+    lines += ["", "## The rig's law beside the shipped one", "",
+              "The mean of each identified parameter against torque, fitted as a departure from the shipped law "
+              "(piecewise linear in ln torque, Gaussian-process prior: where the campaign has no labelled clamp the "
+              "law stays near the shipped one with the prior's width).", "", "![law](law.png)", ""]
+    lines += _law_table(cal)
+    lines += ["", "## Assembly scatter at a fixed torque", "",
+              "Spread across clamps of the same torque beyond the identification error, as a multiple of the default "
+              "training world's (1 = the default, 0.3 = a third of it); REML with a profile-likelihood interval.", ""]
+    lines += _scatter_table(cal)
+    lines += ["", "## Session repeatability", "",
+              "Spread between sessions of an untouched clamp (sensors remounted, another day) beyond the "
+              "identification error; parameters in their fit scale (log f_n and log zeta are relative), features in "
+              "their own units (exact chi-square interval).", ""]
+    lines += _repeat_table(cal)
+    lines += ["", "## The prior of every answer", "", f"{cal.prior.name}; its classes: " +
+              ", ".join(f"{k} {v:.2f}" for k, v in cal.prior.classes().items()) +
+              f"; P(torque < 7.5 N m) before any measurement: {cal.prior.p_below(7.5):.2f}.", ""]
+    lines += ["## The identified clamp sessions", ""]
+    lines += _identified_table(cal)
+    lines += ["", "## Not yet in this bundle", "",
+              "Single-session and baseline models generated and trained for this rig, their conformal levels set "
+              "again on the campaign's recordings, and the change detector's threshold from the measured unchanged "
+              "pairs (issue 21, next step): `clamp predict` still answers with the shipped model.", ""]
+    path = out_dir / "report.md"
+    path.write_text("\n".join(lines), encoding="utf-8")
+    return path

@@ -1,0 +1,68 @@
+"""``clamp calibrate MANIFEST --out RIG [--workers N] [--fmi 2|3] [--overwrite] [--json]``.
+
+Calibrates the product to your rig from a campaign (a day of measurements; the manifest format:
+``datasets/campaigns/example.toml``): identifies every clamp session of the manifest, fits the rig's clamp law
+(shrunk toward the shipped one where the campaign is thin), its assembly scatter at fixed torque, the session
+repeatability per parameter and per feature and the fleet's torque prior, and writes the rig bundle RIG/
+(rig.json, identified.csv, report.md with law.png). Progress lines go to stderr.
+
+Example
+-------
+    clamp calibrate campaign.toml --out rig-b --workers 2
+"""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+from .errors import OK, UserError
+
+__all__ = ["add_parser", "cmd_calibrate"]
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser("calibrate", help="calibrate to your rig from a campaign of recordings",
+                              description=__doc__.split("\n\n")[1])
+    p.add_argument("manifest", metavar="MANIFEST", help="campaign manifest (TOML; datasets/campaigns/example.toml)")
+    p.add_argument("--out", required=True, metavar="RIG", help="folder of the rig bundle to write")
+    p.add_argument("--workers", type=int, default=1, metavar="N", help="identify N clamp sessions at once (default 1)")
+    p.add_argument("--fmi", type=int, choices=(2, 3), default=2, help="FMI version used by the identification")
+    p.add_argument("--overwrite", action="store_true", help="replace an existing RIG folder")
+    p.add_argument("--json", action="store_true", help="print the bundle's rig.json instead of the summary")
+    p.set_defaults(func=cmd_calibrate, _parser=p)
+    return p
+
+
+def cmd_calibrate(args) -> int:
+    # imported here: the identification (scipy, fmpy) is seconds of imports every other command would pay
+    from ..campaign.bundle import write_bundle
+    from ..campaign.calibrate import calibrate
+    from ..campaign.manifest import read_manifest
+
+    if args.workers < 1:
+        raise UserError(f"--workers {args.workers}: must be 1 or more")
+    if Path(args.out).exists() and not args.overwrite:     # before minutes of identification, not after
+        raise UserError(f"--out {args.out}: exists; choose another --out or pass --overwrite")
+    campaign = read_manifest(args.manifest)
+    start = time.monotonic()
+
+    def progress(done, total, row):
+        spent = time.monotonic() - start
+        left = spent / done * (total - done)
+        print(f"clamp calibrate: identified {done}/{total} clamp sessions ({row.clamp}, {row.session}); "
+              f"{spent:.0f} s, about {left:.0f} s left", file=sys.stderr, flush=True)
+
+    cal = calibrate(campaign, fmi_version=args.fmi, workers=args.workers, progress=progress)
+    out = write_bundle(cal, args.out, overwrite=args.overwrite, fmi_version=args.fmi)
+    if args.json:
+        print((out / "rig.json").read_text())
+        return OK
+    print(f"rig bundle: {out} ({len(cal.rows)} clamp sessions; report {out / 'report.md'})")
+    for p, f in cal.scatter.items():
+        s = "cannot be estimated" if f.scale is None else f"{f.scale:.2f} x default ({f.interval[0]:.2f}-{f.interval[1]:.2f})"
+        print(f"  scatter of {p}: {s}")
+    print(f"  prior: {cal.prior.name}")
+    for w in cal.warnings:
+        print(f"  warning: {w}")
+    return OK
