@@ -4,7 +4,8 @@ standard errors) and the features computed (:func:`classifier.features.compute_f
 repeatability).
 
 The fits of the campaign work on the identified parameters in the scales where their scatter is roughly
-symmetric (:data:`SCALES`): ``log f_n``, ``log zeta``, ``alpha`` in 1e10 m^-2 s^-2 and ``F_c`` in N.
+symmetric (:data:`classifier.physics.rig_law.SCALES`): ``log f_n``, ``log zeta``, ``alpha`` in 1e10 m^-2 s^-2 and
+``F_c`` in N.
 
 Example
 -------
@@ -20,39 +21,15 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
 from typing import Callable
 
-import numpy as np
-
 from ..errors import ClampError
 from ..features import compute_features
 from ..identify.identification import identify
+from ..physics.rig_law import PARAMETERS, SCALES, from_scale, to_scale
 from ..rig.dispatch import load_curves
 from .manifest import Campaign, CampaignError, ClampSession
 
 __all__ = ["PARAMETERS", "SCALES", "IdentifiedSession", "identify_session", "identify_campaign", "to_scale",
            "from_scale"]
-
-PARAMETERS = ("f_n", "zeta", "alpha", "F_c")
-#: parameter -> (scale name, unit of the scale): where the campaign's fits work
-SCALES = {"f_n": ("log f_n", "-"), "zeta": ("log zeta", "-"), "alpha": ("alpha", "1e10 m^-2 s^-2"),
-          "F_c": ("F_c", "N")}
-_ALPHA_UNIT = 1e10
-
-
-def to_scale(name: str, value):
-    """A parameter's value in its fit scale (:data:`SCALES`); numpy arrays too."""
-    v = np.asarray(value, float)
-    if name in ("f_n", "zeta"):
-        return np.log(v)
-    return v / _ALPHA_UNIT if name == "alpha" else v
-
-
-def from_scale(name: str, y):
-    """Inverse of :func:`to_scale`."""
-    y = np.asarray(y, float)
-    if name in ("f_n", "zeta"):
-        return np.exp(y)
-    return y * _ALPHA_UNIT if name == "alpha" else y
-
 
 @dataclass
 class IdentifiedSession:
@@ -78,7 +55,7 @@ class IdentifiedSession:
         s = float(self.sigma[name])
         if name in ("f_n", "zeta"):
             return s / max(abs(float(self.value[name])), 1e-300)
-        return s / _ALPHA_UNIT if name == "alpha" else s
+        return float(to_scale(name, s)) if name == "alpha" else s
 
     def as_dict(self) -> dict:
         return asdict(self)

@@ -28,15 +28,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .identified import PARAMETERS, IdentifiedSession, from_scale
+from ..physics.rig_law import KNOTS, PARAMETERS, RigLaw, from_scale, hat_basis
+from .identified import IdentifiedSession
 from .random_effects import gls
 from .scatter import ScatterFit, first_sessions
 from .shipped_world import law_scale, scatter_sd
 
 __all__ = ["KNOTS", "LENGTH", "PRIOR_SD", "LawFit", "fit_law", "basis"]
 
-#: N m; knots of the departure (log-spaced over the shipped law's calibrated range)
-KNOTS = np.array([0.5, 1.0, 2.0, 3.0, 5.0, 7.5, 10.0, 12.0])
 #: correlation length of the prior in ln(torque) (0.8: a factor 2.2 in torque)
 LENGTH = 0.8
 #: prior standard deviation of the departure per parameter in its fit scale: f_n 2 % (~3 Hz; Tables 3-5 sit
@@ -45,10 +44,8 @@ LENGTH = 0.8
 PRIOR_SD = {"f_n": 0.02, "zeta": 0.3, "alpha": 3.0, "F_c": 0.1}
 
 
-def basis(torque) -> np.ndarray:
-    """(n, len(KNOTS)) hat functions in ln(torque) at the :data:`KNOTS` (constant beyond the end knots)."""
-    x = np.log(np.clip(np.atleast_1d(np.asarray(torque, float)), KNOTS[0], KNOTS[-1]))
-    return np.column_stack([np.interp(x, np.log(KNOTS), np.eye(len(KNOTS))[k]) for k in range(len(KNOTS))])
+#: the departure's basis: hat functions in ln(torque) at the knots (:func:`classifier.physics.rig_law.hat_basis`)
+basis = hat_basis
 
 
 def prior_cov(name: str) -> np.ndarray:
@@ -83,6 +80,13 @@ class LawFit:
         """The law's interval at ``torque`` (default 90 %), in the parameter's unit."""
         m, s = self.mean_scale(name, torque), self.sd_scale(name, torque)
         return from_scale(name, m - z * s), from_scale(name, m + z * s)
+
+    def rig_law(self, scatter: dict[str, ScatterFit], name: str = "rig law") -> RigLaw:
+        """The fitted law as a :class:`~classifier.physics.rig_law.RigLaw` for the generator: the posterior mean
+        departures and the scatter scales the campaign estimated (1, the default world's, where it could not)."""
+        scales = {p: (1.0 if scatter.get(p) is None or scatter[p].scale is None else float(scatter[p].scale))
+                  for p in PARAMETERS}
+        return RigLaw({p: np.asarray(self.beta[p], float) for p in PARAMETERS}, scales, name)
 
     def as_dict(self) -> dict:
         return {"departure": "piecewise linear in ln(torque) between the knots, Gaussian-process prior",

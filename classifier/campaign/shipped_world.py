@@ -22,8 +22,8 @@ import numpy as np
 from ..generate.sampling import assembly_from_draws
 from ..generate.spec import SCATTERED, load_spec
 from ..physics.clamp_law import clamp_parameters, unseated_fraction
+from ..physics.rig_law import PARAMETERS, shipped_scale, to_scale
 from ..resources import data_file
-from .identified import PARAMETERS, to_scale
 
 __all__ = ["law_value", "law_scale", "scatter_sd", "seating", "SCATTER_TORQUES"]
 
@@ -43,9 +43,8 @@ def law_value(name: str, torque):
     return _identified(clamp_parameters(np.asarray(torque, float)))[name]
 
 
-def law_scale(name: str, torque):
-    """:func:`law_value` in the parameter's fit scale."""
-    return to_scale(name, law_value(name, torque))
+#: :func:`law_value` in the parameter's fit scale
+law_scale = shipped_scale
 
 
 def seating(torque):

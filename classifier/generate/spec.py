@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ClampError
+from ..physics.rig_law import RigLaw
 
 SCATTERED = ("nut_factor", "k", "c", "b", "F_c", "m", "clearance")
 DISTRIBUTIONS = ("uniform", "log-uniform", "choice")
@@ -30,7 +31,8 @@ PROTOCOLS = ("sweep", "stepped")
 DIRECTIONS = {"up": ("up",), "down": ("down",), "both": ("up", "down")}
 #: clamp laws a spec may name ([dataset] law): the calibrated default, and an alternative calibrated to the
 #: same Tables 3-5 but different between and beyond them (a test set for "a law this project did not fit").
-LAWS = {"calibrated": "classifier.physics.clamp_law", "alternative": "classifier.physics.clamp_law_alt"}
+LAWS = {"calibrated": "classifier.physics.clamp_law", "alternative": "classifier.physics.clamp_law_alt",
+        "rig": "classifier.physics.rig_law"}   # "rig": the [rig_law] table of the spec (clamp calibrate writes it)
 
 
 class SpecError(ClampError, ValueError):
@@ -124,9 +126,13 @@ class Spec:
     noise_rel: float             # relative sensor noise on stored transmissibility (1 sigma)
     law: str = "calibrated"      # the clamp law the assemblies follow: a key of LAWS
     pairs: PairSpec | None = None  # paired sessions ([pairs]); None: one session per sample
+    rig_law: object | None = None  # law "rig": the RigLaw of the [rig_law] table
 
     def law_module(self):
-        """The clamp-law module of :data:`LAWS` this spec names (imported on use)."""
+        """The clamp law this spec names: a module of :data:`LAWS` (imported on use), or for ``law = "rig"`` the
+        :class:`~classifier.physics.rig_law.RigLaw` of its ``[rig_law]`` table."""
+        if self.law == "rig":
+            return self.rig_law
         return importlib.import_module(LAWS[self.law])
 
     @property
@@ -315,9 +321,24 @@ def parse_spec(text: str, path: str = "<spec>") -> Spec:
         noise_rel = no.number("transmissibility_rel", 0.0, low=0.0, high=0.5)
         no.finish()
     pairs = _pairs(top.table("pairs", required=False), by, torque)
+    rig_law = _rig_law(top, law)
     top.finish()
     return Spec(path, text, name, samples, seed, by, torque, clearance, scatter, scale,
-                Excitation(tuple(float(v) for v in levels), g_n), protocol, grid, noise_rel, law, pairs)
+                Excitation(tuple(float(v) for v in levels), g_n), protocol, grid, noise_rel, law, pairs, rig_law)
+
+
+def _rig_law(top: "_Reader", law: str):
+    """The [rig_law] table: required with ``law = "rig"``, refused otherwise."""
+    table = top.table("rig_law", required=law == "rig")
+    if table is None:
+        return None
+    if law != "rig":
+        top.fail("rig_law", 'a [rig_law] table needs dataset.law = "rig"')
+    table.used.update(table.data)
+    try:
+        return RigLaw.from_dict(table.data)
+    except ValueError as exc:
+        raise SpecError(f"{top.path}: {exc}") from None
 
 
 def _draw_range(d: Draw) -> tuple[float, float]:

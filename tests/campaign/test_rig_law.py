@@ -1,0 +1,90 @@
+"""The rig law (classifier/physics/rig_law.py) round trip: a law fitted by a campaign, written into a generator
+spec, drawn from by the generator's own sampling, and fitted again by the campaign: the same law and scatter."""
+import numpy as np
+import pytest
+
+from classifier.campaign.law_fit import fit_law
+from classifier.campaign.scatter import fit_scatter
+from classifier.generate.sampling import assembly_from_draws
+from classifier.generate.spec import SCATTERED, SpecError, parse_spec
+from classifier.physics import clamp_law
+from classifier.physics.rig_law import KNOTS, RigLaw
+from classifier.resources import data_file
+
+from .worlds import ID_ERROR, identified_of
+
+
+def _spec_text(law: RigLaw) -> str:
+    d = law.as_dict()
+    lines = ["", "[rig_law]", f'name = "{d["name"]}"', f"knots_nm = {d['knots_nm']}"]
+    lines += [f"{p} = {d[p]}" for p in ("f_n", "zeta", "alpha", "F_c")]
+    lines += ["[rig_law.scatter]"] + [f"{p} = {v}" for p, v in d["scatter"].items()]
+    text = data_file("specs/default.toml").read_text().replace('by = "torque"', 'by = "torque"\nlaw = "rig"')
+    return text + "\n".join(lines) + "\n"
+
+
+def _rows_from(spec, torques, per, seed):
+    from classifier.campaign.identified import IdentifiedSession
+
+    rng = np.random.default_rng(seed)
+    rows = []
+    for t in torques:
+        for j in range(per):
+            a = assembly_from_draws(spec, j, float(t), dict(zip(SCATTERED, rng.standard_normal(len(SCATTERED)))))
+            true = identified_of(a)
+            value = {p: float(true[p] * (1 + ID_ERROR[p] * rng.standard_normal())) for p in true}
+            rows.append(IdentifiedSession(f"{t}-{j}", "s", float(t), (), value,
+                                          {p: abs(true[p]) * ID_ERROR[p] for p in true}, {}, 0.01))
+    return rows
+
+
+def test_no_departure_is_the_shipped_law_at_any_nut_factor():
+    law = RigLaw.shipped()
+    for tau, K in ((1.0, 0.2), (5.0, 0.15), (10.0, 0.25)):
+        a, b = law.clamp_parameters(tau, nut_factor=K), clamp_law.clamp_parameters(tau, nut_factor=K)
+        for f in ("k", "c", "b", "F_c", "m", "preload", "unseated"):
+            assert np.isclose(float(getattr(a, f)), float(getattr(b, f)), rtol=1e-10), f
+
+
+def test_a_spec_carries_the_rig_law_and_the_generator_draws_from_it():
+    law = RigLaw({"f_n": np.full(8, 0.01), "zeta": np.zeros(8), "alpha": np.linspace(-1, 1, 8), "F_c": np.zeros(8)},
+                 {"f_n": 0.3, "zeta": 0.3, "alpha": 0.3, "F_c": 0.3}, "test rig")
+    spec = parse_spec(_spec_text(law), "<rig>")
+    assert spec.law == "rig" and spec.law_module().as_dict() == law.as_dict()
+    a = assembly_from_draws(spec, 0, 5.0, {n: 0.0 for n in SCATTERED})
+    f_n = np.sqrt(a.k / a.m) / (2 * np.pi)
+    shipped = clamp_law.clamp_parameters(5.0)
+    assert np.isclose(f_n, np.sqrt(shipped.k / shipped.m) / (2 * np.pi) * np.exp(0.01), rtol=1e-9)
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda t: t.replace("[rig_law", "[rig_lav"), "rig_law: missing table"),
+    (lambda t: t.replace('law = "rig"', 'law = "calibrated"'), 'needs dataset.law = "rig"'),
+    (lambda t: t.replace("knots_nm = [0.5,", "knots_nm = [0.4,"), "rig_law.knots_nm must be"),
+    (lambda t: t.replace("f_n = 1.0", "f_n = -1"), "rig_law.scatter.f_n must be a number in 0-10"),
+])
+def test_a_bad_rig_law_table_is_one_spec_error(edit, message):
+    with pytest.raises(SpecError, match=message):
+        parse_spec(edit(_spec_text(RigLaw.shipped())), "<rig>")
+
+
+def test_fit_draw_and_fit_again_gives_the_same_law_and_scatter():
+    """A law with departures and a third of the default scatter; 6 torques x 6 clamps drawn from it by the
+    generator's sampling; the campaign's fit finds both again within its intervals."""
+    dep = {"f_n": 0.004 * np.sin(np.arange(8)), "zeta": np.linspace(0.2, -0.1, 8),
+           "alpha": np.linspace(-1.0, 1.5, 8), "F_c": np.linspace(0.08, 0.0, 8)}
+    law = RigLaw(dep, {p: 0.3 for p in dep}, "truth")
+    spec = parse_spec(_spec_text(law), "<rig>")
+    rows = _rows_from(spec, [1.0, 2.0, 3.0, 5.0, 7.5, 10.0], 6, seed=11)
+    scatter = fit_scatter(rows)
+    for p in dep:
+        lo, hi = scatter[p].interval
+        assert lo < 0.3 * 1.25 and hi > 0.3 * 0.8, (p, scatter[p])
+    fit = fit_law(rows, scatter)
+    z = []
+    for p in dep:
+        for t in (1.0, 2.0, 3.0, 5.0, 7.5, 10.0):
+            z.append((float(fit.mean_scale(p, t)) - float(law.mean_scale(p, t))) / float(fit.sd_scale(p, t)))
+    assert np.mean(np.abs(z) < 2.0) >= 0.85, np.round(z, 2)
+    again = fit.rig_law(scatter)
+    assert again.K_NUT == law.K_NUT and set(again.scales) == set(dep) and len(again.departures["f_n"]) == len(KNOTS)
