@@ -24,7 +24,7 @@ ALLOWED = {
     "calibration": {"physics", "fmu"},
     "default_model": {"model", "generate"},
     "predict": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol", "default_model"},
-    "campaign": {"physics", "features", "fmu", "rig", "generate", "identify"},
+    "campaign": {"physics", "features", "fmu", "rig", "generate", "identify", "model"},
     "predict_baseline": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol",
                          "default_model", "predict"},
 }

@@ -4,6 +4,10 @@
                         FMU identity; the law, scatter, repeatability, prior and warnings
     RIG/identified.csv  one row per clamp session: values and standard errors of f_n, zeta, alpha, F_c
     RIG/report.md       the report (:mod:`.report`), with RIG/law.png
+    RIG/spec.toml       the generator spec of the rig's world (:mod:`.rig_model`)
+    RIG/model.clamp-model, RIG/train.parquet
+                        with ``train``: the single-session model trained for the rig, and its dataset; generated
+                        in ``RIG.work/`` beside the bundle (resumed there after an interruption, removed at the end)
 
 The folder is written beside its destination under a temporary name and renamed into place; an existing RIG is
 replaced only with ``overwrite``.
@@ -30,6 +34,7 @@ from .calibrate import RigCalibration
 from .identified import PARAMETERS
 from .manifest import CampaignError
 from .report import write_report
+from .rig_model import rig_spec_text, train_rig_model
 
 __all__ = ["RIG_FORMAT", "RIG_FORMAT_VERSION", "write_bundle", "identity_of"]
 
@@ -50,7 +55,7 @@ def identity_of(cal: RigCalibration, fmi_version: int = 2) -> dict:
     }
 
 
-def _payload(cal: RigCalibration, identity: dict) -> dict:
+def _payload(cal: RigCalibration, identity: dict, models: dict | None) -> dict:
     def fit(f):
         return {"scale": f.scale, "interval": f.interval, "df": f.df, "n_clamps": f.n_clamps, "n_torques": f.n_torques}
 
@@ -63,7 +68,7 @@ def _payload(cal: RigCalibration, identity: dict) -> dict:
                               "parameters": {k: rep(v) for k, v in cal.repeatability["parameters"].items()},
                               "features": {k: rep(v) for k, v in cal.repeatability["features"].items()}},
             "prior": cal.prior.as_dict(), "warnings": list(cal.warnings),
-            "models": None}        # single-session and baseline models for this rig: not yet built (report)
+            "spec": "spec.toml", "models": models}
 
 
 def _write_identified(cal: RigCalibration, path: Path) -> None:
@@ -77,22 +82,55 @@ def _write_identified(cal: RigCalibration, path: Path) -> None:
                         f"{r.rms_relative:.6g}", ";".join(r.files)])
 
 
-def write_bundle(cal: RigCalibration, out: str | Path, *, overwrite: bool = False, fmi_version: int = 2) -> Path:
-    """Write the rig bundle for ``cal`` to the folder ``out`` (module docstring); returns its path."""
+def _train(spec_text: str, out: Path, train: dict, log) -> dict:
+    """Generate and train in ``RIG.work/`` (resumable); returns the models' summary."""
+    work = out.parent / f"{out.name}.work"
+    work.mkdir(parents=True, exist_ok=True)
+    spec = work / "spec.toml"
+    if spec.exists() and spec.read_text(encoding="utf-8") != spec_text:   # another campaign's world: start anew
+        shutil.rmtree(work)
+        work.mkdir(parents=True)
+    spec.write_text(spec_text, encoding="utf-8")
+    summary = train_rig_model(spec, work / "train.parquet", work / "model.clamp-model",
+                              workers=train.get("workers"), scheduler=train.get("scheduler"), log=log)
+    return {"single_session": "model.clamp-model", "dataset": "train.parquet", **summary,
+            "work": str(work)}
+
+
+def write_bundle(cal: RigCalibration, out: str | Path, *, overwrite: bool = False, fmi_version: int = 2,
+                 train: dict | None = None, log=None) -> Path:
+    """Write the rig bundle for ``cal`` to the folder ``out`` (module docstring); returns its path.
+
+    train : None (no model), or ``{"samples": N, "seed": S, "workers": W, "scheduler": ADDRESS}`` to generate the
+        rig's dataset and train its single-session model. log : progress lines of the training.
+    """
     out = Path(out)
     if out.exists() and not overwrite:
         raise CampaignError(f"{out}: exists; choose another --out or pass --overwrite")
     out.parent.mkdir(parents=True, exist_ok=True)
+    name = cal.campaign.name if cal.campaign is not None else out.name
+    t = train or {}
+    spec_text = rig_spec_text(cal.law.rig_law(cal.scatter, name=f"rig law of {name}"), name=f"rig {name}",
+                              samples=int(t.get("samples", 3000)), seed=int(t.get("seed", 20261218)))
+    models = _train(spec_text, out, t, log) if train is not None else None
     stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
         identity = identity_of(cal, fmi_version)
-        (stage / "rig.json").write_text(json.dumps(_payload(cal, identity), indent=1, default=float), encoding="utf-8")
+        (stage / "spec.toml").write_text(spec_text, encoding="utf-8")
+        if models is not None:
+            work = Path(models.pop("work"))
+            shutil.copy2(work / "model.clamp-model", stage / "model.clamp-model")
+            shutil.copy2(work / "train.parquet", stage / "train.parquet")
+        (stage / "rig.json").write_text(json.dumps(_payload(cal, identity, models), indent=1, default=float),
+                                        encoding="utf-8")
         _write_identified(cal, stage / "identified.csv")
-        write_report(cal, stage, identity)
+        write_report(cal, stage, identity, models)
         if out.exists():
             shutil.rmtree(out)
         stage.rename(out)
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)
         raise
+    if models is not None:
+        shutil.rmtree(work, ignore_errors=True)
     return out

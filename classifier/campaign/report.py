@@ -97,7 +97,7 @@ def _identified_table(cal: RigCalibration) -> list[str]:
     return lines
 
 
-def write_report(cal: RigCalibration, out_dir: Path, identity: dict) -> Path:
+def write_report(cal: RigCalibration, out_dir: Path, identity: dict, models: dict | None = None) -> Path:
     """Write ``report.md`` and ``law.png`` into ``out_dir``; returns the report's path."""
     plot_law(cal, out_dir / "law.png")
     c = identity["campaign"]
@@ -128,10 +128,19 @@ def write_report(cal: RigCalibration, out_dir: Path, identity: dict) -> Path:
               f"; P(torque < 7.5 N m) before any measurement: {cal.prior.p_below(7.5):.2f}.", ""]
     lines += ["## The identified clamp sessions", ""]
     lines += _identified_table(cal)
-    lines += ["", "## Not yet in this bundle", "",
-              "Single-session and baseline models generated and trained for this rig, their conformal levels set "
-              "again on the campaign's recordings, and the change detector's threshold from the measured unchanged "
-              "pairs (issue 21, next step): `clamp predict` still answers with the shipped model.", ""]
+    lines += ["", "## The rig's model", ""]
+    if models:
+        ds = models["dataset"]
+        lines += [f"`model.clamp-model`: the single-session model ({', '.join(models['families'])}) trained on "
+                  f"`train.parquet`, {ds['samples']} clamps drawn from the rig's world (`spec.toml`) and run through the "
+                  f"FMU ({ds['seconds']:.0f} s); use it with `clamp predict --model RIG/model.clamp-model FILE...`.", ""]
+    else:
+        lines += ["No model trained (`clamp calibrate --train` trains one); `spec.toml` is the generator spec of the "
+                  "rig's world (`clamp generate --spec RIG/spec.toml`).", ""]
+    lines += ["## Not yet in this bundle", "",
+              "The conformal levels set again on the campaign's own recordings (clamps left out), a baseline model "
+              "for the rig and the change detector's threshold from the measured unchanged pairs (issue 21, next "
+              "steps): the rig model's sets and intervals are calibrated on its simulated world only.", ""]
     path = out_dir / "report.md"
     path.write_text("\n".join(lines), encoding="utf-8")
     return path

@@ -1,10 +1,13 @@
-"""``clamp calibrate MANIFEST --out RIG [--workers N] [--fmi 2|3] [--overwrite] [--json]``.
+"""``clamp calibrate MANIFEST --out RIG [--train [--samples N] [--scheduler ADDRESS]] [--workers N] [--fmi 2|3]
+[--overwrite] [--json]``.
 
 Calibrates the product to your rig from a campaign (a day of measurements; the manifest format:
 ``datasets/campaigns/example.toml``): identifies every clamp session of the manifest, fits the rig's clamp law
 (shrunk toward the shipped one where the campaign is thin), its assembly scatter at fixed torque, the session
 repeatability per parameter and per feature and the fleet's torque prior, and writes the rig bundle RIG/
-(rig.json, identified.csv, report.md with law.png). Progress lines go to stderr.
+(rig.json, identified.csv, report.md with law.png, spec.toml: the generator spec of the rig's world); with
+--train also generates the rig's dataset through the FMU and trains its single-session model
+(RIG/model.clamp-model). Progress lines go to stderr.
 
 Example
 -------
@@ -29,6 +32,11 @@ def add_parser(subparsers):
     p.add_argument("--workers", type=int, default=1, metavar="N", help="identify N clamp sessions at once (default 1)")
     p.add_argument("--fmi", type=int, choices=(2, 3), default=2, help="FMI version used by the identification")
     p.add_argument("--overwrite", action="store_true", help="replace an existing RIG folder")
+    p.add_argument("--train", action="store_true",
+                   help="also generate the rig's dataset through the FMU and train its single-session model "
+                        "(RIG/model.clamp-model; resumed in RIG.work/ after an interruption)")
+    p.add_argument("--samples", type=int, default=3000, metavar="N", help="samples of the rig's dataset (default 3000)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="generate on a Dask cluster (e.g. tcp://host:8786)")
     p.add_argument("--json", action="store_true", help="print the bundle's rig.json instead of the summary")
     p.set_defaults(func=cmd_calibrate, _parser=p)
     return p
@@ -42,6 +50,8 @@ def cmd_calibrate(args) -> int:
 
     if args.workers < 1:
         raise UserError(f"--workers {args.workers}: must be 1 or more")
+    if args.samples < 100:
+        raise UserError(f"--samples {args.samples}: the rig's model needs 100 or more")
     if Path(args.out).exists() and not args.overwrite:     # before minutes of identification, not after
         raise UserError(f"--out {args.out}: exists; choose another --out or pass --overwrite")
     campaign = read_manifest(args.manifest)
@@ -54,11 +64,18 @@ def cmd_calibrate(args) -> int:
               f"{spent:.0f} s, about {left:.0f} s left", file=sys.stderr, flush=True)
 
     cal = calibrate(campaign, fmi_version=args.fmi, workers=args.workers, progress=progress)
-    out = write_bundle(cal, args.out, overwrite=args.overwrite, fmi_version=args.fmi)
+    train = {"samples": args.samples, "workers": args.workers, "scheduler": args.scheduler} if args.train else None
+
+    def log(line):
+        print(f"clamp calibrate: {line}", file=sys.stderr, flush=True)
+
+    out = write_bundle(cal, args.out, overwrite=args.overwrite, fmi_version=args.fmi, train=train, log=log)
     if args.json:
         print((out / "rig.json").read_text())
         return OK
     print(f"rig bundle: {out} ({len(cal.rows)} clamp sessions; report {out / 'report.md'})")
+    if args.train:
+        print(f"  rig model: {out / 'model.clamp-model'} (clamp predict --model {out / 'model.clamp-model'} FILE...)")
     for p, f in cal.scatter.items():
         s = "cannot be estimated" if f.scale is None else f"{f.scale:.2f} x default ({f.interval[0]:.2f}-{f.interval[1]:.2f})"
         print(f"  scatter of {p}: {s}")

@@ -24,7 +24,7 @@ def test_the_bundle_records_what_it_rests_on(calibrated, capsys):
     captured = capsys.readouterr()
     assert "identified 3/3 clamp sessions" in captured.err and "s left" in captured.err
     rig = folder / "rig"
-    assert sorted(p.name for p in rig.iterdir()) == ["identified.csv", "law.png", "report.md", "rig.json"]
+    assert sorted(p.name for p in rig.iterdir()) == ["identified.csv", "law.png", "report.md", "rig.json", "spec.toml"]
     data = json.loads((rig / "rig.json").read_text())
     assert data["format"] == "clamp-rig" and data["campaign"]["sha256"] == file_sha256(manifest)
     assert {f["sha256"] for f in data["campaign"]["files"]} == {file_sha256(p) for p in folder.glob("c*_s*")}
@@ -34,7 +34,7 @@ def test_the_bundle_records_what_it_rests_on(calibrated, capsys):
     assert "only 2 labelled clamps" in text and "repeat pairs" in text and "no [fleet] prior" in text
     assert data["scatter"]["f_n"]["scale"] is None           # one clamp per torque: cannot estimate the scatter
     report = (rig / "report.md").read_text()
-    assert "What the campaign cannot support" in report and "Not yet in this bundle" in report
+    assert "What the campaign cannot support" in report and "No model trained" in report
 
 
 def test_the_identified_parameters_are_the_clamps_own(calibrated):
@@ -55,3 +55,37 @@ def test_an_existing_bundle_is_not_replaced_without_overwrite(calibrated, capsys
     (folder / "other").mkdir()
     assert main(["calibrate", str(manifest), "--out", str(folder / "other")]) == 2
     assert "exists; choose another --out or pass --overwrite" in capsys.readouterr().err
+
+
+def test_train_generates_the_rigs_world_and_a_model_that_answers(calibrated, tmp_path, capsys):
+    """--train: the rig's spec drawn through the FMU (a small dataset here), a model trained on it, and that model
+    answering the campaign's own recordings through clamp predict; the model's data come from the rig's spec."""
+    import hashlib
+
+    from classifier.campaign.bundle import write_bundle
+    from classifier.campaign.calibrate import calibrate_rows
+    from classifier.campaign.identified import IdentifiedSession
+    from classifier.campaign.manifest import read_manifest
+    from classifier.model.persistence import read_manifest as read_model_manifest
+
+    folder, manifest, _ = calibrated
+    import csv
+
+    rows = [IdentifiedSession(r["clamp"], r["session"], float(r["torque_nm"]), tuple(r["files"].split(";")),
+                              {p: float(r[p]) for p in ("f_n", "zeta", "alpha", "F_c")},
+                              {p: float(r[f"{p}_se"]) for p in ("f_n", "zeta", "alpha", "F_c")}, {},
+                              float(r["rms_relative"]))
+            for r in csv.DictReader(open(folder / "rig" / "identified.csv"))]
+    lines = []
+    rig = write_bundle(calibrate_rows(rows, read_manifest(manifest)), tmp_path / "rig",
+                       train={"samples": 120, "workers": 2}, log=lines.append)
+    assert (rig / "model.clamp-model").is_file() and (rig / "train.parquet").is_file()
+    assert not (tmp_path / "rig.work").exists() and any("generated samples" in x for x in lines)
+    spec_sha = hashlib.sha256((rig / "spec.toml").read_bytes()).hexdigest()
+    info = read_model_manifest(rig / "model.clamp-model")
+    assert spec_sha in json.dumps(info)
+    assert json.loads((rig / "rig.json").read_text())["models"]["dataset"]["samples"] == 120
+    files = sorted(str(p) for p in folder.glob("c1_s1_*"))
+    assert main(["predict", *files, "--model", str(rig / "model.clamp-model"), "--no-physics", "--json"]) == 0
+    answer = json.loads(capsys.readouterr().out)
+    assert answer["model"] == str(rig / "model.clamp-model") and answer["severity_set"]
