@@ -6,24 +6,11 @@ import numpy as np
 
 from classifier.campaign.identified import PARAMETERS, IdentifiedSession
 from classifier.generate.sampling import assembly_from_draws
-from classifier.generate.spec import SCATTERED, parse_spec
-from classifier.resources import data_file
+from classifier.campaign.synthetic import identified_of, world_spec
+from classifier.generate.spec import SCATTERED
 
 #: relative identification errors (1 sigma) given to the drawn parameters: f_n, zeta, alpha, F_c
 ID_ERROR = {"f_n": 2e-4, "zeta": 0.02, "alpha": 0.03, "F_c": 0.03}
-
-
-def world_spec(law: str = "calibrated", scale: float = 1.0):
-    text = data_file("specs/default.toml").read_text()
-    text = text.replace("scale = 1.0", f"scale = {scale}")
-    if law != "calibrated":
-        text = text.replace('by = "torque"', f'by = "torque"\nlaw = "{law}"')
-    return parse_spec(text, f"<world {law} x{scale}>")
-
-
-def identified_of(a) -> dict:
-    return {"f_n": np.sqrt(a.k / a.m) / (2 * np.pi), "zeta": a.c / (2 * np.sqrt(a.k * a.m)), "alpha": a.b / a.m,
-            "F_c": a.F_c}
 
 
 def draw_rows(torques, per_torque: int, *, law="calibrated", scale=1.0, seed=0, sessions=1,

@@ -1,0 +1,76 @@
+"""A synthetic calibration campaign written as real files: FMU-made recordings (the paper's protocol,
+110-150 Hz at 1 Hz/s, 1 g and 2 g) of clamps drawn from a chosen world, in TDMS (1 g) and CSV (2 g), with their
+manifest. For trying ``clamp calibrate`` without a rig, for the tests and for ``benchmarks/bench_calibrate.py``;
+never a measurement.
+
+Example
+-------
+>>> spec = world_spec("alternative", 0.3)           # the alternative law, a third of the default scatter
+>>> spec.law, spec.scatter_scale
+('alternative', 0.3)
+>>> write_campaign("out/campaign", [("c1", 2.0, ["s1", "s2"]), ("c2", 9.0, ["s1"])])   # doctest: +SKIP
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..fmu import ClampPipe
+from ..generate.sampling import assembly_from_draws
+from ..generate.spec import SCATTERED, parse_spec
+from ..resources import data_file
+from ..rig.csv_io import write_csv
+from ..rig.synthesize import synthesize_recording
+from ..rig.tdms_io import write_tdms
+
+__all__ = ["world_spec", "identified_of", "write_campaign"]
+
+
+def world_spec(law: str = "calibrated", scale: float = 1.0):
+    """The default training spec with another clamp law (a key of ``LAWS``) and scatter scale."""
+    text = data_file("specs/default.toml").read_text(encoding="utf-8").replace("scale = 1.0", f"scale = {scale}")
+    if law != "calibrated":
+        text = text.replace('by = "torque"', f'by = "torque"\nlaw = "{law}"')
+    return parse_spec(text, f"<world {law} x{scale}>")
+
+
+def identified_of(a) -> dict:
+    """The identified parameters (f_n Hz, zeta, alpha m^-2 s^-2, F_c N) of a drawn assembly."""
+    return {"f_n": float(np.sqrt(a.k / a.m) / (2 * np.pi)), "zeta": float(a.c / (2 * np.sqrt(a.k * a.m))),
+            "alpha": float(a.b / a.m), "F_c": float(a.F_c)}
+
+
+def write_campaign(folder, clamps: list[tuple[str, float, list[str]]], *, law: str = "alternative",
+                   scale: float = 0.3, seed: int = 0, fleet: str | None = None, sample_rate: float = 2000.0,
+                   noise: float = 0.002) -> tuple[Path, dict]:
+    """Write a campaign into ``folder``.
+
+    clamps : (clamp id, torque N m, sessions); each session of a clamp records the same assembly again (fresh
+        sensor noise), 1 g as TDMS and 2 g as CSV, ``sample_rate`` Hz, relative ``noise``.
+    fleet : a ``[fleet]`` table's TOML text to add to the manifest.
+
+    Returns the manifest's path and, per clamp, its true identified parameters.
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    spec = world_spec(law, scale)
+    rng = np.random.default_rng(seed)
+    truth = {}
+    lines = ["[campaign]", f'name = "synthetic: {law} law, scatter x{scale:g} (not a rig)"', ""]
+    lines += [fleet, ""] if fleet else []
+    with ClampPipe() as fmu:
+        for clamp, torque, sessions in clamps:
+            a = assembly_from_draws(spec, 0, torque, dict(zip(SCATTERED, rng.standard_normal(len(SCATTERED)))))
+            truth[clamp] = identified_of(a)
+            for s in sessions:
+                for level, ext in ((1.0, "tdms"), (2.0, "csv")):
+                    rec = synthesize_recording(a.fmu_parameters(), level, "up", sample_rate=sample_rate, noise=noise,
+                                               seed=int(rng.integers(1 << 30)), fmu=fmu)
+                    name = f"{clamp}_{s}_{level:g}g.{ext}"
+                    (write_tdms if ext == "tdms" else write_csv)(rec, folder / name, units="g")
+                    lines += ["[[recording]]", f'file = "{name}"', f'clamp = "{clamp}"', f'session = "{s}"',
+                              f"torque_nm = {torque}", ""]
+    manifest = folder / "campaign.toml"
+    manifest.write_text("\n".join(lines), encoding="utf-8")
+    return manifest, truth
