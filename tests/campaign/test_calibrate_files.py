@@ -8,7 +8,7 @@ import pytest
 from classifier.cli.main import main
 from classifier.resources import file_sha256
 
-from .rig_files import write_campaign
+from classifier.campaign.synthetic import write_campaign
 
 
 @pytest.fixture(scope="module")
