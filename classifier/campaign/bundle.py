@@ -82,7 +82,7 @@ def _write_identified(cal: RigCalibration, path: Path) -> None:
                         f"{r.rms_relative:.6g}", ";".join(r.files)])
 
 
-def _train(spec_text: str, out: Path, train: dict, log) -> dict:
+def _train(spec_text: str, out: Path, train: dict, log, cal: RigCalibration) -> dict:
     """Generate and train in ``RIG.work/`` (resumable); returns the models' summary."""
     work = out.parent / f"{out.name}.work"
     work.mkdir(parents=True, exist_ok=True)
@@ -91,7 +91,10 @@ def _train(spec_text: str, out: Path, train: dict, log) -> dict:
         shutil.rmtree(work)
         work.mkdir(parents=True)
     spec.write_text(spec_text, encoding="utf-8")
-    summary = train_rig_model(spec, work / "train.parquet", work / "model.clamp-model",
+    c = cal.campaign
+    rig = {"name": out.name if c is None else c.name, "campaign_sha256": "" if c is None else c.sha256,
+           "bundle": str(out)}
+    summary = train_rig_model(spec, work / "train.parquet", work / "model.clamp-model", rows=cal.rows, rig=rig,
                               workers=train.get("workers"), scheduler=train.get("scheduler"), log=log)
     return {"single_session": "model.clamp-model", "dataset": "train.parquet", **summary,
             "work": str(work)}
@@ -112,7 +115,7 @@ def write_bundle(cal: RigCalibration, out: str | Path, *, overwrite: bool = Fals
     t = train or {}
     spec_text = rig_spec_text(cal.law.rig_law(cal.scatter, name=f"rig law of {name}"), name=f"rig {name}",
                               samples=int(t.get("samples", 3000)), seed=int(t.get("seed", 20261218)))
-    models = _train(spec_text, out, t, log) if train is not None else None
+    models = _train(spec_text, out, t, log, cal) if train is not None else None
     stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
     try:
         identity = identity_of(cal, fmi_version)

@@ -134,13 +134,29 @@ def write_report(cal: RigCalibration, out_dir: Path, identity: dict, models: dic
         lines += [f"`model.clamp-model`: the single-session model ({', '.join(models['families'])}) trained on "
                   f"`train.parquet`, {ds['samples']} clamps drawn from the rig's world (`spec.toml`) and run through the "
                   f"FMU ({ds['seconds']:.0f} s); use it with `clamp predict --model RIG/model.clamp-model FILE...`.", ""]
+        recal = models.get("recalibration", {})
+        lines += [f"Its conformal levels were set again on the campaign's {recal.get('clamps', 0)} labelled clamps "
+                  f"(coverage {recal.get('coverage', 0):.0%}; the rig law was fitted to the same clamps, so the "
+                  "scores are not quite those of new clamps):", "",
+                  "| feature set | clamps | interval level: simulated -> campaign | set levels: simulated -> campaign "
+                  "| classes too thin for their own level | coverage bounds |", "|---|---|---|---|---|---|"]
+        for name, e in recal.get("sets", {}).items():
+            if "new" not in e:
+                lines.append(f"| {name} | {e['clamps']} | kept | kept | {e.get('note', '')} | |")
+                continue
+            old, new = e["old"], e["new"]
+            lines.append(f"| {name} | {e['clamps']} | {old['interval_level']:.3f} -> {new['interval_level']:.3f} | "
+                         f"{', '.join(f'{v:.2f}' for v in old['set_levels'])} -> "
+                         f"{', '.join(f'{v:.2f}' for v in new['set_levels'])} | "
+                         f"{', '.join(e['thin_classes']) or 'none'} | {e['bounds'][0]:.2f}-{e['bounds'][1]:.2f} |")
+        lines.append("")
     else:
         lines += ["No model trained (`clamp calibrate --train` trains one); `spec.toml` is the generator spec of the "
                   "rig's world (`clamp generate --spec RIG/spec.toml`).", ""]
     lines += ["## Not yet in this bundle", "",
-              "The conformal levels set again on the campaign's own recordings (clamps left out), a baseline model "
-              "for the rig and the change detector's threshold from the measured unchanged pairs (issue 21, next "
-              "steps): the rig model's sets and intervals are calibrated on its simulated world only.", ""]
+              "A baseline model for the rig and the change detector's threshold from the measured unchanged pairs, "
+              "the conformal levels with each clamp left out of the law fit, and the before/after figures on clamps "
+              "of the campaign left out (issue 21, next steps).", ""]
     path = out_dir / "report.md"
     path.write_text("\n".join(lines), encoding="utf-8")
     return path

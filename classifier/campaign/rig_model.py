@@ -1,6 +1,7 @@
 """The rig's own world and model: a generator spec whose clamps follow the rig's fitted law and scatter
 (:class:`~classifier.physics.rig_law.RigLaw` in a ``[rig_law]`` table), a dataset generated from it through the FMU
-(local processes or a Dask cluster, resumable) and the single-session model trained on it.
+(local processes or a Dask cluster, resumable) and the single-session model trained on it, its conformal levels
+set again on the campaign's own labelled clamps (:mod:`.recalibrate`).
 
 The spec is the default training spec (``datasets/specs/default.toml``: the paper's protocol, the log-uniform
 0.5-12 N m training prior, the sensor noise) with the rig's law and its own name, seed and sample count; the
@@ -24,6 +25,7 @@ from ..generate.spec import parse_spec
 from ..generate.storage import parts_dir
 from ..physics.rig_law import PARAMETERS, RigLaw
 from ..resources import data_file
+from .recalibrate import recalibrate_model
 
 __all__ = ["rig_spec_text", "train_rig_model", "RIG_FAMILIES"]
 
@@ -55,11 +57,13 @@ def rig_spec_text(law: RigLaw, *, name: str, samples: int, seed: int) -> str:
     return out
 
 
-def train_rig_model(spec_path: Path, data_path: Path, model_path: Path, *, workers: int | None = None,
-                    scheduler=None, log: Callable[[str], None] | None = None) -> dict:
-    """Generate the rig's dataset from ``spec_path`` (resuming a run cut short) and train its model.
+def train_rig_model(spec_path: Path, data_path: Path, model_path: Path, *, rows=(), rig: dict | None = None,
+                    workers: int | None = None, scheduler=None, log: Callable[[str], None] | None = None) -> dict:
+    """Generate the rig's dataset from ``spec_path`` (resuming a run cut short), train its model and set its
+    conformal levels again on the campaign's labelled clamps ``rows`` (:mod:`.recalibrate`); ``rig`` (the
+    calibration's name and campaign sha256) goes into the model's info, so that its answers say what they rest on.
 
-    Returns a summary: the generation's and the model's figures (cross-validated on the rig's world).
+    Returns a summary: the dataset, the model file and the recalibration.
     """
     from ..model.persistence import save_model   # scikit-learn and skops: only when a model is trained
     from ..model.train import train
@@ -70,6 +74,8 @@ def train_rig_model(spec_path: Path, data_path: Path, model_path: Path, *, worke
                        on_chunk=lambda i0, i1: log(f"generated samples {i0}-{i1}"))
     log(f"dataset: {summary['samples']} samples, {summary['seconds']:.0f} s; training")
     model = train([str(data_path)], families=list(RIG_FAMILIES), n_splits=5, log=log)
+    recal = recalibrate_model(model, list(rows))
+    model.info["rig_calibration"] = {**(rig or {}), "recalibration": recal}
     save_model(model, model_path)
     return {"dataset": {k: summary[k] for k in ("samples", "status_counts", "seconds")},
-            "model": str(model_path), "families": list(RIG_FAMILIES)}
+            "model": str(model_path), "families": list(RIG_FAMILIES), "recalibration": recal}

@@ -84,8 +84,40 @@ def test_train_generates_the_rigs_world_and_a_model_that_answers(calibrated, tmp
     spec_sha = hashlib.sha256((rig / "spec.toml").read_bytes()).hexdigest()
     info = read_model_manifest(rig / "model.clamp-model")
     assert spec_sha in json.dumps(info)
-    assert json.loads((rig / "rig.json").read_text())["models"]["dataset"]["samples"] == 120
+    models = json.loads((rig / "rig.json").read_text())["models"]
+    assert models["dataset"]["samples"] == 120 and models["recalibration"]["clamps"] == 2
+    assert info["info"]["rig_calibration"]["name"] == "synthetic: alternative law, scatter x0.3 (not a rig)"
     files = sorted(str(p) for p in folder.glob("c1_s1_*"))
     assert main(["predict", *files, "--model", str(rig / "model.clamp-model"), "--no-physics", "--json"]) == 0
     answer = json.loads(capsys.readouterr().out)
     assert answer["model"] == str(rig / "model.clamp-model") and answer["severity_set"]
+
+
+def test_recalibration_on_the_campaign_sets_the_levels_from_its_clamps():
+    """Split conformal on campaign clamps, against the closed form: n = 9 clamps, coverage 0.8 -> the
+    ceil(10 x 0.8) = 8th smallest score; a feature set whose features the clamps lack keeps its levels."""
+    from classifier.campaign.identified import IdentifiedSession
+    from classifier.campaign.recalibrate import recalibrate_model
+    from classifier.model.predictive import TorqueDistribution
+    from classifier.model.trained import SetModel, TrainedModel
+
+    class Fixed:                                   # a distribution model: the same distribution for every row
+        def predict_distribution(self, X):
+            p = np.full((len(X), 14), 1 / 14)
+            return TorqueDistribution(p)
+
+    import numpy as np
+    from classifier.model.predictive import PredictiveCalibration
+
+    sm = SetModel("f", ["x"], Fixed(), PredictiveCalibration.from_levels(0.8, 0.5, [0.5, 0.5, 0.5]), None,
+                  "fixed", np.ones(3) / 3, {})
+    other = SetModel("g", ["y"], Fixed(), PredictiveCalibration.from_levels(0.8, 0.5, [0.5, 0.5, 0.5]), None,
+                     "fixed", np.ones(3) / 3, {})
+    model = TrainedModel([sm, other], coverage=0.8)
+    torques = [0.6, 0.9, 1.5, 2.5, 4.0, 6.0, 8.0, 10.0, 11.5]
+    rows = [IdentifiedSession(f"c{i}", "s", t, (), {}, {}, {"x": 1.0}, 0.0) for i, t in enumerate(torques)]
+    done = recalibrate_model(model, rows)
+    scores = np.sort(TorqueDistribution(np.full((9, 14), 1 / 14)).torque_score(np.array(torques)))
+    assert np.isclose(sm.calibration.interval_level_, scores[7])
+    assert done["sets"]["f"]["clamps"] == 9 and done["sets"]["f"]["bounds"] == (0.8, 0.9)
+    assert other.calibration.interval_level_ == 0.5 and "kept the simulated levels" in done["sets"]["g"]["note"]

@@ -1,0 +1,65 @@
+"""The rig model's conformal levels set again on the campaign's own recordings, so that its stated coverage is a
+statement about the rig's real clamps, not only about its simulated world.
+
+For each feature set of the rig model (:class:`~classifier.model.trained.TrainedModel`), every labelled clamp of
+the campaign (its first session; the features of its recordings, :mod:`.identified`) gives a torque distribution
+and a true torque; split-conformal levels (:class:`~classifier.model.predictive.PredictiveCalibration`: the
+interval's over all clamps, the severity set's per class) are fitted on them and replace the simulated ones.
+
+Finite samples: with n calibration clamps the interval covers a new clamp of the rig with probability at least
+``coverage`` (exchangeable clamps), and at most ``coverage + 1/(n + 1)``; a class with fewer than
+``ceil(1 / (1 - coverage)) - 1`` clamps gets the widest set level (every class its interval touches), which is said.
+The model was not trained on the campaign's clamps, but the rig law it was generated from was fitted to them:
+the scores are not quite exchangeable with a new clamp's (a law fitted to 24 clamps with 8 knot values per
+parameter); the report states this. Leaving each clamp out of the law fit would need one dataset and model per
+clamp: not done.
+
+Example
+-------
+>>> finite_sample_bounds(24, 0.9)
+(0.9, 0.94)
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..model.predictive import PredictiveCalibration
+from ..severity import SEVERITIES, severity_rank, severity_of
+from .identified import IdentifiedSession
+from .scatter import first_sessions
+
+__all__ = ["recalibrate_model", "finite_sample_bounds"]
+
+
+def finite_sample_bounds(n: int, coverage: float) -> tuple[float, float]:
+    """Coverage of a split-conformal interval from ``n`` exchangeable calibration clamps: at least ``coverage``,
+    at most ``coverage + 1/(n + 1)`` (rounded to 2 digits)."""
+    return round(coverage, 2), round(min(1.0, coverage + 1.0 / (n + 1)), 2)
+
+
+def recalibrate_model(model, rows: list[IdentifiedSession], coverage: float | None = None) -> dict:
+    """Refit ``model``'s conformal levels (in place) on the labelled clamps of ``rows``; returns what was done per
+    feature set: clamps used, old and new levels, classes too thin for their own level, the finite-sample bounds."""
+    coverage = float(model.coverage if coverage is None else coverage)
+    clamps = first_sessions(rows)
+    out = {"coverage": coverage, "clamps": len(clamps), "sets": {}}
+    min_per_class = math.ceil(1 / (1 - coverage)) - 1
+    for sm in model.set_models:
+        use = [r for r in clamps if all(np.isfinite(r.features.get(f, np.nan)) for f in sm.features)]
+        entry = {"clamps": len(use), "old": sm.manifest_entry()}
+        if len(use) < min_per_class:
+            entry["note"] = (f"{len(use)} clamps with this feature set's features: fewer than {min_per_class}, "
+                             "kept the simulated levels")
+            out["sets"][sm.name] = entry
+            continue
+        X = np.array([[r.features[f] for f in sm.features] for r in use], float)
+        torque = np.array([r.torque_nm for r in use], float)
+        cal = PredictiveCalibration(coverage).fit(sm.distribution.predict_distribution(X), torque)
+        ranks = severity_rank(severity_of(torque))
+        thin = [SEVERITIES[c] for c in range(len(SEVERITIES)) if np.sum(ranks == c) < min_per_class]
+        sm.calibration = cal
+        entry.update(new=sm.manifest_entry(), thin_classes=thin, bounds=finite_sample_bounds(len(use), coverage))
+        out["sets"][sm.name] = entry
+    return out
