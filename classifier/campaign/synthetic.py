@@ -43,21 +43,24 @@ def identified_of(a) -> dict:
 
 def write_campaign(folder, clamps: list[tuple[str, float, list[str]]], *, law: str = "alternative",
                    scale: float = 0.3, seed: int = 0, fleet: str | None = None, sample_rate: float = 2000.0,
-                   noise: float = 0.002) -> tuple[Path, dict]:
+                   noise: float = 0.002, spec=None) -> tuple[Path, dict]:
     """Write a campaign into ``folder``.
 
     clamps : (clamp id, torque N m, sessions); each session of a clamp records the same assembly again (fresh
         sensor noise), 1 g as TDMS and 2 g as CSV, ``sample_rate`` Hz, relative ``noise``.
     fleet : a ``[fleet]`` table's TOML text to add to the manifest.
+    spec : a generator spec (:class:`~classifier.generate.spec.Spec`) whose world the clamps come from, instead of
+        ``law`` and ``scale``.
 
     Returns the manifest's path and, per clamp, its true identified parameters.
     """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    spec = world_spec(law, scale)
+    world = f"{law} law, scatter x{scale:g}" if spec is None else spec.name
+    spec = world_spec(law, scale) if spec is None else spec
     rng = np.random.default_rng(seed)
     truth = {}
-    lines = ["[campaign]", f'name = "synthetic: {law} law, scatter x{scale:g} (not a rig)"', ""]
+    lines = ["[campaign]", f'name = "synthetic: {world} (not a rig)"', ""]
     lines += [fleet, ""] if fleet else []
     with ClampPipe() as fmu:
         for clamp, torque, sessions in clamps:

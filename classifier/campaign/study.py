@@ -1,0 +1,139 @@
+"""The rig-calibration study (issue 21): a rig unlike the default world, calibrated from a campaign of 24 labelled
+clamps and 8 repeat pairs written as files, and the shipped model against the rig's model on new clamps of that
+rig, beside the rig's ceiling. Writes ``docs/rig-calibration.md``.
+
+The rig (kept for these figures, never used to choose anything in :mod:`classifier.campaign`): a
+:class:`~classifier.physics.rig_law.RigLaw` whose departures from the shipped law are one draw (seed 2026) of a
+Gaussian process as wide as the law fit's prior but with a shorter correlation length (0.5 in ln torque against
+the fit's 0.8), so the truth is not a sample of what the fit assumes, and a third of the default assembly
+scatter. (Chosen before any run of this study.)
+
+    python -m classifier.campaign.study --out docs/rig-calibration.md [--samples 3000] [--test 400] [--workers 2]
+
+Figures: severity-set coverage and mean size, torque MAE and interval coverage, loosened (< 7.5 N m) balanced
+accuracy, for the shipped model and for the rig's model, and the Bayes ceiling on the true parameters under the
+rig's own world (:func:`classifier.model.against_ceiling.parameter_figures`).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..generate.run import generate
+from ..generate.spec import parse_spec
+from ..model.against_ceiling import parameter_figures
+from ..model.dataset import load_dataset
+from ..model.evaluate import evaluate_model
+from ..model.persistence import load_model
+from ..physics.rig_law import KNOTS, PARAMETERS, RigLaw
+from ..resources import installed_model
+from .bundle import write_bundle
+from .calibrate import calibrate
+from .law_fit import PRIOR_SD
+from .manifest import read_manifest
+from .rig_model import rig_spec_text
+from .synthetic import write_campaign
+
+__all__ = ["final_rig", "main"]
+
+TORQUES = (1.0, 2.0, 4.0, 6.0, 9.0, 12.0)
+
+
+def final_rig(seed: int = 2026, width: float = 1.0, length: float = 0.5, scale: float = 1 / 3) -> RigLaw:
+    """The study's rig (module docstring)."""
+    rng = np.random.default_rng(seed)
+    d = np.log(KNOTS)[:, None] - np.log(KNOTS)[None, :]
+    corr = np.exp(-d ** 2 / (2 * length ** 2)) + 1e-9 * np.eye(len(KNOTS))
+    chol = np.linalg.cholesky(corr)
+    dep = {p: width * PRIOR_SD[p] * (chol @ rng.standard_normal(len(KNOTS))) for p in PARAMETERS}
+    return RigLaw(dep, {p: scale for p in PARAMETERS}, f"final rig (seed {seed})")
+
+
+def _figures(metrics: dict) -> dict:
+    return {"set_coverage": metrics.get("set_coverage"), "set_mean_size": metrics.get("set_mean_size"),
+            "torque_mae_nm": metrics.get("torque_mae_nm"), "interval_coverage": metrics.get("interval_coverage"),
+            "loosened_balanced_accuracy": (metrics.get("loosened") or {}).get("balanced_accuracy"),
+            "balanced_accuracy": metrics.get("balanced_accuracy")}
+
+
+def run(work: Path, samples: int, test: int, workers: int, log=print) -> dict:
+    truth = final_rig()
+    spec_text = rig_spec_text(truth, name="final-rig-test", samples=test, seed=777)
+    (work / "truth.toml").write_text(spec_text)
+    spec = parse_spec(spec_text, str(work / "truth.toml"))
+    clamps = [(f"t{t:g}-{j}", t, ["s1", "s2"] if j < 2 and t in (2.0, 4.0, 6.0, 9.0) else ["s1"])
+              for t in TORQUES for j in range(4)]
+    t0 = time.perf_counter()
+    manifest, _ = write_campaign(work / "campaign", clamps, seed=31, spec=spec)
+    log(f"campaign written ({time.perf_counter() - t0:.0f} s)")
+    t0 = time.perf_counter()
+    cal = calibrate(read_manifest(manifest), workers=workers,
+                    progress=lambda d, n, r: log(f"identified {d}/{n}"))
+    rig = write_bundle(cal, work / "rig", overwrite=True, train={"samples": samples, "workers": workers}, log=log)
+    t_cal = time.perf_counter() - t0
+    log(f"calibrated in {t_cal:.0f} s; generating the test clamps")
+    generate(work / "truth.toml", work / "test.parquet", workers=workers, progress=False)
+    data = load_dataset(work / "test.parquet")
+    out = {"calibrate_seconds": t_cal, "test_clamps": int(len(data.frame)), "samples": samples,
+           "scatter": {p: (f.scale, f.interval) for p, f in cal.scatter.items()}, "warnings": cal.warnings}
+    for name, path in (("shipped model", installed_model()), ("rig model", rig / "model.clamp-model")):
+        metrics, _ = evaluate_model(load_model(path), data)
+        out[name] = _figures(metrics)
+    par = parameter_figures(data) or {}
+    out["ceiling"] = {"balanced_accuracy": par.get("balanced_accuracy"), "torque_mae_nm": par.get("torque_mae_nm"),
+                      "loosened_balanced_accuracy": par.get("below_7.5_balanced_accuracy")}
+    out["recalibration"] = json.loads((rig / "rig.json").read_text())["models"]["recalibration"]
+    return out
+
+
+def _fmt(v, d=3):
+    return "-" if v is None else f"{v:.{d}f}"
+
+
+def report(r: dict) -> str:
+    rows = [("severity-set coverage (stated 0.90)", "set_coverage"), ("mean set size (classes)", "set_mean_size"),
+            ("torque MAE (N m)", "torque_mae_nm"), ("torque interval coverage (stated 0.90)", "interval_coverage"),
+            ("loosened (< 7.5 N m) balanced accuracy", "loosened_balanced_accuracy"),
+            ("3-class balanced accuracy", "balanced_accuracy")]
+    lines = ["# Calibrated to a rig unlike the default world", "",
+             "Generated by `python -m classifier.campaign.study` (module docstring: the rig, never used to choose "
+             "anything in `classifier/campaign/`). A campaign of 24 labelled clamps (6 torques x 4) and 8 repeat "
+             "pairs, written as TDMS and CSV files by the FMU, calibrated with `clamp calibrate --train` "
+             f"({r['samples']} simulated clamps of the fitted world; {r['calibrate_seconds']:.0f} s on 2 loaded "
+             f"cores); then {r['test_clamps']} new clamps of the rig.", "",
+             "| figure (new clamps of the rig) | shipped model | rig model | ceiling: true parameters (Bayes, the rig's world) |",
+             "|---|---|---|---|"]
+    for label, key in rows:
+        lines.append(f"| {label} | {_fmt(r['shipped model'][key])} | {_fmt(r['rig model'][key])} | "
+                     f"{_fmt(r['ceiling'].get(key))} |")
+    lines += ["", "Scatter the campaign found (multiple of the default world's; the rig's truth: 0.33): " +
+              ", ".join(f"{p} {_fmt(s, 2)} ({_fmt(ci[0], 2)}-{_fmt(ci[1], 2)})" if ci else f"{p} n/a"
+                        for p, (s, ci) in r["scatter"].items()) + ".", "",
+              "Warnings of the calibration: " + ("; ".join(r["warnings"]) or "none") + ".", ""]
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description="the rig-calibration study (issue 21)")
+    ap.add_argument("--out", default="docs/rig-calibration.md")
+    ap.add_argument("--samples", type=int, default=3000)
+    ap.add_argument("--test", type=int, default=400)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--work", help="keep the campaign, bundle and test set here")
+    args = ap.parse_args(argv)
+    work = Path(args.work) if args.work else Path(tempfile.mkdtemp(prefix="rig-study-"))
+    work.mkdir(parents=True, exist_ok=True)
+    r = run(work, args.samples, args.test, args.workers)
+    (work / "study.json").write_text(json.dumps(r, indent=1, default=float))
+    Path(args.out).write_text(report(r))
+    print(report(r))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
