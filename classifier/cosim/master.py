@@ -32,6 +32,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ..errors import ClampError
 from ..fmu_enums import Excitation, Spring
 from ..fmu.session import DISCARD, FmuCallError, FmuSession
 
@@ -363,8 +364,9 @@ class _Stop(Exception):
     """The adaptive master gives up (too many trials)."""
 
 
-class CoSimSetupError(ValueError):
-    """An FMU could not be loaded or initialized with the given start values (the FMU's reason included)."""
+class CoSimSetupError(ClampError, ValueError):
+    """An FMU could not be loaded or initialized with the given start values (the FMU's reason included): a
+    user's input (a start value, a variable name, an FMU file), so the command line answers it with status 2."""
 
 
 def relative_error(result_values: np.ndarray, reference_values: np.ndarray) -> float:

@@ -101,3 +101,11 @@ def test_bad_arguments(fmus, kwargs, match):
 def test_points_must_increase(fmus):
     with pytest.raises(ValueError, match="increasing"):
         master(fmus, 2, 2).run_points([0.0, 0.2, 0.1])
+
+
+def test_a_setup_error_is_a_user_error():
+    """A bad start value or variable name is the user's input: a ClampError (status 2), not a bug (status 3)."""
+    from classifier.cosim.master import CoSimSetupError
+    from classifier.errors import ClampError
+
+    assert issubclass(CoSimSetupError, ClampError)
