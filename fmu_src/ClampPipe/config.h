@@ -28,7 +28,7 @@
 #define PROVIDES_DIRECTIONAL_DERIVATIVE 1
 #define PROVIDES_ADJOINT_DERIVATIVE 1
 #define FMI2_USES_MEMORY_CALLBACKS 0   /* canNotUseMemoryManagementFunctions = "true" */
-#define FMI3_INTEGER_BITS 64           /* the enumerations spring and excitation are Int64 in FMI 3 */
+#define FMI3_INTEGER_BITS 64           /* the selectors spring and excitation are Int64 in FMI 3 */
 
 /* Value references. Keep in step with modelDescription_fmi2.xml.in / _fmi3.xml.in. */
 typedef enum {

@@ -53,14 +53,31 @@ Status instance_do_step(Model *M, double current_time, double step, double *last
     return s;
 }
 
+/* Nonzero when the drive-period boundary t_ev is due at time t (to 1e-12 relative). */
+static int period_due(const Model *M, double t, double t_ev)
+{
+    return model_has_drive(M) && t >= t_ev - 1e-12 * fmax(1.0, fabs(t_ev));
+}
+
 Status instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time)
 {
     double t_ev = model_next_time_event(M);
+    long skipped = 0;
     Status s;
     *states_changed = 0;
-    if (model_has_drive(M) && M->core.time >= t_ev - 1e-12 * fmax(1.0, fabs(t_ev))) {
+    if (period_due(M, M->core.time, t_ev)) {
         model_latch_period(M);
         *states_changed = 1;
+        /* an importer that stepped past whole periods (it ignored the announced time): the latch
+           above took what was integrated; the boundaries already passed are skipped, so that the
+           next time event announced lies ahead of the current time */
+        while (period_due(M, M->core.time, model_next_time_event(M)) && skipped < 1000000L) {
+            M->period += 1;
+            skipped++;
+        }
+        if (skipped > 0)
+            model_log(M, STATUS_OK, LOG_EVENTS, "t = %.12g s is %ld drive period(s) past the announced "
+                      "time event %.12g s: those periods are skipped", M->core.time, skipped, t_ev);
     }
     if (M->spring == SPRING_CLEARANCE) {
         int mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
@@ -114,9 +131,12 @@ Status instance_get_event_indicators(Model *M, double *z, size_t n)
     return STATUS_OK;
 }
 
-Status instance_completed_step(Model *M, int *terminate)
+Status instance_completed_step(Model *M, int *enter_event, int *terminate)
 {
     Status s = model_check_escape(M, 1.0);
+    /* a drive-period boundary reached or passed without the importer stopping for it (it has no
+       next event time, e.g. after restoring a state without an event iteration): ask for event mode */
+    *enter_event = period_due(M, M->core.time, model_next_time_event(M));
     *terminate = s != STATUS_OK;
     return s;
 }

@@ -495,7 +495,7 @@ Status model_get_int(Model *M, unsigned vr, int *value)
 {
     if (vr == VR_SPRING) { *value = M->spring; return STATUS_OK; }
     if (vr == VR_EXCITATION) { *value = M->excitation; return STATUS_OK; }
-    model_log(M, STATUS_ERROR, LOG_ERROR, "get: no enumeration variable has value reference %u", vr);
+    model_log(M, STATUS_ERROR, LOG_ERROR, "get: no integer variable has value reference %u", vr);
     return STATUS_ERROR;
 }
 
@@ -504,7 +504,7 @@ Status model_set_int(Model *M, unsigned vr, int value)
     const char *name = vr == VR_SPRING ? "spring" : vr == VR_EXCITATION ? "excitation" : NULL;
     int hi = vr == VR_SPRING ? 3 : 4;
     if (!name) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "set: no enumeration variable has value reference %u", vr);
+        model_log(M, STATUS_ERROR, LOG_ERROR, "set: no integer variable has value reference %u", vr);
         return STATUS_ERROR;
     }
     if (value < 1 || value > hi) {

@@ -65,9 +65,10 @@ Status instance_update_discrete(Model *M, int *states_changed, int *next_defined
     return STATUS_OK;
 }
 
-Status instance_completed_step(Model *M, int *terminate)
+Status instance_completed_step(Model *M, int *enter_event, int *terminate)
 {
     (void)M;
+    *enter_event = 0;
     *terminate = 0;
     return STATUS_OK;
 }

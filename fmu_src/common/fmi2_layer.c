@@ -17,6 +17,7 @@ typedef struct {
     fmi2CallbackFunctions cb;
     char name[128];
     double last_successful_time;
+    int restored;               /* Model Exchange: a state was set and no event mode followed yet */
     int tolerance_defined;      /* fmi2SetupExperiment's tolerance, for fmi2EnterInitializationMode */
     double tolerance;
 } Instance;
@@ -252,6 +253,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
     if (s == STATUS_OK) {
         fmu_adopt_phase(&INST->M, INST->type == fmi2CoSimulation);
         INST->last_successful_time = INST->M.core.time;
+        INST->restored = INST->type == fmi2ModelExchange;
     }
     return status2(s);
 }
@@ -301,6 +303,7 @@ fmi2Status fmi2EnterEventMode(fmi2Component c)
 {
     if (!allowed(c, "fmi2EnterEventMode", IN_PHASE(PHASE_CONTINUOUS) | IN_PHASE(PHASE_EVENT))) return fmi2Error;
     INST->M.core.phase = PHASE_EVENT;
+    INST->restored = 0;         /* the event iteration announces the next time event */
     return fmi2OK;
 }
 
@@ -330,12 +333,15 @@ fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
 fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
                                        fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation)
 {
-    int terminate;
+    int terminate, enter;
     Status s;
     (void)noSetFMUStatePriorToCurrentPoint;
     if (!allowed(c, "fmi2CompletedIntegratorStep", IN_PHASE(PHASE_CONTINUOUS))) return fmi2Error;
-    s = instance_completed_step(&INST->M, &terminate);
-    *enterEventMode = fmi2False;
+    s = instance_completed_step(&INST->M, &enter, &terminate);
+    /* after a restored state the importer may not know the next time event (it learns it only in
+       event mode): the first completed step asks for event mode, where it is announced */
+    *enterEventMode = enter || INST->restored ? fmi2True : fmi2False;
+    INST->restored = 0;
     *terminateSimulation = terminate ? fmi2True : fmi2False;
     return status2(s);
 }

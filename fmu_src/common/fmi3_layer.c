@@ -23,6 +23,7 @@ typedef struct {
     fmi3InstanceEnvironment env;
     fmi3LogMessageCallback log;
     char name[128];
+    int restored;               /* Model Exchange: a state was set and no event mode followed yet */
 } Instance;
 
 #define INST ((Instance *)instance)
@@ -152,6 +153,7 @@ fmi3Status fmi3EnterEventMode(fmi3Instance instance)
 {
     if (!allowed(instance, "fmi3EnterEventMode", IN_PHASE(PHASE_CONTINUOUS) | IN_PHASE(PHASE_EVENT))) return fmi3Error;
     INST->M.core.phase = PHASE_EVENT;
+    INST->restored = 0;         /* the event iteration announces the next time event */
     return fmi3OK;
 }
 
@@ -359,7 +361,10 @@ fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState state)
     Status s;
     if (!allowed(instance, "fmi3SetFMUState", ANY_PHASE & ~IN_PHASE(PHASE_ERROR))) return fmi3Error;
     s = instance_set_state(&INST->M, state);
-    if (s == STATUS_OK) fmu_adopt_phase(&INST->M, INST->type == TYPE_CS);
+    if (s == STATUS_OK) {
+        fmu_adopt_phase(&INST->M, INST->type == TYPE_CS);
+        INST->restored = INST->type == TYPE_ME;
+    }
     return status3(s);
 }
 
@@ -485,12 +490,15 @@ fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance)
 fmi3Status fmi3CompletedIntegratorStep(fmi3Instance instance, fmi3Boolean noSetFMUStatePriorToCurrentPoint,
                                        fmi3Boolean *enterEventMode, fmi3Boolean *terminateSimulation)
 {
-    int terminate;
+    int terminate, enter;
     Status s;
     (void)noSetFMUStatePriorToCurrentPoint;
     if (!allowed(instance, "fmi3CompletedIntegratorStep", IN_PHASE(PHASE_CONTINUOUS))) return fmi3Error;
-    s = instance_completed_step(&INST->M, &terminate);
-    *enterEventMode = fmi3False;
+    s = instance_completed_step(&INST->M, &enter, &terminate);
+    /* after a restored state the importer may not know the next time event (it learns it only in
+       event mode): the first completed step asks for event mode, where it is announced */
+    *enterEventMode = enter || INST->restored ? fmi3True : fmi3False;
+    INST->restored = 0;
     *terminateSimulation = terminate ? fmi3True : fmi3False;
     return status3(s);
 }

@@ -113,9 +113,10 @@ Status instance_do_step(Model *M, double current_time, double step, double *last
    *next_time for the next time event. Discard (with a message) when the simulation cannot go on. */
 Status instance_update_discrete(Model *M, int *states_changed, int *next_defined, double *next_time);
 
-/* After an accepted integrator step: *terminate, and a Discard with a message, when the
-   simulation cannot go on. */
-Status instance_completed_step(Model *M, int *terminate);
+/* After an accepted integrator step: *enter_event when an event is due that the importer did not
+   stop for (a time event it stepped onto or past: the FMU asks for event mode itself); *terminate,
+   and a Discard with a message, when the simulation cannot go on. */
+Status instance_completed_step(Model *M, int *enter_event, int *terminate);
 
 /* Continuous states, their derivatives and the event indicators; the layers have checked that
    n is N_STATES (N_EVENT_INDICATORS). When N_STATES (N_EVENT_INDICATORS) is 0, fmu_instance.c

@@ -17,6 +17,12 @@
  *     --restore FILE             deserialize FILE and set it ...
  *     --restore-when instantiated|initialized   ... right after instantiation (no initialization
  *                                follows) or after exitInitializationMode (default)
+ *     --no-event-after-restore   Model Exchange: integrate on in the restored mode without an event
+ *                                iteration first (as Reference-FMUs fmusim does with
+ *                                --initial-fmu-state-file): no next event time is known until the
+ *                                FMU asks for event mode from completedIntegratorStep
+ *     --ignore-time-events       Model Exchange: never stop at the announced next event time (an
+ *                                importer that steps past time events)
  *
  * Model Exchange: classical RK4 at a fixed step, cut at time events; a sign change of an event
  * indicator over a step is located by bisection on the step length (real RK4 steps) and the FMU
@@ -45,7 +51,7 @@
 typedef struct {
     int version, cs, completed, log;
     const char *binary, *token, *save_file, *restore_file;
-    int restore_after_init;
+    int restore_after_init, no_event_after_restore, ignore_time_events;
     double t0, stop, step, me_step, tol, save_at;
     int tol_defined;
     unsigned rvr[MAX_VARS], ivr[MAX_VARS], out[MAX_VARS], bout[MAX_VARS];
@@ -382,17 +388,19 @@ static int crossed(const double *a, const double *b)
     return -1;
 }
 
-static void run_me(int first_event_iteration)
+static void run_me(int first_event_iteration, int event_iteration_first)
 {
     double t = O.t0, next_time = 0.0, t_out, x1[MAX_X], z1[MAX_X];
     int next_defined = 0, saved = 0, k;
     long i_out = (long)floor(O.t0 / O.step + 0.5) + 1, n_out = (long)floor(O.stop / O.step + 0.5);
     if (O.nx > MAX_X || O.nz > MAX_X) die("too many states or indicators");
-    if (first_event_iteration) {
-        if (enter_event_mode() > 1) finish("error", t);
+    if (event_iteration_first) {
+        if (first_event_iteration) {
+            if (enter_event_mode() > 1) finish("error", t);
+        }
+        if (event_iteration(t, "step", -1, &next_defined, &next_time)) finish("terminated", t);
+        if (enter_continuous() > 1) finish("error", t);
     }
-    if (event_iteration(t, "step", -1, &next_defined, &next_time)) finish("terminated", t);
-    if (enter_continuous() > 1) finish("error", t);
     me_get_states(x);
     me_set(t, x);
     me_indicators(z_old);
@@ -401,6 +409,7 @@ static void run_me(int first_event_iteration)
     while (t < O.stop - 1e-13 * fmax(1.0, fabs(O.stop))) {
         double t_end = fmin(t + O.me_step, t_out), h;
         int time_event = 0, index, enter = 0, terminate = 0, s;
+        if (O.ignore_time_events) next_defined = 0;
         if (next_defined && next_time <= t_end + 1e-13 * fmax(1.0, fabs(t))) { t_end = next_time; time_event = 1; }
         h = t_end - t;
         if (h > 0.0) {
@@ -492,7 +501,9 @@ int main(int argc, char **argv)
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         unsigned vr;
         const char *val;
-        if (!v && strcmp(a, "--completed") != 0 && strcmp(a, "--log") != 0) die("%s needs a value", a);
+        int flag = !strcmp(a, "--completed") || !strcmp(a, "--log") || !strcmp(a, "--no-event-after-restore") ||
+                   !strcmp(a, "--ignore-time-events");
+        if (!v && !flag) die("%s needs a value", a);
         if (!strcmp(a, "--stop")) { O.stop = atof(v); i++; }
         else if (!strcmp(a, "--start")) { O.t0 = atof(v); i++; }
         else if (!strcmp(a, "--step")) { O.step = atof(v); i++; }
@@ -502,6 +513,8 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--nz")) { O.nz = atoi(v); i++; }
         else if (!strcmp(a, "--completed")) { O.completed = 1; }
         else if (!strcmp(a, "--log")) { O.log = 1; }
+        else if (!strcmp(a, "--no-event-after-restore")) { O.no_event_after_restore = 1; }
+        else if (!strcmp(a, "--ignore-time-events")) { O.ignore_time_events = 1; }
         else if (!strcmp(a, "--real") && O.nr < MAX_VARS) {
             parse_pair(v, &vr, &val); O.rvr[O.nr] = vr; O.rval[O.nr++] = strtod(val, NULL); i++;
         } else if (!strcmp(a, "--int") && O.ni < MAX_VARS) {
@@ -527,6 +540,6 @@ int main(int argc, char **argv)
         if (O.restore_file && restore_state(O.restore_file) > 1) finish("error", O.t0);
     }
     if (O.cs) run_cs();
-    else run_me(O.restore_file != NULL);
+    else run_me(O.restore_file != NULL, !(O.restore_file && O.no_event_after_restore));
     return 0;
 }

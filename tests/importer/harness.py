@@ -107,7 +107,8 @@ class Fmu:
             outputs: tuple[str, ...] = ("x",), booleans: tuple[str, ...] = (), start: float = 0.0,
             tol: float | None = None, me_step: float | None = None, completed: bool | None = None,
             log: bool = False, save_at: tuple[float, Path] | None = None, restore: Path | None = None,
-            restore_when: str = "initialized", timeout: float = 120.0) -> Run:
+            restore_when: str = "initialized", event_after_restore: bool = True,
+            ignore_time_events: bool = False, timeout: float = 120.0) -> Run:
         """Run the harness; ``completed`` defaults to what the model description asks for."""
         cmd = [str(self.exe), str(self.binary), str(self.version), interface, self.token,
                "--start", repr(start), "--stop", repr(stop), "--step", repr(step),
@@ -128,6 +129,10 @@ class Fmu:
             cmd += ["--save-at", repr(save_at[0]), str(save_at[1])]
         if restore is not None:
             cmd += ["--restore", str(restore), "--restore-when", restore_when]
+            if not event_after_restore:
+                cmd += ["--no-event-after-restore"]
+        if ignore_time_events:
+            cmd += ["--ignore-time-events"]
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
         if proc.returncode != 0:
             raise RuntimeError(f"harness failed ({proc.returncode}): {proc.stderr.strip()}")

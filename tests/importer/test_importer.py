@@ -148,6 +148,43 @@ def test_state_restored_in_a_fresh_process(clamp, tmp_path, interface, when):
         assert rel_max(resumed.values["x"], whole.values["x"][tail]) < 1e-9
 
 
+@pytest.mark.parametrize("when", ["instantiated", "initialized"])
+def test_me_restored_without_event_iteration_keeps_latching_periods(clamp, tmp_path, when):
+    """Issue 23: an importer that restores a serialized state and integrates on in Continuous-Time
+    Mode (fmusim's --initial-fmu-state-file) learns no next event time; the FMU asks for event mode
+    from the first completedIntegratorStep, so the drive-period latch goes on and x_amp follows the
+    uninterrupted run (the first period after the restore is latched at its exact boundary)."""
+    params = SWEEPS["cubic"]
+    blob = tmp_path / "state.bin"
+    kw = dict(step=1e-3, me_step=1e-5, outputs=("x", "x_amp"))
+    whole = clamp.run("me", params, stop=0.3, save_at=(0.15, blob), **kw)
+    assert whole.status == "ok" and blob.stat().st_size > 0
+    resumed = clamp.run("me", params if when == "initialized" else {}, start=0.15, stop=0.3, restore=blob,
+                        restore_when=when, event_after_restore=False, **kw)
+    assert resumed.status == "ok", resumed.log_text()
+    tail = whole.t >= 0.15 - 1e-12
+    amp, ref = resumed.values["x_amp"], whole.values["x_amp"][tail]
+    assert len(np.unique(amp)) == len(np.unique(ref)) > 15, "x_amp froze after the restore"  # ~20 periods
+    assert rel_max(amp, ref) < 1e-8
+    assert rel_max(resumed.values["x"], whole.values["x"][tail]) < 1e-8
+
+
+def test_me_importer_that_steps_past_time_events(clamp):
+    """An importer that ignores the announced time events: the FMU asks for event mode at the step
+    that reaches or passes a drive-period boundary, latches there and announces a boundary ahead
+    (never one in the past). The late latch (at most one 1e-5 s step into the next period of
+    ~7.5 ms) moves x_amp by about that step over the period: under 1 %."""
+    params = SWEEPS["cubic"]
+    kw = dict(stop=0.3, step=1e-3, me_step=1e-5, outputs=("x_amp",))
+    exact = clamp.run("me", params, **kw)
+    sloppy = clamp.run("me", params, ignore_time_events=True, **kw)
+    assert sloppy.status == "ok", sloppy.log_text()
+    assert [e for e in sloppy.events if e[1] == "time"] == []
+    late = sloppy.t >= 0.02
+    assert np.all(sloppy.values["x_amp"][late] > 0)
+    assert rel_max(sloppy.values["x_amp"][late], exact.values["x_amp"][late]) < 1e-2
+
+
 # ---- defect 5 and bad start values ------------------------------------------------------------
 
 @pytest.mark.parametrize("interface", ["cs", "me"])
