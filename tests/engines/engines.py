@@ -115,3 +115,16 @@ def libcosim_run(fmu: str | os.PathLike, params: dict, *, stop: float, step: flo
     out = json.loads(proc.stdout.strip().splitlines()[-1])
     values = {k: np.array(v, float) for k, v in out["values"].items()}
     return EngineRun(np.array(out["t"]), values, out["ok"], out["message"], out["variables"])
+
+
+def libcosim_system(osp: str | os.PathLike, record, steps: int, timeout: float = 300.0) -> EngineRun:
+    """An OSP system structure in libcosim (subprocess): ``steps`` base steps, the reals ``record``
+    ([(simulator, variable), ...]) after each, keyed "simulator.variable"."""
+    job = dict(osp=os.fspath(osp), record=[list(r) for r in record], steps=int(steps))
+    proc = subprocess.run([sys.executable, str(HERE / "libcosim_worker.py")], input=json.dumps(job),
+                          capture_output=True, text=True, timeout=timeout)
+    if proc.returncode != 0:
+        raise RuntimeError(f"libcosim worker died ({proc.returncode}): {proc.stderr[-2000:]}")
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    values = {k: np.array(v, float) for k, v in out["values"].items()}
+    return EngineRun(np.array(out["t"]), values, out["ok"], out["message"])

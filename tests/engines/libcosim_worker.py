@@ -1,6 +1,7 @@
 """Run one FMU in OSP libcosim (libcosimpy) and print the result as one JSON line.
 
-Reads a job on stdin: {"fmu", "params": name -> value, "stop", "step" (s), "outputs", "booleans"}.
+Reads a job on stdin: {"fmu", "params": name -> value, "stop", "step" (s), "outputs", "booleans"}, or
+a system: {"osp": path of an OspSystemStructure.xml, "record": [[simulator, variable], ...], "steps"}.
 Prints {"t", "values", "ok", "message", "variables": name -> type}; t from the first step on (libcosim
 initializes the FMU in its first step, so nothing can be observed at the start time). Run as a subprocess
 (tests/engines/engines.py): libcosimpy can crash the interpreter (an FMI 3 FMU, for one).
@@ -30,9 +31,33 @@ def set_start_values(ex, index, params, variables):
             ex.real_initial_value(index, vr, float(value))
 
 
+def run_system(job):
+    """{"osp": OspSystemStructure.xml, "record": [[simulator, variable], ...], "steps": n}: the system
+    stepped n times at its base step; the recorded reals after every step."""
+    ex = CosimExecution.from_osp_config_file(job["osp"])
+    observer = CosimObserver.create_last_value()
+    ex.add_observer(observer)
+    refs = []
+    for sim, name in job["record"]:
+        index = ex.slave_index_from_instance_name(sim)
+        vr = {v.name.decode(): v.reference for v in ex.slave_variables(index)}[name]
+        refs.append((index, vr))
+    t, rows, ok, message = [], [], True, ""
+    for _ in range(job["steps"]):
+        if not ex.step():
+            ok, message = False, f"error code {ex.status().error_code}: {last_error_message()}"
+            break
+        t.append(ex.status().current_time / NS)
+        rows.append([observer.last_real_values(i, [vr])[0] for i, vr in refs])
+    values = {f"{s}.{n}": [r[j] for r in rows] for j, (s, n) in enumerate(job["record"])}
+    print(json.dumps(dict(t=t, values=values, ok=ok, message=message, variables={})))
+
+
 def main():
     job = json.loads(sys.stdin.read())
     log_output_level(CosimLogLevel.ERROR)
+    if "osp" in job:
+        return run_system(job)
     step_ns = int(round(job["step"] * NS))
     ex = CosimExecution.from_step_size(step_ns)
     index = ex.add_local_slave(CosimLocalSlave(fmu_path=job["fmu"], instance_name="pipe"))
