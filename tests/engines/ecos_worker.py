@@ -7,10 +7,10 @@ with the caller's timeout instead of blocking the tests.
 import json
 import sys
 
-from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure
-
 
 def main():
+    from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure   # here: pytest imports this file
+
     job = json.loads(sys.stdin.read())
     EcosLib.set_log_level("err")
     with EcosSimulationStructure() as ss:

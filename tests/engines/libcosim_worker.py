@@ -9,12 +9,13 @@ initializes the FMU in its first step, so nothing can be observed at the start t
 import json
 import sys
 
-from libcosimpy.CosimEnums import CosimVariableType
-from libcosimpy.CosimExecution import CosimExecution
-from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-from libcosimpy.CosimObserver import CosimObserver
-from libcosimpy.CosimSlave import CosimLocalSlave
-from libcosimpy._internal import get_last_error_message as last_error_message
+if __name__ == "__main__":     # pytest imports this file (doctest collection): libcosimpy only when run
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+    from libcosimpy._internal import get_last_error_message as last_error_message
 
 NS = 1_000_000_000   # libcosim's clock counts nanoseconds
 
