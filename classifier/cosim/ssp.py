@@ -37,6 +37,7 @@ import numpy as np
 
 from ..errors import ClampError
 from ..fmu import fmu_path
+from ..fmu.ssp_fmpy import simulate_ssp_with_set
 from .master import CLAMP_COUPLED
 
 #: the component names in both descriptions, and the connection between them
@@ -224,36 +225,11 @@ def write_osp(folder: str | os.PathLike, torque: float, *, step: float = 1e-4,
     return xml
 
 
-def _clamp_parameter_set(ssp: Path, torque: float):
-    """fmpy's ParameterSet of the torque's .ssv, names prefixed with the clamp's component name
-    (fmpy's simulate_ssp matches "component.variable"; the SSP binds the set to the component)."""
-    from fmpy.ssp.ssd import read_ssv
-
-    resource = f"resources/{parameter_set_name(torque)}.ssv"
-    with zipfile.ZipFile(ssp) as z:
-        if resource not in z.namelist():
-            raise SystemDescriptionError(f"{ssp}: no parameter set for torque {torque:g} N m ({resource})")
-    pset = read_ssv(str(ssp), resource=resource)
-    for p in pset.parameters:
-        p.name = f"{CLAMP}.{p.name}"
-    return pset
-
-
 def run_ssp_fmpy(ssp: str | os.PathLike, torque: float, *, stop: float, step: float) -> dict[str, np.ndarray]:
-    """Run the SSP with fmpy's SSP support (``fmpy.ssp.simulation.simulate_ssp``: fixed step,
-    Jacobi, every connector starting at 0), the torque's parameter set applied.
+    """Run the SSP with fmpy's SSP support (fixed step, Jacobi, every connector starting at 0: its
+    first step sees no coupling), the torque's parameter set applied to the clamp.
 
-    Returns ``time`` (s, the communication points t_1 ... t_n: fmpy records each row after the step
-    from the row's time, so the values are moved to the step's end) and one array per connector,
-    keyed ``component.connector`` (``clamp.x`` m, ``casing.a_casing`` m/s^2, ...).
+    Returns ``time`` (s, the communication points t_1 ... t_n) and one array per connector, keyed
+    ``component.connector`` (``clamp.x`` m, ``casing.a_casing`` m/s^2, ...).
     """
-    from fmpy.ssp.simulation import simulate_ssp
-
-    ssp = Path(ssp)
-    if not ssp.is_file():
-        raise SystemDescriptionError(f"{ssp}: no such SSP file")
-    rows = simulate_ssp(str(ssp), stop_time=stop, step_size=step, parameter_set=_clamp_parameter_set(ssp, torque))
-    out = {"time": rows["time"] + step}
-    for name in rows.dtype.names[1:]:
-        out[name] = np.asarray(rows[name], float)
-    return out
+    return simulate_ssp_with_set(ssp, f"resources/{parameter_set_name(torque)}.ssv", CLAMP, stop=stop, step=step)

@@ -9,6 +9,7 @@
 - :mod:`.runner` holds :class:`ClampPipe`, the ClampPipe FMU loaded once for many runs;
 - :mod:`.rig_protocol` runs the rig's protocol through it: a sine sweep (:func:`run_sweep`) or a
   stepped sine (:func:`run_stepped`), each giving a transmissibility curve.
+- :mod:`.ssp_fmpy` runs an SSP package with fmpy's SSP support (:func:`simulate_ssp_with_set`).
 
 Example
 -------
