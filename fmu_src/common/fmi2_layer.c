@@ -314,6 +314,7 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info)
     Status s;
     if (!allowed(c, "fmi2NewDiscreteStates", IN_PHASE(PHASE_EVENT))) return fmi2Error;
     s = instance_update_discrete(&INST->M, &changed, &defined, &next);
+    INST->restored = 0;         /* the next time event is announced here */
     info->newDiscreteStatesNeeded = fmi2False;
     info->terminateSimulation = instance_terminated(&INST->M) ? fmi2True : fmi2False;
     info->nominalsOfContinuousStatesChanged = fmi2False;

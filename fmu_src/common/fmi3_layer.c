@@ -471,6 +471,7 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
     Status s;
     if (!allowed(instance, "fmi3UpdateDiscreteStates", IN_PHASE(PHASE_EVENT))) return fmi3Error;
     s = instance_update_discrete(&INST->M, &changed, &defined, &next);
+    INST->restored = 0;         /* the next time event is announced here */
     *discreteStatesNeedUpdate = fmi3False;
     *terminateSimulation = instance_terminated(&INST->M) ? fmi3True : fmi3False;
     *nominalsOfContinuousStatesChanged = fmi3False;

@@ -176,8 +176,8 @@ def test_state_start_values_set_before_initialization(ecospy, libcosimpy, clamp_
 
 
 def test_ecos_reset_repeats_the_run(ecospy, clamp_fmu, version):
-    """Neither engine's Python API saves or restores an FMU state (ecospy 0.7: reset only;
-    libcosimpy 0.0.6: none); Ecos's reset must give the first run's numbers again."""
+    """Neither engine saves or restores an FMU state (no such call in ecospy 0.7 or libcosimpy
+    0.0.6, nor in their C libraries' exports); Ecos's reset must give the first run's numbers again."""
     from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure
 
     EcosLib.set_log_level("err")
