@@ -185,6 +185,24 @@ def test_me_importer_that_steps_past_time_events(clamp):
     assert rel_max(sloppy.values["x_amp"][late], exact.values["x_amp"][late]) < 1e-2
 
 
+def test_me_importer_that_steps_past_several_periods(clamp):
+    """A 2500 Hz drive (0.4 ms periods) under 1 ms steps that ignore the time events: each step passes
+    one to three boundaries. The FMU latches once, skips the boundaries already passed and says so;
+    every next time event it announces lies ahead of the time it was announced at."""
+    import re
+
+    r = clamp.run("me", dict(spring=1, excitation=3, f_exc=2500.0), stop=0.02, step=1e-3, me_step=1e-3,
+                  ignore_time_events=True, log=True, outputs=("x_amp",))
+    assert r.status == "ok", r.log_text()
+    found = [tuple(map(float, m.groups())) for m in
+             (re.search(r"t = (\S+) s is \d+ drive period\(s\) past the announced time event (\S+) s", line)
+              for line in r.logs) if m]
+    assert len(found) >= 15
+    for (t_prev, _), (_, announced) in zip(found, found[1:]):
+        assert announced > t_prev
+    assert np.all(np.isfinite(r.values["x_amp"]))
+
+
 # ---- defect 5 and bad start values ------------------------------------------------------------
 
 @pytest.mark.parametrize("interface", ["cs", "me"])
