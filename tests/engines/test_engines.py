@@ -62,6 +62,20 @@ def parameter_names(path):
 
 # ---- every parameter settable (issue 23: spring and excitation were Enumerations) -------------
 
+def test_selectors_are_integers_with_ranges(clamp_fmu, version):
+    """No engine needed: every parameter has a type both engines set (libcosim ignores FMI 2
+    Enumerations, Ecos skips FMI 3 ones), and the integer ones carry the range the FMU checks."""
+    md = read_model_description(str(clamp_fmu[version]))
+    params = {v.name: v for v in md.modelVariables if v.causality == "parameter"}
+    assert {v.type for v in params.values()} <= {"Real", "Float64", "Integer", "Int64"}
+    expect = {"spring": ("1", "3", "1", "3 calibrated clamp law"), "excitation": ("1", "4", "3", "4 base sine sweep")}
+    for name, (lo, hi, start, meaning) in expect.items():
+        v = params[name]
+        assert v.type == ("Integer" if version == 2 else "Int64"), name
+        assert (str(v.min), str(v.max), str(v.start)) == (lo, hi, start), name
+        assert meaning in v.description, name           # the enumeration's meaning kept
+
+
 def test_ecos_lists_every_parameter_with_a_settable_type(ecospy, clamp_fmu, version):
     names = parameter_names(clamp_fmu[version])
     types = ecos_variable_types(clamp_fmu[version], names)
