@@ -117,10 +117,16 @@ def libcosim_run(fmu: str | os.PathLike, params: dict, *, stop: float, step: flo
     return EngineRun(np.array(out["t"]), values, out["ok"], out["message"], out["variables"])
 
 
-def libcosim_system(osp: str | os.PathLike, record, steps: int, timeout: float = 300.0) -> EngineRun:
-    """An OSP system structure in libcosim (subprocess): ``steps`` base steps, the reals ``record``
-    ([(simulator, variable), ...]) after each, keyed "simulator.variable"."""
-    job = dict(osp=os.fspath(osp), record=[list(r) for r in record], steps=int(steps))
+def libcosim_system(path: str | os.PathLike, record, steps: int, step: float | None = None,
+                    timeout: float = 300.0) -> EngineRun:
+    """An OSP system structure (or, with ``step`` in s, an .ssp package) in libcosim (subprocess):
+    ``steps`` base steps, the reals ``record`` ([(simulator, variable), ...]) after each, keyed
+    "simulator.variable"."""
+    job = dict(record=[list(r) for r in record], steps=int(steps))
+    if step is None:
+        job["osp"] = os.fspath(path)
+    else:
+        job.update(ssp=os.fspath(path), step=step)
     proc = subprocess.run([sys.executable, str(HERE / "libcosim_worker.py")], input=json.dumps(job),
                           capture_output=True, text=True, timeout=timeout)
     if proc.returncode != 0:

@@ -1,7 +1,8 @@
 """Run one FMU in OSP libcosim (libcosimpy) and print the result as one JSON line.
 
 Reads a job on stdin: {"fmu", "params": name -> value, "stop", "step" (s), "outputs", "booleans"}, or
-a system: {"osp": path of an OspSystemStructure.xml, "record": [[simulator, variable], ...], "steps"}.
+a system: {"osp": path of an OspSystemStructure.xml, or "ssp": path of an .ssp and "step" (s),
+"record": [[simulator, variable], ...], "steps"}.
 Prints {"t", "values", "ok", "message", "variables": name -> type}; t from the first step on (libcosim
 initializes the FMU in its first step, so nothing can be observed at the start time). Run as a subprocess
 (tests/engines/engines.py): libcosimpy can crash the interpreter (an FMI 3 FMU, for one).
@@ -35,7 +36,10 @@ def set_start_values(ex, index, params, variables):
 def run_system(job):
     """{"osp": OspSystemStructure.xml, "record": [[simulator, variable], ...], "steps": n}: the system
     stepped n times at its base step; the recorded reals after every step."""
-    ex = CosimExecution.from_osp_config_file(job["osp"])
+    if "ssp" in job:      # libcosim's SSP loader: no parameter-set choice in libcosimpy
+        ex = CosimExecution.from_ssp_file(job["ssp"], step_size=int(round(job["step"] * NS)))
+    else:
+        ex = CosimExecution.from_osp_config_file(job["osp"])
     observer = CosimObserver.create_last_value()
     ex.add_observer(observer)
     refs = []
@@ -57,7 +61,7 @@ def run_system(job):
 def main():
     job = json.loads(sys.stdin.read())
     log_output_level(CosimLogLevel.ERROR)
-    if "osp" in job:
+    if "osp" in job or "ssp" in job:
         return run_system(job)
     step_ns = int(round(job["step"] * NS))
     ex = CosimExecution.from_step_size(step_ns)

@@ -113,3 +113,13 @@ def test_osp_structure_in_libcosim_is_the_master(libcosimpy, tmp_path, master, t
     assert np.max(np.abs(r.t - m.time[1:])) < 1e-12
     assert rel_max(r.values["casing.a_casing"], m.a_base[1:]) < AGREE
     assert rel_max(r.values["clamp.x"], m.values["x"][1:]) < AGREE
+
+
+def test_ssp_in_libcosim_takes_its_first_parameter_set(libcosimpy, ssp, master):
+    """libcosim runs the SSP package too; libcosimpy 0.0.6 offers no choice of parameter set and
+    libcosim applies the first binding (here torque 1 N m): the master's numbers at 1 N m."""
+    m = master[TORQUES[0]]
+    r = libcosim_system(ssp, [("clamp", "x"), ("clamp", "torque")], len(m.time) - 1, step=H)
+    assert r.ok, r.message
+    assert np.all(r.values["clamp.torque"] == TORQUES[0])
+    assert rel_max(r.values["clamp.x"], m.values["x"][1:]) < AGREE
