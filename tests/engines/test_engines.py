@@ -5,7 +5,8 @@ step sizes; what differs is how they count time (Ecos adds h to a double, libcos
 nanoseconds, fmpy multiplies), so the communication points differ by rounding (Ecos: up to 1.7e-14 s
 after 3000 steps). That moves the drive phase by ~1e-11 rad and may change the adaptive
 integrator's step sequence inside a doStep, whose effect is bounded by its relative tolerance
-(1e-9): the agreement asked is 1e-9 of the peak (measured: 7e-14 to 2e-13 on the sweeps). The clearance spring under a sweep is sensitive to
+(1e-9): the agreement asked is 1e-9 of the peak (measured: libcosim 5e-14 to 2.4e-12, Ecos 2e-13
+to 1.4e-11, the largest on the 3000-step harmonic run where its clock is furthest off). The clearance spring under a sweep is sensitive to
 perturbations (tests/importer: two tolerances part by 1e-6 at 0.1 s), so there the window is 0.1 s.
 
 libcosim is FMI 2 Co-Simulation only: it is never given an FMI 3 FMU (libcosimpy segfaults then),
