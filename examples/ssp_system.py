@@ -33,7 +33,10 @@ def main():
     from ecospy import EcosSimulation
     with EcosSimulation(ssp_path=str(ssp), step_size=h) as sim:
         sim.init(parameter_set=parameter_set_name(args.torque))
-        x = [sim.get_real("clamp::x")] + [(sim.step(), sim.get_real("clamp::x"))[1] for _ in range(n)]
+        x = [sim.get_real("clamp::x")]
+        for _ in range(n):
+            sim.step()
+            x.append(sim.get_real("clamp::x"))
         sim.terminate()
     print(f"Ecos:     max |x - master| = {np.max(np.abs(np.array(x) - master.values['x'])) / peak:.2e} of the peak")
 
