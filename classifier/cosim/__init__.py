@@ -7,6 +7,7 @@ reference   the monolithic reference: the coupled equations solved with scipy
 orders      order tracking: amplitude and phase of an engine order along a run-up
 studies     convergence to the reference, and the run-up scenario at several torques
 figures     their pictures
+ssp         the pair as an SSP package (one parameter set per torque) and an OSP system structure
 
 The examples under ``examples/`` run each of these; docs/cosim.md shows the results.
 """
