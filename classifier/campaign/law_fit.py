@@ -65,11 +65,11 @@ class LawFit:
 
     def mean_scale(self, name: str, torque) -> np.ndarray:
         """The rig law's mean of ``name`` at ``torque`` in the fit scale."""
-        return law_scale(name, torque) + (basis(torque) @ self.beta[name]).reshape(np.shape(torque))
+        return law_scale(name, torque) + (basis(np.ravel(torque)) @ self.beta[name]).reshape(np.shape(torque))
 
     def sd_scale(self, name: str, torque) -> np.ndarray:
         """Standard deviation of that mean (the law's own uncertainty, not the clamps' scatter)."""
-        B = basis(torque)
+        B = basis(np.ravel(torque))
         return np.sqrt(np.einsum("ij,jk,ik->i", B, self.cov[name], B)).reshape(np.shape(torque))
 
     def mean(self, name: str, torque):

@@ -62,32 +62,44 @@ def _figures(metrics: dict) -> dict:
 
 
 def run(work: Path, samples: int, test: int, workers: int, log=print) -> dict:
+    """The study in ``work``; each stage whose output is there from an earlier run of the same rig is kept
+    (the campaign's files, the rig bundle, the test set), so a run cut short goes on where it stopped."""
     truth = final_rig()
     spec_text = rig_spec_text(truth, name="final-rig-test", samples=test, seed=777)
+    if (work / "truth.toml").exists() and (work / "truth.toml").read_text() != spec_text:
+        raise SystemExit(f"{work}: holds another rig's study; choose another --work")
     (work / "truth.toml").write_text(spec_text)
     spec = parse_spec(spec_text, str(work / "truth.toml"))
     clamps = [(f"t{t:g}-{j}", t, ["s1", "s2"] if j < 2 and t in (2.0, 4.0, 6.0, 9.0) else ["s1"])
               for t in TORQUES for j in range(4)]
-    t0 = time.perf_counter()
-    manifest, _ = write_campaign(work / "campaign", clamps, seed=31, spec=spec)
-    log(f"campaign written ({time.perf_counter() - t0:.0f} s)")
-    t0 = time.perf_counter()
-    cal = calibrate(read_manifest(manifest), workers=workers,
-                    progress=lambda d, n, r: log(f"identified {d}/{n}"))
-    rig = write_bundle(cal, work / "rig", overwrite=True, train={"samples": samples, "workers": workers}, log=log)
-    t_cal = time.perf_counter() - t0
-    log(f"calibrated in {t_cal:.0f} s; generating the test clamps")
-    generate(work / "truth.toml", work / "test.parquet", workers=workers, progress=False)
+    manifest = work / "campaign" / "campaign.toml"
+    if not manifest.exists():
+        t0 = time.perf_counter()
+        manifest, _ = write_campaign(work / "campaign", clamps, seed=31, spec=spec)
+        log(f"campaign written ({time.perf_counter() - t0:.0f} s)")
+    rig = work / "rig"
+    if not (rig / "model.clamp-model").exists():
+        t0 = time.perf_counter()
+        cal = calibrate(read_manifest(manifest), workers=workers,
+                        progress=lambda d, n, r: log(f"identified {d}/{n}"))
+        write_bundle(cal, rig, overwrite=True, train={"samples": samples, "workers": workers}, log=log)
+        (work / "calibrate_seconds.txt").write_text(f"{time.perf_counter() - t0:.1f}")
+    bundle = json.loads((rig / "rig.json").read_text())
+    t_cal = float((work / "calibrate_seconds.txt").read_text())
+    log(f"calibrated in {t_cal:.0f} s; the test clamps")
+    if not (work / "test.parquet").exists():
+        generate(work / "truth.toml", work / "test.parquet", workers=workers, progress=False)
     data = load_dataset(work / "test.parquet")
     out = {"calibrate_seconds": t_cal, "test_clamps": int(len(data.frame)), "samples": samples,
-           "scatter": {p: (f.scale, f.interval) for p, f in cal.scatter.items()}, "warnings": cal.warnings}
+           "scatter": {p: (f["scale"], f["interval"]) for p, f in bundle["scatter"].items()},
+           "warnings": bundle["warnings"]}
     for name, path in (("shipped model", installed_model()), ("rig model", rig / "model.clamp-model")):
         metrics, _ = evaluate_model(load_model(path), data)
         out[name] = _figures(metrics)
     par = parameter_figures(data) or {}
     out["ceiling"] = {"balanced_accuracy": par.get("balanced_accuracy"), "torque_mae_nm": par.get("torque_mae_nm"),
                       "loosened_balanced_accuracy": par.get("below_7.5_balanced_accuracy")}
-    out["recalibration"] = json.loads((rig / "rig.json").read_text())["models"]["recalibration"]
+    out["recalibration"] = bundle["models"]["recalibration"]
     return out
 
 

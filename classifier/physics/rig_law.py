@@ -41,6 +41,9 @@ SCALES = {"f_n": ("log f_n", "-"), "zeta": ("log zeta", "-"), "alpha": ("alpha",
 #: N m; knots of the departures (log-spaced over the shipped law's calibrated range)
 KNOTS = np.array([0.5, 1.0, 2.0, 3.0, 5.0, 7.5, 10.0, 12.0])
 _ALPHA_UNIT = 1e10
+#: N; the least Coulomb friction a rig law gives (a departure may ask for less than none: a seated clamp with
+#: 0.1 mN of friction is friction-free to the FMU, and the torque posterior works in log F_c)
+F_C_MIN = 1e-4
 #: physical parameter -> the identified parameter whose scatter scale it takes
 _DRIVES = {"k": "f_n", "m": "f_n", "c": "zeta", "b": "alpha", "F_c": "F_c"}
 
@@ -123,7 +126,7 @@ class RigLaw:
     def mean_scale(self, name: str, torque) -> np.ndarray:
         """The rig's mean of identified parameter ``name`` at ``torque`` (nominal nut factor), fit scale."""
         tau = np.asarray(torque, float)
-        return shipped_scale(name, tau) + (hat_basis(tau) @ self.departures[name]).reshape(tau.shape)
+        return shipped_scale(name, tau) + (hat_basis(tau.ravel()) @ self.departures[name]).reshape(tau.shape)
 
     def scale_of(self, physical: str) -> float:
         """The scatter scale applied to the shipped sigma of a physical parameter (module docstring)."""
@@ -139,10 +142,10 @@ class RigLaw:
         base = clamp_law.clamp_parameters(tau, nut_factor=nut, bolt_diameter=bolt)
         tau_eff = tau * self.K_NUT / nut * (self.D_BOLT / bolt)
         v = {p: from_scale(p, self.mean_scale(p, tau_eff)) for p in PARAMETERS}
-        m = self.M_PIPE * np.ones_like(tau)
+        m = self.M_PIPE * np.ones_like(tau_eff)
         k = (2 * np.pi * v["f_n"]) ** 2 * m
-        return ClampAtTorque(torque=tau, preload=base.preload, unseated=base.unseated, m=m, k=k,
-                             c=2 * v["zeta"] * np.sqrt(k * m), b=v["alpha"] * m, F_c=np.maximum(v["F_c"], 0.0),
+        return ClampAtTorque(torque=tau * np.ones_like(tau_eff), preload=base.preload, unseated=base.unseated, m=m, k=k,
+                             c=2 * v["zeta"] * np.sqrt(k * m), b=v["alpha"] * m, F_c=np.maximum(v["F_c"], F_C_MIN),
                              v_eps=base.v_eps, clearance=base.clearance)
 
     def scatter_parameters(self, torque) -> clamp_law.ScatterParameters:

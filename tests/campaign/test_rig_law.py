@@ -88,3 +88,21 @@ def test_fit_draw_and_fit_again_gives_the_same_law_and_scatter():
     assert np.mean(np.abs(z) < 2.0) >= 0.85, np.round(z, 2)
     again = fit.rig_law(scatter)
     assert again.K_NUT == law.K_NUT and set(again.scales) == set(dep) and len(again.departures["f_n"]) == len(KNOTS)
+
+
+def test_a_departure_below_no_friction_gives_the_least_friction_and_the_posterior_accepts_the_law():
+    from classifier.physics.rig_law import F_C_MIN
+    from classifier.physics.torque_posterior import TorquePosterior
+
+    law = RigLaw({"f_n": np.zeros(8), "zeta": np.zeros(8), "alpha": np.zeros(8), "F_c": np.full(8, -1.0)},
+                 {p: 0.3 for p in ("f_n", "zeta", "alpha", "F_c")}, "no friction")
+    assert float(law.clamp_parameters(10.0).F_c) == F_C_MIN
+    TorquePosterior(law=law, torque_range=(0.5, 12.0), prior="log-uniform")     # builds its grid
+
+
+def test_arrays_of_torque_and_nut_factor_broadcast_like_the_shipped_law():
+    law = RigLaw.shipped()
+    tau, nut = np.array([[1.0], [5.0], [10.0]]), np.array([[0.15, 0.2, 0.25]])
+    a, b = law.clamp_parameters(tau, nut_factor=nut), clamp_law.clamp_parameters(tau, nut_factor=nut)
+    for f in ("k", "c", "b", "F_c", "m"):
+        assert np.shape(getattr(a, f)) == (3, 3) and np.allclose(getattr(a, f), getattr(b, f), rtol=1e-10), f
