@@ -7,10 +7,13 @@ Estimated (modal form, m and v_eps fixed): f_n (Hz), zeta (-), alpha = b/m (1/(m
    ``scipy.optimize.least_squares`` (trust region, F_c >= 0, zeta > 0) from a closed-form start (peak shift
    between levels -> alpha; peak height at two levels -> viscous and Coulomb share) and from a
    friction-free start; the better one is kept.
-2. **FMU refinement** (:func:`refine_fmu`): a few trust-region Gauss-Newton steps (dogbox) on the residual
-   of the ClampPipe FMU run along the data's own sweeps, which corrects HB1's missing sweep lag and
-   start transient. Variables are whitened by the HB1 standard errors, so the finite-difference steps
-   are ~5 % of a standard error.
+   Behind the FMU stage (``method="fmu"``) it is fitted on at most HB1_START_POINTS = 200 points per
+   curve, evenly thinned: it only starts and scales that stage.
+2. **FMU refinement** (:func:`refine_fmu`): Gauss-Newton steps (finite-difference Jacobian, then Broyden
+   updates, step halving) on the residual of the ClampPipe FMU run along the data's own sweeps, which
+   corrects HB1's missing sweep lag and start transient; judged converged on a new finite-difference
+   Jacobian. Variables are whitened by the HB1 standard errors, so the finite-difference steps are ~5 %
+   of a standard error.
 
 Uncertainty: ``cov = s^2 (J^T J)^-1`` with J the Jacobian of the residual at the solution and
 ``s^2 = SSR / (N - 4)``; derived k, c, b by the delta method. Goodness: RMS relative residual and
@@ -56,6 +59,8 @@ FD_STEP = 0.05
 HB1_STEP = 1e-4
 #: standard errors; the FMU stage has converged when the Gauss-Newton step left is smaller.
 GN_REMAINING = 0.3
+#: points per curve (evenly thinned) of the HB1 fits that only start and scale the FMU stage.
+HB1_START_POINTS = 200
 
 
 @dataclass(frozen=True)
@@ -256,10 +261,39 @@ def _forward_jacobian(fun, u, ub, step):
         J[:, j] = (fun(u + du) - f0) / h
     return J
 
+def _thin_index(curves, n: int) -> list[np.ndarray]:
+    """Per curve, the indices of at most ``n`` points evenly spread over it, offset into the concatenated
+    residual (both ends kept)."""
+    out, offset = [], 0
+    for c in curves:
+        m = c.frequency.size
+        idx = np.unique(np.round(np.linspace(0, m - 1, min(n, m))).astype(int))
+        out.append(idx + offset)
+        offset += m
+    return out
+
+
+def _thin_curves(curves, thin) -> list[TransmissibilityCurve]:
+    """Copies of ``curves`` holding only the points ``thin`` (from :func:`_thin_index`)."""
+    out, offset = [], 0
+    for c, idx in zip(curves, thin):
+        i = idx - offset
+        out.append(TransmissibilityCurve(c.frequency[i], c.transmissibility[i], c.level_g, c.direction, c.source,
+                                         c.meta))
+        offset += c.frequency.size
+    return out
+
+
 def fit_hb1(curves, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT, g_n: float = G_N,
-            theta0=None) -> FitStage:
-    """Least-squares HB1 fit of theta = (f_n, zeta, alpha, F_c) to ``curves`` (see module doc)."""
+            theta0=None, points: int | None = None) -> FitStage:
+    """Least-squares HB1 fit of theta = (f_n, zeta, alpha, F_c) to ``curves`` (see module doc).
+
+    points : fit on at most this many points per curve, evenly thinned (the start of the FMU stage); the covariance is then scaled by (points used / all points), the goodness is of all points.
+    """
     curves = check_curves(curves)
+    full = curves
+    if points is not None:
+        curves = _thin_curves(curves, _thin_index(curves, int(points)))
     fmin = min(float(c.frequency.min()) for c in curves)
     fmax = max(float(c.frequency.max()) for c in curves)
     lb = np.array([0.5 * fmin, _ZETA_MIN, -np.inf, 0.0]) / _SCALE
@@ -282,25 +316,61 @@ def fit_hb1(curves, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT, g_n: 
         if best is None or res.cost < best.cost:
             best = res
     theta = best.x * _SCALE
-    cov = _covariance(best.jac, best.fun, _SCALE)
-    rms, r2, per = _goodness(_hb1_curves(theta, curves, mass, v_eps, g_n), curves)
-    return FitStage("hb1", theta, cov, rms, r2, per, int(best.fun.size), nfev, bool(best.success), best.message)
+    n_all = sum(c.frequency.size for c in full)
+    cov = _covariance(best.jac, best.fun, _SCALE) * (best.fun.size / n_all)
+    rms, r2, per = _goodness(_hb1_curves(theta, full, mass, v_eps, g_n), full)
+    return FitStage("hb1", theta, cov, rms, r2, per, int(n_all), nfev, bool(best.success), best.message)
+
+
+def _free_step(J, r, u, lb, ub):
+    """Gauss-Newton step (whitened units) of the parameters not held at a bound, and the free mask.
+
+    A parameter at its lower or upper bound whose gradient pushes it further out is held (step 0)."""
+    g = J.T @ r
+    held = ((u <= lb + 1e-9) & (g > 0)) | ((u >= ub - 1e-9) & (g < 0))
+    free = ~held
+    step = np.zeros(u.size)
+    if free.any():
+        step[free] = -np.linalg.lstsq(J[:, free], r, rcond=None)[0]
+    return step, free
+
+
+def _remaining(step, free, cov, D) -> float:
+    """Largest Gauss-Newton step still to go, in standard errors of the free parameters."""
+    if not free.any():
+        return 0.0
+    sd = np.sqrt(np.clip(np.diag(cov)[free], 1e-300, None))
+    return float(np.max(np.abs(step[free] * D[free] / sd)))
+
+
+def _lower(cost, u, step, c0, lb, ub):
+    """``u + step`` (within the bounds), halved up to 4 times until the sum of squares ``cost`` falls below
+    ``c0``; None if it never does."""
+    for k in range(5):
+        trial = np.clip(u + step * 0.5**k, lb, ub)
+        if cost(trial) < c0:
+            return trial
+    return None
 
 
 def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT,
                fmi_version: int = 2, max_iterations: int = 10, sweeper: FmuSweeper | None = None,
                rate: float | None = None, g_n: float | None = None) -> FitStage:
-    """Trust-region Gauss-Newton steps on the FMU sweep residual from an HB1 stage (see module doc).
+    """Gauss-Newton steps on the FMU sweep residual from an HB1 stage (see module doc).
 
-    Converged (``success``) when the Gauss-Newton step still to go is below GN_REMAINING = 0.3 standard
-    errors in every free parameter; up to 3 restarts of ``max_iterations`` steps each (2 x in total).
+    The first Jacobian is by forward differences (FD_STEP standard errors of the HB1 stage: one FMU run per
+    curve and parameter); after each step it is updated by Broyden's rank-one formula from the run at the
+    new point (no extra runs). A step is halved up to 4 times until the sum of squares falls. Converged
+    (``success``) when the Gauss-Newton step still to go is below GN_REMAINING = 0.3 standard errors in
+    every free parameter, judged (and the covariance taken) on a new finite-difference Jacobian;
+    at most ``max_iterations`` steps.
     """
     curves = check_curves(curves)
     setups = [sweep_setup(c, rate=rate, g_n=g_n) for c in curves]
     sig = np.sqrt(np.clip(np.diag(start.cov), 0, None))
     D = np.clip(np.where(np.isfinite(sig), sig, _SIGMA_CAP), _SIGMA_FLOOR, _SIGMA_CAP)
     theta0 = np.asarray(start.theta, float).copy()
-    theta0[3] = max(theta0[3], D[3])  # start F_c inside its bound: a bound start stalls the trust region
+    theta0[3] = max(theta0[3], D[3])  # start F_c inside its bound
     lb = (np.array([0.5 * theta0[0], _ZETA_MIN, -np.inf, 0.0]) - theta0) / D
     ub = (np.array([2.0 * theta0[0], 0.5, np.inf, np.inf]) - theta0) / D
     own = sweeper is None
@@ -316,36 +386,42 @@ def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = 
     def fun(u):
         return relative_residuals(curves_at(u), curves)
 
-    def jac(u):  # forward differences of FD_STEP standard errors (absolute, in whitened units)
-        return _forward_jacobian(fun, u, ub, FD_STEP)
-
-    def remaining_step(res, cov):  # Gauss-Newton step still to go, in standard errors (free parameters)
-        free = (res.active_mask == 0) & ~((res.x <= lb + 1e-9) & (res.jac.T @ res.fun > 0))
-        if not free.any():
-            return 0.0
-        step = -np.linalg.lstsq(res.jac[:, free], res.fun, rcond=None)[0] * D[free]
-        sd = np.sqrt(np.clip(np.diag(cov)[free], 1e-300, None))
-        return float(np.max(np.abs(step / sd)))
+    def cost(u):
+        r = fun(u)
+        return float(r @ r)
 
     try:
-        u, nfev = np.zeros(4), 0
-        for _ in range(3):  # restarts renew the trust region
-            res = least_squares(fun, u, jac=jac, bounds=(lb, ub), method="dogbox", x_scale=1.0,
-                                xtol=1e-4, ftol=1e-8, max_nfev=max_iterations)
-            nfev += res.nfev
-            cov = _covariance(res.jac, res.fun, D)
-            remaining = remaining_step(res, cov)
-            u = res.x
-            if remaining < GN_REMAINING or nfev >= 2 * max_iterations:
-                break
-        theta = theta0 + D * res.x
-        rms, r2, per = _goodness(curves_at(res.x), curves)
+        u, J, n_jac = np.zeros(4), None, 0
+        for it in range(1, max_iterations + 1):
+            r = fun(u)
+            fresh = J is None
+            if fresh:
+                J, n_jac = _forward_jacobian(fun, u, ub, FD_STEP), n_jac + 1
+            step, free = _free_step(J, r, u, lb, ub)
+            remaining = _remaining(step, free, _covariance(J, r, D), D)
+            trial = None if remaining < GN_REMAINING else _lower(cost, u, step, float(r @ r), lb, ub)
+            if trial is None:   # converged, or no step lowers the sum of squares (the FMU's accuracy)
+                if fresh:
+                    break
+                J = None        # ... on the updated Jacobian: judge again on a new one
+                continue
+            s_u = trial - u     # Broyden's update: the Jacobian along the step taken, from the runs made
+            J = J + np.outer(fun(trial) - r - J @ s_u, s_u) / float(s_u @ s_u)
+            u = trial
+        if not fresh:           # out of steps on an updated Jacobian: judge on a new one
+            r, J, n_jac = fun(u), _forward_jacobian(fun, u, ub, FD_STEP), n_jac + 1
+            step, free = _free_step(J, r, u, lb, ub)
+            remaining = _remaining(step, free, _covariance(J, r, D), D)
+        cov = _covariance(J, r, D)
+        theta = theta0 + D * u
+        rms, r2, per = _goodness(curves_at(u), curves)
     finally:
         if own:
             sim.close()
     ok = remaining < GN_REMAINING
-    msg = f"{res.message} ({nfev} steps; Gauss-Newton step left: {remaining:.2f} standard errors)"
-    return FitStage("fmu", theta, cov, rms, r2, per, int(res.fun.size), nfev, ok, msg)
+    msg = (f"{it} steps, {n_jac} finite-difference Jacobians, {len(cache)} FMU evaluations; "
+           f"Gauss-Newton step left: {remaining:.2f} standard errors")
+    return FitStage("fmu", theta, cov, rms, r2, per, int(r.size), len(cache), ok, msg)
 
 
 def _estimates(theta, cov, mass, v_eps) -> dict:
@@ -402,7 +478,7 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
             meta.setdefault("rate_hz_per_s", float(rate))
         given.append(TransmissibilityCurve(c.frequency, c.transmissibility, c.level_g, c.direction, c.source, meta))
     curves = check_curves(given)
-    hb1 = fit_hb1(curves, mass, v_eps, gn)
+    hb1 = fit_hb1(curves, mass, v_eps, gn, points=HB1_START_POINTS if method == "fmu" else None)
     with FmuSweeper(fmi_version) as sim:
         fmu_stage = refine_fmu(curves, hb1, mass, v_eps, sweeper=sim) if method == "fmu" else None
         final = fmu_stage or hb1

@@ -47,7 +47,7 @@ from typing import Sequence
 
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
-from scipy.stats import chi2
+from scipy.special import chdtri   # the chi2 quantile, without scipy.stats' 0.4 s import
 
 from ..curves import TransmissibilityCurve
 from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_name
@@ -149,7 +149,7 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
         lo_b, hi_b = grid[max(i - 1, 0)], grid[min(i + 1, n_grid - 1)]
         opt = minimize_scalar(ssr, bounds=(lo_b, hi_b), method="bounded", options={"xatol": 5e-3})
         best, s_min = (float(opt.x), float(opt.fun)) if opt.fun <= prof[i] else (float(grid[i]), float(prof[i]))
-        thr = s_min * (1.0 + chi2.ppf(confidence, 1) / max(n - 1, 1))
+        thr = s_min * (1.0 + chdtri(1, 1.0 - confidence) / max(n - 1, 1))
 
         def edge(a, b):  # threshold crossing between a (inside) and b (outside)
             return float(brentq(lambda t: ssr(t) - thr, a, b, xtol=5e-3))
