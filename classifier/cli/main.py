@@ -20,12 +20,12 @@ import os
 import sys
 
 from ..errors import ClampError
-from . import demo, fmu_build, generate, identify, paper, predict, simulate, train
+from . import demo, examples, fmu_build, generate, identify, paper, predict, simulate, train
 from .errors import INTERRUPTED, UserError, report_internal, report_user_error
 from .parser import ClampParser, parse
 
 #: The sub-command modules, in the order ``clamp --help`` lists them; each has ``add_parser(subparsers)``.
-COMMANDS = (fmu_build, simulate, generate, train, predict, identify, paper, demo)
+COMMANDS = (fmu_build, simulate, generate, train, predict, identify, paper, demo, examples)
 
 EPILOG = ("exit status: 0 success; 1 the result is flagged (simulate stopped early, a demo run failed); "
           "2 bad input (one line naming the file, variable or value); 3 internal failure (one line with "

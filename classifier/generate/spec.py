@@ -346,11 +346,38 @@ def _pairs(r: _Reader | None, by: str, torque: Draw | None) -> PairSpec | None:
     return PairSpec(float(share), loss, float(gain), float(stiff))
 
 
+def bundled_specs() -> list[str]:
+    """Names of the specs that ship with the package (``datasets/specs/*.toml``: the checkout's or a
+    wheel's copy), e.g. ``["default", "demo", ...]``."""
+    from ..resources import data_file
+
+    return sorted(f.stem for f in data_file("specs").glob("*.toml"))
+
+
+def spec_path(spec: str | Path) -> Path:
+    """The file of ``spec``: a path as given, or the name of a bundled spec (``"default"``, ``"demo.toml"``)
+    when no such file exists and the name has no folder part.
+
+    >>> spec_path("demo").name
+    'demo.toml'
+    """
+    p = Path(spec)
+    if p.exists() or len(p.parts) != 1:
+        return p
+    from ..resources import data_file
+
+    bundled = data_file(f"specs/{p.stem}.toml")
+    return bundled if p.suffix in ("", ".toml") and bundled.is_file() else p
+
+
 def load_spec(path: str | Path) -> Spec:
-    """Read and validate a spec file; raises :class:`SpecError` (one line) on any mistake."""
-    p = Path(path)
+    """Read and validate a spec file, or a bundled spec by name (:func:`spec_path`); raises
+    :class:`SpecError` (one line) on any mistake, a missing spec with the names of the bundled ones."""
+    p = spec_path(path)
     try:
         text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SpecError(f"{p}: no such spec file; the bundled specs, by name: {', '.join(bundled_specs())}") from None
     except OSError as exc:
         raise SpecError(f"{p}: cannot read the spec: {exc.strerror or exc}") from None
     return parse_spec(text, str(p))

@@ -1,0 +1,100 @@
+"""The README cannot lie: every command it shows is checked against the command line's own parser and the
+checkout (tests/readme_commands.py), and the quick ones are run, in the README's order, in a temporary
+folder (``--help``, ``clamp simulate``, ``clamp examples``, ``clamp predict`` on files (``--no-physics``),
+and the examples of a mistake, which must be refused with status 2). The slow ones (``generate``,
+``train``, ``demo``, ``fmu build``, benchmarks) are checked, not run."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from classifier.cli.main import build_parser
+from tests.readme_commands import ROOT, Command, commands, problems
+
+README = ROOT / "README.md"
+#: sub-commands quick enough to run (seconds each).
+QUICK = ("simulate", "examples", "predict")
+
+
+def _runnable(cmd: Command) -> bool:
+    w = cmd.words
+    if w[0] != "clamp" or len(w) < 2:
+        return False
+    if cmd.mistake:
+        return True
+    placeholders = any(x.isupper() and len(x) > 1 or x in ("N", "...") for x in w)
+    if placeholders:
+        return False
+    return "--help" in w or (w[1] in QUICK and len(w) > 2 and "--baseline" not in w)
+
+
+def _run(cmd: Command, cwd: Path) -> subprocess.CompletedProcess:
+    argv = cmd.words[1:]
+    if argv[0] == "predict" and "--help" not in argv:
+        argv.append("--no-physics")                # the physics torque is benchmarked, not run here
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    return subprocess.run([sys.executable, "-m", "classifier.cli", *argv], cwd=cwd, env=env, capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_every_command_flag_and_path_the_readme_names_exists():
+    assert problems(README.read_text(), build_parser()) == []
+
+
+def test_the_readme_quick_commands_run(tmp_path):
+    for name in ("datasets", "docs"):             # the README's relative paths, from a folder of its own
+        (tmp_path / name).symlink_to(ROOT / name)
+    ran = []
+    for cmd in commands(README.read_text()):
+        if not _runnable(cmd):
+            continue
+        r = _run(cmd, tmp_path)
+        want = 2 if cmd.mistake else 0
+        assert r.returncode == want, f"README line {cmd.line}: `{cmd.text}` -> {r.returncode}: {r.stderr[-800:]}"
+        ran.append(cmd.words[1])
+    assert {"simulate", "predict"} <= set(ran), ran
+
+
+STALE = """
+### Installing anywhere (a wheel)
+
+    python3 -m venv ~/clamp && ~/clamp/bin/pip install dist/clamp_classifier-*.whl
+    ~/clamp/bin/clamp predict sweep_1g.csv sweep_2g.tdms
+
+Run `clamp train --data x.parquet --no-such-flag`, `clamp simulat` (no such command), then
+`python benchmarks/bench_startup.py --fast`; the samples are in `classifier/no_such_folder/`.
+"""
+
+
+def test_stale_claims_are_caught():
+    found = problems(STALE, build_parser())
+    text = "\n".join(found)
+    assert "sweep_1g.csv: no such file" in text and "sweep_2g.tdms: no such file" in text
+    assert "has no option --no-such-flag" in text
+    assert "x.parquet: no such file" in text
+    assert "has no sub-command 'simulat'" in text         # not shown as a mistake (no "->" after it)
+    assert "bench_startup.py has no option --fast" in text
+    assert "classifier/no_such_folder/" in text
+    assert len(found) == 7, found
+
+
+def test_a_shown_mistake_is_not_a_stale_claim():
+    text = "A misspelled command is answered with the nearest names (`clamp simulat` -> did you mean simulate?)."
+    [cmd] = commands(text)
+    assert cmd.mistake and problems(text, build_parser()) == []
+
+
+def test_outputs_of_earlier_commands_count_as_existing():
+    text = ("    clamp examples --out samples\n    clamp predict samples/protocol_1g_up.tdms\n\n"
+            "and then `clamp predict other/x.tdms`\n")
+    found = problems(text, build_parser())
+    assert len(found) == 1 and "other/x.tdms" in found[0], found
+
+
+def test_optional_parts_have_their_flags_checked():
+    good = "    clamp fmu build --out DIR [--casing] [--verbose]\n"
+    assert problems(good, build_parser()) == []
+    found = problems(good.replace("[--casing]", "[--casings]"), build_parser())
+    assert len(found) == 1 and "has no option --casings" in found[0], found
