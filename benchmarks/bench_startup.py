@@ -12,7 +12,11 @@ of the process (user + system; it varies less than the wall time on a shared mac
   the same run for the ratio; with ``--physics`` also with the clamp law's FMU fit;
 - the model's load alone in a fresh process: ``load_predictor`` (numpy part) against ``load_model`` (skops);
 - the imports that remain on the prediction path, each alone in a fresh process (minus the baseline): what
-  a lighter path would still have to shed.
+  a lighter path would still have to shed;
+- with ``--physics``, in this process: the identification behind the physics torque of the two protocol
+  recordings (:func:`classifier.identify.identification.identify`) and the whole physics torque, each the
+  median of ``--repeat`` runs, with their ratio to one FMU evaluation (both curves' sweeps once) measured
+  here too: the identification's cost in FMU evaluations, which a loaded machine does not change.
 """
 from __future__ import annotations
 
@@ -86,6 +90,37 @@ def timings(repeat: int, physics: bool, skops_model: Path, env) -> list[tuple[st
     return rows
 
 
+def _median_times(fn, repeat: int) -> tuple[float, float]:
+    """Median wall and CPU (this process) seconds of ``repeat`` calls of ``fn``."""
+    walls, cpus = [], []
+    for _ in range(repeat):
+        t, c = time.perf_counter(), time.process_time()
+        fn()
+        walls.append(time.perf_counter() - t)
+        cpus.append(time.process_time() - c)
+    return statistics.median(walls), statistics.median(cpus)
+
+
+def physics_in_process(repeat: int) -> list[tuple[str, tuple[float, float]]]:
+    """The physics torque's parts on the two protocol recordings, in this process (FMU loaded once)."""
+    sys.path.insert(0, str(ROOT))
+    from classifier.identify.fmu_sweep import FmuSweeper, with_sweep_rate
+    from classifier.identify.identification import check_curves, identify
+    from classifier.identify.torque import physics_torque, law_model
+    from classifier.rig.dispatch import load_curves
+
+    curves = [c for name in ("protocol_1g_up.tdms", "protocol_2g_up.tdms") for c in load_curves(SAMPLES / name)]
+    trimmed = check_curves(with_sweep_rate(curves))
+    with FmuSweeper() as sim:
+        sim.transmissibility(law_model(3.0), trimmed)
+        one = _median_times(lambda: sim.transmissibility(law_model(3.0), trimmed), repeat)
+    ident = identify(curves)
+    print(f"identification: {ident.fmu.message}")
+    return [("one FMU evaluation (2 sweeps, 40 s each) (baseline)", one),
+            ("identify (HB1 start, FMU Gauss-Newton)", _median_times(lambda: identify(curves), repeat)),
+            ("physics_torque (identify, posterior, law curves)", _median_times(lambda: physics_torque(curves), repeat))]
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--repeat", type=int, default=5, help="fresh processes per timing (median; default 5)")
@@ -98,6 +133,12 @@ def main(argv=None) -> int:
     print(f"{'what':48s} {'wall s':>8s} {'x baseline':>11s} {'CPU s':>7s} {'x baseline':>11s}")
     for name, (t, c) in rows:
         print(f"{name:48s} {t:8.3f} {t / base:11.1f} {c:7.3f} {c / base_cpu:11.1f}")
+    if a.physics:
+        rows = physics_in_process(a.repeat)
+        base, base_cpu = rows[0][1]
+        print(f"\nthe physics torque in this process, two protocol recordings ({'x one FMU evaluation'}):")
+        for name, (t, c) in rows:
+            print(f"  {name:46s} {t:8.3f} {t / base:11.1f} {c:7.3f} {c / base_cpu:11.1f}")
     print("\nimports alone (fresh process, minus the baseline):")
     for mod in IMPORTS:
         t, c = timed([PY, "-c", f"import {mod}"], a.repeat, env)

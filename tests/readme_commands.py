@@ -183,7 +183,9 @@ def _exists(word: str, produced: set) -> bool:
     w = word.rstrip("/")
     if any(w == p or w.startswith(p + "/") for p in produced):
         return True
-    if w.startswith(("/", "~")):
+    if w.startswith("/"):
+        return Path(w).exists()
+    if w.startswith("~"):
         return False
     rel = w.replace("classifier/_bundled/", "", 1)
     if any((ROOT / x).exists() or list(ROOT.glob(x)) for x in {w, rel}):

@@ -98,3 +98,33 @@ def test_optional_parts_have_their_flags_checked():
     assert problems(good, build_parser()) == []
     found = problems(good.replace("[--casing]", "[--casings]"), build_parser())
     assert len(found) == 1 and "has no option --casings" in found[0], found
+
+
+def test_the_demo_summary_shows_the_command_that_gives_its_baseline_answers(tmp_path, monkeypatch):
+    """The command the demo's summary (and console) shows for each baseline answer makes the same call the
+    demo made: the same baseline and today's files, the same baseline model (the demo's own, not the
+    shipped one the bare ``--baseline`` form uses)."""
+    from classifier import predict_baseline
+    from classifier.cli import demo
+    from classifier.cli.main import main
+
+    model = tmp_path / "demo.clamp-baseline"
+    files = {k: [tmp_path / f"{k}_{g}g.csv" for g in (1, 2)] for k in ("installation", "unchanged", "loss")}
+    for f in [model, *sum(files.values(), [])]:
+        f.write_text("x")
+    results = [{"session": k, "true_torque_now_nm": 10.0, "true_preload_loss_nm": 0.0,
+                "preload_loss_interval_nm": [0.0, 1.0], "change_exceeds_repeatability": False,
+                "preload_loss_nm": 0.5, "severity_set": ["tight"],
+                "command": demo.baseline_command(model, files["installation"], files[k])}
+               for k in ("unchanged", "loss")]
+    summary = "\n".join(demo._baseline_summary(results, {}))
+    assert problems(summary, build_parser()) == []
+    shown = [c for c in commands(summary) if "--baseline-model" in c.words]
+    assert len(shown) == 2
+    calls = []
+    monkeypatch.setattr(predict_baseline, "predict_with_baseline",
+                        lambda b, c, m, **kw: calls.append((list(map(str, b)), list(map(str, c)), str(m))) or {})
+    monkeypatch.setattr("classifier.cli.predict.baseline_text", lambda r: "")
+    for cmd, k in zip(shown, ("unchanged", "loss")):
+        assert main(cmd.words[1:]) == 0
+        assert calls[-1] == (list(map(str, files["installation"])), list(map(str, files[k])), str(model))

@@ -226,7 +226,8 @@ def _baseline_predictions(out: Path, baseline_path: Path, stages: _Stages) -> li
     for name in ("unchanged", "after a loss"):
         r = predict_with_baseline(sessions["installation"], sessions[name], baseline_path)
         r.update(session=name, true_torque_now_nm=BASELINE_CLAMP[name],
-                 true_preload_loss_nm=BASELINE_CLAMP["installation"] - BASELINE_CLAMP[name])
+                 true_preload_loss_nm=BASELINE_CLAMP["installation"] - BASELINE_CLAMP[name],
+                 command=baseline_command(baseline_path, sessions["installation"], sessions[name]))
         results.append(r)
     stages.done()
     return results
@@ -259,12 +260,22 @@ def _recordings_and_predictions(out: Path, model_path: Path, stages: _Stages) ->
     return results
 
 
+def baseline_command(model: Path, baseline_files, today_files) -> str:
+    """The ``clamp predict`` line that answers ``today_files`` against ``baseline_files`` with ``model``."""
+    return (f"clamp predict --baseline-model {model} --baseline {' '.join(map(str, baseline_files))} -- "
+            f"{' '.join(map(str, today_files))}")
+
+
 def _baseline_summary(baseline_results: list[dict], metrics: dict) -> list[str]:
-    """The baseline stage in the summary: the clamp's two answers, the report's section pointer."""
+    """The baseline stage in the summary: the clamp's two answers (each with the command that gives it),
+    the report's section pointer."""
+    commands = [f"`{r['command']}`" for r in baseline_results if r.get("command")]
     lines = ["", "## Against the clamp's own baseline (a small paired set)", "",
              "One clamp installed at 10 N m (the law's nominal assembly), recorded at installation and later in "
              "the paired set's protocol, answered by the baseline model trained on 120 pairs "
-             "(`demo.clamp-baseline`; `clamp predict --baseline B1 B2 -- C1 C2` does the same):", "",
+             "(`demo.clamp-baseline`; without `--baseline-model`, `clamp predict --baseline` uses the shipped "
+             "baseline model instead, trained on 2,500 pairs, and answers differently). The same answers from "
+             "the command line:", "", *[f"    {c.strip('`')}" for c in commands], "",
              "| today | true preload lost (N m) | change beyond repeatability | preload lost (N m), 90 % interval | "
              "severity now (90 % set) |", "|---|---|---|---|---|"]
     for r in baseline_results:
@@ -357,6 +368,7 @@ def run_demo(out: Path) -> int:
     baseline_results = _baseline_predictions(out, baseline_path, stages)
     text = _summary(out, rows, backbone, training, predictions, baseline_results, stages)
     print(text.split("## Training")[0])
+    print("\n".join(_baseline_summary(baseline_results, training["metrics"])).strip() + "\n")
     print(f"pictures and summary in {out}/ ({time.time() - stages.t0:.0f} s)")
     return OK if all(r["status"] == "ok" for r in rows) else FLAGGED
 

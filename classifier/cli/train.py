@@ -248,6 +248,10 @@ def cmd_train(args) -> int:
     return OK
 
 
+#: where ``clamp train`` writes its model without --out: under out/, which git ignores.
+DEFAULT_OUT = "out/clamp.clamp-model"
+
+
 def add_train_parser(subparsers) -> argparse.ArgumentParser:
     """Register ``train`` on an argparse subparsers object; returns the new parser (func = cmd_train)."""
     p = subparsers.add_parser(
@@ -260,8 +264,10 @@ def add_train_parser(subparsers) -> argparse.ArgumentParser:
                     "installation session) is trained beside it, written to --baseline-out, and the report gets "
                     "its section: issue 17's targets, its figures, its ceilings and the single-session figures.")
     p.add_argument("--data", nargs="+", required=True, metavar="FILE", help="training Parquet file(s)")
-    p.add_argument("--out", required=True, metavar="MODEL", help="model file to write (e.g. clamp.clamp-model)")
-    p.add_argument("--report", metavar="DIR", help="write metrics.json and figures here")
+    p.add_argument("--out", default=DEFAULT_OUT, metavar="MODEL",
+                   help=f"model file to write (default {DEFAULT_OUT}, under the git-ignored out/)")
+    p.add_argument("--report", metavar="DIR", help="write metrics.json, report.md and the figures here "
+                                                   "(e.g. out/report)")
     p.add_argument("--test", nargs="+", metavar="FILE", help="held-out Parquet file(s) evaluated in the report, "
                                                               "beside the ceilings on the same assemblies")
     p.add_argument("--extra-test", nargs="+", metavar="NAME=FILE",

@@ -31,6 +31,7 @@ from ..errors import ClampError
 from ..fmu import fmu_identity, fmu_path
 from .execute import run_dask, run_local
 from .sampling import check_against_law
+from .progress import ProgressLines
 from .spec import Spec, load_spec
 from .storage import (done_chunks, merge, parts_dir, read_manifest, read_metadata, schema_for, write_manifest,
                       write_part)
@@ -80,8 +81,10 @@ def generate(spec_path: str | os.PathLike, out: str | os.PathLike, *, workers: i
 
     workers : local processes (default: one per core; 1 runs in this process). scheduler : a Dask
     scheduler address (or Cluster) instead. chunk_size : samples per part file (default
-    :func:`default_chunk_size`; a resumed run keeps its own). progress : tqdm bar (default: only on a
-    terminal). on_chunk : called with (i0, i1) after each chunk is saved.
+    :func:`default_chunk_size`; a resumed run keeps its own). progress : ``None`` (default) or ``True``: a
+    tqdm bar on a terminal, else progress lines on stderr with counts and the time left
+    (:class:`~classifier.generate.progress.ProgressLines`); ``False``: none. on_chunk : called with
+    (i0, i1) after each chunk is saved.
 
     Returns a summary: out, samples, status_counts, seconds, samples_per_s, resumed_from.
     out : the Parquet file; its folder is created if missing.
@@ -152,14 +155,21 @@ def _manifest(spec: Spec, spec_path, out: Path, folder: Path, resume: bool, chun
     return manifest
 
 
+def _progress(spec: Spec, resumed_from: int, bar: bool, lines: bool):
+    """A tqdm bar on a terminal, plain progress lines elsewhere (a log, a pipe, CI), or nothing."""
+    if lines:
+        return ProgressLines(spec.samples, f"clamp generate {spec.name}", "samples", initial=resumed_from)
+    return tqdm(total=spec.samples, initial=resumed_from, unit="sample", disable=not bar, smoothing=0.05,
+                desc=spec.name, dynamic_ncols=True)
+
+
 def _save_chunks(stream, spec: Spec, folder: Path, resumed_from: int, progress: bool | None,
                  on_chunk: Callable[[int, int], None] | None) -> float:
     """Write each chunk of ``stream`` as a part file as it comes, with a progress bar; returns the seconds."""
     schema = schema_for(spec)
-    show = sys.stderr.isatty() if progress is None else progress
+    show = progress is not False
     t0 = time.perf_counter()
-    with tqdm(total=spec.samples, initial=resumed_from, unit="sample", disable=not show, smoothing=0.05,
-              desc=spec.name, dynamic_ncols=True) as bar:
+    with _progress(spec, resumed_from, show and sys.stderr.isatty(), show and not sys.stderr.isatty()) as bar:
         try:
             for i0, i1, rows in stream:
                 write_part(folder, i0, i1, rows, schema)

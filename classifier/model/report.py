@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ..features import FEATURES, features_of_peak_table
+from ..generate.progress import ProgressLines
 from ..paper_data import rig_tables
 from .against_ceiling import compare, markdown as ceiling_markdown
 from .baseline_report import baseline_markdown, baseline_section
@@ -219,20 +220,25 @@ def write_report(model, out_dir: str | os.PathLike, train_data: Dataset | None =
     metrics = {"info": model.info, "feature_sets": model.feature_sets}
     tests = dict({"held_out": test} if test is not None else {}, **(extra_tests or {}))
     _refuse_leaks(train_data, tests)
+    steps = _steps(model, train_data, tests, pairs, log)
     md = ["# Training report", ""]
-    md += _held_out_sections(model, train_data, tests, out, metrics, log)
+    md += _held_out_sections(model, train_data, tests, out, metrics, log, steps)
     md += _law_shift_section(model, train_data, tests, metrics, log)
+    steps.done("curve features against physical parameters", len(tests) >= 2 and train_data is not None)
     metrics["paper_tables"] = paper_predictions(model)
-    cv_md, top = _cross_validation_section(model, out, metrics, importance_repeats)
+    cv_md, top = _cross_validation_section(model, out, metrics, importance_repeats, steps)
     md += cv_md
     if train_data is not None:
         paper = features_of_peak_table(rig_tables(), g_n=9.8)
         plot_features_vs_torque(train_data.frame, top, out / "features_vs_torque.png", paper)
         md += ["![features against torque](features_vs_torque.png)", ""]
+        steps.done("features against torque")
     if pairs is not None:
         section = baseline_section(pairs, single=model, single_held_out=metrics.get("held_out"), log=log)
         metrics["baseline_mode"] = section
         md += [baseline_markdown(section), ""]
+        steps.done("the baseline mode beside its ceilings")
+    steps.close()
     with open(out / "metrics.json", "w") as f:
         json.dump(metrics, f, indent=1, default=lambda o: o.item() if hasattr(o, "item") else str(o))
     (out / "report.md").write_text("\n".join(md))
@@ -249,12 +255,43 @@ def _refuse_leaks(train_data: Dataset | None, tests: dict) -> None:
                              f"{shared[0]}): made with the same seed; generate it with another seed")
 
 
-def _held_out_sections(model, train_data, tests: dict, out: Path, metrics: dict, log) -> list[str]:
+class _Steps:
+    """The report's steps as progress lines (count, time so far, about how long is left) through ``log``."""
+
+    def __init__(self, n: int, log):
+        self.lines = ProgressLines(n, "clamp train: report", "steps", every_fraction=0.0, every_s=0.0,
+                                   emit=log) if log is not None and n > 0 else None
+
+    def done(self, what: str, happened: bool = True) -> None:
+        if self.lines is not None and happened:
+            self.lines.what = f"clamp train: report ({what} done)"
+            self.lines.update(1)
+
+    def close(self) -> None:
+        if self.lines is not None:
+            self.lines.what = "clamp train: report"
+            self.lines.close()
+
+
+def _steps(model, train_data, tests: dict, pairs, log) -> _Steps:
+    """How many steps :func:`write_report` will take: per test set its figures and (with the training
+    data) its ceilings; the law-shift comparison (two or more test sets); the cross-validation pictures
+    and the permutation importance (with out-of-fold predictions); features against torque (with the
+    training data); the baseline mode."""
+    with_data = train_data is not None
+    oof = getattr(model, "oof", None)
+    n = len(tests) * (2 if with_data else 1) + (len(tests) >= 2 and with_data) + with_data + (pairs is not None)
+    return _Steps(n + 2 * bool(oof and model.set_models[0].name in oof), log)
+
+
+def _held_out_sections(model, train_data, tests: dict, out: Path, metrics: dict, log, steps=None) -> list[str]:
     """Per test set: its figures (into ``metrics``), predictions CSV, confusion picture, and the table
     beside the ceilings (with the training data)."""
     md = []
+    steps = steps or _Steps(0, None)
     for name, t in tests.items():
         held, frame = evaluate_model(model, t)
+        steps.done(f"{name}: figures")
         metrics[name] = held
         frame.to_csv(out / f"{name}_predictions.csv", index=False)
         plot_confusion(held["confusion"], f"{name.replace('_', ' ')} ({held['n']} assemblies), "
@@ -262,6 +299,7 @@ def _held_out_sections(model, train_data, tests: dict, out: Path, metrics: dict,
         md += [f"## {name.replace('_', ' ')}: {held['n']} assemblies", ""]
         if train_data is not None:
             rows = compare(model, train_data, t, held_out=held, log=log)
+            steps.done(f"{name}: beside the ceilings")
             metrics[f"{name}_against_ceiling"] = rows
             md += [ceiling_markdown(rows), ""]
         md += [f"![confusion](confusion_{name}.png)", ""]
@@ -285,7 +323,8 @@ def _law_shift_section(model, train_data, tests: dict, metrics: dict, log) -> li
             "law neither was trained on.", "", shift_markdown(shift), ""]
 
 
-def _cross_validation_section(model, out: Path, metrics: dict, importance_repeats: int) -> tuple[list[str], list]:
+def _cross_validation_section(model, out: Path, metrics: dict, importance_repeats: int,
+                              steps=None) -> tuple[list[str], list]:
     """The richest feature set's out-of-fold confusion, calibration and permutation importance (with
     ``model.oof``). Returns the Markdown and the features to plot against torque (the most important)."""
     oof = getattr(model, "oof", None)
@@ -299,9 +338,12 @@ def _cross_validation_section(model, out: Path, metrics: dict, importance_repeat
                    f"bal. acc. {cv['balanced_accuracy']:.3f}", out / f"confusion_{top_set.name}.png")
     plot_calibration(o["rank"], o["proba"], f"{label}: out-of-fold calibration",
                      out / f"calibration_{top_set.name}.png")
+    steps = steps or _Steps(0, None)
+    steps.done("confusion and calibration pictures")
     imp = permutation_importance_oof(top_set, o, n_repeats=importance_repeats)
     metrics["permutation_importance"] = {top_set.name: imp}
     plot_importance(imp, f"{label}: permutation importance (grouped CV)", out / f"importance_{top_set.name}.png")
+    steps.done("permutation importance")
     top = [n for n, _ in sorted(imp.items(), key=lambda kv: -kv[1])[:9]]
     return [f"## Grouped cross-validation ({label})", "",
             f"![confusion](confusion_{top_set.name}.png) ![calibration](calibration_{top_set.name}.png) "
