@@ -377,7 +377,8 @@ def load_spec(path: str | Path) -> Spec:
     try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise SpecError(f"{p}: no such spec file; the bundled specs, by name: {', '.join(bundled_specs())}") from None
+        raise SpecError(f"{p}: cannot read the spec: no such file (the bundled specs, by name: "
+                        f"{', '.join(bundled_specs())})") from None
     except OSError as exc:
         raise SpecError(f"{p}: cannot read the spec: {exc.strerror or exc}") from None
     return parse_spec(text, str(p))
