@@ -17,6 +17,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import zipfile
 from pathlib import Path
 from xml.etree import ElementTree
@@ -134,6 +135,13 @@ def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None =
     return {v: out / f"ClampPipe-fmi{v}.fmu" for v in FMI_VERSIONS}
 
 
+def _say_building(cache: Path) -> float:
+    """Tell the user (stderr) why the command waits: the first use builds the FMUs. Returns the start time."""
+    print(f"clamp: building the FMUs from their C sources into {cache} (first use, or the sources changed; "
+          "about a minute, once) ...", file=sys.stderr, flush=True)
+    return time.monotonic()
+
+
 def fmu_path(fmi_version: int = 2, model: str = "ClampPipe") -> Path:
     """Path of one of the package's own FMUs, built (or rebuilt after a source change) on first use.
 
@@ -155,7 +163,9 @@ def fmu_path(fmi_version: int = 2, model: str = "ClampPipe") -> Path:
         fcntl.flock(lock, fcntl.LOCK_EX)
         if not target.is_file() or not stamp.is_file() or stamp.read_text().strip() != digest:
             stamp.unlink(missing_ok=True)
+            t0 = _say_building(cache)
             build_fmus(cache, build_dir=cache / ".cmake")
+            print(f"clamp: FMUs built in {time.monotonic() - t0:.0f} s", file=sys.stderr, flush=True)
             stamp.write_text(digest + "\n")
     return target
 
