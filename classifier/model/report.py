@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..features import FEATURES, features_of_peak_table
+from ..features import features_of_peak_table
 from ..generate.progress import ProgressLines
 from ..paper_data import rig_tables
 from .against_ceiling import compare, markdown as ceiling_markdown
@@ -33,37 +33,9 @@ from .baseline_report import baseline_markdown, baseline_section
 from .dataset import SEVERITIES, Dataset, severity_of, shared_assemblies
 from .evaluate import evaluate_model
 from .law_shift import markdown as shift_markdown, physical_vs_curves
+from .figures import (plot_calibration, plot_confusion, plot_features_vs_torque, plot_importance,  # noqa: F401
+                      reliability, set_label)
 from .torque_model import TorqueBinClassifier
-
-_COLORS = {"severe": "tab:red", "loose": "tab:orange", "tight": "tab:green"}
-
-
-_SET_WORDS = {"two_level_hysteresis": "two levels, up and down sweeps", "two_level_curve": "two levels, curves",
-              "two_level_peak": "two levels, peaks only", "one_level_hysteresis": "one level, up and down sweeps",
-              "one_level_curve": "one level, curve", "one_level_peak": "one level, peak only"}
-
-
-def set_label(name: str) -> str:
-    """A feature set's name in words (for titles)."""
-    return _SET_WORDS.get(name, name.replace("_", " "))
-
-
-def feature_label(name: str, width: int = 48) -> str:
-    """A feature's description in words with its unit (for axes), shortened to ``width`` characters."""
-    f = next((f for f in FEATURES if f.name == name), None)
-    if f is None:
-        return name
-    text = f.description if len(f.description) <= width else f.description[: width - 1].rstrip() + "..."
-    return f"{text} [{f.unit}]"
-
-
-def _plt():
-    import matplotlib  # ~1 s: only when the report draws its pictures
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def paper_predictions(model) -> list[dict]:
@@ -76,65 +48,6 @@ def paper_predictions(model) -> list[dict]:
         d["severity_true"] = str(severity_of([torque])[0])
         out.append(d)
     return out
-
-
-def plot_confusion(confusion, title: str, path: Path) -> None:
-    """Confusion matrix (rows true, columns predicted) with counts and row fractions."""
-    plt = _plt()
-    c = np.asarray(confusion, dtype=float)
-    frac = c / np.maximum(c.sum(axis=1, keepdims=True), 1)
-    fig, ax = plt.subplots(figsize=(4.6, 4.0))
-    ax.imshow(frac, cmap="Blues", vmin=0, vmax=1)
-    for i in range(c.shape[0]):
-        for j in range(c.shape[1]):
-            ax.text(j, i, f"{int(c[i, j])}\n{frac[i, j]:.0%}", ha="center", va="center",
-                    color="white" if frac[i, j] > 0.5 else "black", fontsize=9)
-    ax.set_xticks(range(3), SEVERITIES)
-    ax.set_yticks(range(3), SEVERITIES)
-    ax.set_xlabel("predicted")
-    ax.set_ylabel("true")
-    ax.set_title(title, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-
-
-def reliability(y, p, weight=None, n_bins: int = 8):
-    """Weighted reliability curve: per quantile bin of p, (mean p, weighted frequency of y == 1)."""
-    y, p = np.asarray(y, float), np.asarray(p, float)
-    w = np.ones_like(p) if weight is None else np.asarray(weight, float)
-    edges = np.unique(np.quantile(p, np.linspace(0, 1, n_bins + 1)))
-    idx = np.clip(np.searchsorted(edges, p, side="right") - 1, 0, len(edges) - 2)
-    mean, freq = [], []
-    for b in range(len(edges) - 1):
-        sel = idx == b
-        if sel.any():
-            mean.append(np.average(p[sel], weights=w[sel]))
-            freq.append(np.average(y[sel], weights=w[sel]))
-    return np.array(mean), np.array(freq)
-
-
-def plot_calibration(rank, proba, title: str, path: Path, class_weight=None, n_bins: int = 8) -> None:
-    """Reliability diagram per class (one vs rest), quantile bins. ``class_weight`` (per rank) re-weights the
-    rows, e.g. 1 / training prior for probabilities stated for equal class frequencies."""
-    plt = _plt()
-    rank = np.asarray(rank)
-    w = None if class_weight is None else np.asarray(class_weight, float)[rank]
-    fig, ax = plt.subplots(figsize=(4.6, 4.2))
-    ax.plot([0, 1], [0, 1], "k:", lw=1, label="perfect")
-    for k, name in enumerate(SEVERITIES):
-        yk = (rank == k).astype(int)
-        if yk.min() == yk.max():
-            continue
-        mean, frac = reliability(yk, proba[:, k], w, n_bins)
-        ax.plot(mean, frac, "o-", color=_COLORS[name], label=name)
-    ax.set_xlabel("predicted probability")
-    ax.set_ylabel("observed frequency" + (" (classes weighted equal)" if w is not None else ""))
-    ax.set_title(title, fontsize=9)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
 
 
 def permutation_importance_oof(set_model, oof, n_repeats: int = 3, random_state: int = 0) -> dict[str, float]:
@@ -153,45 +66,6 @@ def permutation_importance_oof(set_model, oof, n_repeats: int = 3, random_state:
                 Xp[:, j] = rng.permutation(Xp[:, j])
                 rise[j] += np.mean(est.predict_distribution(Xp).crps_log(torque[te])) - base
     return {n: float(d / (len(oof["folds"]) * n_repeats)) for n, d in zip(set_model.features, rise)}
-
-
-def plot_importance(importance: dict[str, float], title: str, path: Path) -> None:
-    plt = _plt()
-    items = sorted(importance.items(), key=lambda kv: kv[1])
-    fig, ax = plt.subplots(figsize=(5.5, 0.22 * len(items) + 1.2))
-    ax.barh([feature_label(n) for n, _ in items], [v for _, v in items], color="tab:blue")
-    ax.set_xlabel("rise of the ranked probability score when permuted")
-    ax.set_title(title, fontsize=9)
-    ax.tick_params(axis="y", labelsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-
-
-def plot_features_vs_torque(frame, features: list[str], path: Path, paper: dict | None = None) -> None:
-    """Scatter of each feature against torque, coloured by severity; the paper's values as black stars."""
-    plt = _plt()
-    n = len(features)
-    cols = 3
-    rows = int(np.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(4.0 * cols, 3.0 * rows), squeeze=False)
-    for ax, name in zip(axes.ravel(), features):
-        for sev in SEVERITIES:
-            sel = frame["severity"] == sev
-            ax.scatter(frame.loc[sel, "torque_nm"], frame.loc[sel, name], s=5, alpha=0.5, color=_COLORS[sev],
-                       label=sev)
-        if paper:
-            t = list(paper)
-            v = [paper[k].get(name, np.nan) for k in t]
-            ax.scatter(t, v, marker="*", s=90, color="black", label="paper (Tables 3-5)", zorder=3)
-        ax.set_xlabel("torque (N m)")
-        ax.set_ylabel(feature_label(name), fontsize=8)
-    for ax in axes.ravel()[n:]:
-        ax.set_visible(False)
-    axes[0, 0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def write_report(model, out_dir: str | os.PathLike, train_data: Dataset | None = None,
@@ -294,8 +168,9 @@ def _held_out_sections(model, train_data, tests: dict, out: Path, metrics: dict,
         steps.done(f"{name}: figures")
         metrics[name] = held
         frame.to_csv(out / f"{name}_predictions.csv", index=False)
-        plot_confusion(held["confusion"], f"{name.replace('_', ' ')} ({held['n']} assemblies), "
-                       f"balanced accuracy {held['balanced_accuracy']:.3f}", out / f"confusion_{name}.png")
+        plot_confusion(held["confusion"], f"{name.replace('_', ' ')}: {held['n']} assemblies the model never saw; "
+                       f"balanced accuracy {held['balanced_accuracy']:.3f} (0.333 by chance)",
+                       out / f"confusion_{name}.png")
         md += [f"## {name.replace('_', ' ')}: {held['n']} assemblies", ""]
         if train_data is not None:
             rows = compare(model, train_data, t, held_out=held, log=log)
@@ -334,15 +209,18 @@ def _cross_validation_section(model, out: Path, metrics: dict, importance_repeat
     label = set_label(top_set.name)
     o = oof[top_set.name]
     cv = top_set.cv["cv"] if "cv" in top_set.cv else top_set.cv
-    plot_confusion(cv["confusion"], f"{label}: grouped CV, {top_set.family}, "
-                   f"bal. acc. {cv['balanced_accuracy']:.3f}", out / f"confusion_{top_set.name}.png")
-    plot_calibration(o["rank"], o["proba"], f"{label}: out-of-fold calibration",
+    plot_confusion(cv["confusion"], f"{label}: cross-validation grouped by assembly (each clamp answered by a "
+                   f"{top_set.family} model that never saw it); balanced accuracy {cv['balanced_accuracy']:.3f} "
+                   "(0.333 by chance)", out / f"confusion_{top_set.name}.png")
+    plot_calibration(o["rank"], o["proba"], f"{label}: are the class probabilities right? (out of fold, "
+                     "cross-validation grouped by assembly)",
                      out / f"calibration_{top_set.name}.png")
     steps = steps or _Steps(0, None)
     steps.done("confusion and calibration pictures")
     imp = permutation_importance_oof(top_set, o, n_repeats=importance_repeats)
     metrics["permutation_importance"] = {top_set.name: imp}
-    plot_importance(imp, f"{label}: permutation importance (grouped CV)", out / f"importance_{top_set.name}.png")
+    plot_importance(imp, f"{label}: the features the model relies on (permutation importance, cross-validation "
+                         "grouped by assembly)", out / f"importance_{top_set.name}.png")
     steps.done("permutation importance")
     top = [n for n, _ in sorted(imp.items(), key=lambda kv: -kv[1])[:9]]
     return [f"## Grouped cross-validation ({label})", "",
