@@ -39,7 +39,8 @@ def add_parser(subparsers):
     """Register ``generate`` on an argparse subparsers object; returns its parser."""
     g = subparsers.add_parser("generate", help="make a dataset: clamps sampled from a spec, run through the FMU",
                               description="Make a Parquet dataset from a spec (datasets/specs/README.md).")
-    g.add_argument("--spec", required=True, help="spec file (TOML), e.g. datasets/specs/default.toml")
+    g.add_argument("--spec", required=True, help="spec file (TOML), e.g. datasets/specs/default.toml, or the name "
+                                                 "of a bundled spec: default, demo, small, heldout, pairs, ...")
     g.add_argument("--out", required=True, help="Parquet file to write (its folder is created if missing)")
     g.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per core)")
     g.add_argument("--scheduler", default=None, metavar="ADDRESS",

@@ -2,12 +2,14 @@
 
     clamp fmu build --out DIR [--casing]   build ClampPipe-fmi2/-fmi3.fmu (with --casing also EngineCasing-*)
     clamp simulate [--set NAME=VALUE ...] --stop-time T --step DT [--out CSV]
-    clamp generate --spec SPEC --out FILE [--workers N] [--scheduler ADDRESS] [--resume]
-    clamp train --data FILE... --out MODEL [--report DIR]
+    clamp generate --spec SPEC --out FILE [--workers N] [--scheduler ADDRESS] [--resume]   (SPEC: a file or
+                                     the name of a bundled spec, e.g. default, demo, small)
+    clamp train --data FILE... [--out MODEL] [--report DIR]   (MODEL default out/clamp.clamp-model)
     clamp predict FILE... [--model MODEL] [--json] [--plot PNG]
     clamp identify FILE... [--out FMU] [--plot PNG] [--json]
     clamp paper [--out DIR]          regenerate docs/paper-reproduction.md and its figures
     clamp demo [--out DIR]           the main job
+    clamp examples --out DIR         copy the sample rig recordings that ship with the package into DIR
 
 Exit statuses: :mod:`classifier.cli.errors` (0 success, 1 flagged result, 2 bad input with a one-line
 reason, 3 internal failure with the path of its log, 130 interrupted). Every command module imports its
