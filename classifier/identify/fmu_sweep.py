@@ -15,6 +15,8 @@ Example
 """
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -106,20 +108,31 @@ def sweep_setup(curve: TransmissibilityCurve, rate: float | None = None, g_n: fl
 
 
 class FmuSweeper:
-    """One ClampPipe FMU instance that re-runs data sweeps for trial parameters.
+    """ClampPipe FMU instances that re-run data sweeps for trial parameters.
 
     fmi_version : 2 or 3. tolerance : the FMU integrator's relative tolerance.
+    workers : FMU instances run side by side, one curve each, in threads (the FMU's C code runs without
+        Python's lock); default: 2 when the machine has 2 or more cores, else 1. The answers do not depend
+        on it (each sweep starts from the instance's reset).
     ``n_runs`` counts the sweeps run (for reports).
     """
 
-    def __init__(self, fmi_version: int = 2, tolerance: float = 1e-7, path=None):
-        self._fmu = ClampPipe(fmi_version, path=path)
+    def __init__(self, fmi_version: int = 2, tolerance: float = 1e-7, path=None, workers: int | None = None):
+        self._fmi_version, self._path = fmi_version, path
+        self._fmus = [ClampPipe(fmi_version, path=path)]
+        self.workers = max(1, int(workers if workers is not None else min(2, os.cpu_count() or 1)))
+        self._pool = None
         self.tolerance = tolerance
         self.n_runs = 0
         self.last_status: list[tuple[str, str]] = []
 
     def close(self):
-        self._fmu.close()
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+        for fmu in self._fmus:
+            fmu.close()
+        self._fmus = []
 
     def __enter__(self):
         return self
@@ -127,11 +140,28 @@ class FmuSweeper:
     def __exit__(self, *exc):
         self.close()
 
-    def run(self, model: ClampParameters, setup: SweepSetup) -> tuple[TransmissibilityCurve | None, str, str]:
-        """One FMU sweep (curve in visit order, status, message)."""
+    def run(self, model: ClampParameters, setup: SweepSetup, instance: int = 0
+            ) -> tuple[TransmissibilityCurve | None, str, str]:
+        """One FMU sweep on FMU instance ``instance`` (curve in visit order, status, message)."""
         proto = SweepProtocol(setup.f_low, setup.f_high, setup.rate, setup.resolution, setup.g_n, self.tolerance)
-        self.n_runs += 1
-        return run_sweep(self._fmu, model.fmu_parameters(), setup.level_g, setup.direction, proto)
+        return run_sweep(self._fmus[instance], model.fmu_parameters(), setup.level_g, setup.direction, proto)
+
+    def _runs(self, model: ClampParameters, setups: Sequence[SweepSetup]) -> list:
+        """The sweeps of ``setups`` in order, side by side on up to ``workers`` instances."""
+        n = min(self.workers, len(setups))
+        self.n_runs += len(setups)
+        if n <= 1:
+            return [self.run(model, s) for s in setups]
+        while len(self._fmus) < n:
+            self._fmus.append(ClampPipe(self._fmi_version, path=self._path))
+        if self._pool is None:
+            self._pool = ThreadPoolExecutor(self.workers)
+        jobs = [self._pool.submit(self._chain, model, setups[k::n], k) for k in range(n)]
+        chains = [j.result() for j in jobs]
+        return [chains[i % n][i // n] for i in range(len(setups))]
+
+    def _chain(self, model, setups, instance: int) -> list:
+        return [self.run(model, s, instance) for s in setups]
 
     def transmissibility(self, model: ClampParameters, curves: Sequence[TransmissibilityCurve],
                          setups: Sequence[SweepSetup] | None = None) -> list[np.ndarray]:
@@ -139,8 +169,7 @@ class FmuSweeper:
         setups = setups or [sweep_setup(c) for c in curves]
         out = []
         self.last_status = []
-        for c, s in zip(curves, setups):
-            sim, status, message = self.run(model, s)
+        for c, (sim, status, message) in zip(curves, self._runs(model, setups)):
             self.last_status.append((status, message))
             if sim is None:
                 out.append(np.full(c.frequency.shape, np.nan))
