@@ -26,6 +26,8 @@ import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parents[1]
 #: folders a path span may start with (the checkout's own); build/ and out/ are made by running.
 TOP = ("classifier/", "datasets/", "docs/", "fmu_src/", "benchmarks/", "tests/", "examples/", ".ci/")
@@ -75,13 +77,27 @@ def _code_lines(text: str):
 
 
 def _spans(text: str):
-    """(line number, span, mistake) of every inline code span outside code blocks."""
-    out = []
+    """(line number, span, mistake) of every inline code span outside code blocks; a span may run over a
+    line break inside a paragraph (it is read with the break as a space)."""
+    out, para = [], []                       # para: (line number, text) of the paragraph so far
+
+    def flush():
+        joined = " ".join(t for _, t in para)
+        starts = np.cumsum([0] + [len(t) + 1 for _, t in para])
+        for m in re.finditer(r"`([^`]+)`", joined):
+            line = para[int(np.searchsorted(starts, m.start(), side="right")) - 1][0]
+            out.append((line, m.group(1), joined[m.end():].lstrip().startswith("->")))
+        para.clear()
+
+    fenced = False
     for i, line in enumerate(text.splitlines(), 1):
-        if line.startswith("    "):
+        if line.lstrip().startswith("```"):
+            fenced = not fenced
+        if fenced or line.startswith("    ") or not line.strip() or line.lstrip().startswith("```"):
+            flush()
             continue
-        for m in re.finditer(r"`([^`]+)`", line):
-            out.append((i, m.group(1), line[m.end():].lstrip().startswith("->")))
+        para.append((i, line.strip()))
+    flush()
     return out
 
 
@@ -168,6 +184,8 @@ def check_clamp(cmd: Command, parser, produced: set) -> list[str]:
         if w.startswith("-"):
             action = opts.get(w.split("=", 1)[0])
             continue
+        if re.fullmatch(r"[A-Za-z_]\w*=\S+", w):       # NAME=FILE: the file is what must exist
+            w = w.split("=", 1)[1]
         if action is not None and _is_output(action):
             produced.add(w.rstrip("/"))
         elif _is_file(w) and not _exists(w, produced):

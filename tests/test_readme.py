@@ -128,3 +128,12 @@ def test_the_demo_summary_shows_the_command_that_gives_its_baseline_answers(tmp_
     for cmd, k in zip(shown, ("unchanged", "loss")):
         assert main(cmd.words[1:]) == 0
         assert calls[-1] == (list(map(str, files["installation"])), list(map(str, files[k])), str(model))
+
+
+def test_a_span_over_a_line_break_and_name_equals_file_are_read():
+    text = ("Made by `clamp train --data datasets/generated/d.parquet --extra-test\nalt=nowhere/x.parquet` "
+            "and `clamp train --data\ndatasets/generated/d.parquet --no-such`.\n")
+    found = problems(text, build_parser())
+    assert len(found) == 2, found
+    assert found[0].startswith("line 1:") and "nowhere/x.parquet: no such file" in found[0]
+    assert found[1].startswith("line 2:") and "has no option --no-such" in found[1]
