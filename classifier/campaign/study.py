@@ -37,12 +37,9 @@ from .calibrate import calibrate
 from .law_fit import PRIOR_SD
 from .manifest import read_manifest
 from .rig_model import rig_spec_text
-from .synthetic import write_campaign
+from .synthetic import campaign_clamps, write_campaign
 
 __all__ = ["final_rig", "main"]
-
-TORQUES = (1.0, 2.0, 4.0, 6.0, 9.0, 12.0)
-
 
 def final_rig(seed: int = 2026, width: float = 1.0, length: float = 0.5, scale: float = 1 / 3) -> RigLaw:
     """The study's rig (module docstring)."""
@@ -70,8 +67,7 @@ def run(work: Path, samples: int, test: int, workers: int, log=print) -> dict:
         raise SystemExit(f"{work}: holds another rig's study; choose another --work")
     (work / "truth.toml").write_text(spec_text)
     spec = parse_spec(spec_text, str(work / "truth.toml"))
-    clamps = [(f"t{t:g}-{j}", t, ["s1", "s2"] if j < 2 and t in (2.0, 4.0, 6.0, 9.0) else ["s1"])
-              for t in TORQUES for j in range(4)]
+    clamps = campaign_clamps("day")
     manifest = work / "campaign" / "campaign.toml"
     if not manifest.exists():
         t0 = time.perf_counter()

@@ -3,6 +3,11 @@
 manifest. For trying ``clamp calibrate`` without a rig, for the tests and for ``benchmarks/bench_calibrate.py``;
 never a measurement.
 
+    python -m classifier.campaign.synthetic --out out/campaign [--size small|day]
+
+``small``: 6 clamp sessions (3 torques x 2 clamps, one of them measured twice), about a minute to write; ``day``:
+the campaign issue 21 names, 24 labelled clamps at 6 torques and 8 of them measured again (32 sessions).
+
 Example
 -------
 >>> spec = world_spec("alternative", 0.3)           # the alternative law, a third of the default scatter
@@ -24,7 +29,7 @@ from ..rig.csv_io import write_csv
 from ..rig.synthesize import synthesize_recording
 from ..rig.tdms_io import write_tdms
 
-__all__ = ["world_spec", "identified_of", "write_campaign"]
+__all__ = ["world_spec", "identified_of", "write_campaign", "campaign_clamps"]
 
 
 def world_spec(law: str = "calibrated", scale: float = 1.0):
@@ -77,3 +82,32 @@ def write_campaign(folder, clamps: list[tuple[str, float, list[str]]], *, law: s
     manifest = folder / "campaign.toml"
     manifest.write_text("\n".join(lines), encoding="utf-8")
     return manifest, truth
+
+
+def campaign_clamps(size: str = "small") -> list[tuple[str, float, list[str]]]:
+    """The clamps of a synthetic campaign: ``"small"`` (6 sessions) or ``"day"`` (32 sessions; module docstring)."""
+    if size == "small":
+        return [("c1", 1.5, ["s1", "s2"]), ("c2", 1.5, ["s1"]), ("c3", 5.0, ["s1"]), ("c4", 5.0, ["s1"]),
+                ("c5", 10.0, ["s1"])]
+    if size == "day":
+        return [(f"t{t:g}-{j}", t, ["s1", "s2"] if j < 2 and t in (2.0, 4.0, 6.0, 9.0) else ["s1"])
+                for t in (1.0, 2.0, 4.0, 6.0, 9.0, 12.0) for j in range(4)]
+    raise ValueError(f"size must be 'small' or 'day', not {size!r}")
+
+
+def main(argv=None) -> int:
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="python -m classifier.campaign.synthetic",
+                                 description="write a synthetic calibration campaign (FMU-made files; not a rig)")
+    ap.add_argument("--out", required=True, help="folder to write the recordings and campaign.toml into")
+    ap.add_argument("--size", choices=("small", "day"), default="small")
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    manifest, _ = write_campaign(args.out, campaign_clamps(args.size), seed=args.seed)
+    print(f"wrote {manifest}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -2,13 +2,15 @@
 
     clamp fmu build --out DIR [--casing]   build ClampPipe-fmi2/-fmi3.fmu (with --casing also EngineCasing-*)
     clamp simulate [--set NAME=VALUE ...] --stop-time T --step DT [--out CSV]
-    clamp generate --spec SPEC --out FILE [--workers N] [--scheduler ADDRESS] [--resume]
-    clamp train --data FILE... --out MODEL [--report DIR]
+    clamp generate --spec SPEC --out FILE [--workers N] [--scheduler ADDRESS] [--resume]   (SPEC: a file or
+                                     the name of a bundled spec, e.g. default, demo, small)
+    clamp train --data FILE... [--out MODEL] [--report DIR]   (MODEL default out/clamp.clamp-model)
     clamp predict FILE... [--model MODEL] [--json] [--plot PNG]
     clamp identify FILE... [--out FMU] [--plot PNG] [--json]
     clamp calibrate MANIFEST --out RIG   calibrate to your rig from a campaign of recordings
     clamp paper [--out DIR]          regenerate docs/paper-reproduction.md and its figures
     clamp demo [--out DIR]           the main job
+    clamp examples --out DIR         copy the sample rig recordings that ship with the package into DIR
 
 Exit statuses: :mod:`classifier.cli.errors` (0 success, 1 flagged result, 2 bad input with a one-line
 reason, 3 internal failure with the path of its log, 130 interrupted). Every command module imports its
@@ -21,12 +23,12 @@ import os
 import sys
 
 from ..errors import ClampError
-from . import calibrate, demo, fmu_build, generate, identify, paper, predict, simulate, train
+from . import calibrate, demo, examples, fmu_build, generate, identify, paper, predict, simulate, train
 from .errors import INTERRUPTED, UserError, report_internal, report_user_error
 from .parser import ClampParser, parse
 
 #: The sub-command modules, in the order ``clamp --help`` lists them; each has ``add_parser(subparsers)``.
-COMMANDS = (fmu_build, simulate, generate, train, predict, identify, calibrate, paper, demo)
+COMMANDS = (fmu_build, simulate, generate, train, predict, identify, calibrate, paper, demo, examples)
 
 EPILOG = ("exit status: 0 success; 1 the result is flagged (simulate stopped early, a demo run failed); "
           "2 bad input (one line naming the file, variable or value); 3 internal failure (one line with "
