@@ -11,7 +11,8 @@ repeatability per parameter and per feature and the fleet's torque prior, and wr
 
 Example
 -------
-    clamp calibrate campaign.toml --out rig-b --workers 2
+    python -m classifier.campaign.synthetic --out out/campaign     # or your own manifest
+    clamp calibrate out/campaign/campaign.toml --out out/rig --workers 2
 """
 from __future__ import annotations
 
