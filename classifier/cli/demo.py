@@ -22,6 +22,7 @@ import shutil
 import time
 from pathlib import Path
 
+from ..fmu_enums import Spring
 from ..resources import data_file
 from .errors import FLAGGED, OK
 
@@ -62,7 +63,7 @@ def _rig_protocol(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
     rows, curves = [], {}
     for _, row in table.iterrows():
         torque, level = float(row.torque_nm), float(row.level_g)
-        curve, status, message = run_sweep(fmu, {"spring": 3, "torque": torque}, level, "up",
+        curve, status, message = run_sweep(fmu, {"spring": Spring.CLAMP_LAW, "torque": torque}, level, "up",
                                            SweepProtocol(tolerance=1e-7))
         if curve is None:
             rows.append(dict(torque_nm=torque, level_g=level, status=status, message=message))
@@ -114,7 +115,7 @@ def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
         m, k, b = float(law.m), float(law.k), float(law.b)
         f_res, amp = [], []
         for level in BACKBONE_LEVELS_G:
-            curve, status, _ = run_sweep(fmu, {"spring": 3, "torque": torque}, level, "up",
+            curve, status, _ = run_sweep(fmu, {"spring": Spring.CLAMP_LAW, "torque": torque}, level, "up",
                                          SweepProtocol(f_low=120.0, f_high=145.0, tolerance=1e-6))
             if curve is None:
                 continue
@@ -216,7 +217,7 @@ def _baseline_predictions(out: Path, baseline_path: Path, stages: _Stages) -> li
         for k, (name, torque) in enumerate(BASELINE_CLAMP.items()):
             sessions[name] = []
             for level in (1.0, 2.0):
-                rec = synthesize_recording({"spring": 3, "torque": torque}, level, "up", sample_rate=2000.0,
+                rec = synthesize_recording({"spring": Spring.CLAMP_LAW, "torque": torque}, level, "up", sample_rate=2000.0,
                                            f_low=proto.f_low, f_high=proto.f_high, rate=proto.rate, noise=0.002,
                                            seed=100 + 10 * k + int(level), fmu=fmu)
                 path = rec_dir / f"baseline_clamp_{name.replace(' ', '_')}_{level:g}g_up.csv"
@@ -247,7 +248,7 @@ def _recordings_and_predictions(out: Path, model_path: Path, stages: _Stages) ->
         for torque in TORQUES:
             files = []
             for level in (1.0, 2.0):
-                rec = synthesize_recording({"spring": 3, "torque": torque}, level, "up", sample_rate=5000.0,
+                rec = synthesize_recording({"spring": Spring.CLAMP_LAW, "torque": torque}, level, "up", sample_rate=5000.0,
                                            noise=0.002, dc_offset=(0.01, -0.02), seed=int(10 * torque + level),
                                            fmu=fmu)
                 path = rec_dir / f"clamp_{torque:g}Nm_{level:g}g_up.csv"

@@ -35,6 +35,7 @@ from importlib import metadata
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
+from ..fmu_enums import Excitation, Spring
 from ..fmu import fmu_path
 from .identification import PARAMETERS, Identification
 from .rebuild import CONFIG_DEFAULTS, build_with_defaults
@@ -67,8 +68,8 @@ def _reference(ident: Identification) -> dict:
 def _start_values(ident: Identification, ref: dict) -> dict:
     m = ident.model
     f0, f1 = (ref["f_low_hz"], ref["f_high_hz"]) if ref["direction"] == "up" else (ref["f_high_hz"], ref["f_low_hz"])
-    return {"spring": "1", "m": _g(m.m), "k": _g(m.k), "c": _g(m.c), "b": _g(m.b), "F_c": _g(m.F_c),
-            "v_eps": _g(m.v_eps), "excitation": "4", "amp_g": _g(ref["level_g"]), "f_start": _g(f0),
+    return {"spring": str(int(Spring.CUBIC)), "m": _g(m.m), "k": _g(m.k), "c": _g(m.c), "b": _g(m.b), "F_c": _g(m.F_c),
+            "v_eps": _g(m.v_eps), "excitation": str(int(Excitation.BASE_SWEEP)), "amp_g": _g(ref["level_g"]), "f_start": _g(f0),
             "f_stop": _g(f1), "sweep_rate": _g(ref["rate_hz_per_s"]), "g_n": _g(ref["g_n"])}
 
 
