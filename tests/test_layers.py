@@ -5,7 +5,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1] / "classifier"
 
-BASE = {"lazy", "errors", "severity", "units", "curves", "resources", "paper_data", "__version__"}
+BASE = {"lazy", "errors", "limits", "locks", "severity", "units", "curves", "resources", "paper_data", "__version__"}
 #: part -> the parts it may import (besides itself and BASE)
 ALLOWED = {
     "physics": set(),

@@ -21,7 +21,8 @@ from pathlib import Path
 import skops.io as sio
 
 from .baseline import BaselineModel
-from .persistence import TRUSTED_TYPES, ModelFileError, _json_safe
+from .file_validation import Invalid, check_baseline
+from .persistence import TRUSTED_TYPES, ModelFileError, _json_safe, read_members
 
 BASELINE_FORMAT = "clamp-classifier-baseline-model"
 BASELINE_FORMAT_VERSION = 1
@@ -59,12 +60,8 @@ def load_baseline_model(path) -> BaselineModel:
     """Read a file of :func:`save_baseline_model`; :class:`~classifier.model.persistence.ModelFileError`
     (one line) when it is not one, is damaged or holds untrusted types."""
     path = Path(path)
-    try:
-        with zipfile.ZipFile(path) as z:
-            manifest = json.loads(z.read("manifest.json"))
-            blob = z.read("payload.skops")
-    except (OSError, KeyError, ValueError, zipfile.BadZipFile) as exc:
-        raise ModelFileError(f"{path}: not a baseline model file ({type(exc).__name__}: {exc})") from None
+    manifest, found = read_members(path, ("payload.skops",), ("manifest.json", "payload.skops"), "baseline model")
+    blob = found["payload.skops"]
     if manifest.get("format") != BASELINE_FORMAT:
         raise ModelFileError(f"{path}: not a baseline model file (format {manifest.get('format')!r})")
     if manifest.get("format_version") != BASELINE_FORMAT_VERSION:
@@ -83,6 +80,11 @@ def load_baseline_model(path) -> BaselineModel:
     except ModelFileError:
         raise
     except Exception as exc:  # noqa: BLE001 - skops raises many types for a payload it cannot read
-        raise ModelFileError(f"{path}: the payload could not be read ({type(exc).__name__}: {exc})") from None
+        raise ModelFileError(f"{path}: the payload could not be read ({type(exc).__name__}: "
+                             f"{' '.join(str(exc).split())[:160]})") from None
+    try:
+        check_baseline(manifest, model)
+    except Invalid as exc:
+        raise ModelFileError(f"{path}: {exc}") from None
     model.cv_ = manifest.get("cv", {})
     return model

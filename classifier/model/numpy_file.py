@@ -22,9 +22,11 @@ from __future__ import annotations
 
 import io
 import json
+import zipfile
 
 import numpy as np
 
+from .. import limits
 from .domain_check import DomainCheck
 from .numpy_estimators import NotExportable, NumpyTorqueBins, export_bins
 from .predictive import PredictiveCalibration
@@ -35,7 +37,8 @@ ARRAYS = "predict.npz"
 LAYOUT = 1                  # version of the two members' layout
 
 
-def _export_set(i: int, s: SetModel) -> tuple[dict, dict]:
+def export_set(i: int, s: SetModel) -> tuple[dict, dict]:
+    """(predict.json entry, {``s<i>.<key>``: array}) of fitted set ``i`` (reads attributes only)."""
     cal = s.calibration
     guard = s.guard.domain_check() if hasattr(s.guard, "domain_check") else s.guard
     entry = {"name": s.name, "features": list(s.features), "family": s.family,
@@ -56,7 +59,7 @@ def export_parts(model: TrainedModel) -> tuple[bytes, bytes]:
     """(predict.json bytes, predict.npz bytes) of a fitted model."""
     sets, arrays = [], {}
     for i, s in enumerate(model.set_models):
-        entry, arr = _export_set(i, s)
+        entry, arr = export_set(i, s)
         sets.append(entry)
         arrays.update(arr)
     meta = {"layout": LAYOUT, "coverage": float(model.coverage), "sets": sets}
@@ -70,14 +73,34 @@ def missing_numpy_path(meta: dict) -> list[str]:
     return [f"{e['name']}: {e['no_numpy_path']}" for e in meta.get("sets", []) if e.get("no_numpy_path")]
 
 
-def model_from_parts(meta_bytes: bytes, npz_bytes: bytes, cv_by_set: dict, info: dict) -> TrainedModel:
-    """The model of the two members (raises ValueError/KeyError on an inconsistent part; the caller turns
-    that into ModelFileError). ``cv_by_set``: set name -> CV record (from the manifest)."""
+def read_arrays(npz_bytes: bytes) -> dict[str, np.ndarray]:
+    """The arrays of a predict.npz, each member's size checked in the npz's directory and while inflating
+    (:data:`classifier.limits.MODEL_ARRAY_BYTES`), no pickle; LimitError, ValueError or BadZipFile."""
+    out = {}
+    with zipfile.ZipFile(io.BytesIO(npz_bytes)) as z:
+        limits.check_zip_directory(z, limits.MODEL_MEMBERS * 64)
+        for name in z.namelist():
+            if not name.endswith(".npy"):
+                raise ValueError(f"member {name!r} is not a .npy array")
+            raw = limits.read_zip_member(z, name, limits.MODEL_ARRAY_BYTES)
+            out[name[:-4]] = np.load(io.BytesIO(raw), allow_pickle=False)
+    return out
+
+
+def read_parts(meta_bytes: bytes, npz_bytes: bytes) -> tuple[dict, dict[str, np.ndarray]]:
+    """(predict.json as a dict, predict.npz as {key: array}); ValueError on a layout this package does not
+    read."""
     meta = json.loads(meta_bytes)
-    if meta.get("layout") != LAYOUT:
-        raise ValueError(f"numpy part layout {meta.get('layout')!r}, this package reads {LAYOUT}")
-    with np.load(io.BytesIO(npz_bytes), allow_pickle=False) as z:
-        arrays = {k: z[k] for k in z.files}
+    if not isinstance(meta, dict) or meta.get("layout") != LAYOUT:
+        got = meta.get("layout") if isinstance(meta, dict) else type(meta).__name__
+        raise ValueError(f"numpy part layout {got!r}, this package reads {LAYOUT}")
+    return meta, read_arrays(npz_bytes)
+
+
+def model_from_arrays(meta: dict, arrays: dict, cv_by_set: dict, info: dict) -> TrainedModel:
+    """The model of the two parts as :func:`read_parts` gives them, once
+    :func:`classifier.model.file_validation.check_numpy_part` accepted them. ``cv_by_set``: set name -> CV
+    record (from the manifest)."""
     sets = []
     for i, e in enumerate(meta["sets"]):
         a = {k[len(f"s{i}."):]: v for k, v in arrays.items() if k.startswith(f"s{i}.")}
@@ -89,3 +112,10 @@ def model_from_parts(meta_bytes: bytes, npz_bytes: bytes, cv_by_set: dict, info:
             DomainCheck.from_parts(e["guard"], a), e["family"], np.asarray(a["class_prior"], float),
             cv_by_set.get(e["name"], {})))
     return TrainedModel(sets, coverage=meta["coverage"], info=info)
+
+
+def model_from_parts(meta_bytes: bytes, npz_bytes: bytes, cv_by_set: dict, info: dict) -> TrainedModel:
+    """The model of the two members, unvalidated (the loader validates between :func:`read_parts` and
+    :func:`model_from_arrays`)."""
+    meta, arrays = read_parts(meta_bytes, npz_bytes)
+    return model_from_arrays(meta, arrays, cv_by_set, info)

@@ -45,9 +45,11 @@ import os
 import zipfile
 from pathlib import Path
 
+from .. import limits
 from ..errors import ClampError
 from ..features import FEATURE_UNITS, FEATURES
 from . import numpy_file
+from .file_validation import Invalid, check_numpy_part, check_set_models
 from .trained import SetModel, TrainedModel
 
 FORMAT_NAME = "clamp-classifier-model"
@@ -132,20 +134,41 @@ def save_model(model: TrainedModel, path: str | os.PathLike) -> Path:
     return path
 
 
+def member_limit(name: str) -> int:
+    """The inflated size limit of a zip member of a model or baseline file (bytes)."""
+    return limits.MODEL_META_BYTES if name.endswith(".json") else limits.MODEL_MEMBER_BYTES
+
+
+def read_members(path: Path, wanted: tuple[str, ...], required: tuple[str, ...], kind: str = "model"
+                 ) -> tuple[dict, dict[str, bytes]]:
+    """The manifest (a dict) and the ``wanted`` members present of a model or baseline zip, with the size
+    limits of :mod:`classifier.limits` (the file, the member count, each member from the zip's directory and
+    while inflating). ModelFileError naming the file and the part."""
+    if not path.is_file():
+        raise ModelFileError(f"no such {kind} file: {path}")
+    try:
+        limits.check_file_size(path, limits.MODEL_FILE_BYTES, "the file")
+        with zipfile.ZipFile(path) as z:
+            limits.check_zip_directory(z, limits.MODEL_MEMBERS)
+            names = set(z.namelist())
+            if not set(required) <= names:
+                raise ModelFileError(f"{path}: not a clamp {kind} file (missing "
+                                     f"{' or '.join(sorted(set(required) - names))})")
+            manifest = json.loads(limits.read_zip_member(z, MANIFEST, limits.MODEL_META_BYTES))
+            found = {m: limits.read_zip_member(z, m, member_limit(m)) for m in wanted if m in names}
+    except limits.LimitError as exc:
+        raise ModelFileError(f"{path}: {exc}") from None
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, ValueError, EOFError, RuntimeError) as exc:
+        raise ModelFileError(f"{path}: not a clamp {kind} file ({type(exc).__name__}: "
+                             f"{' '.join(str(exc).split())[:160]})") from None
+    if not isinstance(manifest, dict):
+        raise ModelFileError(f"{path}: not a clamp {kind} file (the manifest is not a table)")
+    return manifest, found
+
+
 def _open(path: Path, members: tuple[str, ...] = (PAYLOAD,)) -> tuple[dict, dict[str, bytes]]:
     """The manifest and the wanted members present ({name: bytes}); the payload must be there."""
-    if not path.is_file():
-        raise ModelFileError(f"no such model file: {path}")
-    try:
-        with zipfile.ZipFile(path) as z:
-            names = set(z.namelist())
-            if MANIFEST not in names or PAYLOAD not in names:
-                raise ModelFileError(f"{path}: not a clamp model file (missing {MANIFEST} or {PAYLOAD})")
-            manifest = json.loads(z.read(MANIFEST))
-            found = {m: z.read(m) for m in members if m in names}
-    except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, ValueError) as exc:
-        raise ModelFileError(f"{path}: not a clamp model file ({type(exc).__name__}: {exc})") from None
-    return manifest, found
+    return read_members(path, members, (MANIFEST, PAYLOAD))
 
 
 def read_manifest(path: str | os.PathLike) -> dict:
@@ -232,9 +255,16 @@ def load_model(path: str | os.PathLike) -> TrainedModel:
                              f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
     if payload.get("format_version") != manifest["format_version"]:
         raise ModelFileError(f"{path}: manifest and payload disagree on the format version")
-    _check_sets(path, manifest, payload["set_models"])
-    sets = [SetModel.from_payload(sp, _cv_of(manifest, sp["name"])) for sp in payload["set_models"]]
-    return TrainedModel(sets, coverage=payload["coverage"], info=manifest.get("info", {}))
+    try:
+        _check_sets(path, manifest, payload["set_models"])
+        sets = [SetModel.from_payload(sp, _cv_of(manifest, sp["name"])) for sp in payload["set_models"]]
+        check_set_models(manifest, sets)
+        coverage = payload["coverage"]
+    except Invalid as exc:
+        raise ModelFileError(f"{path}: {exc}") from None
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise ModelFileError(f"{path}: payload.skops: not a model payload ({type(exc).__name__}: {exc})") from None
+    return TrainedModel(sets, coverage=coverage, info=manifest.get("info", {}))
 
 
 def _numpy_members(path: Path, manifest: dict, found: dict) -> tuple[bytes, bytes] | None:
@@ -263,23 +293,30 @@ def load_predictor(path: str | os.PathLike) -> TrainedModel:
     if parts is None:
         why = f"the file (model format version {manifest['format_version']}) has no numpy part"
     else:
-        try:
-            missing = numpy_file.missing_numpy_path(json.loads(parts[0]))
-        except (ValueError, KeyError, TypeError) as exc:
-            raise ModelFileError(f"{path}: the numpy part could not be read ({type(exc).__name__}: {exc})") from None
-        why = "; ".join(missing)
+        meta, arrays = _read_numpy_part(path, manifest, parts)
+        why = "; ".join(numpy_file.missing_numpy_path(meta))
     if why:
         model = load_model(path)
         model.prediction_path = f"skops (scikit-learn): {why}"
         return model
-    try:
-        cv = {fs.get("name"): _cv_of(manifest, fs.get("name")) for fs in manifest.get("feature_sets", [])}
-        model = numpy_file.model_from_parts(parts[0], parts[1], cv, manifest.get("info", {}))
-    except (ValueError, KeyError, TypeError, OSError) as exc:
-        raise ModelFileError(f"{path}: the numpy part could not be read ({type(exc).__name__}: {exc})") from None
-    _check_sets(path, manifest, [{"name": s.name, "features": s.features} for s in model.set_models])
+    cv = {fs.get("name"): _cv_of(manifest, fs.get("name")) for fs in manifest.get("feature_sets", [])}
+    model = numpy_file.model_from_arrays(meta, arrays, cv, manifest.get("info", {}))
     model.prediction_path = "numpy"
     return model
+
+
+def _read_numpy_part(path: Path, manifest: dict, parts: tuple[bytes, bytes]) -> tuple[dict, dict]:
+    """predict.json and predict.npz read (with their limits) and validated against the manifest
+    (:func:`classifier.model.file_validation.check_numpy_part`); ModelFileError naming the part."""
+    try:
+        meta, arrays = numpy_file.read_parts(*parts)
+        check_numpy_part(manifest, meta, arrays, NUMPY_MEMBERS[0], NUMPY_MEMBERS[1])
+    except (Invalid, limits.LimitError) as exc:
+        raise ModelFileError(f"{path}: {exc}") from None
+    except (ValueError, KeyError, TypeError, OSError, EOFError, zipfile.BadZipFile) as exc:
+        raise ModelFileError(f"{path}: the numpy part could not be read ({type(exc).__name__}: "
+                             f"{' '.join(str(exc).split())[:160]})") from None
+    return meta, arrays
 
 
 def main(argv=None) -> int:  # pragma: no cover - a maintenance command, run by hand
