@@ -16,10 +16,13 @@ The limits (bytes unless said):
 ``MODEL_MEMBER_BYTES``         256 MiB     one inflated member (payload, numpy arrays); as above
 ``MODEL_META_BYTES``           8 MiB       one inflated JSON member (manifest, predict.json: ~30 KB today)
 ``MODEL_ARRAY_BYTES``          256 MiB     one array of the numpy part, from its .npy header
-``RECORDING_FILE_BYTES``       2 GiB       a rig recording on disk: an hour of two channels at 50 kHz as
-                                           float32 TDMS is 1.4 GB; a text file of that size parses to less
-``RECORDING_SAMPLES``          2**28       samples per channel a recording may claim (268 M: 1.5 h at
-                                           50 kHz; 2 GiB as float64), checked before the data are read
+``RECORDING_FILE_BYTES``       2 GiB       a binary rig recording (TDMS, MAT) on disk: 4 channels of the
+                                           largest recording below as float64
+``RECORDING_TEXT_BYTES``       256 MiB     a text recording (CSV, UFF 58 ASCII): ~9 M rows of 3 columns
+                                           (15 min at 10 kHz); pandas and pyuff hold a few times it in memory
+``RECORDING_SAMPLES``          2**26       samples per channel a recording may claim (67 M: 22 min at
+                                           50 kHz; 512 MiB as float64), checked before the data are read
+``RECORDING_VALUES``           2**28       values of all variables of a MAT file together (2 GiB as float64)
 ``CURVE_TABLE_BYTES``          256 MiB     a processed curve table (CSV; one curve is ~10 KB)
 ``SPEC_BYTES``                 1 MiB       a TOML spec (the shipped ones are < 5 KB)
 =============================  ==========  =================================================================
@@ -49,7 +52,9 @@ MODEL_MEMBER_BYTES = 256 * MiB
 MODEL_META_BYTES = 8 * MiB
 MODEL_ARRAY_BYTES = 256 * MiB
 RECORDING_FILE_BYTES = 2 * GiB
-RECORDING_SAMPLES = 1 << 28
+RECORDING_TEXT_BYTES = 256 * MiB
+RECORDING_SAMPLES = 1 << 26
+RECORDING_VALUES = 1 << 28
 CURVE_TABLE_BYTES = 256 * MiB
 SPEC_BYTES = 1 * MiB
 

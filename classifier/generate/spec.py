@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import limits
 from ..errors import ClampError
 
 SCATTERED = ("nut_factor", "k", "c", "b", "F_c", "m", "clearance")
@@ -350,7 +351,12 @@ def load_spec(path: str | Path) -> Spec:
     """Read and validate a spec file; raises :class:`SpecError` (one line) on any mistake."""
     p = Path(path)
     try:
+        limits.check_file_size(p, limits.SPEC_BYTES, "the spec")
         text = p.read_text(encoding="utf-8")
+    except limits.LimitError as exc:
+        raise SpecError(f"{p}: {exc}") from None
     except OSError as exc:
         raise SpecError(f"{p}: cannot read the spec: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise SpecError(f"{p}: not a text (UTF-8) file: byte {exc.start} cannot be decoded") from None
     return parse_spec(text, str(p))

@@ -31,6 +31,7 @@ from typing import Iterable
 import numpy as np
 import pandas as pd
 
+from .. import limits
 from ..curves import TransmissibilityCurve
 from .errors import RigDataError
 from .sweep_law import table_protocol
@@ -107,7 +108,7 @@ def _meta_number(path: str, meta: dict, key: str) -> float | None:
 
 def read_table_any(path):
     """Like :func:`classifier.rig.csv_io.read_table` but keeping text columns (direction)."""
-    comments, header, line_no = split_header(path)
+    comments, header, line_no = split_header(path, limits.CURVE_TABLE_BYTES)
     sep = delimiter_of(header)
     try:
         df = pd.read_csv(path, sep=sep if sep else r"\s+", comment="#", skiprows=line_no, skipinitialspace=True,

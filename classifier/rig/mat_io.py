@@ -29,9 +29,11 @@ import time as _time
 
 import numpy as np
 
+from .. import limits
 from .channels import is_time_name, pick_channels
 from .errors import RigDataError
 from .recording import Recording, make_recording
+from .textfile import check_claim, check_size
 from .units import to_si_factor
 
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
@@ -43,9 +45,22 @@ def is_hdf5(head: bytes) -> bool:
 
 
 # -- loading into plain python objects ---------------------------------------------------------------------
+def _check_v5_claims(path) -> None:
+    """The variables' claimed sizes (scipy's ``whosmat``: headers only) against
+    :data:`classifier.limits.RECORDING_VALUES`, before any data are read."""
+    from scipy.io import whosmat
+
+    try:
+        total = sum(float(np.prod([float(n) for n in shape])) for _, shape, _ in whosmat(path))
+    except Exception as exc:  # scipy raises ValueError, TypeError, MatReadError...
+        raise RigDataError(path, f"not a readable MAT file ({type(exc).__name__}: {str(exc)[:80]})") from None
+    check_claim(path, total, limits.RECORDING_VALUES, "the variables", "values")
+
+
 def _load_v5(path) -> dict:
     from scipy.io import loadmat  # readers load their library when their format comes (start-up)
 
+    _check_v5_claims(path)
     try:
         d = loadmat(path, squeeze_me=True, simplify_cells=True)
     except Exception as exc:  # scipy raises ValueError, TypeError, MatReadError...
@@ -53,11 +68,18 @@ def _load_v5(path) -> dict:
     return {k: v for k, v in d.items() if not k.startswith("__")}
 
 
-def _h5_value(f, obj):
+def _h5_value(f, obj, budget: list, depth: int = 0):
+    """The plain value of an HDF5 object; ``budget`` ([values left]) bounds what all datasets together may
+    claim (:data:`classifier.limits.RECORDING_VALUES`), checked from each dataset's shape before reading."""
     import h5py  # only for v7.3 files (HDF5); ~0.2 s at start-up otherwise
 
+    if depth > 16:
+        raise RigDataError(f.filename, "variables nested deeper than 16 levels (or a cycle of references)")
     if isinstance(obj, h5py.Group):
-        return {k: _h5_value(f, obj[k]) for k in obj.keys() if not k.startswith("#")}
+        return {k: _h5_value(f, obj[k], budget, depth + 1) for k in obj.keys() if not k.startswith("#")}
+    budget[0] -= float(obj.size or 0)
+    check_claim(f.filename, limits.RECORDING_VALUES - budget[0], limits.RECORDING_VALUES, "the variables",
+                "values")
     cls = obj.attrs.get("MATLAB_class", b"")
     cls = cls.decode() if isinstance(cls, bytes) else str(cls)
     if obj.attrs.get("MATLAB_empty", 0):
@@ -66,7 +88,7 @@ def _h5_value(f, obj):
     if cls == "char":
         return "".join(chr(c) for c in np.asarray(v).T.ravel())
     if cls == "cell" or (isinstance(v, np.ndarray) and v.dtype == object):
-        return [_h5_value(f, f[ref]) for ref in np.asarray(v).T.ravel()]
+        return [_h5_value(f, f[ref], budget, depth + 1) for ref in np.asarray(v).T.ravel()]
     if isinstance(v, bytes):
         return v.decode()
     a = np.asarray(v)
@@ -76,10 +98,13 @@ def _h5_value(f, obj):
 def _load_v73(path) -> dict:
     import h5py  # only for v7.3 files (HDF5); ~0.2 s at start-up otherwise
 
+    budget = [float(limits.RECORDING_VALUES)]
     try:
         with h5py.File(path, "r") as f:
-            return {k: _h5_value(f, f[k]) for k in f.keys() if not k.startswith("#")}
-    except OSError as exc:
+            return {k: _h5_value(f, f[k], budget) for k in f.keys() if not k.startswith("#")}
+    except RigDataError:
+        raise
+    except (OSError, KeyError, ValueError, TypeError, RuntimeError) as exc:
         raise RigDataError(path, f"not a readable HDF5/MAT v7.3 file ({str(exc)[:80]})") from None
 
 
@@ -160,6 +185,7 @@ def read_mat(path, *, base_channel=None, response_channel=None, units=None, g_n=
     """Read a .mat recording (v5/v7 or v7.3) into a :class:`Recording` (m/s^2). Overrides as in
     :func:`classifier.rig.csv_io.read_csv`."""
     path = os.fspath(path)
+    check_size(path)
     with open(path, "rb") as fh:
         head = fh.read(1024)
     if is_hdf5(head):

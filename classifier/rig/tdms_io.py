@@ -23,9 +23,11 @@ import os
 
 import numpy as np
 
+from .. import limits
 from .channels import is_time_name, pick_channels
 from .errors import RigDataError
 from .recording import Recording, make_recording
+from .textfile import check_claim, check_size
 from .units import to_si_factor
 
 UNIT_KEYS = ("unit_string", "NI_UnitDescription", "unit", "units", "Unit")
@@ -38,6 +40,39 @@ def _plain(props) -> dict:
     return out
 
 
+LOGGERS = ("nptdms.reader", "nptdms.tdms_segment", "nptdms.base_segment")
+
+
+class _Caught(logging.Handler):
+    """npTDMS's warnings while reading (a segment with less data than it claims, data not a multiple of the
+    chunk size, cropped data): each one is a segment that lies, refused as a RigDataError."""
+
+    def __init__(self):
+        super().__init__(logging.WARNING)
+        self.messages: list[str] = []
+
+    def emit(self, record):
+        self.messages.append(" ".join(record.getMessage().split()))
+
+    def refuse(self, path) -> None:
+        if self.messages:
+            raise RigDataError(path, f"not a readable TDMS file: its segments disagree with their data (npTDMS: "
+                                     f"{self.messages[0][:120]})")
+
+
+def _check_claims(path, tdms, size: int) -> None:
+    """RigDataError when a channel's metadata claims more samples than :data:`classifier.limits.RECORDING_SAMPLES`
+    or more bytes of data than the file holds (a segment that lies)."""
+    for group in tdms.groups():
+        for ch in group.channels():
+            n = len(ch)
+            check_claim(path, n, limits.RECORDING_SAMPLES, f"channel {group.name}/{ch.name}")
+            width = getattr(getattr(ch, "dtype", None), "itemsize", 0) or 0
+            if n * width > size:
+                raise RigDataError(path, f"channel {group.name}/{ch.name} claims {n} samples "
+                                         f"({limits.human(n * width)}), more than the file's {limits.human(size)}")
+
+
 def read_tdms(path, *, base_channel=None, response_channel=None, units=None, g_n=None,
               sample_rate=None) -> Recording:
     """Read a TDMS recording into a :class:`Recording` (m/s^2). Overrides as in
@@ -45,17 +80,27 @@ def read_tdms(path, *, base_channel=None, response_channel=None, units=None, g_n
     from nptdms import TdmsFile  # only when a TDMS file comes (start-up of every other command)
 
     path = os.fspath(path)
-    logs = [logging.getLogger(n) for n in ("nptdms.reader", "nptdms.tdms_segment")]
-    levels = [log.level for log in logs]
-    for log in logs:
-        log.setLevel(logging.ERROR)          # a broken file is reported once, as a RigDataError
+    size = check_size(path)
+    logs = [logging.getLogger(n) for n in LOGGERS]
+    saved = [(log.level, log.handlers, log.propagate) for log in logs]
+    caught = _Caught()
+    for log in logs:                         # npTDMS's warnings are the file's inconsistencies: caught, refused
+        log.setLevel(logging.WARNING)
+        log.handlers, log.propagate = [caught], False
     try:
+        with TdmsFile.open(path) as lazy:    # metadata only: the claimed sizes are checked before any data
+            caught.refuse(path)
+            _check_claims(path, lazy, size)
         tdms = TdmsFile.read(path)
+        caught.refuse(path)
+    except RigDataError:
+        raise
     except Exception as exc:  # npTDMS raises ValueError, KeyError, struct errors... on a broken file
         raise RigDataError(path, f"not a readable TDMS file ({type(exc).__name__}: {str(exc)[:80]})") from None
     finally:
-        for log, level in zip(logs, levels):
+        for log, (level, handlers, propagate) in zip(logs, saved):
             log.setLevel(level)
+            log.handlers, log.propagate = handlers, propagate
     chans, names, short = [], [], []
     for group in tdms.groups():
         for ch in group.channels():

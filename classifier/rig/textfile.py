@@ -11,16 +11,34 @@ from __future__ import annotations
 
 import os
 
+from .. import limits
 from .errors import RigDataError
 
 
-def read_head(path, nbytes: int = 65536) -> bytes:
-    """The first bytes of a file; RigDataError for a missing or empty file."""
+def check_size(path, limit: int = limits.RECORDING_FILE_BYTES) -> int:
+    """The size of the file (bytes); RigDataError when it is missing, a folder or over ``limit``
+    (:mod:`classifier.limits`)."""
     if not os.path.exists(path):
         raise RigDataError(path, "no such file")
     if os.path.isdir(path):
         raise RigDataError(path, "is a folder, not a file")
-    if os.path.getsize(path) == 0:
+    try:
+        return limits.check_file_size(path, limit, "the file")
+    except limits.LimitError as exc:
+        raise RigDataError(path, str(exc)) from None
+
+
+def check_claim(path, claimed: float, limit: float, what: str, unit: str = "samples") -> None:
+    """RigDataError when a count the file claims (e.g. samples of a channel) exceeds ``limit``."""
+    try:
+        limits.check_claim(claimed, limit, what, unit)
+    except limits.LimitError as exc:
+        raise RigDataError(path, str(exc)) from None
+
+
+def read_head(path, nbytes: int = 65536) -> bytes:
+    """The first bytes of a file; RigDataError for a missing, empty or too large file."""
+    if check_size(path) == 0:
         raise RigDataError(path, "empty file")
     with open(path, "rb") as fh:
         return fh.read(nbytes)
@@ -35,9 +53,11 @@ def looks_binary(head: bytes) -> bool:
     return bad > max(2, 0.01 * len(text))
 
 
-def split_header(path) -> tuple[list[str], str, int]:
-    """Comment lines (starting with ``#``) before the header, the header line and its line number (0-based)."""
+def split_header(path, limit: int = limits.RECORDING_TEXT_BYTES) -> tuple[list[str], str, int]:
+    """Comment lines (starting with ``#``) before the header, the header line and its line number (0-based);
+    RigDataError for a file over ``limit`` bytes."""
     head = read_head(path)
+    check_size(path, limit)
     if looks_binary(head):
         raise RigDataError(path, "binary data, not a text (CSV) file")
     comments = []

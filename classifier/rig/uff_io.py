@@ -24,9 +24,11 @@ import re
 
 import numpy as np
 
+from .. import limits
 from .channels import pick_channels
 from .errors import RigDataError
 from .recording import Recording, make_recording
+from .textfile import check_size
 from .units import to_si_factor
 
 
@@ -54,6 +56,7 @@ def read_uff58(path, *, base_channel=None, response_channel=None, units=None, g_
     import pyuff  # only when a UFF file comes (start-up of every other command)
 
     path = os.fspath(path)
+    check_size(path, limits.RECORDING_TEXT_BYTES)       # pyuff holds the whole file, and more, in memory
     try:
         uff = pyuff.UFF(path)
         types = list(uff.get_set_types())
