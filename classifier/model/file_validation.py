@@ -158,7 +158,7 @@ def check_bins(scalars: dict, est: dict, p: int, where_json: str, where: str) ->
             raise Invalid(f"{where}k: {int(k)} neighbours of {n} training rows")
 
 
-def _manifest_sets(manifest: dict) -> list[tuple[str, list, list]]:
+def manifest_sets(manifest: dict) -> list[tuple[str, list, list]]:
     """(name, feature names, units) of each of the manifest's feature sets."""
     fs = manifest.get("feature_sets")
     if not isinstance(fs, list) or not fs:
@@ -199,7 +199,7 @@ def check_set(entry: dict, arrays: dict, expected: tuple[str, list, list], i: in
 def check_numpy_part(manifest: dict, meta, arrays: dict, part_json: str = "predict.json",
                      part_arrays: str = "predict.npz") -> None:
     """The numpy part (predict.json as a dict, predict.npz as {key: array}) against the manifest."""
-    expected = _manifest_sets(manifest)
+    expected = manifest_sets(manifest)
     if not isinstance(meta, dict):
         raise Invalid(f"{part_json}: not a table")
     check_level(meta.get("coverage"), f"{part_json} coverage", open_ends=True)
@@ -222,7 +222,7 @@ def check_set_models(manifest: dict, set_models: list, part: str = "payload.skop
     family without a numpy path (hist_gb) has its estimator's input width checked."""
     from .numpy_file import export_set
 
-    expected = _manifest_sets(manifest)
+    expected = manifest_sets(manifest)
     if len(set_models) != len(expected):
         raise Invalid(f"{part}: {len(set_models)} feature sets, the manifest has {len(expected)}")
     for i, (s, exp) in enumerate(zip(set_models, expected)):

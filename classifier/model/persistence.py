@@ -43,13 +43,14 @@ import hashlib
 import json
 import os
 import zipfile
+import zlib
 from pathlib import Path
 
 from .. import limits
 from ..errors import ClampError
 from ..features import FEATURE_UNITS, FEATURES
 from . import numpy_file
-from .file_validation import Invalid, check_numpy_part, check_set_models
+from .file_validation import Invalid, check_numpy_part, check_set_models, manifest_sets
 from .trained import SetModel, TrainedModel
 
 FORMAT_NAME = "clamp-classifier-model"
@@ -158,7 +159,7 @@ def read_members(path: Path, wanted: tuple[str, ...], required: tuple[str, ...],
             found = {m: limits.read_zip_member(z, m, member_limit(m)) for m in wanted if m in names}
     except limits.LimitError as exc:
         raise ModelFileError(f"{path}: {exc}") from None
-    except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, ValueError, EOFError, RuntimeError) as exc:
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, ValueError, EOFError, RuntimeError, zlib.error) as exc:
         raise ModelFileError(f"{path}: not a clamp {kind} file ({type(exc).__name__}: "
                              f"{' '.join(str(exc).split())[:160]})") from None
     if not isinstance(manifest, dict):
@@ -203,8 +204,12 @@ def _untrusted_names(exc: Exception) -> str:
 
 
 def _check_features(path: Path, manifest: dict) -> None:
-    for fs in manifest.get("feature_sets", []):
-        for f in fs.get("features", []):
+    try:
+        manifest_sets(manifest)
+    except Invalid as exc:
+        raise ModelFileError(f"{path}: {exc}") from None
+    for fs in manifest["feature_sets"]:
+        for f in fs["features"]:
             unit = FEATURE_UNITS.get(f.get("name"))
             if unit is None:
                 raise ModelFileError(f"{path}: made for other features: {f.get('name')!r} is not a feature of "
@@ -313,7 +318,7 @@ def _read_numpy_part(path: Path, manifest: dict, parts: tuple[bytes, bytes]) -> 
         check_numpy_part(manifest, meta, arrays, NUMPY_MEMBERS[0], NUMPY_MEMBERS[1])
     except (Invalid, limits.LimitError) as exc:
         raise ModelFileError(f"{path}: {exc}") from None
-    except (ValueError, KeyError, TypeError, OSError, EOFError, zipfile.BadZipFile) as exc:
+    except (ValueError, KeyError, TypeError, OSError, EOFError, zipfile.BadZipFile, RuntimeError, zlib.error) as exc:
         raise ModelFileError(f"{path}: the numpy part could not be read ({type(exc).__name__}: "
                              f"{' '.join(str(exc).split())[:160]})") from None
     return meta, arrays

@@ -56,9 +56,10 @@ def read_curve_table(path) -> list[TransmissibilityCurve]:
         df["direction"] = "up"
     for c in COLUMNS:
         v = pd.to_numeric(df[c], errors="coerce")
-        if v.isna().any():
-            i = int(np.flatnonzero(v.isna().to_numpy())[0])
-            raise RigDataError(path, f"column {c!r} has a missing or non-numeric value in data row {i + 1}")
+        bad = ~np.isfinite(v.to_numpy(dtype=float, na_value=np.nan))
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise RigDataError(path, f"column {c!r} has a missing, infinite or non-numeric value in data row {i + 1}")
         df[c] = v
     if (df["frequency_hz"] <= 0).any() or (df["transmissibility"] < 0).any() or (df["level_g"] <= 0).any():
         raise RigDataError(path, "frequency_hz and level_g must be positive and transmissibility not negative")

@@ -30,6 +30,11 @@ from .units import G_N, to_si_factor
 from .validate import check_signals
 
 ROLES = ("base", "response")
+#: the largest acceleration a recording may hold (m/s^2, ~1e5 g): beyond any accelerometer; larger values are
+#: a damaged or mis-scaled file (and would overflow the spectra: 1e308 squared)
+MAX_ACCELERATION_M_S2 = 1e6
+#: the sample rates a recording may have (Hz): a time base outside is damaged (1e-300 Hz overflows the spectra)
+SAMPLE_RATE_RANGE_HZ = (1.0, 1e7)
 
 
 @dataclass
@@ -130,7 +135,11 @@ def make_recording(source, fmt: str, *, base, response, units: Mapping[str, str 
             arr = np.asarray(raw, dtype=float).ravel()
         except (TypeError, ValueError):
             raise RigDataError(source, f"{role} channel {name!r} is not numeric") from None
-        values[role] = arr * factor
+        with np.errstate(over="ignore", invalid="ignore"):
+            values[role] = arr * factor
+        if np.nanmax(np.abs(values[role]), initial=0.0) > MAX_ACCELERATION_M_S2:
+            raise RigDataError(source, f"{role} channel {name!r} has values beyond {MAX_ACCELERATION_M_S2:g} m/s^2 "
+                                       f"(~1e5 g: no accelerometer measures that; a damaged or mis-scaled file)")
         found[role] = str(unit)
     extra = dict(meta or {})
     if values["base"].size != values["response"].size:
@@ -148,6 +157,9 @@ def make_recording(source, fmt: str, *, base, response, units: Mapping[str, str 
         raise RigDataError(source, f"sample rate {sample_rate!r} is not a number") from None
     if not (np.isfinite(sample_rate) and sample_rate > 0):
         raise RigDataError(source, f"sample rate must be positive (got {sample_rate})")
+    if not SAMPLE_RATE_RANGE_HZ[0] <= sample_rate <= SAMPLE_RATE_RANGE_HZ[1]:
+        raise RigDataError(source, f"sample rate {sample_rate:g} Hz is outside [{SAMPLE_RATE_RANGE_HZ[0]:g}, "
+                                   f"{SAMPLE_RATE_RANGE_HZ[1]:g}] Hz (a damaged or mis-scaled time base)")
     if check:
         check_signals(source, values["base"], values["response"], sample_rate,
                       names=channels or {"base": "base", "response": "response"})

@@ -40,7 +40,9 @@ def _plain(props) -> dict:
     return out
 
 
-LOGGERS = ("nptdms.reader", "nptdms.tdms_segment", "nptdms.base_segment")
+LOGGERS = ("nptdms.reader", "nptdms.tdms_segment", "nptdms.base_segment", "nptdms.types")
+#: npTDMS's loggers whose warnings are silenced but not refused (a string property not in UTF-8)
+TOLERATED = ("nptdms.types",)
 
 
 class _Caught(logging.Handler):
@@ -52,7 +54,8 @@ class _Caught(logging.Handler):
         self.messages: list[str] = []
 
     def emit(self, record):
-        self.messages.append(" ".join(record.getMessage().split()))
+        if record.name not in TOLERATED:
+            self.messages.append(" ".join(record.getMessage().split()))
 
     def refuse(self, path) -> None:
         if self.messages:
