@@ -4,6 +4,8 @@ Every sample is run through the ClampPipe FMU on the spec's rig protocol. Local 
 per core), or a Dask cluster (``scheduler``). Finished chunks are saved as they come (``FILE.parts/``);
 after an interruption (Ctrl-C, kill) ``resume=True`` completes the run with no sample lost or repeated.
 The FMU is copied into ``FILE.parts/`` when the run starts, so a resumed run uses the very same FMU.
+One writer per output: the run holds ``FILE.lock`` (:mod:`classifier.locks`); a second run or ``--resume``
+of the same output while it writes is refused with one line naming it; the lock of a killed run is taken over.
 Bad input raises :class:`GenerateError` or :class:`classifier.generate.spec.SpecError` (both
 :class:`classifier.errors.ClampError`, one line); the command line is :mod:`classifier.cli.generate`.
 
@@ -29,6 +31,7 @@ from tqdm import tqdm
 from .. import __version__
 from ..errors import ClampError
 from ..fmu import fmu_identity, fmu_path
+from ..locks import writer_lock
 from .execute import run_dask, run_local
 from .sampling import check_against_law
 from .spec import Spec, load_spec
@@ -93,6 +96,13 @@ def generate(spec_path: str | os.PathLike, out: str | os.PathLike, *, workers: i
     check_against_law(spec)
     out = Path(out)
     _check_arguments(out, workers, chunk_size)
+    with writer_lock(out):               # one writer per output: a second run (or --resume) is refused
+        return _generate(spec, spec_path, out, workers, scheduler, resume, chunk_size, progress, on_chunk)
+
+
+def _generate(spec: Spec, spec_path, out: Path, workers, scheduler, resume: bool, chunk_size, progress,
+              on_chunk) -> dict:
+    """:func:`generate` once the output's writer lock is held."""
     folder = parts_dir(out)
     manifest = _manifest(spec, spec_path, out, folder, resume, chunk_size)
     if manifest is None:                 # a finished run, asked to resume: nothing to do
