@@ -168,7 +168,10 @@ def manifest_sets(manifest: dict) -> list[tuple[str, list, list]]:
         feats = f.get("features") if isinstance(f, dict) else None
         if not isinstance(feats, list) or not feats or not all(isinstance(x, dict) for x in feats):
             raise Invalid(f"manifest.json feature_sets[{j}]: no feature list")
-        out.append((f.get("name"), [x.get("name") for x in feats], [x.get("unit") for x in feats]))
+        names, units = [x.get("name") for x in feats], [x.get("unit") for x in feats]
+        if not all(isinstance(v, str) for v in names + units + [f.get("name")]):
+            raise Invalid(f"manifest.json feature_sets[{j}]: a set, feature or unit name that is not text")
+        out.append((f.get("name"), names, units))
     return out
 
 

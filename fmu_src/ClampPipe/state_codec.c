@@ -1,6 +1,11 @@
 /* ClampPipe: serialized FMU state (fields in state_codec.h, frame in common/state_frame.h). */
+#include <math.h>
+#include <string.h>
 #include "state_codec.h"
 #include "state_frame.h"
+
+/* common/fmu_state.c: 1 when the handle is a live state of this binary (compared, never dereferenced). */
+int fmu_state_is_registered(const void *state);
 
 /* One table gives every field, in serialized order: its type and where it lies in a Model. */
 typedef enum { FIELD_F64, FIELD_INT, FIELD_PHASE, FIELD_LONG } FieldType;
@@ -47,8 +52,13 @@ void state_encode(const void *state, const char *token, unsigned char *buf)
 {
     const unsigned char *M = (const unsigned char *)state;
     StateFormat f = format();
-    unsigned char *p = state_frame_open(&f, token, buf);
+    unsigned char *p;
     size_t i;
+    if (!fmu_state_is_registered(state)) {     /* a handle this FMU did not make: never read it; the zeros */
+        memset(buf, 0, state_frame_size(&f));  /* written are no state, which deserializeFMUState refuses */
+        return;
+    }
+    p = state_frame_open(&f, token, buf);
     for (i = 0; i < N_FIELDS; i++) {
         const void *at = M + FIELDS[i].offset;
         switch (FIELDS[i].type) {
@@ -100,6 +110,12 @@ Status state_decode(const Model *M, const char *token, const unsigned char *buf,
         case FIELD_LONG: *(long *)at = (long)state_get_u32(p); p += 4; break;
         }
     }
+    for (i = 0; i < N_FIELDS; i++)           /* a state with NaN or infinite values would answer NaN */
+        if (FIELDS[i].type == FIELD_F64 && !isfinite(*(const double *)(base + FIELDS[i].offset))) {
+            model_log(M, STATUS_ERROR, LOG_ERROR, "state: field %lu of the state is not a finite number",
+                      (unsigned long)i);
+            return STATUS_ERROR;
+        }
     if (copy.spring < 1 || copy.spring > 3 || copy.excitation < 1 || copy.excitation > 4 || !(copy.m > 0.0) ||
         copy.mode < -1 || copy.mode > 1 || phase > (uint32_t)PHASE_TERMINATED) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "state: the decoded values are inconsistent");

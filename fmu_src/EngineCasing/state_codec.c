@@ -4,6 +4,9 @@
 #include "state_codec.h"
 #include "state_frame.h"
 
+/* common/fmu_state.c: 1 when the handle is a live state of this binary (compared, never dereferenced). */
+int fmu_state_is_registered(const void *state);
+
 #define N_DOUBLES 14
 #define N_INTS 3
 
@@ -28,11 +31,17 @@ static void field_pointers(Snapshot *S, double *d[N_DOUBLES], int *n[N_INTS])
 
 void state_encode(const void *state, const char *token, unsigned char *buf)
 {
-    Snapshot copy = *(const Snapshot *)state;
+    Snapshot copy;
     double *d[N_DOUBLES];
     int *n[N_INTS];
-    unsigned char *p = state_frame_open(&FORMAT, token, buf);
+    unsigned char *p;
     int i;
+    if (!fmu_state_is_registered(state)) {     /* a handle this FMU did not make: never read it; the zeros */
+        memset(buf, 0, state_size());          /* written are no state, which deserializeFMUState refuses */
+        return;
+    }
+    copy = *(const Snapshot *)state;
+    p = state_frame_open(&FORMAT, token, buf);
     field_pointers(&copy, d, n);
     for (i = 0; i < N_DOUBLES; i++, p += 8) state_put_f64(p, *d[i]);
     for (i = 0; i < N_INTS; i++, p += 4) state_put_u32(p, (uint32_t)*n[i]);
