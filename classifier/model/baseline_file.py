@@ -4,7 +4,8 @@
 The manifest holds the format, the payload's SHA-256, the input names, the cross-validated figures and
 ``info`` (provenance, held-out figures); the payload is skops (no pickle) of the fitted state
 (:data:`STATE`), loaded only with the types of :data:`classifier.model.persistence.TRUSTED_TYPES` beside
-skops's defaults.
+skops's defaults. Loading reads the zip within :mod:`classifier.limits` and validates the state against the
+manifest (:func:`classifier.model.file_validation.check_baseline`); each refusal is one ModelFileError line.
 
 Example
 -------

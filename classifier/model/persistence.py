@@ -20,11 +20,16 @@ Loading checks, in order: it is a zip with both members; the format name; the fo
 than :data:`FORMAT_VERSION`; the payload's sha256 matches the manifest (a tampered or damaged file is refused);
 every type the payload would instantiate is on the explicit :data:`TRUSTED_TYPES` list (skops refuses
 anything else; ``trust=True`` is never used); the feature names and units match this package's
-:data:`classifier.features.FEATURES` (a model made for other features is refused). Any failure raises
-:class:`ModelFileError` with one line.
+:data:`classifier.features.FEATURES` (a model made for other features is refused); every array, level and
+count of the part used is valid against the manifest (:mod:`classifier.model.file_validation`: shapes,
+dtypes, finite values, calibration levels in [0, 1], class and bin counts). Every read is bounded
+(:mod:`classifier.limits`: the file, the member count, each member from the zip's directory and while
+inflating, each array of the numpy part). Any failure raises :class:`ModelFileError` with one line naming
+the part.
 
 The checksum protects integrity, not authenticity: whoever can rewrite the file can rewrite the manifest too;
-safety against code execution comes from skops and the trusted-type list.
+safety against code execution comes from skops and the trusted-type list, against wrong or hostile content
+from the validation and the size limits.
 
 Example
 -------
