@@ -11,16 +11,18 @@ set two_level_peak``); the loaders turn it into ``ModelFileError``.
 The checks of one feature set with p features, c classes of the estimator, 14 torque bins, 3 severities:
 
 =============================  ========================================================================
-guard ``low high scale center  float (p,), finite; ``scale`` > 0; ``precision`` float (p, p), finite
+guard ``low high scale center  float (p,), finite; ``scale`` >= 1e-12; ``precision`` float (p, p), finite
 mean_z``
 guard names, units             the set's features, in order, in the manifest's units
 ``class_prior``                float (3,), finite, >= 0
 calibration                    coverage in (0, 1); interval level and the 3 set levels in [0, 1]
 ``est.bins``, ``bin_prior``    int (k,) distinct bins in [0, 14); float (14,) >= 0 summing to 1
-logistic                       ``mean scale`` (p,), scale > 0; ``classes`` int (c,) distinct in [0, 14);
+logistic                       ``mean scale`` (p,), scale >= 1e-12; ``classes`` int (c,) distinct in [0, 14);
                                ``coef`` (c, p) or (1, p) when c = 2; ``intercept`` (rows of coef,)
 knn                            ``train`` (n, p), ``labels`` int (n,) in [0, c), ``k`` in [1, n]
 =============================  ========================================================================
+
+Every float of these is also at most :data:`MAX_MAGNITUDE` (1e12) in magnitude.
 
 Example
 -------
@@ -40,6 +42,12 @@ from ..severity import SEVERITIES
 from .numpy_estimators import N_BINS
 
 GUARD_VECTORS = ("low", "high", "scale", "center", "mean_z")
+#: the largest magnitude of any float of a model (the shipped model's largest is ~1e3): with it and
+#: :data:`MIN_SCALE`, standardised scores stay below ~1e37 for any finite input, so softmax never meets
+#: inf - inf (a coefficient of 1e300 answered NaN)
+MAX_MAGNITUDE = 1e12
+#: the smallest standardisation or robust scale (the shipped model's smallest is 1.6e-3)
+MIN_SCALE = 1e-12
 KINDS = {"f": "float", "i": "integer"}
 
 
@@ -63,6 +71,8 @@ def check_array(arrays: dict, key: str, shape: tuple, kind: str, where: str) -> 
         raise Invalid(f"{where}{key}: shape {tuple(a.shape)}, expected {tuple(shape)}")
     if kind == "f" and not np.all(np.isfinite(a)):
         raise Invalid(f"{where}{key}: {int(np.size(a) - np.isfinite(a).sum())} value(s) not finite")
+    if kind == "f" and a.size and np.abs(a).max() > MAX_MAGNITUDE:
+        raise Invalid(f"{where}{key}: values beyond {MAX_MAGNITUDE:g} in magnitude (largest {np.abs(a).max():.3g})")
     return a
 
 
@@ -79,8 +89,8 @@ def check_level(value, where: str, low: float = 0.0, high: float = 1.0, open_end
 
 
 def _positive(a: np.ndarray, where: str) -> None:
-    if not np.all(a > 0):
-        raise Invalid(f"{where}: {int((~(a > 0)).sum())} value(s) not > 0")
+    if not np.all(a >= MIN_SCALE):
+        raise Invalid(f"{where}: {int((~(a >= MIN_SCALE)).sum())} value(s) below {MIN_SCALE:g}")
 
 
 def _int_range(a: np.ndarray, high: int, where: str, distinct: bool = False) -> None:

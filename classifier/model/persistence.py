@@ -145,30 +145,30 @@ def member_limit(name: str) -> int:
     return limits.MODEL_META_BYTES if name.endswith(".json") else limits.MODEL_MEMBER_BYTES
 
 
-def read_members(path: Path, wanted: tuple[str, ...], required: tuple[str, ...], kind: str = "model"
+def read_members(path: Path, wanted: tuple[str, ...], required: tuple[str, ...], kind: str = "clamp model"
                  ) -> tuple[dict, dict[str, bytes]]:
     """The manifest (a dict) and the ``wanted`` members present of a model or baseline zip, with the size
     limits of :mod:`classifier.limits` (the file, the member count, each member from the zip's directory and
     while inflating). ModelFileError naming the file and the part."""
     if not path.is_file():
-        raise ModelFileError(f"no such {kind} file: {path}")
+        raise ModelFileError(f"no such {kind.replace('clamp ', '')} file: {path}")
     try:
         limits.check_file_size(path, limits.MODEL_FILE_BYTES, "the file")
         with zipfile.ZipFile(path) as z:
             limits.check_zip_directory(z, limits.MODEL_MEMBERS)
             names = set(z.namelist())
             if not set(required) <= names:
-                raise ModelFileError(f"{path}: not a clamp {kind} file (missing "
+                raise ModelFileError(f"{path}: not a {kind} file (missing "
                                      f"{' or '.join(sorted(set(required) - names))})")
             manifest = json.loads(limits.read_zip_member(z, MANIFEST, limits.MODEL_META_BYTES))
             found = {m: limits.read_zip_member(z, m, member_limit(m)) for m in wanted if m in names}
     except limits.LimitError as exc:
         raise ModelFileError(f"{path}: {exc}") from None
     except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, ValueError, EOFError, RuntimeError, zlib.error) as exc:
-        raise ModelFileError(f"{path}: not a clamp {kind} file ({type(exc).__name__}: "
+        raise ModelFileError(f"{path}: not a {kind} file ({type(exc).__name__}: "
                              f"{' '.join(str(exc).split())[:160]})") from None
     if not isinstance(manifest, dict):
-        raise ModelFileError(f"{path}: not a clamp {kind} file (the manifest is not a table)")
+        raise ModelFileError(f"{path}: not a {kind} file (the manifest is not a table)")
     return manifest, found
 
 
@@ -195,6 +195,8 @@ def _check_manifest(path: Path, manifest: dict) -> None:
     if version > FORMAT_VERSION:
         raise ModelFileError(f"{path}: model format version {version} is newer than this package reads "
                              f"({FORMAT_VERSION}); upgrade clamp-classifier")
+    if not isinstance(manifest.get("info", {}), dict):
+        raise ModelFileError(f"{path}: manifest.json info: not a table")
     if version < MIN_FORMAT_VERSION:
         raise ModelFileError(f"{path}: model format version {version} predates the torque-distribution models "
                              f"(version {MIN_FORMAT_VERSION}); retrain it with clamp train")
@@ -225,7 +227,11 @@ def _check_features(path: Path, manifest: dict) -> None:
 
 
 def _cv_of(manifest: dict, name: str) -> dict:
-    return manifest.get("info", {}).get("metrics", {}).get(name, {})
+    """The cross-validated record of set ``name`` in the manifest's info ({} when it has none)."""
+    info = manifest.get("info")
+    metrics = info.get("metrics") if isinstance(info, dict) else None
+    record = metrics.get(name) if isinstance(metrics, dict) else None
+    return record if isinstance(record, dict) else {}
 
 
 def _check_sets(path: Path, manifest: dict, set_entries) -> None:
