@@ -12,7 +12,6 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from classifier.generate.run import generate
 from classifier.generate.storage import parts_dir
 from classifier.locks import LockHeld, lock_path, writer_lock
 
