@@ -164,7 +164,8 @@ def read_members(path: Path, wanted: tuple[str, ...], required: tuple[str, ...],
             found = {m: limits.read_zip_member(z, m, member_limit(m)) for m in wanted if m in names}
     except limits.LimitError as exc:
         raise ModelFileError(f"{path}: {exc}") from None
-    except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, ValueError, EOFError, RuntimeError, zlib.error) as exc:
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, OSError, ValueError, EOFError, RuntimeError, NotImplementedError,
+            zlib.error) as exc:
         raise ModelFileError(f"{path}: not a {kind} file ({type(exc).__name__}: "
                              f"{' '.join(str(exc).split())[:160]})") from None
     if not isinstance(manifest, dict):
@@ -329,7 +330,8 @@ def _read_numpy_part(path: Path, manifest: dict, parts: tuple[bytes, bytes]) -> 
         check_numpy_part(manifest, meta, arrays, NUMPY_MEMBERS[0], NUMPY_MEMBERS[1])
     except (Invalid, limits.LimitError) as exc:
         raise ModelFileError(f"{path}: {exc}") from None
-    except (ValueError, KeyError, TypeError, OSError, EOFError, zipfile.BadZipFile, RuntimeError, zlib.error) as exc:
+    except (ValueError, KeyError, TypeError, OSError, EOFError, zipfile.BadZipFile, RuntimeError, NotImplementedError,
+            zlib.error) as exc:
         raise ModelFileError(f"{path}: the numpy part could not be read ({type(exc).__name__}: "
                              f"{' '.join(str(exc).split())[:160]})") from None
     return meta, arrays
