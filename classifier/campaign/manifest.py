@@ -39,12 +39,10 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .. import limits
 from ..errors import ClampError
 
-__all__ = ["CampaignError", "Entry", "Fleet", "Campaign", "ClampSession", "read_manifest", "MAX_MANIFEST_BYTES"]
-
-#: bytes; a manifest is a short text (a campaign of 1000 recordings is ~100 kB)
-MAX_MANIFEST_BYTES = 4 * 1024 * 1024
+__all__ = ["CampaignError", "Entry", "Fleet", "Campaign", "ClampSession", "read_manifest"]
 #: N m; torques a label may give (the shipped law is calibrated 0.5-12 N m)
 TORQUE_RANGE = (0.05, 50.0)
 #: g; base levels a recording may state
@@ -168,8 +166,7 @@ def _entry(row: dict, root: Path, where: str, check: bool) -> Entry:
 def _csv_rows(path: Path, where: str) -> list[tuple[dict, str]]:
     if not path.is_file():
         raise CampaignError(f"{where}: no such recordings table {str(path)!r}")
-    if path.stat().st_size > MAX_MANIFEST_BYTES:
-        raise CampaignError(f"{path}: a recordings table over {MAX_MANIFEST_BYTES // 2**20} MiB is refused")
+    _check_size(path, "the recordings table")
     with open(path, newline="", encoding="utf-8") as fh:
         reader = csv.DictReader(fh)
         header = [h.strip() for h in (reader.fieldnames or [])]
@@ -185,6 +182,13 @@ def _csv_rows(path: Path, where: str) -> list[tuple[dict, str]]:
                         raise CampaignError(f"{path.name}, line {i}: {k} must be a number, not {row[k]!r}") from None
             out.append((row, f"{path.name}, line {i}"))
     return out
+
+
+def _check_size(path: Path, what: str) -> None:
+    try:
+        limits.check_file_size(path, limits.MANIFEST_BYTES, what)
+    except limits.LimitError as exc:
+        raise CampaignError(f"{path}: {exc}") from None
 
 
 def _fleet(table, where: str) -> Fleet | None:
@@ -230,8 +234,7 @@ def read_manifest(path, check_files: bool = True) -> Campaign:
     path = Path(path)
     if not path.is_file():
         raise CampaignError(f"no such campaign manifest {str(path)!r}")
-    if path.stat().st_size > MAX_MANIFEST_BYTES:
-        raise CampaignError(f"{path}: a manifest over {MAX_MANIFEST_BYTES // 2**20} MiB is refused")
+    _check_size(path, "the manifest")
     raw = path.read_bytes()
     try:
         data = tomllib.loads(raw.decode("utf-8"))

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import limits
 from ..errors import ClampError
 from ..physics.rig_law import RigLaw
 
@@ -396,10 +397,15 @@ def load_spec(path: str | Path) -> Spec:
     :class:`SpecError` (one line) on any mistake, a missing spec with the names of the bundled ones."""
     p = spec_path(path)
     try:
+        limits.check_file_size(p, limits.SPEC_BYTES, "the spec")
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise SpecError(f"{p}: cannot read the spec: no such file (the bundled specs, by name: "
                         f"{', '.join(bundled_specs())})") from None
+    except limits.LimitError as exc:
+        raise SpecError(f"{p}: {exc}") from None
     except OSError as exc:
         raise SpecError(f"{p}: cannot read the spec: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise SpecError(f"{p}: not a text (UTF-8) file: byte {exc.start} cannot be decoded") from None
     return parse_spec(text, str(p))

@@ -76,11 +76,11 @@ def test_a_clamp_retightened_under_the_same_id_is_refused(tmp_path):
 
 
 def test_a_huge_manifest_is_refused_before_reading(tmp_path, monkeypatch):
-    import classifier.campaign.manifest as mf
+    from classifier import limits
 
-    monkeypatch.setattr(mf, "MAX_MANIFEST_BYTES", 100)
+    monkeypatch.setattr(limits, "MANIFEST_BYTES", 100)
     m = _write(tmp_path, GOOD)
-    with pytest.raises(CampaignError, match="over 0 MiB is refused"):
+    with pytest.raises(CampaignError, match="the manifest is .* over the limit of 100 bytes"):
         read_manifest(m)
 
 
