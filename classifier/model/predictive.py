@@ -12,7 +12,8 @@ log torque inside each bin. From it, and from nothing else, come
 
 The calibrated levels belong to one distribution and no set level is above the interval's, so the classes
 printed always lie inside the torque interval, the median's class is always in the set, and every interval
-lies inside the law's range [0.5, 12] N m.
+lies inside the law's range [0.5, 12] N m. Severity is ordinal, so a set is a contiguous range of classes
+(:func:`ordinal_range`: the per-class sets filled between their lowest and highest member).
 
 Example
 -------
@@ -205,7 +206,33 @@ class PredictiveCalibration:
         return dist.interval(self.interval_level_)
 
     def sets(self, dist: TorqueDistribution) -> np.ndarray:
-        return dist.class_sets(np.asarray(self.set_levels_, dtype=float))
+        """(n, 3) the severity sets: the Mondrian classes (:meth:`TorqueDistribution.class_sets` at the
+        per-class levels) filled to a contiguous range of classes, with the median's class in it."""
+        mondrian = dist.class_sets(np.asarray(self.set_levels_, dtype=float))
+        return ordinal_range(mondrian, median_class(dist))
+
+
+def median_class(dist: TorqueDistribution) -> np.ndarray:
+    """(n,) the severity rank (0 severe .. 2 tight) of each distribution's median."""
+    return np.searchsorted(np.asarray(SEVERITY_THRESHOLDS_NM), dist.median(), side="right")
+
+
+def ordinal_range(mask, include=None) -> np.ndarray:
+    """(n, k) boolean sets filled to contiguous ranges: every class between the lowest and the highest
+    member is a member (severity is ordinal: a set {severe, tight} without loose says nothing an engineer
+    can use). ``include`` (n,) class indices added first (e.g. the median's class). Filling only adds
+    classes, so each class keeps at least the coverage its Mondrian level was calibrated for.
+
+    >>> ordinal_range(np.array([[True, False, True], [False, False, False]]), np.array([0, 1])).tolist()
+    [[True, True, True], [False, True, False]]
+    """
+    m = np.array(mask, dtype=bool, copy=True)
+    if include is not None:
+        m[np.arange(len(m)), np.asarray(include, dtype=int)] = True
+    idx = np.arange(m.shape[1])
+    lo = np.where(m.any(axis=1), np.argmax(m, axis=1), m.shape[1])
+    hi = np.where(m.any(axis=1), m.shape[1] - 1 - np.argmax(m[:, ::-1], axis=1), -1)
+    return (idx[None, :] >= lo[:, None]) & (idx[None, :] <= hi[:, None])
 
 
 def set_names(mask_row) -> tuple[str, ...]:
