@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +27,12 @@ from .model.persistence import load_predictor, read_manifest
 from .model.protocol_domain import assess_protocol, crop_to_band
 from .protocol import Protocol
 from .rig.dispatch import load_curves
+from .severity import SEVERITY_THRESHOLDS_NM
+
+#: how ``best_guess`` is chosen (printed in the JSON beside it)
+BEST_GUESS_RULE = ("within the set, the class most probable relative to its share of the training data (the rule "
+                   "that maximises balanced accuracy over the three classes); it can differ from the most probable "
+                   "class and from the median torque's class, which follow the training data's torque prior")
 
 
 def physics_estimate(curves, classifier_interval) -> dict:
@@ -144,6 +150,12 @@ class PredictResult:
     model : the model file used.
     prediction_path : "numpy" (the model file's plain arrays) or "skops (scikit-learn): <why>".
     physics : the physics torque (:func:`physics_estimate`; with ``physics`` and two levels or more), else None.
+    p_loosened_prior : P(torque < 7.5 N m) before the measurement (the training data's share of loosened
+        clamps: what the prior alone says).
+    likelihood_ratio_loosened : the factor by which the measurement multiplies the prior odds of loosened
+        (posterior odds / prior odds; > 1: the curves speak for loosened).
+    thresholds_nm : the class thresholds (severe < 3 N m <= loose < 7.5 N m <= tight).
+    best_guess_rule : how ``best_guess`` is chosen, in words.
     """
 
     files: list[str]
@@ -170,6 +182,11 @@ class PredictResult:
     model: str
     prediction_path: str
     physics: dict | None = None
+    p_loosened_prior: float | None = None
+    likelihood_ratio_loosened: float | None = None
+    thresholds_nm: dict = field(default_factory=lambda: {"severe_below": SEVERITY_THRESHOLDS_NM[0],
+                                                         "tight_from": SEVERITY_THRESHOLDS_NM[1]})
+    best_guess_rule: str = BEST_GUESS_RULE
 
     def to_dict(self) -> dict:
         """JSON-ready dict (``physics`` left out when not computed)."""
@@ -234,9 +251,21 @@ def predict_files(paths, model_path=None, physics=True, build_model=False, **ove
         curves_support=feature_set(model_curves).name, features={k: _r(v) for k, v in used.items()},
         feature_units={k: units.get(k, "") for k in used}, model=str(model_file),
         prediction_path=model.prediction_path)
+    result.p_loosened_prior, result.likelihood_ratio_loosened = _prior_and_ratio(chosen, p.p_loosened)
     if physics and len(levels) >= 2:
         result.physics = physics_estimate(curves, result.torque_interval_nm)
     return result
+
+
+def _prior_and_ratio(set_model, p_loosened):
+    """(P(loosened) before the measurement, the likelihood ratio of loosened) for one sub-model's answer."""
+    prior = getattr(set_model, "class_prior", None)
+    if prior is None or p_loosened is None or not math.isfinite(float(p_loosened)):
+        return None, None
+    p0 = float(np.sum(np.asarray(prior, float)[:2]))
+    p1 = min(max(float(p_loosened), 1e-6), 1 - 1e-6)
+    ratio = (p1 / (1 - p1)) / (p0 / (1 - p0))
+    return _r(p0), _r(ratio, 3)
 
 
 def _predict_one(model, features):
@@ -261,10 +290,16 @@ def _fmt(v, digits=2) -> str:
 
 
 def _text(result: PredictResult) -> str:
-    lines = ["clamp: " + ", ".join(f"{c.source} ({c.level_g:g} g, {c.direction}: "
-                                   f"{c.resonance_hz:.2f} Hz, T {c.peak_transmissibility:.2f})"
-                                   for c in result.curves)]
+    """The answer in words: the decision first (P(loosened), the thresholds, what the prior alone says), then
+    the set, the torque and its interval, then the curves, the basis, the physics torque and the features."""
     cov = 100 * result.coverage
+    t1, t2 = result.thresholds_nm["severe_below"], result.thresholds_nm["tight_from"]
+    decision = (f"P(torque < {t2:g} N m) = {_fmt(result.p_loosened)}   (severe < {t1:g} N m <= loose < {t2:g} N m "
+                f"<= tight)")
+    if result.p_loosened_prior is not None:
+        decision += (f"; before the measurement (training prior) {_fmt(result.p_loosened_prior)}: the curves "
+                     f"multiply the odds of loosened by {result.likelihood_ratio_loosened:.3g}")
+    lines = [decision]
     members = result.severity_set
     if not result.in_training_domain:
         lines.append("severity: not given: the data lie outside the training domain ("
@@ -273,12 +308,16 @@ def _text(result: PredictResult) -> str:
         lines.append(f"severity: {members[0]} ({cov:.0f} % set: only {members[0]} is consistent with the data)")
     elif members:
         lines.append(f"severity: {' or '.join(members)}: these data cannot tell them apart at {cov:.0f} %")
-    probs = ", ".join(f"{k} {_fmt(v)}" for k, v in result.probabilities.items())
-    lines.append(f"probabilities: {probs}; P(torque < 7.5 N m) = {_fmt(result.p_loosened)}")
     lo, hi = result.torque_interval_nm
     if result.torque_nm is not None:
         lines.append(f"torque: {result.torque_nm:.1f} N m, {cov:.0f} % interval {lo:.1f} - {hi:.1f} N m "
                      f"(the law's range is 0.5 - 12 N m)")
+    probs = ", ".join(f"{k} {_fmt(v)}" for k, v in result.probabilities.items())
+    lines.append(f"probabilities: {probs}" + (f"; best guess {result.best_guess} ({result.best_guess_rule})"
+                                              if result.best_guess and len(members) > 1 else ""))
+    lines.append("clamp: " + ", ".join(f"{c.source} ({c.level_g:g} g, {c.direction}: "
+                                       f"{c.resonance_hz:.2f} Hz, T {c.peak_transmissibility:.2f})"
+                                       for c in result.curves))
     lines.append(f"based on: {result.basis['text']}")
     ph = result.physics
     if ph:
@@ -301,10 +340,14 @@ def _text(result: PredictResult) -> str:
     return "\n".join(lines)
 
 
+#: training assemblies nearest to each of the answer's torques whose curves make its band in ``--plot``
+NEAREST_FOR_BAND = 25
+
+
 def _training_curves(model_file: Path, torques, curves):
-    """Stored curves of the training assemblies nearest to each of ``torques`` (N m), per measured (level,
-    direction): {(level, direction): [(torque, frequency, transmissibility), ...]}; empty if the data are
-    not here."""
+    """The spread of the stored training curves at each of ``torques`` (N m), per measured (level, direction):
+    {(level, direction): [(torque, lowest, highest torque used, frequency, T 10 %, 50 %, 90 %), ...]} from
+    the :data:`NEAREST_FOR_BAND` training assemblies nearest in log torque; empty if the data are not here."""
 
     import pyarrow.parquet as pq          # only for --plot
 
@@ -332,9 +375,14 @@ def _training_curves(model_file: Path, torques, curves):
                 continue
             frame = frame[frame.status == "ok"]
             logs = np.log(frame.torque.to_numpy())
-            near = frame.iloc[[int(np.argmin(np.abs(logs - np.log(t)))) for t in torques]]
-            out[(c.level_g, c.direction)] = [(float(tq), grid, np.asarray(T, float))
-                                             for tq, T in zip(near["torque"], near[col])]
+            T_all = np.vstack([np.asarray(T, float) for T in frame[col]])
+            bands = []
+            for t in torques:       # the training assemblies nearest in log torque: their spread, not one curve
+                near = np.argsort(np.abs(logs - np.log(t)))[:min(NEAREST_FOR_BAND, len(logs))]
+                q10, q50, q90 = np.nanquantile(T_all[near], [0.1, 0.5, 0.9], axis=0)
+                tq = np.exp(logs[near])
+                bands.append((float(t), float(tq.min()), float(tq.max()), grid, q10, q50, q90))
+            out[(c.level_g, c.direction)] = bands
         if out:
             return out
     return out
@@ -357,10 +405,12 @@ def _fitted_curves(curves):
         return None
 
 
-def _plot(result: PredictResult, paths, png: Path, overrides) -> None:
-    """One panel per measured level and direction: the measured curve, the identified model's curve along
-    the same sweep, and the training assemblies' curves at the three torques nearest the estimate, each
-    labelled with its torque; the title gives the answer (set, median torque, interval)."""
+def _plot(result: PredictResult, paths, png: Path, overrides, physics: bool = True) -> None:
+    """One panel per measured level and direction: the measured curve, the spread (10-90 % band and median)
+    of the training assemblies' curves at the answer's low end, median and high end torques (so the picture
+    shows why the answer is what it is: the measured curve lies in the bands of the torques the answer
+    allows), and with ``physics`` the identified model's curve along the same sweep (no identification
+    without it); the title gives the decision and the answer (P(loosened), set, median torque, interval)."""
     import matplotlib  # ~1 s: only for --plot
 
     matplotlib.use("Agg")
@@ -370,13 +420,15 @@ def _plot(result: PredictResult, paths, png: Path, overrides) -> None:
     lo, hi = result.torque_interval_nm
     marks = [v for v in (lo, result.torque_nm, hi) if v is not None] or [5.0]
     training = _training_curves(Path(result.model), marks, curves)
-    fitted = _fitted_curves(curves)
+    fitted = _fitted_curves(curves) if physics else None
     fig, axes = plt.subplots(1, len(curves), figsize=(4.6 * len(curves), 4.8), squeeze=False, sharey=True)
     for i, (ax, c) in enumerate(zip(axes[0], curves)):
-        for j, (tq, f, T) in enumerate(training.get((c.level_g, c.direction), [])):
+        for j, (tq, t_min, t_max, f, q10, q50, q90) in enumerate(training.get((c.level_g, c.direction), [])):
             what = ("interval's low end", "median", "interval's high end")[j] if len(marks) == 3 else "estimate"
-            ax.plot(f, T, "-", color=f"C{j + 2}", lw=0.9, alpha=0.8,
-                    label=f"training assembly at {tq:.1f} N m ({what})")
+            ax.fill_between(f, q10, q90, color=f"C{j + 2}", alpha=0.18, lw=0)
+            ax.plot(f, q50, "-", color=f"C{j + 2}", lw=0.9,
+                    label=f"training at {tq:.1f} N m ({what}): 10-90 % of {NEAREST_FOR_BAND} assemblies, "
+                          f"{t_min:.1f}-{t_max:.1f} N m")
         if fitted is not None:
             ax.plot(*fitted[i], "k--", lw=1.2, label="identified model (own f_n, zeta, b, F_c)")
         ax.plot(c.frequency, c.transmissibility, lw=2.2, color="C0", label="measured")
@@ -387,11 +439,11 @@ def _plot(result: PredictResult, paths, png: Path, overrides) -> None:
         ax.grid(alpha=0.3)
     axes[0, 0].set_ylabel("transmissibility (-)")
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=7, frameon=False)
     members = " or ".join(result.severity_set) or "not given"
     est = "n/a" if result.torque_nm is None else f"{result.torque_nm:.1f} N m"
     cov = 100 * result.coverage
-    fig.suptitle(f"severity {members} ({cov:.0f} % set); torque {est}, {cov:.0f} % interval "
+    fig.suptitle(f"P(torque < 7.5 N m) = {_fmt(result.p_loosened)}; severity {members} ({cov:.0f} % set); torque {est}, {cov:.0f} % interval "
                  f"{_fmt(lo, 1)} - {_fmt(hi, 1)} N m" + ("" if result.in_training_domain else "; OUTSIDE the training domain"),
                  fontsize=10)
     fig.tight_layout(rect=(0, 0.1, 1, 1))

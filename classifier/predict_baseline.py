@@ -29,21 +29,18 @@ from .features import compute_features
 from .generate.pairs import pair_features
 from .model.baseline import BASELINE_SESSION_FEATURES, BaselineModel
 from .model.baseline_file import load_baseline_model
+from .model.baseline_answer import change_note, joint_answer
+from .model.baseline_words import reason_in_words
 from .model.dataset import SEVERITIES
+from .model.predictive import TORQUE_RANGE_NM
+from .model.protocol_domain import assess_protocol, crop_to_band
+from .protocol import Protocol
 from .rig.dispatch import load_curves
+from .severity import SEVERITY_THRESHOLDS_NM
 
 
 class BaselineInputError(ClampError, ValueError):
     """The two sessions cannot be compared (one line naming the files and what differs)."""
-
-
-def _session(paths, label, overrides):
-    if not paths:
-        raise BaselineInputError(f"no {label} files given")
-    curves = []
-    for p in paths:
-        curves.extend(load_curves(p, **overrides))
-    return curves, compute_features(curves)
 
 
 def _protocol_of(curves) -> tuple[tuple[float, ...], tuple[str, ...]]:
@@ -66,63 +63,153 @@ def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, mod
     current_paths : rig files of today's session, measured the same way (same levels, directions).
     model : a fitted :class:`~classifier.model.baseline.BaselineModel` or the path of a file written by
         :func:`~classifier.model.baseline_file.save_baseline_model`.
-    installation_torque_nm : the torque the clamp was installed with (N m, the torque-wrench setting); needed
-        by a model trained with it (view ``...+install``), ignored (and said so in ``basis``) by the others.
+    installation_torque_nm : the torque the clamp was installed with (N m, the torque-wrench setting). A model
+        trained with it (view ``...+install``) needs it as an input; for the others it is the installation
+        side of the joint distribution (torque now = installation - loss, :mod:`classifier.model.baseline_answer`).
+        Unknown, the training pairs' installation law is assumed, and ``assumption`` says so.
     overrides : reader options for :func:`classifier.rig.dispatch.load_curves` (``base_channel`` ...).
 
     Returns
     -------
-    JSON-ready dict: ``preload_loss_nm`` (median, N m of torque at the installation's nut factor) and
-    ``preload_loss_interval_nm`` (conformal, at ``coverage``); ``torque_now_nm`` and
-    ``torque_now_interval_nm``; ``severity_set`` (conformal set), ``severity`` (the one class when the set
-    has one and the pair is in the training domain, else None), ``probabilities``, ``p_loosened``
-    (P(torque now < 7.5 N m)); ``change_exceeds_repeatability`` (the detector: at most ``false_alarm`` of
+    JSON-ready dict, every figure from one joint distribution of (installation torque, torque now):
+    ``torque_now_nm`` (median) and ``torque_now_interval_nm`` (conformal, at ``coverage``);
+    ``preload_loss_nm`` and ``preload_loss_interval_nm`` (N m of torque: installation - torque now);
+    ``severity_set`` (a contiguous range of classes), ``severity`` (the one class when the set has one and
+    the pair is in the training domain, else None; out of domain the set is empty and no class is named),
+    ``probabilities``, ``p_loosened`` (P(torque now < 7.5 N m)); ``assumption`` (what the installation
+    torque was taken to be); ``change_exceeds_repeatability`` (the detector: at most ``false_alarm`` of
     unchanged clamps re-measured are flagged), ``change_statistic`` and ``change_threshold`` (of
-    ``change_detector``);
-    ``in_training_domain`` and ``out_of_domain_reasons``; ``basis`` (what the answer rests on); ``inputs``.
+    ``change_detector``), ``change_note`` (why the detector and the loss interval seem to disagree, or None);
+    ``in_training_domain`` and ``out_of_domain_reasons`` (in words); ``protocol``; ``basis``; ``inputs``.
 
     Raises
     ------
-    BaselineInputError : the sessions differ in levels or directions, or an input cannot be computed;
+    BaselineInputError : the sessions differ in levels or directions, their protocol is not the model's, the
+    installation torque is out of range, or an input cannot be computed;
     classifier.rig.errors.RigDataError : unreadable files; ModelFileError : a bad model file.
     """
     if not isinstance(model, BaselineModel):
         model = load_baseline_model(model)
-    a_curves, a_feat = _session(baseline_paths, "baseline", overrides)
-    b_curves, b_feat = _session(current_paths, "current", overrides)
+    a_curves, b_curves = _read(baseline_paths, "baseline", overrides), _read(current_paths, "current", overrides)
     protocol = _same_protocol(baseline_paths, current_paths, a_curves, b_curves)
-    X = _pair_inputs(model, a_feat, b_feat, a_curves, b_curves, installation_torque_nm)
+    a_curves, b_curves, protocol_check = _checked_protocol(model, a_curves, b_curves)
+    a_feat, b_feat = compute_features(a_curves), compute_features(b_curves)
+    t0 = _installation(model, installation_torque_nm)
+    X = _pair_inputs(model, a_feat, b_feat, a_curves, b_curves, t0)
     with threadpool_limits(1):
-        a = model.predict_matrix(X)
-    reasons = model.guard_.check(X[0])
-    in_set = [c for c, m in zip(SEVERITIES, a["sets"][0]) if m]
+        raw = model.predict_matrix(X)
+        dist = model.distribution_.predict_distribution(X)
+    law = installation_law(model)
+    joint = joint_answer(dist, model.calibration_, t0, law)
+    reasons = [reason_in_words(r, model.input_names) for r in model.guard_.check(X[0])]
+    reasons += _install_reasons(t0, law, joint)
+    in_set = [] if reasons else [c for c, m in zip(SEVERITIES, joint["set"]) if m]
+    changed = bool(raw["change"][0])
     cv = model.cv_ or {}
     return {
         "baseline_files": [str(p) for p in baseline_paths], "current_files": [str(p) for p in current_paths],
         "levels_g": list(protocol[0]), "directions": list(protocol[1]),
-        "preload_loss_nm": _r(a["loss_nm"][0]),
-        "preload_loss_interval_nm": [_r(a["loss_low_nm"][0]), _r(a["loss_high_nm"][0])],
-        "torque_now_nm": _r(a["torque_now_nm"][0]),
-        "torque_now_interval_nm": [_r(a["torque_now_low_nm"][0]), _r(a["torque_now_high_nm"][0])],
+        "thresholds_nm": {"severe_below": SEVERITY_THRESHOLDS_NM[0], "tight_from": SEVERITY_THRESHOLDS_NM[1]},
+        "installation_torque_nm": t0, "assumption": joint["assumption"],
+        "preload_loss_nm": _r(joint["preload_loss_nm"]),
+        "preload_loss_interval_nm": [_r(v) for v in joint["preload_loss_interval_nm"]],
+        "torque_now_nm": _r(joint["torque_now_nm"]),
+        "torque_now_interval_nm": [_r(v) for v in joint["torque_now_interval_nm"]],
         "coverage": model.coverage,
         "severity_set": in_set,
-        "severity": in_set[0] if len(in_set) == 1 and not reasons else None,
-        "probabilities": {c: _r(p) for c, p in zip(SEVERITIES, a["proba"][0])},
-        "p_loosened": _r(a["p_loosened"][0]),
-        "change_exceeds_repeatability": bool(a["change"][0]),
-        "change_statistic": _r(a["change_statistic"][0]),
+        "severity": in_set[0] if len(in_set) == 1 else None,
+        "probabilities": {c: _r(p) for c, p in zip(SEVERITIES, joint["probabilities"])},
+        "p_loosened": _r(joint["p_loosened"]),
+        "change_exceeds_repeatability": changed,
+        "change_statistic": _r(raw["change_statistic"][0]),
         "change_threshold": _r(model.change_threshold_),
-        "change_detector": (model.detector + (": the predicted median preload loss, N m" if model.detector == "loss"
-                                              else ": log-odds of changed against unchanged")),
+        "change_detector": (model.detector + (": the preload loss the curves' changes indicate (a regression of the "
+                                              "pair's changes, N m), separate from the loss above"
+                                              if model.detector == "loss" else ": log-odds of changed against unchanged")),
+        "change_note": change_note(changed, joint["preload_loss_interval_nm"], model.coverage, model.false_alarm),
         "false_alarm_rate_stated": model.false_alarm,
         "in_training_domain": not reasons, "out_of_domain_reasons": reasons,
-        "basis": {"text": _basis(model, protocol, installation_torque_nm), "inputs": len(model.input_names),
+        "protocol": protocol_check,
+        "basis": {"text": _basis(model, protocol, t0), "inputs": len(model.input_names),
                   "training_pairs": model.n_,
                   "cv": {k: cv.get(k) for k in ("loss_mae_nm", "false_alarm_rate")} if cv else {}},
         "inputs": {n: _r(v, 6) for n, v in zip(model.input_names, X[0])},
         "session_features": {"baseline": {n: _r(a_feat.get(n, math.nan)) for n in BASELINE_SESSION_FEATURES},
                              "current": {n: _r(b_feat.get(n, math.nan)) for n in BASELINE_SESSION_FEATURES}},
     }
+
+
+def _read(paths, label, overrides):
+    if not paths:
+        raise BaselineInputError(f"no {label} files given")
+    return [c for p in paths for c in load_curves(p, **overrides)]
+
+
+def _training_spec(model):
+    """The spec of the model's training pairs (from its file's manifest), or None."""
+    from .generate.spec import parse_spec
+
+    for src in (getattr(model, "info_", None) or {}).get("data", {}).get("sources", []):
+        text = (src.get("metadata") or {}).get("spec") if isinstance(src, dict) else None
+        if text:
+            try:
+                return parse_spec(text)
+            except Exception:  # noqa: BLE001 - an unreadable spec: treated as unrecorded
+                return None
+    return None
+
+
+def installation_law(model) -> tuple[str, float, float] | None:
+    """The training pairs' installation-torque law ``(distribution, low, high)`` (N m): the spec the model
+    file records, else the range the fitted model saw (``install_range_``), else None."""
+    spec = _training_spec(model)
+    if spec is not None and spec.torque.distribution in ("uniform", "log-uniform"):
+        return spec.torque.distribution, float(spec.torque.low), float(spec.torque.high)
+    rng = getattr(model, "install_range_", None)
+    return ("uniform", float(rng[0]), float(rng[1])) if rng is not None else None
+
+
+def _checked_protocol(model, a_curves, b_curves):
+    """Both sessions checked against the protocol of the model's training pairs, as single-session
+    ``predict`` does; BaselineInputError naming what differs. A model that records none: a warning."""
+    spec = _training_spec(model)
+    if spec is None:
+        return a_curves, b_curves, {"ok": None, "reasons": [], "warnings": [
+            "the recordings' protocol is not checked: the baseline model records no training spec"]}
+    trained = Protocol.from_spec(spec)
+    check = assess_protocol(list(a_curves) + list(b_curves), trained)
+    if not check.ok:
+        raise BaselineInputError(
+            "outside the baseline model's training protocol (" + trained.describe() + "): " + "; ".join(check.reasons)
+            + "; a baseline model for this protocol comes from clamp generate with a [pairs] spec of that protocol, "
+              "then clamp train --pairs")
+    return crop_to_band(a_curves, trained), crop_to_band(b_curves, trained), check.as_dict()
+
+
+def _installation(model, installation_torque_nm):
+    """The installation torque (N m) or None; BaselineInputError when out of range or needed and missing."""
+    if installation_torque_nm is None:
+        if _needs_install(model):
+            raise BaselineInputError(f"this baseline model ({model.view}) needs the installation torque: "
+                                     f"--installation-torque NM (0.5-12 N m)")
+        return None
+    t0 = float(installation_torque_nm)
+    if not (TORQUE_RANGE_NM[0] <= t0 <= TORQUE_RANGE_NM[1]):
+        raise BaselineInputError(f"installation torque {installation_torque_nm!r} N m is outside the clamp law's "
+                                 f"range {TORQUE_RANGE_NM[0]:g}-{TORQUE_RANGE_NM[1]:g} N m")
+    return t0
+
+
+def _install_reasons(t0, law, joint) -> list[str]:
+    """Domain reasons from the installation side of the joint (in words)."""
+    out = []
+    if t0 is not None and law is not None and not (law[1] - 1e-9 <= t0 <= law[2] + 1e-9):
+        out.append(f"the installation torque {t0:g} N m is outside the training pairs' installation range "
+                   f"{law[1]:g}-{law[2]:g} N m")
+    if t0 is not None and joint["mass_below_installation"] < 0.01:
+        out.append(f"the sessions put the torque now above the installation torque {t0:g} N m (under 1 % of the "
+                   f"model's torque distribution is at or below it): they contradict it")
+    return out
 
 
 def _same_protocol(baseline_paths, current_paths, a_curves, b_curves):
@@ -146,16 +233,25 @@ def _pair_inputs(model, a_feat, b_feat, a_curves, b_curves, installation_torque_
     for sess, feats in (("a", a_feat), ("b", b_feat)):
         row.update({f"{sess}_feat_{k}": v for k, v in feats.items()})
     if _needs_install(model):
-        if installation_torque_nm is None or not (0.5 <= float(installation_torque_nm) <= 12.0):
-            raise BaselineInputError(f"this baseline model ({model.view}) needs the installation torque: "
-                                     f"installation_torque_nm = {installation_torque_nm!r} (0.5-12 N m)")
         row["torque_install"] = float(installation_torque_nm)
-    X = model.inputs(pd.DataFrame([row]))
+    X = _floor_similarity(model, model.inputs(pd.DataFrame([row])))
     missing = [n for n, v in zip(model.input_names, X[0]) if not np.isfinite(v)]
     if missing:
         raise BaselineInputError(
             f"the sessions do not give {', '.join(missing[:5])}{'...' if len(missing) > 5 else ''} (a resonance "
             f"at a band edge, or one level only?): the baseline model needs every one of its inputs")
+    return X
+
+
+def _floor_similarity(model, X: np.ndarray) -> np.ndarray:
+    """The FRAC gaps (log10 of 1 - FRAC) floored at the training pairs' lowest: a pair more alike than any
+    training pair (the same session twice, a quieter rig) is as unchanged as the most alike of them, not
+    outside the domain (the gap only measures dissimilarity; below the floor it carries no more information)."""
+    X = X.copy()
+    low = getattr(model.guard_, "low_", None)
+    for j, name in enumerate(model.input_names):
+        if name.startswith("pair_log10_frac_gap_") and low is not None and np.isfinite(X[0, j]):
+            X[:, j] = np.maximum(X[:, j], low[j])
     return X
 
 
@@ -170,8 +266,9 @@ def _basis(model, protocol, installation_torque_nm) -> str:
     if _needs_install(model):
         basis += f"; the installation torque {float(installation_torque_nm):g} N m is an input"
     elif installation_torque_nm is not None:
-        basis += (f"; the installation torque given ({float(installation_torque_nm):g} N m) is not used: this "
-                  f"model was trained without it")
+        basis += (f"; the installation torque given ({float(installation_torque_nm):g} N m) bounds the torque now "
+                  f"(a clamp only loses preload) and gives the loss as installation - torque now; the model's "
+                  f"inputs do not include it")
     if cv:
         basis += (f"; cross-validated: loosened balanced accuracy {cv['loosened']['balanced_accuracy']:.3f}, "
                   f"preload-loss MAE {cv['loss_mae_nm']:.2f} N m, false alarms {cv['false_alarm_rate']:.3f}")

@@ -38,7 +38,7 @@ def cmd_predict(args) -> int:
               f"python -m classifier.model.persistence MODEL adds the numpy part when its families allow)",
               file=sys.stderr)
     if args.plot:
-        _plot(result, args.files, Path(args.plot), overrides)
+        _plot(result, args.files, Path(args.plot), overrides, physics=not args.no_physics)
     print(json.dumps(result.to_dict(), indent=2) if args.json else _text(result))
     return OK
 
@@ -58,21 +58,41 @@ def _cmd_baseline(args, overrides) -> int:
 
 
 def baseline_text(r: dict) -> str:
-    """The baseline answer in words."""
+    """The baseline answer in words: the decision first (P(loosened) with the class thresholds), then the set,
+    the torque now and the loss (one joint distribution, with what it assumed), then the change detector."""
     cov = 100 * r["coverage"]
-    lo, hi = r["preload_loss_interval_nm"]
-    t_lo, t_hi = r["torque_now_interval_nm"]
-    changed = r["change_exceeds_repeatability"]
-    lines = [f"change since the baseline: {'YES, beyond' if changed else 'no, within'} the rig's repeatability "
-             f"(statistic {r['change_statistic']:.2f} against {r['change_threshold']:.2f}; at most "
-             f"{100 * r['false_alarm_rate_stated']:.0f} % of unchanged clamps are flagged)",
-             f"preload lost: {r['preload_loss_nm']:.1f} N m of torque, {cov:.0f} % interval {lo:.1f} - {hi:.1f} N m",
-             f"torque now: {r['torque_now_nm']:.1f} N m, {cov:.0f} % interval {t_lo:.1f} - {t_hi:.1f} N m; severity "
-             + " or ".join(r["severity_set"]) + f" ({cov:.0f} % set); P(torque < 7.5 N m) = {r['p_loosened']:.2f}",
-             f"based on: {r['basis']['text']}"]
+    t1, t2 = r["thresholds_nm"]["severe_below"], r["thresholds_nm"]["tight_from"]
+    lines = [f"P(torque now < {t2:g} N m) = {_f(r['p_loosened'])}   (severe < {t1:g} N m <= loose < {t2:g} N m "
+             f"<= tight)"]
     if not r["in_training_domain"]:
-        lines.append("outside the training domain: " + "; ".join(r["out_of_domain_reasons"]))
+        lines.append("severity: not given: the pair lies outside the training domain ("
+                     + "; ".join(r["out_of_domain_reasons"]) + ")")
+    else:
+        lines.append("severity: " + " or ".join(r["severity_set"]) + f" ({cov:.0f} % set)")
+    t_lo, t_hi = r["torque_now_interval_nm"]
+    lo, hi = r["preload_loss_interval_nm"]
+    lines += [f"torque now: {_f(r['torque_now_nm'], 1)} N m, {cov:.0f} % interval {_f(t_lo, 1)} - {_f(t_hi, 1)} N m",
+              f"preload lost: {_f(r['preload_loss_nm'], 1)} N m of torque, {cov:.0f} % interval {_f(lo, 1)} - "
+              f"{_f(hi, 1)} N m",
+              f"assumed: {r['assumption']}"]
+    changed = r["change_exceeds_repeatability"]
+    lines.append(f"change since the baseline: {'YES, beyond' if changed else 'no, within'} the rig's repeatability "
+                 f"(the curves' changes indicate {_f(r['change_statistic'])} N m against a threshold of "
+                 f"{_f(r['change_threshold'])} N m; at most {100 * r['false_alarm_rate_stated']:.0f} % of unchanged "
+                 f"clamps are flagged)" if r["change_detector"].startswith("loss") else
+                 f"change since the baseline: {'YES, beyond' if changed else 'no, within'} the rig's repeatability "
+                 f"(statistic {_f(r['change_statistic'])} against {_f(r['change_threshold'])}; at most "
+                 f"{100 * r['false_alarm_rate_stated']:.0f} % of unchanged clamps are flagged)")
+    if r.get("change_note"):
+        lines.append(f"  note: {r['change_note']}")
+    lines.append(f"based on: {r['basis']['text']}")
+    for w in (r.get("protocol") or {}).get("warnings", []):
+        lines.append(f"warning: {w}")
     return "\n".join(lines)
+
+
+def _f(v, digits=2) -> str:
+    return "n/a" if v is None else f"{v:.{digits}f}"
 
 
 def add_predict_parser(subparsers):
@@ -96,7 +116,8 @@ def add_predict_parser(subparsers):
                         "are today's, measured the same way: clamp predict --baseline B1 B2 -- C1 C2")
     p.add_argument("--baseline-model", metavar="MODEL", help="baseline model file (default: the shipped one)")
     p.add_argument("--installation-torque", type=float, metavar="NM",
-                   help="the torque the clamp was installed with (N m), for a baseline model trained with it")
+                   help="the torque the clamp was installed with (N m): torque now = installation - loss (without it the "
+                        "training pairs' installation law is assumed, and the answer says so)")
     p.add_argument("--base-channel", help="name of the base (shaker control) channel")
     p.add_argument("--response-channel", help="name of the response channel")
     p.add_argument("--units", choices=("g", "m/s2"), help="units of both channels, if the file does not say")

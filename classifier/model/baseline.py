@@ -146,6 +146,8 @@ class BaselineModel:
         loss_oof = self._fit_preload_loss(X, loss, folds)
         self._fit_change_detector(X, unchanged, loss_oof, folds)
         self.n_ = int(len(X))
+        inst = f["torque_install"].to_numpy(float)
+        self.install_range_ = (float(inst.min()), float(inst.max()))   # N m, the installations it saw
         self.n_unchanged_ = int(unchanged.sum())
         self.oof_ = {"torque_bin_proba": torque_oof, "loss": loss_oof, "index": f.index.to_numpy()}
         self.guard_ = DomainGuard().fit(X, self.input_names)

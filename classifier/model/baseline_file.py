@@ -41,7 +41,8 @@ def save_baseline_model(model: BaselineModel, path, info: dict | None = None):
         raise ModelFileError(f"the baseline model contains types not on TRUSTED_TYPES: {', '.join(extra)}")
     manifest = {"format": BASELINE_FORMAT, "format_version": BASELINE_FORMAT_VERSION,
                 "payload_sha256": hashlib.sha256(blob).hexdigest(), "inputs": model.input_names,
-                "cv": _json_safe(model.cv_), "info": _json_safe(info or {})}
+                "cv": _json_safe(model.cv_), "info": _json_safe(info or {}),
+                "install_range_nm": _json_safe(getattr(model, "install_range_", None))}
     path = Path(path)
     tmp = path.with_name(path.name + ".part")
     try:
@@ -85,4 +86,7 @@ def load_baseline_model(path) -> BaselineModel:
     except Exception as exc:  # noqa: BLE001 - skops raises many types for a payload it cannot read
         raise ModelFileError(f"{path}: the payload could not be read ({type(exc).__name__}: {exc})") from None
     model.cv_ = manifest.get("cv", {})
+    model.info_ = manifest.get("info", {})      # provenance: the training spec (protocol, installation law)
+    if manifest.get("install_range_nm") is not None:       # the installation torques it was trained on (N m)
+        model.install_range_ = tuple(float(v) for v in manifest["install_range_nm"])
     return model

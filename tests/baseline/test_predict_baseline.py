@@ -117,4 +117,5 @@ def test_the_command_line_with_the_shipped_baseline_model(tmp_path, capsys):
     assert r["torque_now_interval_nm"][0] <= 4.0 <= r["torque_now_interval_nm"][1]
     assert main(["predict", "--baseline", *base, "--", *today]) == 0
     text = capsys.readouterr().out
-    assert text.startswith("change since the baseline: YES") and "preload lost:" in text
+    assert text.startswith("P(torque now < 7.5 N m) = ") and "change since the baseline: YES" in text
+    assert "preload lost:" in text
