@@ -230,6 +230,7 @@ def predict_files(paths, model_path=None, physics=True, build_model=False, **ove
     given and none is installed (and not ``build_model``);
     ProtocolMismatch when the recordings' protocol is not the model's (and not ``build_model``).
     """
+    _refuse_repeated(paths)
     curves = [c for p in paths for c in load_curves(p, **overrides)]
     model_curves, model_file, protocol = checked_protocol(curves, model_file_for(model_path, build_model),
                                                           build_model)
@@ -266,6 +267,21 @@ def _prior_and_ratio(set_model, p_loosened):
     p1 = min(max(float(p_loosened), 1e-6), 1 - 1e-6)
     ratio = (p1 / (1 - p1)) / (p0 / (1 - p0))
     return _r(p0), _r(ratio, 3)
+
+
+class RepeatedFile(ClampError):
+    """One file given twice: its sweep would count as two measurements."""
+
+
+def _refuse_repeated(paths) -> None:
+    import os
+
+    seen = {}
+    for p in paths:
+        key = os.path.realpath(os.fspath(p))
+        if key in seen:
+            raise RepeatedFile(f"{p}: given twice (also as {seen[key]}); give each recording once")
+        seen[key] = p
 
 
 def _predict_one(model, features):

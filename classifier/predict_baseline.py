@@ -142,7 +142,21 @@ def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, mod
 def _read(paths, label, overrides):
     if not paths:
         raise BaselineInputError(f"no {label} files given")
+    refuse_repeated(paths, f"the {label} session")
     return [c for p in paths for c in load_curves(p, **overrides)]
+
+
+def refuse_repeated(paths, what: str = "the recordings") -> None:
+    """BaselineInputError when one file appears twice in ``paths`` (the same sweep counted twice would pass
+    for a second measurement)."""
+    import os
+
+    seen = {}
+    for p in paths:
+        key = os.path.realpath(os.fspath(p))
+        if key in seen:
+            raise BaselineInputError(f"{p}: given twice in {what} (also as {seen[key]}); give each recording once")
+        seen[key] = p
 
 
 def _training_spec(model):
@@ -217,10 +231,17 @@ def _same_protocol(baseline_paths, current_paths, a_curves, b_curves):
     pa, pb = _protocol_of(a_curves), _protocol_of(b_curves)
     if pa != pb:
         raise BaselineInputError(
-            f"the baseline ({', '.join(map(str, baseline_paths))}: levels {pa[0]} g, {'/'.join(pa[1])}-sweep) and "
-            f"the current session ({', '.join(map(str, current_paths))}: levels {pb[0]} g, {'/'.join(pb[1])}-sweep) "
+            f"the baseline ({', '.join(map(str, baseline_paths))}: {_levels(pa[0])}, {'/'.join(pa[1])}-sweep) and "
+            f"the current session ({', '.join(map(str, current_paths))}: {_levels(pb[0])}, {'/'.join(pb[1])}-sweep) "
             f"were measured differently; measure both the same way")
     return pa
+
+
+def _levels(levels) -> str:
+    """'levels 1 and 2 g' / 'level 1 g' (never a Python tuple)."""
+    words = [f"{v:g}" for v in levels]
+    return (f"level {words[0]} g" if len(words) == 1 else
+            f"levels {', '.join(words[:-1])} and {words[-1]} g") if words else "no level"
 
 
 def _needs_install(model) -> bool:

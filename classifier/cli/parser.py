@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import difflib
 import re
+import sys
 from typing import Iterable
 
 
@@ -35,10 +36,17 @@ def did_you_mean(word: str, names: Iterable[str]) -> str:
     return f"; did you mean {s}?" if s else ""
 
 
+#: the words being parsed (for hints that depend on them, e.g. a forgotten ``--`` after ``--baseline``)
+_ARGV_SEEN: list[str] = []
+
+
 class ClampParser(argparse.ArgumentParser):
     """argparse with suggestions for a misspelled sub-command, choice or option (exit status 2)."""
 
     def error(self, message: str):
+        if "the following arguments are required: FILE" in message and "--baseline" in _ARGV_SEEN:
+            message += ("; with --baseline, put -- between the baseline files and today's (clamp predict --baseline "
+                        "B1 B2 -- C1 C2): without it every file is taken as a baseline file")
         m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
         if m:
             choices = re.findall(r"'([^']*)'", m.group(2))
@@ -58,6 +66,7 @@ class ClampParser(argparse.ArgumentParser):
 
 def parse(parser: ClampParser, argv: list[str] | None) -> argparse.Namespace:
     """Parse ``argv``; an option the chosen sub-command does not know is reported with its usage."""
+    _ARGV_SEEN[:] = list(argv if argv is not None else sys.argv[1:])
     args, extra = parser.parse_known_args(argv)
     if extra:
         owner = getattr(args, "_parser", parser)

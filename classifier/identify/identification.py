@@ -287,6 +287,12 @@ def fit_hb1(curves, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT, g_n: 
     return FitStage("hb1", theta, cov, rms, r2, per, int(best.fun.size), nfev, bool(best.success), best.message)
 
 
+#: why scipy's least_squares stopped (its ``status``), in words
+_STOPPED = {0: "the step budget ran out", 1: "the misfit's gradient became flat",
+            2: "the misfit stopped falling", 3: "the steps became too small to change the parameters",
+            4: "the misfit stopped falling and the steps became too small"}
+
+
 def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT,
                fmi_version: int = 2, max_iterations: int = 10, sweeper: FmuSweeper | None = None,
                rate: float | None = None, g_n: float | None = None) -> FitStage:
@@ -344,7 +350,8 @@ def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = 
         if own:
             sim.close()
     ok = remaining < GN_REMAINING
-    msg = f"{res.message} ({nfev} steps; Gauss-Newton step left: {remaining:.2f} standard errors)"
+    msg = (f"{_STOPPED.get(int(res.status), 'the optimiser stopped')} after {nfev} steps, with a Gauss-Newton "
+           f"step of {remaining:.2f} standard errors still to go (converged means below {GN_REMAINING:g})")
     return FitStage("fmu", theta, cov, rms, r2, per, int(res.fun.size), nfev, ok, msg)
 
 

@@ -36,7 +36,7 @@ import pandas as pd
 from .channels import TIME_UNITS, is_time_name, pick_channels, split_unit
 from .errors import RigDataError
 from .recording import Recording, make_recording
-from .textfile import delimiter_of, parse_meta, parse_units, split_header
+from .textfile import NOT_A_TABLE, delimiter_of, parse_meta, parse_units, split_header
 from .units import to_si_factor
 
 
@@ -62,7 +62,7 @@ def read_table(path) -> tuple[pd.DataFrame, dict, list[str]]:
         df = pd.read_csv(path, sep=sep if sep else r"\s+", comment="#", skiprows=line_no, decimal=decimal,
                          skipinitialspace=True, engine="c" if sep else "python")
     except (pd.errors.ParserError, UnicodeDecodeError, ValueError) as exc:
-        raise RigDataError(path, f"not a readable table: {str(exc).splitlines()[0]}") from None
+        raise RigDataError(path, NOT_A_TABLE) from None
     except pd.errors.EmptyDataError:
         raise RigDataError(path, "no data rows") from None
     df.columns = [str(c).strip() for c in df.columns]

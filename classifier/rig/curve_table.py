@@ -34,7 +34,7 @@ import pandas as pd
 from ..curves import TransmissibilityCurve
 from .errors import RigDataError
 from .sweep_law import table_protocol
-from .textfile import CURVE_COLUMNS as COLUMNS, delimiter_of, parse_meta, split_header
+from .textfile import CURVE_COLUMNS as COLUMNS, NOT_A_TABLE, delimiter_of, parse_meta, split_header
 
 
 def read_curve_table(path) -> list[TransmissibilityCurve]:
@@ -113,7 +113,7 @@ def read_table_any(path):
         df = pd.read_csv(path, sep=sep if sep else r"\s+", comment="#", skiprows=line_no, skipinitialspace=True,
                          engine="c" if sep else "python")
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError, ValueError) as exc:
-        raise RigDataError(path, f"not a readable table: {str(exc).splitlines()[0] if str(exc) else 'empty'}") from None
+        raise RigDataError(path, NOT_A_TABLE) from None
     df.columns = [str(c).strip().lower() for c in df.columns]
     if df.empty:
         raise RigDataError(path, "no data rows under the header")

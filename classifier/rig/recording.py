@@ -84,12 +84,28 @@ class Recording:
         return self.t0 + np.arange(self.n) / self.sample_rate
 
 
-def _unit_for(role: str, found, units_override) -> str | None:
+def _unit_for(role: str, found, units_override, source=None, name=None) -> str | None:
+    """The unit of a channel: the file's, or the override where the file states none. An override that
+    disagrees with a unit the file states is refused with both named (the file knows its own unit; a wrong
+    flag would silently rescale the signal)."""
     if units_override is None:
         return found
-    if isinstance(units_override, str):
-        return units_override
-    return units_override.get(role, found)
+    given = units_override if isinstance(units_override, str) else units_override.get(role)
+    if given is None:
+        return found
+    if found is not None and str(found).strip() and _same_unit(found, given) is False:
+        raise RigDataError(source, f"the {role} channel {name or role!r} states its unit as {found!r}, but "
+                                   f"{given!r} was given (--units {given}): leave out --units for files that "
+                                   f"state their unit")
+    return given
+
+
+def _same_unit(a, b) -> bool | None:
+    """Whether two unit strings are the same acceleration unit (None when either is not one)."""
+    try:
+        return abs(to_si_factor(a) - to_si_factor(b)) <= 1e-12 * to_si_factor(a)
+    except ValueError:
+        return None
 
 
 def make_recording(source, fmt: str, *, base, response, units: Mapping[str, str | None],
@@ -107,7 +123,8 @@ def make_recording(source, fmt: str, *, base, response, units: Mapping[str, str 
     channels : role -> channel name in the file.
     time : sample times (s), or None with ``sample_rate`` (Hz) given.
     g_n : m/s^2 per g if the file states it (default 9.80665).
-    units_override : a unit for both channels, or role -> unit; replaces what the file says.
+    units_override : a unit for both channels, or role -> unit, for files that state none; one that
+        disagrees with a unit the file states is refused (RigDataError naming both).
     check : run :func:`classifier.rig.validate.check_signals`.
 
     Raises
@@ -117,11 +134,11 @@ def make_recording(source, fmt: str, *, base, response, units: Mapping[str, str 
     g = float(g_n) if g_n is not None else G_N
     values, found = {}, {}
     for role, raw in (("base", base), ("response", response)):
-        unit = _unit_for(role, units.get(role), units_override)
         name = (channels or {}).get(role, role)
+        unit = _unit_for(role, units.get(role), units_override, source, name)
         if unit is None or str(unit).strip() == "":
             raise RigDataError(source, f"no unit for the {role} channel {name!r}: the file does not state one; "
-                                       f"pass units='g' or units={{'{role}': 'm/s^2'}}")
+                                       f"give it: --units g or --units m/s2 (Python: units='g')")
         try:
             factor = to_si_factor(unit, g)
         except ValueError as exc:

@@ -17,13 +17,31 @@ from .errors import RigDataError
 def read_head(path, nbytes: int = 65536) -> bytes:
     """The first bytes of a file; RigDataError for a missing or empty file."""
     if not os.path.exists(path):
-        raise RigDataError(path, "no such file")
+        raise RigDataError(path, "no such file" + nearest_name(path))
     if os.path.isdir(path):
         raise RigDataError(path, "is a folder, not a file")
     if os.path.getsize(path) == 0:
         raise RigDataError(path, "empty file")
     with open(path, "rb") as fh:
         return fh.read(nbytes)
+
+
+def nearest_name(path) -> str:
+    """'; did you mean X?' with the closest existing name in the file's folder ('' when none is close)."""
+    import difflib
+
+    folder, name = os.path.split(os.fspath(path))
+    try:
+        names = os.listdir(folder or ".")
+    except OSError:
+        return ""
+    close = difflib.get_close_matches(name, names, n=1, cutoff=0.6)
+    return f"; did you mean {os.path.join(folder, close[0]) if folder else close[0]}?" if close else ""
+
+
+#: the one line for a text file that is no table of a recording or curves (pandas' parser text says nothing
+#: to a user)
+NOT_A_TABLE = "not a recording or curve table (no consistent table of numbers; formats: datasets/rig_samples/README.md)"
 
 
 def looks_binary(head: bytes) -> bool:
