@@ -15,6 +15,14 @@ pair's random stream is the sample's (``sample_rng(seed, index)``); draw order:
 
 Session b's assembly uses the same standard normals as a, at tau_now (the law's sigmas at tau_now).
 
+Session drift (``damping_sigma``, ``cubic_sigma``, ``friction_sigma``; 0 unless a spec sets them): each
+session's viscous damping c, cubic stiffness b and Coulomb friction F_c are multiplied by
+``exp(sigma z)``, z standard normal, drawn from the pair's own drift stream (:func:`drift_factors`, not
+the sample's, so a spec without drift makes the same pairs as before). Assumptions, stated: the three drift
+independently of each other, of the session's temperature and of the preload loss, the same way for an
+unchanged clamp (re-seating of the joint, lubricant and temperature between inspections); lognormal, so
+b keeps its sign (a softening clamp stays softening).
+
 Pair features (:data:`PAIR_FEATURES`, :func:`pair_features`): changes of resonance, peak, damping, the
 nonlinearity indices and the two-level physical parameters between the sessions, and the frequency
 response assurance criterion's gap ``1 - FRAC`` per level (blind to a gain, Heylen & Lammens 1996).
@@ -29,6 +37,7 @@ Example
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Mapping, Sequence
 
@@ -178,12 +187,31 @@ def draw_pair(spec: Spec, index: int):
     k_factors = np.exp(ps.stiffness_sigma * rig[[1, 3]])
     a = assembly_from_draws(spec, index, tau_install, z, k_factor=float(k_factors[0]))
     b = assembly_from_draws(spec, index, tau_now, z, nut_factor=a.nut_factor, k_factor=float(k_factors[1]))
+    drift = drift_factors(spec, index)
+    a, b = _drifted(a, drift[0]), _drifted(b, drift[1])
     labels = {"torque_install": float(tau_install), "torque_now": float(tau_now),
               "preload_loss": float(tau_install - tau_now), "loss_fraction": loss, "unchanged": int(unchanged),
               "loosened": int(tau_now < LOOSENED_BELOW_NM), "severity_install": severity_of(tau_install),
               "severity_now": severity_of(tau_now), "severity_rank_now": SEVERITY_RANK[severity_of(tau_now)],
               "nut_factor": a.nut_factor}
     return labels, (a, float(gains[0]), float(k_factors[0])), (b, float(gains[1]), float(k_factors[1])), rng
+
+
+def drift_factors(spec: Spec, index: int) -> np.ndarray:
+    """(2, 3) per session (a, b) the factors on c, b and F_c (:class:`~classifier.generate.spec.PairSpec`'s
+    drift sigmas), from the pair's own stream ``default_rng([seed, index, 2])`` (independent of the sample's)."""
+    ps = spec.pairs
+    sig = np.array([ps.damping_sigma, ps.cubic_sigma, ps.friction_sigma])
+    z = np.random.default_rng([int(spec.seed), int(index), 2]).standard_normal((2, 3))
+    return np.exp(sig[None, :] * z)
+
+
+def _drifted(assembly, factors):
+    """The assembly with its c, b and F_c multiplied by ``factors`` (unchanged for factors of 1)."""
+    if np.all(factors == 1.0):
+        return assembly
+    return dataclasses.replace(assembly, c=assembly.c * float(factors[0]), b=assembly.b * float(factors[1]),
+                               F_c=assembly.F_c * float(factors[2]))
 
 
 def simulate_pair(spec: Spec, index: int, fmu) -> dict:

@@ -91,17 +91,23 @@ class PairSpec:
     gain_sigma : lognormal sigma of each session's sensor gain (re-mounting), multiplying its
         transmissibility (-).
     stiffness_sigma : lognormal sigma of each session's stiffness factor on k (temperature) (-).
+    damping_sigma, cubic_sigma, friction_sigma : lognormal sigmas of each session's drift of the viscous
+        damping c, the cubic stiffness b (softening) and the Coulomb friction F_c (-; 0: no drift), drawn
+        from the pair's own drift stream (:func:`classifier.generate.pairs.drift_factors`).
     """
 
     unchanged_share: float
     loss: Draw
     gain_sigma: float
     stiffness_sigma: float
+    damping_sigma: float = 0.0
+    cubic_sigma: float = 0.0
+    friction_sigma: float = 0.0
 
 
 #: defaults of the [pairs] table (datasets/specs/README.md says where each comes from)
 PAIR_DEFAULTS = {"unchanged_share": 0.3, "loss": Draw("uniform", 0.02, 0.93), "gain_sigma": 0.01,
-                 "stiffness_sigma": 0.003}
+                 "stiffness_sigma": 0.003, "damping_sigma": 0.0, "cubic_sigma": 0.0, "friction_sigma": 0.0}
 
 
 @dataclass(frozen=True)
@@ -339,11 +345,12 @@ def _pairs(r: _Reader | None, by: str, torque: Draw | None) -> PairSpec | None:
         r.fail("loss.max", f"{_draw_range(loss)[1]!r}: a loss fraction must stay below 1 (no preload left)")
     gain = r.number("gain_sigma", d["gain_sigma"], low=0.0, high=0.5)
     stiff = r.number("stiffness_sigma", d["stiffness_sigma"], low=0.0, high=0.5)
+    drift = [r.number(f"{n}_sigma", d[f"{n}_sigma"], low=0.0, high=0.5) for n in ("damping", "cubic", "friction")]
     r.finish()
     lowest = _draw_range(torque)[0] * (1.0 - _draw_range(loss)[1])
     if lowest < 0.5 - 1e-12:
         r.fail("loss", f"torque.min x (1 - loss max) = {lowest:.3g} N m is below the law's range (0.5 N m)")
-    return PairSpec(float(share), loss, float(gain), float(stiff))
+    return PairSpec(float(share), loss, float(gain), float(stiff), *map(float, drift))
 
 
 def load_spec(path: str | Path) -> Spec:

@@ -50,9 +50,17 @@ from .ood import DomainGuard
 from .predictive import PredictiveCalibration, TorqueDistribution
 from .torque_model import N_BINS, TorqueBinClassifier, choose_family, distribution_families
 
-#: change detectors: "loss" (statistic: the predicted median preload loss, N m) or "classifier" (the
-#: log-odds of a gradient-boosting classifier of changed / unchanged pairs)
-DETECTORS = ("loss", "classifier")
+#: change detectors: "loss" (statistic: the predicted median preload loss, N m), "classifier" (the
+#: log-odds of a gradient-boosting classifier of changed / unchanged pairs) or "frequency" (the median
+#: preload loss predicted from the resonance-frequency changes alone, N m: blind to session drift of the
+#: damping, the friction and the cubic stiffness, which move the peak's height and width far more than its
+#: frequency)
+DETECTORS = ("loss", "classifier", "frequency")
+#: the inputs of the "frequency" detector (those of them the model has): the relative changes of the
+#: resonance at each level and of the zero-amplitude backbone frequency, and where on the law the baseline
+#: started (its resonances)
+FREQUENCY_INPUTS = ("pair_rel_f_res_lo_hz", "pair_rel_f_res_hi_hz", "pair_rel_f0_backbone_hz",
+                    "a_feat_f_res_lo_hz", "a_feat_f_res_hi_hz")
 
 
 def conformal_quantile(scores, level: float) -> float:
@@ -144,7 +152,7 @@ class BaselineModel:
         folds = list(GroupKFold(n_splits=self.n_splits).split(X, tau, _groups(f)))
         torque_oof = self._fit_torque_now(X, tau, folds, log)
         loss_oof = self._fit_preload_loss(X, loss, folds)
-        self._fit_change_detector(X, unchanged, loss_oof, folds)
+        self._fit_change_detector(X, unchanged, loss_oof, folds, loss)
         self.n_ = int(len(X))
         inst = f["torque_install"].to_numpy(float)
         self.install_range_ = (float(inst.min()), float(inst.max()))   # N m, the installations it saw
@@ -190,11 +198,22 @@ class BaselineModel:
         self.loss_models_ = [_quantile_regressor(q, self.random_state).fit(X, loss) for q in qs]
         return loss_oof
 
-    def _fit_change_detector(self, X, unchanged, loss_oof, folds) -> None:
+    def _fit_change_detector(self, X, unchanged, loss_oof, folds, loss=None) -> None:
         """The detector's statistic out of fold, its threshold from the unchanged pairs' values."""
+        self.change_columns_ = None
         if self.detector == "loss":        # the predicted median loss
             stat = loss_oof[:, 1]
             self.change_model_ = None
+        elif self.detector == "frequency":     # the median loss from the frequency changes alone
+            cols = [self.input_names.index(c) for c in FREQUENCY_INPUTS if c in self.input_names]
+            if not cols:
+                raise ValueError(f"detector 'frequency' needs some of {', '.join(FREQUENCY_INPUTS)} among the inputs")
+            self.change_columns_ = cols
+            stat = np.zeros(len(X))
+            for tr, te in folds:
+                stat[te] = _quantile_regressor(0.5, self.random_state).fit(X[tr][:, cols], loss[tr]).predict(
+                    X[te][:, cols])
+            self.change_model_ = _quantile_regressor(0.5, self.random_state).fit(X[:, cols], loss)
         else:                              # a classifier of changed / unchanged; statistic: its log-odds
             stat = np.zeros(len(X))
             for tr, te in folds:
@@ -217,11 +236,20 @@ class BaselineModel:
                 "loss_nm": loss_med, "loss_low_nm": np.minimum(loss_lo, loss_med), "loss_high_nm": loss_hi,
                 "change_statistic": stat, "change": stat > self.change_threshold_}
 
+    def change_statistic(self, X: np.ndarray, loss_q: np.ndarray) -> np.ndarray:
+        """The change detector's statistic for inputs X (n, p), given the loss quantiles ``loss_q`` (n, 3)."""
+        if self.change_model_ is None:
+            return loss_q[:, 1]
+        cols = getattr(self, "change_columns_", None)
+        if cols is not None:
+            return self.change_model_.predict(X[:, cols])
+        return self.change_model_.decision_function(X)
+
     def predict_matrix(self, X: np.ndarray) -> dict:
         """Answers for inputs X (n, p) of this model's view (all finite): arrays keyed as in :meth:`predict`."""
         X = np.asarray(X, dtype=float)
         loss_q = np.column_stack([m.predict(X) for m in self.loss_models_])
-        stat = loss_q[:, 1] if self.change_model_ is None else self.change_model_.decision_function(X)
+        stat = self.change_statistic(X, loss_q)
         return self._answer(self.distribution_.predict_distribution(X), loss_q, stat)
 
     def predict(self, frame: pd.DataFrame) -> dict:

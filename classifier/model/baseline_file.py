@@ -29,13 +29,16 @@ BASELINE_FORMAT_VERSION = 1
 STATE = ("view", "coverage", "false_alarm", "families", "n_splits", "random_state", "columns", "family_",
          "family_scores_", "calibration_", "distribution_", "class_prior_", "prior_loosened_", "loss_widen_nm_",
          "loss_models_", "detector", "change_model_", "change_threshold_", "n_", "n_unchanged_", "guard_", "dropped_")
+#: fitted attributes added since version 1, with the value a file written before them means
+OPTIONAL_STATE = {"change_columns_": None}
 
 
 def save_baseline_model(model: BaselineModel, path, info: dict | None = None):
     """Write a fitted :class:`BaselineModel` to ``path``: a zip of ``manifest.json`` (format, payload SHA-256,
     inputs, cross-validated figures, ``info``) and ``payload.skops`` (skops, no pickle; only the types of
     :data:`classifier.model.persistence.TRUSTED_TYPES` beside skops's defaults). Atomic."""
-    blob = sio.dumps({k: getattr(model, k) for k in STATE})
+    blob = sio.dumps({**{k: getattr(model, k) for k in STATE},
+                      **{k: getattr(model, k, v) for k, v in OPTIONAL_STATE.items()}})
     extra = sorted(set(sio.get_untrusted_types(data=blob)) - set(TRUSTED_TYPES))
     if extra:
         raise ModelFileError(f"the baseline model contains types not on TRUSTED_TYPES: {', '.join(extra)}")
@@ -81,6 +84,8 @@ def load_baseline_model(path) -> BaselineModel:
         model = BaselineModel.__new__(BaselineModel)
         for k in STATE:
             setattr(model, k, state[k])
+        for k, v in OPTIONAL_STATE.items():
+            setattr(model, k, state.get(k, v))
     except ModelFileError:
         raise
     except Exception as exc:  # noqa: BLE001 - skops raises many types for a payload it cannot read

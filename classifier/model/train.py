@@ -224,7 +224,7 @@ BASELINE_FAMILIES = ("logistic",)
 
 def train_baseline(pairs: PairData, *, families: Sequence[str] | None = BASELINE_FAMILIES, n_splits: int = 5,
                    coverage: float = 0.9, false_alarm: float = 0.02, random_state: int = 0, n_jobs: int = 1,
-                   log: Callable[[str], None] | None = None) -> BaselineModel:
+                   log: Callable[[str], None] | None = None, detector: str = "loss") -> BaselineModel:
     """Train the baseline-referenced model (:class:`~classifier.model.baseline.BaselineModel`, the
     ``measured`` view) on paired files read by :func:`~classifier.model.baseline_data.load_pairs`.
 
@@ -235,7 +235,8 @@ def train_baseline(pairs: PairData, *, families: Sequence[str] | None = BASELINE
     log = log or (lambda s: None)
     t0 = time.perf_counter()
     model = BaselineModel(coverage=coverage, false_alarm=false_alarm, families=list(families) if families else None,
-                          n_splits=n_splits, random_state=random_state).fit(pairs.frame, log=log, n_jobs=n_jobs)
+                          n_splits=n_splits, random_state=random_state, detector=detector).fit(pairs.frame, log=log,
+                                                                                               n_jobs=n_jobs)
     model.info = {
         "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "versions": _versions(),

@@ -8,6 +8,7 @@ from scipy.io import savemat
 
 from classifier.rig import (G_N, detect_format, fmu_reference_peak, load_curves, read_recording,
                             sweep_to_curve, write_csv, write_curve_table, write_mat, write_tdms, write_uff58)
+from classifier.rig.errors import RigDataError
 
 SAMPLES = Path(__file__).resolve().parents[2] / "datasets" / "rig_samples"
 
@@ -86,9 +87,17 @@ def test_csv_units_line_sample_rate_and_overrides(tmp_path):
         fh.write("# sample_rate_hz: 5000\n# units: base=g, response=g\nbase,response\n")
         for i in range(t.size):
             fh.write(f"{b[i]:.7f},{r[i]:.7f}\n")
-    rec2 = read_recording(p2, units={"response": "m/s^2"})
-    assert rec2.units == {"base": "g", "response": "m/s^2"}
-    np.testing.assert_allclose(rec2.response, r, atol=1e-6)
+    # an override that contradicts the file's own unit is refused with both named (issue 22 item 12)
+    with pytest.raises(RigDataError, match="states its unit as 'g', but 'm/s\\^2' was given"):
+        read_recording(p2, units={"response": "m/s^2"})
+    p3 = tmp_path / "unstated.csv"
+    with open(p3, "w") as fh:
+        fh.write("# sample_rate_hz: 5000\nbase,response\n")
+        for i in range(t.size):
+            fh.write(f"{b[i]:.7f},{r[i]:.7f}\n")
+    rec3 = read_recording(p3, units={"base": "g", "response": "m/s^2"})    # the file states none: the flag says
+    assert rec3.units == {"base": "g", "response": "m/s^2"}
+    np.testing.assert_allclose(rec3.response, r, atol=1e-6)
 
 
 def test_csv_time_gaps_and_jitter(tmp_path):
