@@ -128,7 +128,8 @@ class PredictResult:
     curves : one :class:`CurveSummary` per curve read.
     levels_g : the distinct base levels (g, at the rig boundary).
     single_level : fewer than two levels (the answer rests on fewer features).
-    severity_set : the classes that cannot be excluded at ``coverage`` (a conformal set), e.g. ["severe", "loose"].
+    severity_set : the classes that cannot be excluded at ``coverage`` (a conformal set, a contiguous range),
+        e.g. ["severe", "loose"]; empty out of the training domain (no class is named there).
     severity : the one class when the set has one and the data are in the training domain, else None.
     best_guess : within the set, the class most probable relative to its training frequency ("" when nothing
         could be predicted).
@@ -243,8 +244,8 @@ def predict_files(paths, model_path=None, physics=True, build_model=False, **ove
     units = model.feature_units()
     result = PredictResult(
         files=[str(x) for x in paths], curves=[_curve_summary(c) for c in curves], levels_g=levels,
-        single_level=len(levels) < 2, severity_set=list(p.severity_set), severity=p.severity,
-        best_guess=p.best_guess, probabilities={k: _r(v) for k, v in p.probabilities.items()},
+        single_level=len(levels) < 2, severity_set=list(named_classes(p)[0]), severity=named_classes(p)[1],
+        best_guess=named_classes(p)[2], probabilities={k: _r(v) for k, v in p.probabilities.items()},
         p_loosened=_r(p.p_loosened), torque_nm=_r(p.torque_nm),
         torque_interval_nm=[_r(p.torque_interval_nm[0]), _r(p.torque_interval_nm[1])], coverage=p.coverage,
         in_training_domain=not p.ood, out_of_domain_reasons=list(p.reasons), confident=p.confident,
@@ -256,6 +257,14 @@ def predict_files(paths, model_path=None, physics=True, build_model=False, **ove
     if physics and len(levels) >= 2:
         result.physics = physics_estimate(curves, result.torque_interval_nm)
     return result
+
+
+def named_classes(p) -> tuple[tuple[str, ...], str | None, str]:
+    """(severity set, severity, best guess) an answer names for a model Prediction ``p``: none at all out of
+    the training domain (the set empty, no class, no best guess), as the README promises."""
+    if p.ood:
+        return (), None, ""
+    return tuple(p.severity_set), p.severity, p.best_guess
 
 
 def _prior_and_ratio(set_model, p_loosened):

@@ -96,6 +96,25 @@ def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, mod
     a_feat, b_feat = compute_features(a_curves), compute_features(b_curves)
     t0 = _installation(model, installation_torque_nm)
     X = _pair_inputs(model, a_feat, b_feat, a_curves, b_curves, t0)
+    cv = model.cv_ or {}
+    return {
+        "baseline_files": [str(p) for p in baseline_paths], "current_files": [str(p) for p in current_paths],
+        "levels_g": list(protocol[0]), "directions": list(protocol[1]),
+        **answer_from_inputs(model, X, t0),
+        "protocol": protocol_check,
+        "basis": {"text": _basis(model, protocol, t0), "inputs": len(model.input_names),
+                  "training_pairs": model.n_,
+                  "cv": {k: cv.get(k) for k in ("loss_mae_nm", "false_alarm_rate")} if cv else {}},
+        "inputs": {n: _r(v, 6) for n, v in zip(model.input_names, X[0])},
+        "session_features": {"baseline": {n: _r(a_feat.get(n, math.nan)) for n in BASELINE_SESSION_FEATURES},
+                             "current": {n: _r(b_feat.get(n, math.nan)) for n in BASELINE_SESSION_FEATURES}},
+    }
+
+
+def answer_from_inputs(model, X: np.ndarray, t0: float | None) -> dict:
+    """The answer's figures for one pair's inputs X (1, p) and installation torque ``t0`` (N m or None): one
+    joint distribution (:func:`classifier.model.baseline_answer.joint_answer`), the detector, the domain
+    check (reasons in words; out of the domain the set is empty and no class is named)."""
     with threadpool_limits(1):
         raw = model.predict_matrix(X)
         dist = model.distribution_.predict_distribution(X)
@@ -105,10 +124,7 @@ def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, mod
     reasons += _install_reasons(t0, law, joint)
     in_set = [] if reasons else [c for c, m in zip(SEVERITIES, joint["set"]) if m]
     changed = bool(raw["change"][0])
-    cv = model.cv_ or {}
     return {
-        "baseline_files": [str(p) for p in baseline_paths], "current_files": [str(p) for p in current_paths],
-        "levels_g": list(protocol[0]), "directions": list(protocol[1]),
         "thresholds_nm": {"severe_below": SEVERITY_THRESHOLDS_NM[0], "tight_from": SEVERITY_THRESHOLDS_NM[1]},
         "installation_torque_nm": t0, "assumption": joint["assumption"],
         "preload_loss_nm": _r(joint["preload_loss_nm"]),
@@ -129,13 +145,6 @@ def predict_with_baseline(baseline_paths: Sequence, current_paths: Sequence, mod
         "change_note": change_note(changed, joint["preload_loss_interval_nm"], model.coverage, model.false_alarm),
         "false_alarm_rate_stated": model.false_alarm,
         "in_training_domain": not reasons, "out_of_domain_reasons": reasons,
-        "protocol": protocol_check,
-        "basis": {"text": _basis(model, protocol, t0), "inputs": len(model.input_names),
-                  "training_pairs": model.n_,
-                  "cv": {k: cv.get(k) for k in ("loss_mae_nm", "false_alarm_rate")} if cv else {}},
-        "inputs": {n: _r(v, 6) for n, v in zip(model.input_names, X[0])},
-        "session_features": {"baseline": {n: _r(a_feat.get(n, math.nan)) for n in BASELINE_SESSION_FEATURES},
-                             "current": {n: _r(b_feat.get(n, math.nan)) for n in BASELINE_SESSION_FEATURES}},
     }
 
 
