@@ -4,8 +4,7 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 from hypothesis.extra.numpy import arrays
 
-from classifier.model.predictive import (CLASS_BINS, TORQUE_EDGES_NM, PredictiveCalibration, TorqueDistribution,
-                                         median_class)
+from classifier.model.predictive import CLASS_BINS, TORQUE_EDGES_NM, PredictiveCalibration, TorqueDistribution
 from classifier.severity import SEVERITY_THRESHOLDS_NM
 
 N_BINS = len(TORQUE_EDGES_NM) - 1
@@ -31,6 +30,8 @@ def test_a_bimodal_distribution_with_per_class_levels_gets_a_range_not_a_hole():
 @given(arrays(float, (4, N_BINS), elements=st.floats(0.0, 1.0)).filter(lambda a: (a.sum(axis=1) > 1e-3).all()),
        st.floats(0.5, 0.999), st.lists(st.floats(0.0, 1.0), min_size=3, max_size=3))
 def test_every_set_is_a_contiguous_range_holding_the_median_class(bins, interval_level, set_levels):
+    from classifier.model.predictive import median_class
+
     dist = TorqueDistribution(bins)
     levels = [min(v, interval_level) for v in set_levels]
     cal = PredictiveCalibration.from_levels(0.9, interval_level, levels)
