@@ -139,10 +139,14 @@ def answer_from_inputs(model, X: np.ndarray, t0: float | None) -> dict:
         "change_exceeds_repeatability": changed,
         "change_statistic": _r(raw["change_statistic"][0]),
         "change_threshold": _r(model.change_threshold_),
-        "change_detector": (model.detector + (": the preload loss the curves' changes indicate (a regression of the "
-                                              "pair's changes, N m), separate from the loss above"
-                                              if model.detector == "loss" else ": log-odds of changed against unchanged")),
-        "change_note": change_note(changed, joint["preload_loss_interval_nm"], model.coverage, model.false_alarm),
+        "change_detector": model.detector + {
+            "loss": ": the preload loss the curves' changes indicate (a regression of the pair's changes, N m), a "
+                    "separate estimate from the loss above",
+            "frequency": ": the preload loss the resonance-frequency changes indicate (a regression, N m; blind to "
+                         "session drift of damping, friction and softening), a separate estimate from the loss above",
+        }.get(model.detector, ": log-odds of changed against unchanged"),
+        "change_note": change_note(changed, joint["preload_loss_interval_nm"], model.coverage, model.false_alarm,
+                                   float(raw["change_statistic"][0]) if model.detector != "classifier" else None),
         "false_alarm_rate_stated": model.false_alarm,
         "in_training_domain": not reasons, "out_of_domain_reasons": reasons,
     }

@@ -79,7 +79,7 @@ def baseline_text(r: dict) -> str:
     lines.append(f"change since the baseline: {'YES, beyond' if changed else 'no, within'} the rig's repeatability "
                  f"(the curves' changes indicate {_f(r['change_statistic'])} N m against a threshold of "
                  f"{_f(r['change_threshold'])} N m; at most {100 * r['false_alarm_rate_stated']:.0f} % of unchanged "
-                 f"clamps are flagged)" if r["change_detector"].startswith("loss") else
+                 f"clamps are flagged)" if r["change_detector"].startswith(("loss", "frequency")) else
                  f"change since the baseline: {'YES, beyond' if changed else 'no, within'} the rig's repeatability "
                  f"(statistic {_f(r['change_statistic'])} against {_f(r['change_threshold'])}; at most "
                  f"{100 * r['false_alarm_rate_stated']:.0f} % of unchanged clamps are flagged)")

@@ -138,18 +138,25 @@ def median_in_set(answer: dict) -> bool:
     return bool(answer["set"][k])
 
 
-def change_note(changed: bool, loss_interval, coverage: float, false_alarm: float) -> str | None:
-    """Why the change detector and the loss interval seem to disagree, or None when they do not."""
+def change_note(changed: bool, loss_interval, coverage: float, false_alarm: float,
+                statistic_nm: float | None = None) -> str | None:
+    """Why the change detector and the loss interval seem to disagree, or None when they do not.
+    ``statistic_nm``: the detector's statistic when it is itself a loss estimate (N m)."""
     lo, hi = loss_interval
+    notes = []
     if changed and lo <= 0.05:
-        return (f"the detector and the loss interval are two statements: the detector says the curves changed "
-                f"more than {100 * (1 - false_alarm):.0f} % of unchanged clamps' do; the {100 * coverage:.0f} % "
-                f"interval says how much preload that change may be, and a small loss cannot be excluded")
+        notes.append(f"the detector and the loss interval are two statements: the detector says the curves changed "
+                     f"more than {100 * (1 - false_alarm):.0f} % of unchanged clamps' do; the {100 * coverage:.0f} % "
+                     f"interval says how much preload that change may be, and a small loss cannot be excluded")
     if not changed and lo > 0.05:
-        return (f"the detector sees no change beyond the rig's repeatability, yet the {100 * coverage:.0f} % loss "
-                f"interval excludes 0: the torque-now distribution alone puts the clamp below its installation "
-                f"torque; treat the loss as unconfirmed")
-    return None
+        notes.append(f"the detector sees no change beyond the rig's repeatability, yet the {100 * coverage:.0f} % loss "
+                     f"interval excludes 0: the torque-now distribution alone puts the clamp below its installation "
+                     f"torque; treat the loss as unconfirmed")
+    if statistic_nm is not None and not (lo - 1e-9 <= statistic_nm <= hi + 1e-9):
+        notes.append(f"the detector's statistic ({statistic_nm:.1f} N m, a regression of the curves' changes on the "
+                     f"loss) lies outside the loss interval, which comes from the torque-now distribution and the "
+                     f"installation torque: the two estimates disagree, so the loss is uncertain beyond its interval")
+    return "; ".join(notes) or None
 
 
 __all__ = ["joint_answer", "change_note", "median_in_set", "SEVERITIES"]

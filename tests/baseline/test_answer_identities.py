@@ -91,3 +91,7 @@ def test_a_flag_beside_a_loss_interval_from_zero_is_explained():
     assert note and "98 % of unchanged clamps" in note and "small loss cannot be excluded" in note
     assert change_note(True, [1.0, 3.0], 0.9, 0.02) is None and change_note(False, [0.0, 3.0], 0.9, 0.02) is None
     assert "unconfirmed" in change_note(False, [1.0, 3.0], 0.9, 0.02)
+    # the case: flagged with the detector's 4.1 N m beside a loss interval that excludes it
+    note = change_note(True, [0.4, 2.2], 0.9, 0.02, statistic_nm=4.1)
+    assert "4.1 N m" in note and "the two estimates disagree" in note
+    assert change_note(True, [0.4, 5.0], 0.9, 0.02, statistic_nm=4.1) is None
