@@ -51,6 +51,14 @@ def rates(model, frame) -> dict:
         out[f"loosened_balanced_accuracy_{name}_install"] = binary_metrics(tau, p, model.prior_loosened_,
                                                                            7.5)["balanced_accuracy"]
         out[f"loss_mae_nm_{name}_install"] = float(np.mean(np.abs(lm - loss)))
+        li = np.array([r["preload_loss_interval_nm"] for r in rows])
+        ti = np.array([r["torque_now_interval_nm"] for r in rows])
+        out[f"loss_interval_coverage_{name}_install"] = float(np.mean((li[:, 0] <= loss + 1e-9) & (loss <= li[:, 1] + 1e-9)))
+        out[f"loss_interval_mean_width_nm_{name}_install"] = float(np.mean(li[:, 1] - li[:, 0]))
+        out[f"torque_interval_coverage_{name}_install"] = float(np.mean((ti[:, 0] <= tau + 1e-9) & (tau <= ti[:, 1] + 1e-9)))
+        sets = np.array([r["set"] for r in rows])
+        rank = np.searchsorted([3.0, 7.5], tau, side="right")
+        out[f"set_coverage_{name}_install"] = float(np.mean(sets[np.arange(len(rank)), rank]))
     n_u = met["n_unchanged"]
     return {"n": met["n"], "n_unchanged": n_u, "false_alarm_rate": met["false_alarm_rate"],
             "false_alarms": int(round(met["false_alarm_rate"] * n_u)), "detection_rate": met["detection_rate_by_loss"][">0%"],

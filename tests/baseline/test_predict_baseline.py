@@ -119,3 +119,28 @@ def test_the_command_line_with_the_shipped_baseline_model(tmp_path, capsys):
     text = capsys.readouterr().out
     assert text.startswith("P(torque now < 7.5 N m) = ") and "change since the baseline: YES" in text
     assert "preload lost:" in text
+
+
+def test_a_model_that_records_its_spec_checks_the_protocol_and_knows_its_installation_law(tmp_path, small_model):
+    """Issue 22 items 2 and 4: a baseline model written by train_baseline records its pairs' spec; recordings
+    of that protocol pass the check, others are refused, and the assumed installation law is the spec's."""
+    from classifier.model.baseline_data import load_pairs
+    from classifier.model.train import train_baseline
+
+    model_path, spec = small_model
+    m = train_baseline(load_pairs(model_path.parent / "train.parquet"))
+    path = save_baseline_model(m, tmp_path / "recorded.clamp-baseline", info=m.info)
+    install = _recordings(tmp_path, spec, 10.0, 0.2, "install", 10)
+    today = _recordings(tmp_path, spec, 4.0, 0.2, "today", 20)
+    r = predict_with_baseline(install, today, path)
+    assert r["protocol"]["ok"] is True and "assumed log-uniform 7.5-12 N m" in r["assumption"]
+    from classifier.rig import synthesize_recording, write_csv
+
+    other = []
+    for level in (1.0, 2.0):        # the paper's protocol: 110-150 Hz at 1 Hz/s, not the small spec's
+        rec = synthesize_recording({"spring": 3, "torque": 10.0}, level, "up", sample_rate=2000.0, noise=0.002,
+                                   seed=3 + int(level))
+        other.append(tmp_path / f"other_{level:g}g.csv")
+        write_csv(rec, other[-1])
+    with pytest.raises(BaselineInputError, match="training protocol"):
+        predict_with_baseline(other, other, path)
