@@ -305,5 +305,5 @@ def _basis(model, protocol, installation_torque_nm) -> str:
                   f"inputs do not include it")
     if cv:
         basis += (f"; cross-validated: loosened balanced accuracy {cv['loosened']['balanced_accuracy']:.3f}, "
-                  f"preload-loss MAE {cv['loss_mae_nm']:.2f} N m, false alarms {cv['false_alarm_rate']:.3f}")
+                  f"false alarms of the change detector ({model.detector}) {cv['false_alarm_rate']:.3f}")
     return basis
