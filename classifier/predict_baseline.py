@@ -29,7 +29,7 @@ from .features import compute_features
 from .generate.pairs import pair_features
 from .model.baseline import BASELINE_SESSION_FEATURES, BaselineModel
 from .model.baseline_file import load_baseline_model
-from .model.baseline_answer import change_note, joint_answer
+from .model.baseline_answer import change_note, installation_law, joint_answer, training_spec
 from .model.baseline_words import reason_in_words
 from .model.dataset import SEVERITIES
 from .model.predictive import TORQUE_RANGE_NM
@@ -172,34 +172,10 @@ def refuse_repeated(paths, what: str = "the recordings") -> None:
         seen[key] = p
 
 
-def _training_spec(model):
-    """The spec of the model's training pairs (from its file's manifest), or None."""
-    from .generate.spec import parse_spec
-
-    for src in (getattr(model, "info_", None) or {}).get("data", {}).get("sources", []):
-        text = (src.get("metadata") or {}).get("spec") if isinstance(src, dict) else None
-        if text:
-            try:
-                return parse_spec(text)
-            except Exception:  # noqa: BLE001 - an unreadable spec: treated as unrecorded
-                return None
-    return None
-
-
-def installation_law(model) -> tuple[str, float, float] | None:
-    """The training pairs' installation-torque law ``(distribution, low, high)`` (N m): the spec the model
-    file records, else the range the fitted model saw (``install_range_``), else None."""
-    spec = _training_spec(model)
-    if spec is not None and spec.torque.distribution in ("uniform", "log-uniform"):
-        return spec.torque.distribution, float(spec.torque.low), float(spec.torque.high)
-    rng = getattr(model, "install_range_", None)
-    return ("uniform", float(rng[0]), float(rng[1])) if rng is not None else None
-
-
 def _checked_protocol(model, a_curves, b_curves):
     """Both sessions checked against the protocol of the model's training pairs, as single-session
     ``predict`` does; BaselineInputError naming what differs. A model that records none: a warning."""
-    spec = _training_spec(model)
+    spec = training_spec(model)
     if spec is None:
         return a_curves, b_curves, {"ok": None, "reasons": [], "warnings": [
             "the recordings' protocol is not checked: the baseline model records no training spec"]}

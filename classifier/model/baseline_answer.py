@@ -132,6 +132,30 @@ def joint_answer(dist: TorqueDistribution, cal: PredictiveCalibration, installat
     return out
 
 
+def training_spec(model):
+    """The spec of the model's training pairs (from its file's manifest), or None."""
+    from ..generate.spec import parse_spec
+
+    for src in (getattr(model, "info_", None) or {}).get("data", {}).get("sources", []):
+        text = (src.get("metadata") or {}).get("spec") if isinstance(src, dict) else None
+        if text:
+            try:
+                return parse_spec(text)
+            except Exception:  # noqa: BLE001 - an unreadable spec: treated as unrecorded
+                return None
+    return None
+
+
+def installation_law(model) -> tuple[str, float, float] | None:
+    """The training pairs' installation-torque law ``(distribution, low, high)`` (N m): the spec the model
+    file records, else the range the fitted model saw (``install_range_``), else None."""
+    spec = training_spec(model)
+    if spec is not None and spec.torque.distribution in ("uniform", "log-uniform"):
+        return spec.torque.distribution, float(spec.torque.low), float(spec.torque.high)
+    rng = getattr(model, "install_range_", None)
+    return ("uniform", float(rng[0]), float(rng[1])) if rng is not None else None
+
+
 def median_in_set(answer: dict) -> bool:
     """The median's class is in the set (an identity every answer satisfies)."""
     k = int(np.searchsorted(SEVERITY_THRESHOLDS_NM, answer["torque_now_nm"], side="right"))
@@ -159,4 +183,4 @@ def change_note(changed: bool, loss_interval, coverage: float, false_alarm: floa
     return "; ".join(notes) or None
 
 
-__all__ = ["joint_answer", "change_note", "median_in_set", "SEVERITIES"]
+__all__ = ["joint_answer", "change_note", "median_in_set", "installation_law", "training_spec", "SEVERITIES"]

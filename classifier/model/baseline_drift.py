@@ -28,8 +28,7 @@ def rates(model, frame) -> dict:
     prints them (the joint distribution, :mod:`classifier.model.baseline_answer`): loosened balanced
     accuracy and preload-loss MAE with the installation torque unknown (the training law assumed) and
     known, of ``model`` on a paired frame (complete rows with status ok)."""
-    from ..predict_baseline import installation_law
-    from .baseline_answer import joint_answer
+    from .baseline_answer import installation_law, joint_answer
     from .baseline_figures import baseline_metrics
     from .evaluate import binary_metrics
 
