@@ -7,7 +7,7 @@ A domain reason names an input (``pair_rel_f_res_lo_hz = 0.031 is above ...``); 
 Example
 -------
 >>> input_words("pair_rel_f_res_lo_hz")
-'the relative change since the baseline of the resonance frequency at the lowest level'
+'the relative change since the baseline of resonance frequency at the lowest level'
 >>> input_words("a_feat_T_peak_hi")
 "the baseline session's peak transmissibility at the highest level"
 """
