@@ -319,7 +319,8 @@ def fit_hb1(curves, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT, g_n: 
     n_all = sum(c.frequency.size for c in full)
     cov = _covariance(best.jac, best.fun, _SCALE) * (best.fun.size / n_all)
     rms, r2, per = _goodness(_hb1_curves(theta, full, mass, v_eps, g_n), full)
-    return FitStage("hb1", theta, cov, rms, r2, per, int(n_all), nfev, bool(best.success), best.message)
+    return FitStage("hb1", theta, cov, rms, r2, per, int(n_all), nfev, bool(best.success),
+                    f"{_STOPPED.get(int(best.status), 'the optimiser stopped')} after {nfev} evaluations")
 
 
 def _free_step(J, r, u, lb, ub):
@@ -351,6 +352,12 @@ def _lower(cost, u, step, c0, lb, ub):
         if cost(trial) < c0:
             return trial
     return None
+
+
+#: why scipy's least_squares (the HB1 stage) stopped (its ``status``), in words
+_STOPPED = {0: "the step budget ran out", 1: "the misfit's gradient became flat",
+            2: "the misfit stopped falling", 3: "the steps became too small to change the parameters",
+            4: "the misfit stopped falling and the steps became too small"}
 
 
 def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT,
@@ -419,8 +426,8 @@ def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = 
         if own:
             sim.close()
     ok = remaining < GN_REMAINING
-    msg = (f"{it} steps, {n_jac} finite-difference Jacobians, {len(cache)} FMU evaluations; "
-           f"Gauss-Newton step left: {remaining:.2f} standard errors")
+    msg = (f"{it} Gauss-Newton steps ({n_jac} finite-difference Jacobians, {len(cache)} FMU evaluations), with a "
+           f"step of {remaining:.2f} standard errors still to go (converged means below {GN_REMAINING:g})")
     return FitStage("fmu", theta, cov, rms, r2, per, int(r.size), len(cache), ok, msg)
 
 
