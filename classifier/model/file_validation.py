@@ -309,7 +309,12 @@ def check_baseline(manifest: dict, model, part: str = "payload.skops") -> None:
     for j, m in enumerate(losses):
         _width(m, f"loss_models_[{j}]", p, part)
     if getattr(model, "change_model_", None) is not None:
-        _width(model.change_model_, "change_model_", p, part)
+        cols = getattr(model, "change_columns_", None)      # the "frequency" detector: a subset of the inputs
+        if cols is not None:
+            if (not isinstance(cols, (list, tuple)) or not cols or len(set(cols)) != len(cols)
+                    or not all(isinstance(c, (int, np.integer)) and 0 <= int(c) < p for c in cols)):
+                raise Invalid(f"{part} change_columns_: {cols!r:.60} is not a list of distinct input indices below {p}")
+        _width(model.change_model_, "change_model_", p if cols is None else len(cols), part)
     for name in ("change_threshold_", "loss_widen_nm_", "prior_loosened_"):
         v = getattr(model, name, None)
         if isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) or math.isnan(v):
