@@ -155,6 +155,11 @@ class PredictResult:
         clamps: what the prior alone says).
     likelihood_ratio_loosened : the factor by which the measurement multiplies the prior odds of loosened
         (posterior odds / prior odds; > 1: the curves speak for loosened).
+    fleet_prior : with ``prior=``: {"name", "p_loosened_prior", "p_loosened"}: the fleet's P(torque < 7.5 N m)
+        before the measurement and after it (the same likelihood ratio applied to the fleet's prior odds); the
+        sets and intervals keep the model's calibration (under its training prior).
+    rig_calibration : the rig calibration the model was trained for (``clamp calibrate --train``: its name and
+        campaign sha256), None for a model of the default world.
     thresholds_nm : the class thresholds (severe < 3 N m <= loose < 7.5 N m <= tight).
     best_guess_rule : how ``best_guess`` is chosen, in words.
     """
@@ -185,6 +190,8 @@ class PredictResult:
     physics: dict | None = None
     p_loosened_prior: float | None = None
     likelihood_ratio_loosened: float | None = None
+    fleet_prior: dict | None = None
+    rig_calibration: dict | None = None
     thresholds_nm: dict = field(default_factory=lambda: {"severe_below": SEVERITY_THRESHOLDS_NM[0],
                                                          "tight_from": SEVERITY_THRESHOLDS_NM[1]})
     best_guess_rule: str = BEST_GUESS_RULE
@@ -208,7 +215,8 @@ def model_file_for(model_path=None, build_model: bool = False) -> Path:
     return Path(model_path) if model_path else default_model(build=build_model)
 
 
-def predict_files(paths, model_path=None, physics=True, build_model=False, **overrides) -> PredictResult:
+def predict_files(paths, model_path=None, physics=True, build_model=False, prior: dict | None = None,
+                  **overrides) -> PredictResult:
     """Predict one clamp from its rig files.
 
     Parameters
@@ -218,6 +226,8 @@ def predict_files(paths, model_path=None, physics=True, build_model=False, **ove
     physics : also compute the physics torque (identified parameters, posterior under the law; a few s).
     build_model : when the recordings' protocol is not the model's, build (once, cached) and use a model for
         their protocol instead of refusing; when no default model is installed, build that (explicitly only).
+    prior : the fleet's prior, {"name": text, "p_loosened": P(torque < 7.5 N m) before any measurement} (e.g. a
+        rig bundle's, ``clamp predict --prior RIG``): the answer adds P(loosened) under it (``fleet_prior``).
     overrides : reader options (``base_channel``, ``response_channel``, ``units``).
 
     Returns
@@ -254,6 +264,9 @@ def predict_files(paths, model_path=None, physics=True, build_model=False, **ove
         feature_units={k: units.get(k, "") for k in used}, model=str(model_file),
         prediction_path=model.prediction_path)
     result.p_loosened_prior, result.likelihood_ratio_loosened = _prior_and_ratio(chosen, p.p_loosened)
+    result.fleet_prior = fleet_answer(prior, result.likelihood_ratio_loosened)
+    rig = (getattr(model, "info", None) or {}).get("rig_calibration")
+    result.rig_calibration = {k: rig.get(k) for k in ("name", "campaign_sha256", "bundle")} if rig else None
     if physics and len(levels) >= 2:
         result.physics = physics_estimate(curves, result.torque_interval_nm)
     return result
@@ -276,6 +289,23 @@ def _prior_and_ratio(set_model, p_loosened):
     p1 = min(max(float(p_loosened), 1e-6), 1 - 1e-6)
     ratio = (p1 / (1 - p1)) / (p0 / (1 - p0))
     return _r(p0), _r(ratio, 3)
+
+
+def fleet_answer(prior: dict | None, likelihood_ratio: float | None) -> dict | None:
+    """P(loosened) under the fleet's prior: posterior odds = the measurement's likelihood ratio x the fleet's
+    prior odds. None without a prior; the ratio None (nothing predicted) leaves the prior alone, said so.
+
+    >>> fleet_answer({"name": "fleet", "p_loosened": 0.1}, 9.0)["p_loosened"]
+    0.5
+    """
+    if prior is None:
+        return None
+    p0 = min(max(float(prior["p_loosened"]), 1e-9), 1 - 1e-9)
+    out = {"name": str(prior.get("name", "fleet prior")), "p_loosened_prior": _r(p0)}
+    if likelihood_ratio is None:
+        return {**out, "p_loosened": None}
+    odds = float(likelihood_ratio) * p0 / (1 - p0)
+    return {**out, "p_loosened": _r(odds / (1 + odds))}
 
 
 class RepeatedFile(ClampError):
@@ -325,6 +355,14 @@ def _text(result: PredictResult) -> str:
         decision += (f"; before the measurement (training prior) {_fmt(result.p_loosened_prior)}: the curves "
                      f"multiply the odds of loosened by {result.likelihood_ratio_loosened:.3g}")
     lines = [decision]
+    fp = result.fleet_prior
+    if fp is not None:
+        lines.append(f"under the {fp['name']}: P(torque < {t2:g} N m) = {_fmt(fp['p_loosened'])} "
+                     f"(before the measurement {_fmt(fp['p_loosened_prior'])}); the set and interval below keep the "
+                     "model's calibration")
+    if result.rig_calibration:
+        lines.append(f"model of rig calibration {result.rig_calibration['name']!r} "
+                     f"(campaign {str(result.rig_calibration.get('campaign_sha256') or '')[:12]})")
     members = result.severity_set
     if not result.in_training_domain:
         lines.append("severity: not given: the data lie outside the training domain ("

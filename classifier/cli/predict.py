@@ -27,7 +27,7 @@ def cmd_predict(args) -> int:
     if args.baseline:
         return _cmd_baseline(args, overrides)
     result = predict_files(args.files, args.model, physics=not args.no_physics, build_model=args.build_model,
-                           **overrides)
+                           prior=_prior(args), **overrides)
     for w in result.protocol.get("warnings", []):
         print(f"clamp predict: warning: {w}", file=sys.stderr)
     if result.single_level:
@@ -41,6 +41,35 @@ def cmd_predict(args) -> int:
         _plot(result, args.files, Path(args.plot), overrides, physics=not args.no_physics)
     print(json.dumps(result.to_dict(), indent=2) if args.json else _text(result))
     return OK
+
+
+def _prior(args) -> dict | None:
+    """The fleet prior of ``--prior``: a rig bundle (its folder or rig.json, written by clamp calibrate) or a
+    number, the share of clamps expected loosened (torque < 7.5 N m) at inspection."""
+    if args.prior is None:
+        return None
+    try:
+        share = float(args.prior)
+    except ValueError:
+        share = None
+    if share is not None:
+        if not 0.0 < share < 1.0:
+            raise UserError(f"--prior {args.prior}: a share of loosened clamps must lie between 0 and 1")
+        return {"name": f"fleet prior ({share:.0%} loosened)", "p_loosened": share}
+    path = Path(args.prior)
+    path = path / "rig.json" if path.is_dir() else path
+    if not path.is_file():
+        raise UserError(f"--prior {args.prior}: neither a share of loosened clamps nor a rig bundle (RIG/rig.json)")
+    from .. import limits
+
+    try:
+        limits.check_file_size(path, limits.MODEL_META_BYTES, "the rig bundle's rig.json")
+        data = json.loads(path.read_text(encoding="utf-8"))
+        prior = data["prior"]
+        classes = prior["classes"]
+        return {"name": str(prior["name"]), "p_loosened": float(classes["severe"]) + float(classes["loose"])}
+    except (ValueError, KeyError, TypeError, UnicodeDecodeError):
+        raise UserError(f"--prior {path}: not a rig bundle's rig.json (no prior with its classes)") from None
 
 
 def _cmd_baseline(args, overrides) -> int:
@@ -118,6 +147,9 @@ def add_predict_parser(subparsers):
     p.add_argument("--installation-torque", type=float, metavar="NM",
                    help="the torque the clamp was installed with (N m): torque now = installation - loss (without it the "
                         "training pairs' installation law is assumed, and the answer says so)")
+    p.add_argument("--prior", metavar="RIG|SHARE",
+                   help="the fleet's prior: a rig bundle (clamp calibrate --out RIG) or the share of clamps expected "
+                        "loosened at inspection (e.g. 0.1); the answer adds P(torque < 7.5 N m) under it")
     p.add_argument("--base-channel", help="name of the base (shaker control) channel")
     p.add_argument("--response-channel", help="name of the response channel")
     p.add_argument("--units", choices=("g", "m/s2"), help="units of both channels, if the file does not say")

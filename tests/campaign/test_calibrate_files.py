@@ -91,6 +91,12 @@ def test_train_generates_the_rigs_world_and_a_model_that_answers(calibrated, tmp
     assert main(["predict", *files, "--model", str(rig / "model.clamp-model"), "--no-physics", "--json"]) == 0
     answer = json.loads(capsys.readouterr().out)
     assert answer["model"] == str(rig / "model.clamp-model") and answer["severity_set"]
+    assert answer["rig_calibration"]["name"] == "synthetic: alternative law, scatter x0.3 (not a rig)"
+    # the bundle's fleet prior (none in this campaign: the training prior, stated) reaches the answer
+    assert main(["predict", *files, "--model", str(rig / "model.clamp-model"), "--no-physics", "--json",
+                 "--prior", str(rig)]) == 0
+    fleet = json.loads(capsys.readouterr().out)["fleet_prior"]
+    assert fleet["name"].startswith("training prior") and 0 < fleet["p_loosened_prior"] < 1
 
 
 def test_recalibration_on_the_campaign_sets_the_levels_from_its_clamps():
