@@ -47,7 +47,7 @@ __all__ = [
     "G_STANDARD",
 ]
 
-from .units import G_STANDARD  # noqa: E402 (m/s^2, when a curve does not say which g)
+from .units import G_PAPER, G_STANDARD  # noqa: E402 (m/s^2: the paper's g; the standard one when a curve does not say)
 _SQRT2 = np.sqrt(2.0)
 _LEVEL_TOL = 1e-3  # g: curves closer than this in level are the same level
 
@@ -431,7 +431,7 @@ def peak_features(levels_g: Iterable[float], f_res_hz: Iterable[float], t_peak: 
     return x
 
 
-def features_of_peak_table(table, g_n: float = 9.8) -> dict[float, dict[str, float]]:
+def features_of_peak_table(table, g_n: float = G_PAPER) -> dict[float, dict[str, float]]:
     """Feature dicts per torque from a table with columns torque_nm, level_g, frequency_hz, transmissibility
     (e.g. :func:`classifier.paper_data.rig_tables`, whose g is 9.8 m/s^2). Returns {torque_nm: features}."""
     out = {}

@@ -23,9 +23,17 @@ SEVERITY_THRESHOLDS_NM: tuple[float, float] = (3.0, 7.5)
 
 def severity_of(torque_nm) -> np.ndarray:
     """Severity names for torques in N m (array of str)."""
-    t = np.asarray(torque_nm, dtype=float)
-    idx = np.searchsorted(np.asarray(SEVERITY_THRESHOLDS_NM), t, side="right")
-    return np.asarray(SEVERITIES, dtype=object)[idx]
+    return np.asarray(SEVERITIES, dtype=object)[severity_index(torque_nm)]
+
+
+def severity_index(torque_nm) -> np.ndarray:
+    """Severity ranks (0 severe .. 2 tight) of torques in N m (int array shaped like ``torque_nm``): the one place
+    that turns a torque into a class index.
+
+    >>> severity_index([2.99, 3.0, 7.49, 7.5]).tolist()
+    [0, 1, 1, 2]
+    """
+    return np.searchsorted(np.asarray(SEVERITY_THRESHOLDS_NM), np.asarray(torque_nm, dtype=float), side="right")
 
 
 def severity_name(torque_nm: float) -> str:

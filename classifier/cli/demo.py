@@ -22,6 +22,7 @@ import shutil
 import time
 from pathlib import Path
 
+from ..units import G_PAPER
 from ..fmu_enums import Spring
 from ..resources import data_file
 from .errors import FLAGGED, OK
@@ -122,7 +123,7 @@ def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
             f, T = curve.peak()
             w = 2 * np.pi * f
             # relative displacement amplitude at resonance from the transmissibility: |x| ~ T A / w^2
-            a = T * level * 9.8 / w ** 2
+            a = T * level * G_PAPER / w ** 2
             f_res.append(f)
             amp.append(a)
             points.append(dict(torque_nm=torque, level_g=level, resonance_hz=round(f, 3), amplitude_m=a))

@@ -47,6 +47,8 @@ from typing import Mapping
 
 import numpy as np
 
+from ..units import G_STANDARD
+
 TWO_PI = 2.0 * math.pi
 _MASK64 = (1 << 64) - 1
 
@@ -56,7 +58,7 @@ DEFAULTS = {
     "f_shaft_stop": 150.0,        # Hz
     "run_up_rate": 10.0,          # Hz/s
     "run_up_start": 0.2,          # s
-    "amp_1x": 9.80665,            # m/s^2 at f_ref
+    "amp_1x": G_STANDARD,          # m/s^2 at f_ref (1 g)
     "amp_2x": 4.903325,           # m/s^2 at f_ref
     "f_ref": 135.0,               # Hz
     "amplitude_exponent": 2.0,    # -

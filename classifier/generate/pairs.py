@@ -44,9 +44,10 @@ from typing import Mapping, Sequence
 import numpy as np
 import pyarrow as pa
 
+from ..severity import severity_index
 from ..curves import TransmissibilityCurve
 from ..features import FEATURE_NAMES, compute_features
-from .sampling import SEVERITY_RANK, assembly_from_draws, sample_rng, severity_of
+from .sampling import assembly_from_draws, sample_rng, severity_of
 from .simulate import measure_session
 from .spec import SCATTERED, Spec
 
@@ -192,7 +193,7 @@ def draw_pair(spec: Spec, index: int):
     labels = {"torque_install": float(tau_install), "torque_now": float(tau_now),
               "preload_loss": float(tau_install - tau_now), "loss_fraction": loss, "unchanged": int(unchanged),
               "loosened": int(tau_now < LOOSENED_BELOW_NM), "severity_install": severity_of(tau_install),
-              "severity_now": severity_of(tau_now), "severity_rank_now": SEVERITY_RANK[severity_of(tau_now)],
+              "severity_now": severity_of(tau_now), "severity_rank_now": int(severity_index(tau_now)),
               "nut_factor": a.nut_factor}
     return labels, (a, float(gains[0]), float(k_factors[0])), (b, float(gains[1]), float(k_factors[1])), rng
 

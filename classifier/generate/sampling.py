@@ -27,11 +27,9 @@ from scipy.optimize import brentq
 
 from ..physics import clamp_law
 from ..physics.clamp import ClampAtTorque
-from ..severity import SEVERITIES, severity_name
+from ..severity import severity_name
 from .spec import SCATTERED, Spec, SpecError
 
-#: rank of each severity (0 severe, 1 loose, 2 tight), the order of classifier.severity.SEVERITIES
-SEVERITY_RANK = {name: i for i, name in enumerate(SEVERITIES)}
 #: severity class of one torque in N m (classifier.severity: severe < 3 <= loose < 7.5 <= tight)
 severity_of = severity_name
 

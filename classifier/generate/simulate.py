@@ -19,10 +19,11 @@ import math
 
 import numpy as np
 
+from ..severity import severity_index
 from ..curves import TransmissibilityCurve
 from ..features import compute_features
 from ..fmu.rig_protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
-from .sampling import SEVERITY_RANK, draw_assembly
+from .sampling import draw_assembly
 from .spec import Spec, curve_key
 
 ASSEMBLY_COLUMNS = ("torque", "severity", "severity_rank", "clearance", "nut_factor", "preload", "unseated",
@@ -95,7 +96,7 @@ def simulate_sample(spec: Spec, index: int, fmu) -> dict:
         return row
     d = assembly.as_dict()
     row.update({name: d[name] for name in ASSEMBLY_COLUMNS if name in d})
-    row["severity_rank"] = SEVERITY_RANK[assembly.severity]
+    row["severity_rank"] = int(severity_index(assembly.torque))
     part, curves, clean, problems = measure_session(spec, assembly, rng, fmu)
     row.update(part)
     if problems:

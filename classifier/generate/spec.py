@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..units import G_PAPER
 from .. import limits
 from ..errors import ClampError
 from ..physics.rig_law import RigLaw
@@ -288,7 +289,7 @@ def parse_spec(text: str, path: str = "<spec>") -> Spec:
             ex.fail("levels_g", f"{v!r} is not a level in (0, 50] g")
     if len(set(levels)) != len(levels):
         ex.fail("levels_g", f"{levels!r} repeats a level")
-    g_n = ex.number("g_n", 9.8, low=1.0, high=100.0)
+    g_n = ex.number("g_n", G_PAPER, low=1.0, high=100.0)
     ex.finish()
 
     pr = top.table("protocol")

@@ -60,12 +60,11 @@ from .fmu_sweep import FmuSweeper, sweep_setup, with_sweep_rate
 from .identification import PARAMETERS, check_curves, identify, relative_residuals
 
 __all__ = ["PhysicsTorque", "physics_torque", "TorqueFit", "fit_torque", "law_model", "severity", "TORQUE_RANGE",
-           "SEVERITY_LIMITS", "MISFIT_ALPHA"]
+           "MISFIT_ALPHA"]
 
 #: N m, the calibrated law's range.
 TORQUE_RANGE = (0.5, 12.0)
 #: N m, severe < 3 <= loose < 7.5 <= tight (classifier.severity).
-SEVERITY_LIMITS = SEVERITY_THRESHOLDS_NM
 severity = severity_name
 
 
@@ -166,7 +165,7 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
             sim.close()
     taus = np.array(sorted(cache))
     rms = np.sqrt(np.array([cache[t] for t in taus]) / n)
-    classes = sorted({severity(t) for t in (t_lo, best, t_hi)} | {severity(x) for x in SEVERITY_LIMITS if t_lo <= x <= t_hi},
+    classes = sorted({severity(t) for t in (t_lo, best, t_hi)} | {severity(x) for x in SEVERITY_THRESHOLDS_NM if t_lo <= x <= t_hi},
                      key=SEVERITIES.index)
     return TorqueFit(best, float(np.sqrt(s_min / n)), (t_lo, t_hi), open_low, open_high, severity(best), classes,
                      method, n, taus, rms, confidence)

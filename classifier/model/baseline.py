@@ -42,7 +42,7 @@ from sklearn.model_selection import GroupKFold
 from threadpoolctl import threadpool_limits
 
 from ..generate.pairs import LOOSENED_BELOW_NM
-from ..severity import SEVERITY_THRESHOLDS_NM
+from ..severity import SEVERITY_THRESHOLDS_NM, severity_index
 from .baseline_data import (BASELINE_SESSION_FEATURES, KNOWN_INSTALL, VIEWS, split_view,  # noqa: F401 (re-exported)
                             view_columns, view_matrix)
 from .baseline_figures import TARGETS, baseline_metrics, markdown_table, summary_line  # noqa: F401 (re-exported)
@@ -181,7 +181,7 @@ class BaselineModel:
         self.family_scores_ = scores
         self.calibration_ = PredictiveCalibration(self.coverage).fit(TorqueDistribution(oof[self.family_]), tau)
         self.distribution_ = TorqueBinClassifier(fams[self.family_]).fit(X, tau)
-        counts = np.bincount(np.searchsorted(SEVERITY_THRESHOLDS_NM, tau, side="right"), minlength=3) + 1.0
+        counts = np.bincount(severity_index(tau), minlength=3) + 1.0
         self.class_prior_ = counts / counts.sum()
         self.prior_loosened_ = float(np.mean(tau < LOOSENED_BELOW_NM))
         return oof[self.family_]

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM
+from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_index
 from .predictive import TORQUE_EDGES_NM, PredictiveCalibration, TorqueDistribution, ordinal_range
 
 #: N m: a clamp is loosened when its torque now is below this (the tight class's lower edge)
@@ -64,14 +64,14 @@ def _known(dist: TorqueDistribution, cal: PredictiveCalibration, t0: float) -> d
     mass = _class_masses(dist, t0)
     if f0 <= 1e-9:      # the model puts no torque at or below the installation torque
         med = float(min(t0, lo))
-        proba = np.eye(3)[int(np.searchsorted(SEVERITY_THRESHOLDS_NM, med, side="right"))]
+        proba = np.eye(3)[int(severity_index(med))]
     else:
         med = float(dist.quantile(0.5 * f0)[0])
         proba = mass / mass.sum()
     t_lo, t_hi = min(lo, med), max(min(hi, t0), med)
     reachable = np.array([_EDGES[k] < t0 for k in range(3)])
     raw = cal.sets(dist)[0] & reachable
-    mclass = int(np.searchsorted(SEVERITY_THRESHOLDS_NM, med, side="right"))
+    mclass = int(severity_index(med))
     sets = ordinal_range(raw[None, :], [mclass])[0]
     return {"torque_now_nm": med, "torque_now_interval_nm": [t_lo, t_hi], "probabilities": proba,
             "set": sets, "p_loosened": float(proba[0] + proba[1]),
@@ -158,7 +158,7 @@ def installation_law(model) -> tuple[str, float, float] | None:
 
 def median_in_set(answer: dict) -> bool:
     """The median's class is in the set (an identity every answer satisfies)."""
-    k = int(np.searchsorted(SEVERITY_THRESHOLDS_NM, answer["torque_now_nm"], side="right"))
+    k = int(severity_index(answer["torque_now_nm"]))
     return bool(answer["set"][k])
 
 

@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from ..generate.pairs import LOOSENED_BELOW_NM
-from ..severity import SEVERITY_THRESHOLDS_NM
+from ..severity import SEVERITY_THRESHOLDS_NM, severity_index
 from .evaluate import binary_metrics, set_metrics, severity_metrics, torque_metrics
 
 #: issue 17's targets: loosened (tight -> below 7.5 N m) balanced accuracy >= 0.97, preload-loss MAE
@@ -56,7 +56,7 @@ def baseline_metrics(frame: pd.DataFrame, answer: dict, prior_loosened: float, t
     tau = f["torque_now"].to_numpy(float)
     loss = f["preload_loss"].to_numpy(float)
     unchanged = f["unchanged"].to_numpy(int).astype(bool)
-    rank = np.searchsorted(SEVERITY_THRESHOLDS_NM, tau, side="right")
+    rank = severity_index(tau)
     lm = torque_metrics(loss, a["loss_nm"], a["loss_low_nm"], a["loss_high_nm"])
     med = float(np.median(loss if train_loss is None else np.asarray(train_loss, float)))
     out = {"n": int(len(f)), "n_incomplete": int((~keep).sum()), "n_unchanged": int(unchanged.sum()),

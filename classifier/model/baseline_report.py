@@ -34,7 +34,7 @@ import pandas as pd
 from ..features import FEATURE_NAMES
 from ..generate.pairs import LOOSENED_BELOW_NM
 from ..generate.spec import SpecError, parse_spec
-from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM
+from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_index
 from .baseline import BaselineModel
 from .baseline_data import PairData, complete_rows
 from .baseline_figures import HEADLINE, TARGETS, baseline_metrics, headline, meets_targets
@@ -109,7 +109,7 @@ def single_session_on_pairs(single, frame) -> dict | None:
     flagged = below_decision(p[ok], prior)
     med, lo, hi = (pred[c].to_numpy(float)[ok] for c in ("torque_nm", "torque_low_nm", "torque_high_nm"))
     loss_lo, loss_hi = np.maximum(ti - hi, 0.0), np.maximum(ti - lo, 0.0)
-    rank = np.searchsorted(SEVERITY_THRESHOLDS_NM, tau, side="right")
+    rank = severity_index(tau)
     sets = pred[[f"in_set_{c}" for c in SEVERITIES]].to_numpy(bool)[ok]
     over20 = (frac > 0.2) & ~unchanged
     return {"n": int(ok.sum()),

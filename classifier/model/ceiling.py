@@ -27,6 +27,7 @@ import math
 import numpy as np
 from scipy.stats import rankdata
 
+from ..severity import SEVERITIES, severity_index
 from ..physics.torque_posterior import TorquePosterior, observation
 from .dataset import SEVERITY_THRESHOLDS_NM
 
@@ -111,12 +112,12 @@ def ceiling_from_posterior(result, truth: np.ndarray, prior_classes: np.ndarray,
 
     truth = np.asarray(truth, dtype=float)
     out: dict = {"n": float(truth.size)}
-    cls = np.searchsorted(np.asarray(SEVERITY_THRESHOLDS_NM), truth, side="right")
+    cls = severity_index(truth)
     P = result.class_probabilities()
     pred = np.argmax(P / np.asarray(prior_classes)[None], axis=1)
     ba, se, rec = balanced_accuracy(cls, pred, 3)
     out.update(balanced_accuracy=ba, balanced_accuracy_se=se, accuracy=float(np.mean(pred == cls)))
-    for name, c in zip(("severe", "loose", "tight"), range(3)):
+    for name, c in zip(SEVERITIES, range(len(SEVERITIES))):
         sel = cls == c
         out[f"recall_{name}"] = float(np.mean(pred[sel] == c)) if sel.any() else math.nan
     for T in thresholds:

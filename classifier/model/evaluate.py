@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 from sklearn.metrics import balanced_accuracy_score, confusion_matrix, log_loss, precision_recall_fscore_support
 
+from ..severity import severity_index
 from .dataset import SEVERITIES, SEVERITY_THRESHOLDS_NM
 
 
@@ -73,7 +74,7 @@ def set_metrics(true_rank, in_set) -> dict:
 def interval_width_by_class(true_nm, low_nm, high_nm) -> dict:
     """Mean torque-interval width (N m) and coverage per true severity class."""
     t, lo, hi = (np.asarray(a, dtype=float) for a in (true_nm, low_nm, high_nm))
-    cls = np.searchsorted(np.asarray(SEVERITY_THRESHOLDS_NM), t, side="right")
+    cls = severity_index(t)
     return {s: {"width_nm": float(np.mean(hi[cls == k] - lo[cls == k])),
                 "coverage": float(np.mean((t[cls == k] >= lo[cls == k]) & (t[cls == k] <= hi[cls == k])))}
             for k, s in enumerate(SEVERITIES) if np.any(cls == k)}

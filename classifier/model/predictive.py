@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM
+from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_index
 
 #: N m, the calibrated law's range: every distribution, interval and set lives inside it.
 TORQUE_RANGE_NM: tuple[float, float] = (0.5, 12.0)
@@ -175,7 +175,7 @@ class PredictiveCalibration:
     def fit(self, dist: TorqueDistribution, torque_nm) -> "PredictiveCalibration":
         t = np.asarray(torque_nm, dtype=float)
         self.interval_level_ = conformal_level(dist.torque_score(t), self.coverage)
-        true_class = np.searchsorted(np.asarray(SEVERITY_THRESHOLDS_NM), t, side="right")
+        true_class = severity_index(t)
         scores = dist.class_scores()[np.arange(len(t)), true_class]
         levels, capped = [], []
         for k, name in enumerate(SEVERITIES):
@@ -214,7 +214,7 @@ class PredictiveCalibration:
 
 def median_class(dist: TorqueDistribution) -> np.ndarray:
     """(n,) the severity rank (0 severe .. 2 tight) of each distribution's median."""
-    return np.searchsorted(np.asarray(SEVERITY_THRESHOLDS_NM), dist.median(), side="right")
+    return severity_index(dist.median())
 
 
 def ordinal_range(mask, include=None) -> np.ndarray:

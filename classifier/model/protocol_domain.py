@@ -68,6 +68,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+from ..units import G_STANDARD
 from ..curves import TransmissibilityCurve
 from ..protocol import Protocol, curve_protocol
 
@@ -92,7 +93,7 @@ def _kind_word(kind: str | None) -> str:
 
 
 def _level_reason(curve, p: dict, trained: Protocol) -> str | None:
-    g_t = trained.g_n if trained.g_n is not None else (p.get("g_n") or 9.80665)
+    g_t = trained.g_n if trained.g_n is not None else (p.get("g_n") or G_STANDARD)
     g_c = p.get("g_n") or g_t                          # a curve without g_n is taken in the model's g
     level = p.get("level_g_measured") or p.get("level_g") or curve.level_g
     amp = float(level) * float(g_c)                    # m/s^2

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..units import G_PAPER
 from ..features import features_of_peak_table
 from ..generate.progress import ProgressLines
 from ..paper_data import rig_tables
@@ -41,7 +42,7 @@ from .torque_model import TorqueBinClassifier
 def paper_predictions(model) -> list[dict]:
     """The paper's Tables 3-5 (1, 5, 10 N m; peaks at 1 g and 2 g, g = 9.8 m/s^2) through ``model``."""
     out = []
-    for torque, x in features_of_peak_table(rig_tables(), g_n=9.8).items():
+    for torque, x in features_of_peak_table(rig_tables(), g_n=G_PAPER).items():
         p = model.predict(x)
         d = p.to_dict()
         d["torque_true_nm"] = torque
@@ -103,7 +104,7 @@ def write_report(model, out_dir: str | os.PathLike, train_data: Dataset | None =
     cv_md, top = _cross_validation_section(model, out, metrics, importance_repeats, steps)
     md += cv_md
     if train_data is not None:
-        paper = features_of_peak_table(rig_tables(), g_n=9.8)
+        paper = features_of_peak_table(rig_tables(), g_n=G_PAPER)
         plot_features_vs_torque(train_data.frame, top, out / "features_vs_torque.png", paper)
         md += ["![features against torque](features_vs_torque.png)", ""]
         steps.done("features against torque")
