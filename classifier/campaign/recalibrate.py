@@ -7,8 +7,12 @@ and a true torque; split-conformal levels (:class:`~classifier.model.predictive.
 interval's over all clamps, the severity set's per class) are fitted on them and replace the simulated ones.
 
 Finite samples: with n calibration clamps the interval covers a new clamp of the rig with probability at least
-``coverage`` (exchangeable clamps), and at most ``coverage + 1/(n + 1)``; a class with fewer than
-``ceil(1 / (1 - coverage)) - 1`` clamps gets the widest set level (every class its interval touches), which is said.
+``coverage`` (exchangeable clamps), and at most ``coverage + 1/(n + 1)``. The set's levels are per class (each
+class covered at ``coverage``) when every class has at least ``ceil(1 / (1 - coverage)) - 1`` clamps (9 at 90 %);
+with fewer, a per-class level would be the widest there is, so the set's level is marginal instead (covering
+``coverage`` of the rig's clamps, not of each class), which the result says. A clamp labelled at or beyond an end of
+the law's range (0.5 or 12 N m) is left out of the interval's calibration: an interval inside the range holds it
+only at level 1, whatever the model knows.
 The model was not trained on the campaign's clamps, but the rig law it was generated from was fitted to them:
 the scores are not quite exchangeable with a new clamp's (a law fitted to 24 clamps with 8 knot values per
 parameter); the report states this. Leaving each clamp out of the law fit would need one dataset and model per
@@ -25,8 +29,8 @@ import math
 
 import numpy as np
 
-from ..model.predictive import PredictiveCalibration
-from ..severity import SEVERITIES, severity_rank, severity_of
+from ..model.predictive import TORQUE_RANGE_NM, PredictiveCalibration, conformal_level
+from ..severity import SEVERITIES, severity_index
 from .identified import IdentifiedSession
 from .scatter import first_sessions
 
@@ -56,10 +60,19 @@ def recalibrate_model(model, rows: list[IdentifiedSession], coverage: float | No
             continue
         X = np.array([[r.features[f] for f in sm.features] for r in use], float)
         torque = np.array([r.torque_nm for r in use], float)
-        cal = PredictiveCalibration(coverage).fit(sm.distribution.predict_distribution(X), torque)
-        ranks = severity_rank(severity_of(torque))
+        dist = sm.distribution.predict_distribution(X)
+        inside = (torque > TORQUE_RANGE_NM[0]) & (torque < TORQUE_RANGE_NM[1])
+        ranks = severity_index(torque)
         thin = [SEVERITIES[c] for c in range(len(SEVERITIES)) if np.sum(ranks == c) < min_per_class]
-        sm.calibration = cal
-        entry.update(new=sm.manifest_entry(), thin_classes=thin, bounds=finite_sample_bounds(len(use), coverage))
+        interval_level = conformal_level(dist.torque_score(torque)[inside], coverage) if inside.any() else 1.0
+        if thin:          # marginal: the true class's score of every clamp
+            set_level = conformal_level(dist.class_scores()[np.arange(len(use)), ranks], coverage)
+            set_levels = [min(set_level, interval_level)] * len(SEVERITIES)
+        else:
+            per_class = PredictiveCalibration(coverage).fit(dist, torque)
+            set_levels = [min(v, interval_level) for v in per_class.set_levels_]
+        sm.calibration = PredictiveCalibration.from_levels(coverage, interval_level, set_levels)
+        entry.update(new=sm.manifest_entry(), thin_classes=thin, set_coverage="marginal" if thin else "per class",
+                     interval_clamps=int(inside.sum()), bounds=finite_sample_bounds(int(inside.sum()), coverage))
         out["sets"][sm.name] = entry
     return out

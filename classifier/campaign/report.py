@@ -139,16 +139,18 @@ def write_report(cal: RigCalibration, out_dir: Path, identity: dict, models: dic
                   f"(coverage {recal.get('coverage', 0):.0%}; the rig law was fitted to the same clamps, so the "
                   "scores are not quite those of new clamps):", "",
                   "| feature set | clamps | interval level: simulated -> campaign | set levels: simulated -> campaign "
-                  "| classes too thin for their own level | coverage bounds |", "|---|---|---|---|---|---|"]
+                  "| set coverage | classes too thin for their own level | interval coverage bounds |",
+                  "|---|---|---|---|---|---|---|"]
         for name, e in recal.get("sets", {}).items():
             if "new" not in e:
-                lines.append(f"| {name} | {e['clamps']} | kept | kept | {e.get('note', '')} | |")
+                lines.append(f"| {name} | {e['clamps']} | kept | kept | | {e.get('note', '')} | |")
                 continue
             old, new = e["old"], e["new"]
             lines.append(f"| {name} | {e['clamps']} | {old['interval_level']:.3f} -> {new['interval_level']:.3f} | "
                          f"{', '.join(f'{v:.2f}' for v in old['set_levels'])} -> "
                          f"{', '.join(f'{v:.2f}' for v in new['set_levels'])} | "
-                         f"{', '.join(e['thin_classes']) or 'none'} | {e['bounds'][0]:.2f}-{e['bounds'][1]:.2f} |")
+                         f"{e['set_coverage']} | {', '.join(e['thin_classes']) or 'none'} | "
+                         f"{e['bounds'][0]:.2f}-{e['bounds'][1]:.2f} ({e['interval_clamps']} clamps inside the range) |")
         lines.append("")
     else:
         lines += ["No model trained (`clamp calibrate --train` trains one); `spec.toml` is the generator spec of the "

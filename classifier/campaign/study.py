@@ -89,14 +89,43 @@ def run(work: Path, samples: int, test: int, workers: int, log=print) -> dict:
     out = {"calibrate_seconds": t_cal, "test_clamps": int(len(data.frame)), "samples": samples,
            "scatter": {p: (f["scale"], f["interval"]) for p, f in bundle["scatter"].items()},
            "warnings": bundle["warnings"]}
-    for name, path in (("shipped model", installed_model()), ("rig model", rig / "model.clamp-model")):
-        metrics, _ = evaluate_model(load_model(path), data)
+    simulated, recalibrated = _rig_models(rig / "model.clamp-model", manifest)
+    out["recalibration"] = recalibrated.info["rig_calibration"]["recalibration"]
+    for name, model in (("shipped model", load_model(installed_model())), ("rig model", simulated),
+                        ("rig model, recalibrated", recalibrated)):
+        metrics, _ = evaluate_model(model, data)
         out[name] = _figures(metrics)
     par = parameter_figures(data) or {}
     out["ceiling"] = {"balanced_accuracy": par.get("balanced_accuracy"), "torque_mae_nm": par.get("torque_mae_nm"),
                       "loosened_balanced_accuracy": par.get("below_7.5_balanced_accuracy")}
-    out["recalibration"] = bundle["models"]["recalibration"]
     return out
+
+
+def _rig_models(path: Path, manifest: Path):
+    """The rig model with its simulated conformal levels (restored from what the recalibration recorded) and the
+    same model recalibrated, with this code, on the campaign's labelled clamps (features of their recordings)."""
+    from ..features import compute_features
+    from ..model.predictive import PredictiveCalibration
+    from ..rig.dispatch import load_curves
+    from .identified import IdentifiedSession
+    from .recalibrate import recalibrate_model
+
+    simulated = load_model(path)
+    old = simulated.info.get("rig_calibration", {}).get("recalibration", {}).get("sets", {})
+    for sm in simulated.set_models:
+        o = old.get(sm.name, {}).get("old")
+        if o:
+            sm.calibration = PredictiveCalibration.from_levels(simulated.coverage, o["interval_level"], o["set_levels"])
+    rows, seen = [], set()
+    for s in read_manifest(manifest).sessions:
+        if s.torque_nm is None or s.clamp in seen:
+            continue
+        seen.add(s.clamp)
+        curves = [c for e in s.entries for c in load_curves(e.file)]
+        rows.append(IdentifiedSession(s.clamp, s.session, s.torque_nm, (), {}, {}, compute_features(curves), 0.0))
+    recalibrated = load_model(path)
+    recalibrated.info["rig_calibration"] = {"recalibration": recalibrate_model(recalibrated, rows)}
+    return simulated, recalibrated
 
 
 def _fmt(v, d=3):
@@ -114,11 +143,18 @@ def report(r: dict) -> str:
              "pairs, written as TDMS and CSV files by the FMU, calibrated with `clamp calibrate --train` "
              f"({r['samples']} simulated clamps of the fitted world; {r['calibrate_seconds']:.0f} s on 2 loaded "
              f"cores); then {r['test_clamps']} new clamps of the rig.", "",
-             "| figure (new clamps of the rig) | shipped model | rig model | ceiling: true parameters (Bayes, the rig's world) |",
-             "|---|---|---|---|"]
+             "| figure (new clamps of the rig) | shipped model | rig model (levels from its simulated world) | "
+             "rig model (levels from the campaign's 24 clamps) | ceiling: true parameters (Bayes, the rig's world) |",
+             "|---|---|---|---|---|"]
     for label, key in rows:
         lines.append(f"| {label} | {_fmt(r['shipped model'][key])} | {_fmt(r['rig model'][key])} | "
-                     f"{_fmt(r['ceiling'].get(key))} |")
+                     f"{_fmt(r['rig model, recalibrated'][key])} | {_fmt(r['ceiling'].get(key))} |")
+    rc = next(iter(r["recalibration"]["sets"].values()), {})
+    lines += ["", f"Recalibration on the campaign (the first feature set): interval level "
+              f"{_fmt(rc.get('old', {}).get('interval_level'))} -> {_fmt(rc.get('new', {}).get('interval_level'))} "
+              f"({rc.get('interval_clamps')} clamps inside the law's range), set levels "
+              f"{rc.get('set_coverage')} ({', '.join(rc.get('thin_classes', [])) or 'no class'} too thin for a level of "
+              "its own at 24 clamps); the rig law was fitted to the same clamps (not quite exchangeable with new ones)."]
     lines += ["", "Scatter the campaign found (multiple of the default world's; the rig's truth: 0.33): " +
               ", ".join(f"{p} {_fmt(s, 2)} ({_fmt(ci[0], 2)}-{_fmt(ci[1], 2)})" if ci else f"{p} n/a"
                         for p, (s, ci) in r["scatter"].items()) + ".", "",

@@ -127,3 +127,34 @@ def test_recalibration_on_the_campaign_sets_the_levels_from_its_clamps():
     assert np.isclose(sm.calibration.interval_level_, scores[7])
     assert done["sets"]["f"]["clamps"] == 9 and done["sets"]["f"]["bounds"] == (0.8, 0.9)
     assert other.calibration.interval_level_ == 0.5 and "kept the simulated levels" in done["sets"]["g"]["note"]
+    # two loose clamps, fewer than the 4 a per-class level needs at 80 %: one marginal set level, the 8th smallest
+    # of the true classes' scores, never above the interval's
+    class_scores = TorqueDistribution(np.full((9, 14), 1 / 14)).class_scores()
+    true_class = np.searchsorted([3.0, 7.5], torques, side="right")
+    marginal = np.sort(class_scores[np.arange(9), true_class])[7]
+    assert done["sets"]["f"]["set_coverage"] == "marginal" and "loose" in done["sets"]["f"]["thin_classes"]
+    assert np.allclose(sm.calibration.set_levels_, min(marginal, sm.calibration.interval_level_))
+
+
+def test_a_clamp_at_the_end_of_the_range_is_left_out_of_the_intervals_calibration():
+    """A label of 12 N m (the law's upper end): an interval inside 0.5-12 N m holds it only at level 1."""
+    from classifier.campaign.identified import IdentifiedSession
+    from classifier.campaign.recalibrate import recalibrate_model
+    from classifier.model.predictive import PredictiveCalibration, TorqueDistribution
+    from classifier.model.trained import SetModel, TrainedModel
+
+    class Fixed:
+        def predict_distribution(self, X):
+            return TorqueDistribution(np.full((len(X), 14), 1 / 14))
+
+    import numpy as np
+
+    sm = SetModel("f", ["x"], Fixed(), PredictiveCalibration.from_levels(0.8, 0.5, [0.5] * 3), None, "fixed",
+                  np.ones(3) / 3, {})
+    torques = [0.6, 0.9, 1.5, 2.5, 4.0, 6.0, 8.0, 10.0, 11.5, 12.0, 12.0]
+    rows = [IdentifiedSession(f"c{i}", "s", t, (), {}, {}, {"x": 1.0}, 0.0) for i, t in enumerate(torques)]
+    done = recalibrate_model(TrainedModel([sm], coverage=0.8), rows)
+    inside = np.array(torques[:9])
+    scores = np.sort(TorqueDistribution(np.full((9, 14), 1 / 14)).torque_score(inside))
+    assert done["sets"]["f"]["interval_clamps"] == 9 and np.isclose(sm.calibration.interval_level_, scores[7])
+    assert sm.calibration.interval_level_ < 1.0
