@@ -83,9 +83,20 @@ class LawFit:
 
     def rig_law(self, scatter: dict[str, ScatterFit], name: str = "rig law") -> RigLaw:
         """The fitted law as a :class:`~classifier.physics.rig_law.RigLaw` for the generator: the posterior mean
-        departures and the scatter scales the campaign estimated (1, the default world's, where it could not)."""
-        scales = {p: (1.0 if scatter.get(p) is None or scatter[p].scale is None else float(scatter[p].scale))
-                  for p in PARAMETERS}
+        departures, and a scatter that holds what the campaign does not know as well as what it measured.
+
+        Per parameter the scale is ``sqrt(s_hi^2 + u^2)``: ``s_hi`` the upper end of the scatter's interval (1,
+        the default world's, where the campaign could not estimate it), ``u`` the law's own uncertainty at its
+        worst torque of the range, as a multiple of the default scatter there (``sd_scale / scatter_sd``). A world
+        drawn with the point estimates alone is narrower than the rig: measured, a rig model trained so covered
+        0.75 of the rig's new clamps with intervals stated at 0.90 (``docs/rig-calibration.md``)."""
+        grid = np.geomspace(KNOTS[0], KNOTS[-1], 25)
+        scales = {}
+        for p in PARAMETERS:
+            fit = scatter.get(p)
+            s_hi = 1.0 if fit is None or fit.interval is None else float(fit.interval[1])
+            u = float(np.max(self.sd_scale(p, grid) / scatter_sd(p, grid)))
+            scales[p] = float(np.sqrt(s_hi ** 2 + u ** 2))
         return RigLaw({p: np.asarray(self.beta[p], float) for p in PARAMETERS}, scales, name)
 
     def as_dict(self) -> dict:

@@ -13,10 +13,11 @@ with fewer, a per-class level would be the widest there is, so the set's level i
 ``coverage`` of the rig's clamps, not of each class), which the result says. A clamp labelled at or beyond an end of
 the law's range (0.5 or 12 N m) is left out of the interval's calibration: an interval inside the range holds it
 only at level 1, whatever the model knows.
-The model was not trained on the campaign's clamps, but the rig law it was generated from was fitted to them:
-the scores are not quite exchangeable with a new clamp's (a law fitted to 24 clamps with 8 knot values per
-parameter); the report states this. Leaving each clamp out of the law fit would need one dataset and model per
-clamp: not done.
+The model was not trained on the campaign's clamps, but the rig law it was generated from was fitted to them,
+so their scores are smaller than a new clamp's: measured on a rig of 24 labelled clamps, levels set from them
+alone covered 0.53 of the rig's new clamps at a stated 0.90 (``docs/rig-calibration.md``). So the campaign can
+only widen a level, never narrow it: each new level is the larger of the simulated one and the campaign's.
+Leaving each clamp out of the law fit (cross-conformal) would need one dataset and model per fold: not done.
 
 Example
 -------
@@ -71,6 +72,9 @@ def recalibrate_model(model, rows: list[IdentifiedSession], coverage: float | No
         else:
             per_class = PredictiveCalibration(coverage).fit(dist, torque)
             set_levels = [min(v, interval_level) for v in per_class.set_levels_]
+        old_interval, old_sets = sm.calibration.interval_level_, list(sm.calibration.set_levels_)
+        interval_level = max(interval_level, old_interval)                     # widen only (module docstring)
+        set_levels = [min(max(v, o), interval_level) for v, o in zip(set_levels, old_sets)]
         sm.calibration = PredictiveCalibration.from_levels(coverage, interval_level, set_levels)
         entry.update(new=sm.manifest_entry(), thin_classes=thin, set_coverage="marginal" if thin else "per class",
                      interval_clamps=int(inside.sum()), bounds=finite_sample_bounds(int(inside.sum()), coverage))

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import tempfile
 import time
 from pathlib import Path
@@ -33,7 +34,7 @@ from ..model.persistence import load_model
 from ..physics.rig_law import KNOTS, PARAMETERS, RigLaw
 from ..resources import installed_model
 from .bundle import write_bundle
-from .calibrate import calibrate
+from .calibrate import calibrate, calibrate_rows
 from .law_fit import PRIOR_SD
 from .manifest import read_manifest
 from .rig_model import rig_spec_text
@@ -76,9 +77,14 @@ def run(work: Path, samples: int, test: int, workers: int, log=print) -> dict:
     rig = work / "rig"
     if not (rig / "model.clamp-model").exists():
         t0 = time.perf_counter()
-        cal = calibrate(read_manifest(manifest), workers=workers,
-                        progress=lambda d, n, r: log(f"identified {d}/{n}"))
+        campaign = read_manifest(manifest)
+        if (work / "identified").exists():     # an earlier run's identification (the costly part) of these files
+            cal = calibrate_rows(_identified_rows(work / "identified" / "identified.csv", campaign), campaign)
+        else:
+            cal = calibrate(campaign, workers=workers, progress=lambda d, n, r: log(f"identified {d}/{n}"))
         write_bundle(cal, rig, overwrite=True, train={"samples": samples, "workers": workers}, log=log)
+        (work / "identified").mkdir(exist_ok=True)
+        shutil.copy2(rig / "identified.csv", work / "identified" / "identified.csv")
         (work / "calibrate_seconds.txt").write_text(f"{time.perf_counter() - t0:.1f}")
     bundle = json.loads((rig / "rig.json").read_text())
     t_cal = float((work / "calibrate_seconds.txt").read_text())
@@ -101,14 +107,30 @@ def run(work: Path, samples: int, test: int, workers: int, log=print) -> dict:
     return out
 
 
-def _rig_models(path: Path, manifest: Path):
-    """The rig model with its simulated conformal levels (restored from what the recalibration recorded) and the
-    same model recalibrated, with this code, on the campaign's labelled clamps (features of their recordings)."""
+def _identified_rows(csv_path: Path, campaign) -> list:
+    """Identified rows read back from a bundle's identified.csv, with the features of their recordings."""
+    import csv
+
     from ..features import compute_features
-    from ..model.predictive import PredictiveCalibration
     from ..rig.dispatch import load_curves
     from .identified import IdentifiedSession
-    from .recalibrate import recalibrate_model
+
+    by_key = {(s.clamp, s.session): s for s in campaign.sessions}
+    rows = []
+    for r in csv.DictReader(open(csv_path, encoding="utf-8")):
+        s = by_key[(r["clamp"], r["session"])]
+        curves = [c for e in s.entries for c in load_curves(e.file)]
+        rows.append(IdentifiedSession(s.clamp, s.session, s.torque_nm, tuple(str(f) for f in s.files),
+                                      {p: float(r[p]) for p in PARAMETERS}, {p: float(r[f"{p}_se"]) for p in PARAMETERS},
+                                      {k: float(v) for k, v in compute_features(curves).items()
+                                       if v is not None and np.isfinite(v)}, float(r["rms_relative"])))
+    return rows
+
+
+def _rig_models(path: Path, manifest: Path):
+    """The rig model with its simulated conformal levels (restored from what the recalibration recorded) and as
+    saved, its levels widened where the campaign's clamps asked for it."""
+    from ..model.predictive import PredictiveCalibration
 
     simulated = load_model(path)
     old = simulated.info.get("rig_calibration", {}).get("recalibration", {}).get("sets", {})
@@ -116,16 +138,7 @@ def _rig_models(path: Path, manifest: Path):
         o = old.get(sm.name, {}).get("old")
         if o:
             sm.calibration = PredictiveCalibration.from_levels(simulated.coverage, o["interval_level"], o["set_levels"])
-    rows, seen = [], set()
-    for s in read_manifest(manifest).sessions:
-        if s.torque_nm is None or s.clamp in seen:
-            continue
-        seen.add(s.clamp)
-        curves = [c for e in s.entries for c in load_curves(e.file)]
-        rows.append(IdentifiedSession(s.clamp, s.session, s.torque_nm, (), {}, {}, compute_features(curves), 0.0))
-    recalibrated = load_model(path)
-    recalibrated.info["rig_calibration"] = {"recalibration": recalibrate_model(recalibrated, rows)}
-    return simulated, recalibrated
+    return simulated, load_model(path)
 
 
 def _fmt(v, d=3):
@@ -144,7 +157,7 @@ def report(r: dict) -> str:
              f"({r['samples']} simulated clamps of the fitted world; {r['calibrate_seconds']:.0f} s on 2 loaded "
              f"cores); then {r['test_clamps']} new clamps of the rig.", "",
              "| figure (new clamps of the rig) | shipped model | rig model (levels from its simulated world) | "
-             "rig model (levels from the campaign's 24 clamps) | ceiling: true parameters (Bayes, the rig's world) |",
+             "rig model (levels widened by the campaign's 24 clamps) | ceiling: true parameters (Bayes, the rig's world) |",
              "|---|---|---|---|---|"]
     for label, key in rows:
         lines.append(f"| {label} | {_fmt(r['shipped model'][key])} | {_fmt(r['rig model'][key])} | "

@@ -115,7 +115,7 @@ def test_recalibration_on_the_campaign_sets_the_levels_from_its_clamps():
     import numpy as np
     from classifier.model.predictive import PredictiveCalibration
 
-    sm = SetModel("f", ["x"], Fixed(), PredictiveCalibration.from_levels(0.8, 0.5, [0.5, 0.5, 0.5]), None,
+    sm = SetModel("f", ["x"], Fixed(), PredictiveCalibration.from_levels(0.8, 0.0, [0.0, 0.0, 0.0]), None,
                   "fixed", np.ones(3) / 3, {})
     other = SetModel("g", ["y"], Fixed(), PredictiveCalibration.from_levels(0.8, 0.5, [0.5, 0.5, 0.5]), None,
                      "fixed", np.ones(3) / 3, {})
@@ -127,6 +127,11 @@ def test_recalibration_on_the_campaign_sets_the_levels_from_its_clamps():
     assert np.isclose(sm.calibration.interval_level_, scores[7])
     assert done["sets"]["f"]["clamps"] == 9 and done["sets"]["f"]["bounds"] == (0.8, 0.9)
     assert other.calibration.interval_level_ == 0.5 and "kept the simulated levels" in done["sets"]["g"]["note"]
+    # the campaign only widens: a simulated level above the campaign's stays
+    wide = SetModel("w", ["x"], Fixed(), PredictiveCalibration.from_levels(0.8, 0.99, [0.99] * 3), None, "fixed",
+                    np.ones(3) / 3, {})
+    recalibrate_model(TrainedModel([wide], coverage=0.8), rows)
+    assert wide.calibration.interval_level_ == 0.99 and wide.calibration.set_levels_ == [0.99] * 3
     # two loose clamps, fewer than the 4 a per-class level needs at 80 %: one marginal set level, the 8th smallest
     # of the true classes' scores, never above the interval's
     class_scores = TorqueDistribution(np.full((9, 14), 1 / 14)).class_scores()
@@ -149,7 +154,7 @@ def test_a_clamp_at_the_end_of_the_range_is_left_out_of_the_intervals_calibratio
 
     import numpy as np
 
-    sm = SetModel("f", ["x"], Fixed(), PredictiveCalibration.from_levels(0.8, 0.5, [0.5] * 3), None, "fixed",
+    sm = SetModel("f", ["x"], Fixed(), PredictiveCalibration.from_levels(0.8, 0.0, [0.0] * 3), None, "fixed",
                   np.ones(3) / 3, {})
     torques = [0.6, 0.9, 1.5, 2.5, 4.0, 6.0, 8.0, 10.0, 11.5, 12.0, 12.0]
     rows = [IdentifiedSession(f"c{i}", "s", t, (), {}, {}, {"x": 1.0}, 0.0) for i, t in enumerate(torques)]
