@@ -241,7 +241,7 @@ def predict_files(paths, model_path=None, physics=True, build_model=False, prior
     given and none is installed (and not ``build_model``);
     ProtocolMismatch when the recordings' protocol is not the model's (and not ``build_model``).
     """
-    _refuse_repeated(paths)
+    refuse_repeated(paths)
     curves = [c for p in paths for c in load_curves(p, **overrides)]
     model_curves, model_file, protocol = checked_protocol(curves, model_file_for(model_path, build_model),
                                                           build_model)
@@ -312,14 +312,17 @@ class RepeatedFile(ClampError):
     """One file given twice: its sweep would count as two measurements."""
 
 
-def _refuse_repeated(paths) -> None:
+def refuse_repeated(paths, where: str = "", error: type[ClampError] = RepeatedFile) -> None:
+    """``error`` when one file appears twice in ``paths`` (the same sweep counted twice would pass for a second
+    measurement); ``where`` names the group in the message (e.g. "in the baseline session")."""
     import os
 
     seen = {}
     for p in paths:
         key = os.path.realpath(os.fspath(p))
         if key in seen:
-            raise RepeatedFile(f"{p}: given twice (also as {seen[key]}); give each recording once")
+            raise error(f"{p}: given twice{' ' + where if where else ''} (also as {seen[key]}); give each "
+                        "recording once")
         seen[key] = p
 
 

@@ -34,6 +34,7 @@ from .model.baseline_words import reason_in_words
 from .model.dataset import SEVERITIES
 from .model.predictive import TORQUE_RANGE_NM
 from .model.protocol_domain import assess_protocol, crop_to_band
+from .predict import refuse_repeated
 from .protocol import Protocol
 from .rig.dispatch import load_curves
 from .severity import SEVERITY_THRESHOLDS_NM
@@ -155,21 +156,8 @@ def answer_from_inputs(model, X: np.ndarray, t0: float | None) -> dict:
 def _read(paths, label, overrides):
     if not paths:
         raise BaselineInputError(f"no {label} files given")
-    refuse_repeated(paths, f"the {label} session")
+    refuse_repeated(paths, f"in the {label} session", BaselineInputError)
     return [c for p in paths for c in load_curves(p, **overrides)]
-
-
-def refuse_repeated(paths, what: str = "the recordings") -> None:
-    """BaselineInputError when one file appears twice in ``paths`` (the same sweep counted twice would pass
-    for a second measurement)."""
-    import os
-
-    seen = {}
-    for p in paths:
-        key = os.path.realpath(os.fspath(p))
-        if key in seen:
-            raise BaselineInputError(f"{p}: given twice in {what} (also as {seen[key]}); give each recording once")
-        seen[key] = p
 
 
 def _checked_protocol(model, a_curves, b_curves):

@@ -11,7 +11,7 @@ from classifier.physics import clamp_law
 from classifier.physics.rig_law import KNOTS, RigLaw
 from classifier.resources import data_file
 
-from .worlds import ID_ERROR, identified_of
+from .worlds import draw_rows
 
 
 def _spec_text(law: RigLaw) -> str:
@@ -21,21 +21,6 @@ def _spec_text(law: RigLaw) -> str:
     lines += ["[rig_law.scatter]"] + [f"{p} = {v}" for p, v in d["scatter"].items()]
     text = data_file("specs/default.toml").read_text().replace('by = "torque"', 'by = "torque"\nlaw = "rig"')
     return text + "\n".join(lines) + "\n"
-
-
-def _rows_from(spec, torques, per, seed):
-    from classifier.campaign.identified import IdentifiedSession
-
-    rng = np.random.default_rng(seed)
-    rows = []
-    for t in torques:
-        for j in range(per):
-            a = assembly_from_draws(spec, j, float(t), dict(zip(SCATTERED, rng.standard_normal(len(SCATTERED)))))
-            true = identified_of(a)
-            value = {p: float(true[p] * (1 + ID_ERROR[p] * rng.standard_normal())) for p in true}
-            rows.append(IdentifiedSession(f"{t}-{j}", "s", float(t), (), value,
-                                          {p: abs(true[p]) * ID_ERROR[p] for p in true}, {}, 0.01))
-    return rows
 
 
 def test_no_departure_is_the_shipped_law_at_any_nut_factor():
@@ -75,7 +60,7 @@ def test_fit_draw_and_fit_again_gives_the_same_law_and_scatter():
            "alpha": np.linspace(-1.0, 1.5, 8), "F_c": np.linspace(0.08, 0.0, 8)}
     law = RigLaw(dep, {p: 0.3 for p in dep}, "truth")
     spec = parse_spec(_spec_text(law), "<rig>")
-    rows = _rows_from(spec, [1.0, 2.0, 3.0, 5.0, 7.5, 10.0], 6, seed=11)
+    rows = draw_rows([1.0, 2.0, 3.0, 5.0, 7.5, 10.0], 6, seed=11, spec=spec)
     scatter = fit_scatter(rows)
     for p in dep:
         lo, hi = scatter[p].interval

@@ -14,10 +14,11 @@ ID_ERROR = {"f_n": 2e-4, "zeta": 0.02, "alpha": 0.03, "F_c": 0.03}
 
 
 def draw_rows(torques, per_torque: int, *, law="calibrated", scale=1.0, seed=0, sessions=1,
-              session_sd: dict | None = None) -> list[IdentifiedSession]:
-    """``per_torque`` clamps at each torque; each measured in ``sessions`` sessions whose parameters move by
-    ``session_sd`` (relative, 1 sigma) between sessions, plus the identification error."""
-    spec = world_spec(law, scale)
+              session_sd: dict | None = None, spec=None) -> list[IdentifiedSession]:
+    """``per_torque`` clamps at each torque (of ``spec``'s world, else the law's at that scatter scale); each
+    measured in ``sessions`` sessions whose parameters move by ``session_sd`` (relative, 1 sigma) between
+    sessions, plus the identification error."""
+    spec = world_spec(law, scale) if spec is None else spec
     rng = np.random.default_rng(seed)
     rows = []
     for t in torques:
