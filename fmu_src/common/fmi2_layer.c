@@ -261,8 +261,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate state)
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *state)
 {
     if (!c) return fmi2Error;
-    instance_free_state(&INST->M, state);
-    return fmi2OK;
+    return status2(instance_free_state(&INST->M, state));
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t *size)

@@ -371,8 +371,7 @@ fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState state)
 fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *state)
 {
     if (!instance) return fmi3Error;
-    instance_free_state(&INST->M, state);
-    return fmi3OK;
+    return status3(instance_free_state(&INST->M, state));
 }
 
 fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState state, size_t *size)

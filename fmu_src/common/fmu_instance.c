@@ -4,6 +4,8 @@
 #include "fmu_instance.h"
 #include "token.h"
 
+int fmu_state_is_known(const Model *M, const void *state);   /* fmu_state.c: the instance's state registry */
+
 void fmu_attach(Model *M, const char *name, LogSink sink, void *env, int logging_on)
 {
     M->core.log_sink = sink;
@@ -133,6 +135,11 @@ Status fmu_serialize(Model *M, const void *state, unsigned char *bytes, size_t s
     if (!state || !bytes || size < state_size()) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "serializeFMUState: NULL state or a buffer of %lu bytes (%lu needed)",
                   (unsigned long)size, (unsigned long)state_size());
+        return STATUS_ERROR;
+    }
+    if (!fmu_state_is_known(M, state)) {     /* a handle this instance did not make: never read it */
+        model_log(M, STATUS_ERROR, LOG_ERROR, "serializeFMUState: %p is not a state of this instance (never returned "
+                  "by its getFMUState or deserializeFMUState, or freed since): refused", (void *)state);
         return STATUS_ERROR;
     }
     state_encode(state, INSTANTIATION_TOKEN, bytes);

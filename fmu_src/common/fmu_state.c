@@ -148,13 +148,14 @@ Status instance_set_state(Model *M, const void *state)
     return state_apply(M, state);
 }
 
-void instance_free_state(Model *M, void **state)
+Status instance_free_state(Model *M, void **state)
 {
-    if (!state || !*state) return;
-    if (check_known(M, *state, "freeFMUState") != STATUS_OK) return;   /* never free what we did not allocate */
+    if (!state || !*state) return STATUS_OK;                              /* freeing nothing is allowed */
+    if (check_known(M, *state, "freeFMUState") != STATUS_OK) return STATUS_ERROR;   /* never free what we did not allocate */
     registry_remove(*state);
     M->core.dealloc(M->core.mem_env, *state);
     *state = NULL;
+    return STATUS_OK;
 }
 
 Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, void **state)

@@ -148,7 +148,7 @@ Status instance_get_state(Model *M, void **state);
 Status instance_set_state(Model *M, const void *state);
 
 /* Free a state from instance_get_state or instance_deserialize; *state becomes NULL. */
-void instance_free_state(Model *M, void **state);
+Status instance_free_state(Model *M, void **state);
 
 /* Decode size bytes from state_encode into *state (allocated when NULL); on an Error (with a
    message) *state is unchanged. */

@@ -118,6 +118,7 @@ def main(model: str, version: int) -> None:
     out["set_freed_state"] = a.set(ctypes.c_void_p(address))
     out["free_foreign_pointer"] = a.free(ctypes.c_void_p(ctypes.addressof(holder)))    # must not crash
     ser_status, ser_bytes = a.serialize(ctypes.c_void_p(ctypes.addressof(holder)))
+    out["serialize_foreign_handle"] = ser_status
     out["deserialize_what_a_foreign_handle_serialized"] = a.deserialize(ser_bytes) if ser_bytes else ERROR
     out["deserialize_random_bytes"] = a.deserialize(os.urandom(len(blob)))
     out["deserialize_truncated"] = a.deserialize(blob[:len(blob) // 2])

@@ -15,7 +15,8 @@ REFUSED = ("set_address_of_a_handle_variable", "set_random_pointer", "set_state_
            "set_state_of_the_other_fmi_version", "set_state_of_another_fmu", "set_freed_state",
            "deserialize_what_a_foreign_handle_serialized", "deserialize_random_bytes", "deserialize_truncated",
            "deserialize_empty", "deserialize_another_fmus_state",
-           "deserialize_nan_field_crc_recomputed", "deserialize_into_a_foreign_handle")
+           "deserialize_nan_field_crc_recomputed", "deserialize_into_a_foreign_handle", "serialize_foreign_handle",
+           "free_foreign_pointer")
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -35,7 +36,6 @@ def test_foreign_handles_and_bytes_are_refused_without_a_crash(model, version):
     got = json.loads(run.stdout.strip().splitlines()[-1])
     wrong = {k: got[k] for k in REFUSED if got[k] != ERROR}
     assert not wrong, f"not refused with Error: {wrong}"
-    assert got["free_foreign_pointer"] in (0, ERROR)            # no crash; nothing freed
     # the other FMI version's serialized bytes are this model's state (same token, same layout, every field
     # checked): read as a correct answer; its handles, a pointer into another binary, are refused above
     assert got["deserialize_other_fmi_version"] == 0
