@@ -6,10 +6,12 @@ torque, reports) takes its classes, order and thresholds from here.
 
 Example
 -------
->>> severity_of([1.0, 3.0, 7.5]).tolist()
-['severe', 'loose', 'tight']
->>> severity_name(2.999), severity_rank(["tight", "severe"]).tolist()
-('severe', [2, 0])
+Each threshold sits between two neighbours 0.01 N m apart, so moving either one moves an answer:
+
+>>> severity_of([2.99, 3.0, 7.49, 7.5]).tolist()
+['severe', 'loose', 'loose', 'tight']
+>>> severity_name(3.01), severity_name(7.51), severity_rank(["tight", "loose", "severe"]).tolist()
+('loose', 'tight', [2, 1, 0])
 """
 from __future__ import annotations
 

@@ -19,7 +19,7 @@ from typing import Callable
 import numpy as np
 import pandas as pd
 
-from ..severity import SEVERITIES
+from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM
 from .against_ceiling import compare
 from .baseline import BaselineModel, baseline_metrics, view_matrix
 from .dataset import load_dataset
@@ -31,8 +31,8 @@ PAIR_VIEWS = ("measured", "noise_free", "true_parameters")
 #: torque-distribution families the baseline model compares in the study (the single-session model's
 #: defaults; hist_gb, ~10x slower, is left out to keep the study within half an hour on two cores)
 PAIR_FAMILIES = ("logistic", "knn")
-#: N m, the loosened / tight threshold (the tight class's lower edge)
-LOOSENED_NM = 7.5
+#: N m, the loosened / tight threshold: the tight class's lower edge, as the severity vocabulary defines it
+LOOSENED_NM = SEVERITY_THRESHOLDS_NM[1]
 
 
 @dataclass

@@ -1,0 +1,33 @@
+"""The severity vocabulary at its thresholds: severe < 3 N m <= loose < 7.5 N m <= tight (brief, Sec. 3).
+
+The expectations are the brief's numbers written out, not read from the module's constants, so a moved
+threshold or a boundary on the wrong side fails here.
+"""
+import numpy as np
+import pytest
+
+from classifier.severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_name, severity_of, severity_rank
+
+
+@pytest.mark.parametrize("torque, name", [(0.5, "severe"), (2.99, "severe"), (2.999999, "severe"), (3.0, "loose"),
+                                          (3.01, "loose"), (7.49, "loose"), (7.499999, "loose"), (7.5, "tight"),
+                                          (7.51, "tight"), (12.0, "tight")])
+def test_class_at_the_thresholds_neighbours(torque, name):
+    assert severity_name(torque) == name
+    assert severity_of([torque]).tolist() == [name]
+
+
+def test_vocabulary_as_stated():
+    assert SEVERITIES == ("severe", "loose", "tight")
+    assert SEVERITY_THRESHOLDS_NM == (3.0, 7.5)
+    assert severity_rank(["severe", "loose", "tight"]).tolist() == [0, 1, 2]
+
+
+def test_array_in_array_out():
+    out = severity_of(np.array([[1.0, 5.0], [8.0, 3.0]]))
+    assert out.shape == (2, 2) and out.tolist() == [["severe", "loose"], ["tight", "loose"]]
+
+
+def test_unknown_name_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"unknown severity 'medium'; expected one of severe, loose, tight"):
+        severity_rank(["tight", "medium"])
