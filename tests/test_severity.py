@@ -31,3 +31,11 @@ def test_array_in_array_out():
 def test_unknown_name_is_refused_by_name():
     with pytest.raises(ValueError, match=r"unknown severity 'medium'; expected one of severe, loose, tight"):
         severity_rank(["tight", "medium"])
+
+
+def test_every_name_of_the_tight_edge_is_7_5():
+    """The loosened / tight decision's threshold (pairs, baseline, protocol study) is the vocabulary's."""
+    from classifier.generate.pairs import LOOSENED_BELOW_NM
+    from classifier.model.protocol_study_eval import LOOSENED_NM
+
+    assert LOOSENED_BELOW_NM == 7.5 and LOOSENED_NM == 7.5

@@ -37,12 +37,13 @@ import pyarrow as pa
 
 from ..curves import TransmissibilityCurve
 from ..features import FEATURE_NAMES, compute_features
+from ..severity import SEVERITY_THRESHOLDS_NM
 from .sampling import SEVERITY_RANK, assembly_from_draws, sample_rng, severity_of
 from .simulate import measure_session
 from .spec import SCATTERED, Spec
 
 #: N m: a clamp is loosened when its torque now is below this (the tight class's lower edge)
-LOOSENED_BELOW_NM = 7.5
+LOOSENED_BELOW_NM = SEVERITY_THRESHOLDS_NM[1]
 
 #: (feature, how the change is measured, unit): "rel" b/a - 1, "log" ln(b/a), "diff" b - a
 _CHANGES: tuple[tuple[str, str, str], ...] = (
