@@ -41,13 +41,15 @@ import numpy as np
 
 LINEAR_RMS_HZ = 0.02     # Hz: residual of a linear sweep's fit allowed for noise in the tracked frequency
 LINEAR_RMS_REL = 0.002   # of the span: a log sweep over 110-150 Hz leaves ~0.4 Hz RMS (1 % of the span)
+MAX_REFITS = 20          # rounds of the robust line fit (3 left a 3 s hold after a 20 s sweep half shed)
 
 
 def _robust_line(t: np.ndarray, y: np.ndarray) -> tuple[float, float, float, np.ndarray]:
-    """Least-squares line y = a + b t with points off by more than 5 scaled MADs refitted without them.
+    """Least-squares line y = a + b t with points off by more than 5 scaled MADs refitted without them,
+    until the kept points no longer change (a hold at the record's end is shed over several rounds).
     Returns (a, b, rms residual of the kept points, kept mask)."""
     keep = np.isfinite(t) & np.isfinite(y)
-    for _ in range(3):
+    for _ in range(MAX_REFITS):
         b, a = np.polyfit(t[keep], y[keep], 1)
         r = y - (a + b * t)
         mad = 1.4826 * np.median(np.abs(r[keep] - np.median(r[keep])))
