@@ -39,3 +39,14 @@ def test_every_name_of_the_tight_edge_is_7_5():
     from classifier.model.protocol_study_eval import LOOSENED_NM
 
     assert LOOSENED_BELOW_NM == 7.5 and LOOSENED_NM == 7.5
+
+
+def test_torques_as_text_are_numbers():
+    """Torques read from a text table (strings) are compared as numbers, not as text."""
+    assert severity_of(["2.99", "10", "7.5"]).tolist() == ["severe", "tight", "tight"]
+
+
+def test_ranks_are_indices_even_when_empty():
+    ranks = severity_rank([])
+    assert ranks.dtype.kind == "i" and ranks.shape == (0,)
+    assert np.asarray(SEVERITIES)[severity_rank(["loose"])].tolist() == ["loose"]

@@ -1,0 +1,38 @@
+"""The critical modules under mutation testing, each with its own tests (the only tests run against its
+mutants), and the mutants judged equivalent (no test can tell them from the original), with the reason.
+
+Test lists are pytest arguments relative to the checkout; ``classifier/...py`` entries run that module's
+docstring examples. Keep each list to the tests of that module: the run's time grows with them.
+"""
+
+#: module (path in the checkout) -> its tests
+MODULES: dict[str, list[str]] = {
+    "classifier/severity.py": ["tests/test_severity.py", "tests/protocol/test_study_threshold.py",
+                               "classifier/severity.py"],
+    "classifier/features.py": ["tests/features/test_features.py", "tests/features/test_numerics.py"],
+    "classifier/model/predictive.py": ["tests/model/test_conformal_ranks.py", "tests/model/test_model.py",
+                                       "classifier/model/predictive.py"],
+    "classifier/model/torque_model.py": ["tests/model/test_model.py", "classifier/model/torque_model.py"],
+    "classifier/model/baseline.py": ["tests/model/test_conformal_ranks.py", "tests/baseline/test_model.py"],
+    "classifier/protocol.py": ["tests/protocol/test_protocol.py", "tests/protocol/test_domain.py",
+                               "tests/protocol/test_domain_tolerances.py"],
+    "classifier/model/protocol_domain.py": ["tests/protocol/test_domain.py",
+                                            "tests/protocol/test_domain_tolerances.py"],
+    "classifier/rig/sweep_law.py": ["tests/rig/test_sweep_rate_robust.py", "classifier/rig/sweep_law.py"],
+    "classifier/rig/units.py": ["tests/rig/test_bad_input.py", "tests/rig/test_sweep_analytic.py",
+                                "classifier/rig/units.py"],
+    "classifier/model/persistence.py": ["tests/model/test_persistence.py"],
+}
+
+#: the FMU tests run against each C mutant (tests/fmu: closed forms, steady states, the sweep's hold)
+C_TESTS: list[str] = ["tests/fmu/test_sweep_hold.py", "tests/fmu/test_steady_state.py",
+                      "tests/fmu/test_derivatives.py", "tests/fmu/test_accuracy.py"]
+
+#: mutant name -> why it is equivalent (re-check after the module changes: mutmut numbers its mutants per
+#: function, so an edit can renumber them)
+EQUIVALENT: dict[str, str] = {
+    "classifier.severity.x_severity_of__mutmut_17":
+        "np.asarray(SEVERITIES, dtype=None): the same names as numpy str_ instead of Python str objects",
+    "classifier.severity.x_severity_of__mutmut_19":
+        "np.asarray(SEVERITIES) without dtype: as _17",
+}

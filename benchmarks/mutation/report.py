@@ -1,0 +1,46 @@
+"""The markdown report of a mutation run: score per module, survivors with their diffs, equivalents."""
+from __future__ import annotations
+
+KILLED = ("killed", "caught by type check", "timeout")   # a timeout is a mutant the tests did not let pass
+
+
+def score(status: dict, equivalent: dict) -> dict:
+    """Counts of one module's mutants and the share killed of the non-equivalent ones."""
+    keys = list(status)
+    eq = [k for k in keys if k in equivalent]
+    killed = [k for k in keys if status[k] in KILLED and k not in eq]
+    survived = [k for k in keys if status[k] not in KILLED and k not in eq]
+    n = len(keys) - len(eq)
+    return {"total": len(keys), "equivalent": len(eq), "killed": len(killed), "survived": survived,
+            "score": (len(killed) / n) if n else 1.0}
+
+
+def _section(title: str, res: dict, equivalent: dict) -> list[str]:
+    status = {**res["mutmut"]["status"], **res["constants"]["status"]} if "mutmut" in res else res["status"]
+    diffs = {**res["mutmut"]["diffs"], **res["constants"]["diffs"]} if "mutmut" in res else res["diffs"]
+    s = score(status, equivalent)
+    out = [f"### {title}", "", f"{s['killed']} of {s['total'] - s['equivalent']} non-equivalent mutants killed "
+           f"(**{100 * s['score']:.0f} %**); {s['equivalent']} equivalent.", ""]
+    if s["survived"]:
+        out += ["Survivors:", ""]
+        for k in s["survived"]:
+            out += [f"- `{k}` ({status[k]})", "", "  ```diff"] + [f"  {l}" for l in diffs.get(k, "").splitlines()]
+            out += ["  ```", ""]
+    eq = [k for k in status if k in equivalent]
+    if eq:
+        out += ["Equivalent:", ""] + [f"- `{k}`: {equivalent[k]}" for k in eq] + [""]
+    return out
+
+
+def markdown(results: dict, equivalent: dict, header: list[str]) -> str:
+    """The whole report: a summary table, then one section per module (and one for the C model)."""
+    rows = ["| module | mutants | equivalent | killed | survived | score | seconds |", "|---|---|---|---|---|---|---|"]
+    sections = []
+    for name, res in sorted(results.items()):
+        status = {**res["mutmut"]["status"], **res["constants"]["status"]} if "mutmut" in res else res["status"]
+        s = score(status, equivalent)
+        secs = sum(res["seconds"].values()) if isinstance(res.get("seconds"), dict) else 0.0
+        rows.append(f"| `{name}` | {s['total']} | {s['equivalent']} | {s['killed']} | {len(s['survived'])} | "
+                    f"{100 * s['score']:.0f} % | {secs:.0f} |")
+        sections += _section(f"`{name}`", res, equivalent)
+    return "\n".join(header + ["", "## Scores", ""] + rows + ["", "## Per module", ""] + sections) + "\n"

@@ -1,0 +1,76 @@
+"""Mutation testing of the critical modules (not CI: it takes tens of minutes).
+
+    nice -n 15 python -m benchmarks.mutation.run                     # every module, then the C model
+    nice -n 15 python -m benchmarks.mutation.run --module classifier/severity.py
+    nice -n 15 python -m benchmarks.mutation.run --c-only
+
+Python modules: mutmut (configured per module: only that module mutated, only its tests run; see
+:mod:`benchmarks.mutation.modules`) plus module-level constants doubled and halved. The C model: the
+mutants of :mod:`benchmarks.mutation.c_mutants`, each rebuilt and run against the FMU tests. Results are
+kept per module in ``build/mutation/results.json`` (a later run of some modules updates theirs) and the
+report is written to ``docs/mutation.md``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from pathlib import Path
+
+from .c_mutants import run_c
+from .modules import C_TESTS, EQUIVALENT, MODULES
+from .python_mutants import run_module, scratch_copy
+from .report import markdown, score
+
+ROOT = Path(__file__).resolve().parents[2]
+C_KEY = "fmu_src/ClampPipe (model.c, integrator.c)"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--module", action="append", help="only these modules (repeatable; default: all)")
+    ap.add_argument("--c-only", action="store_true", help="only the C model")
+    ap.add_argument("--no-c", action="store_true", help="skip the C model")
+    ap.add_argument("--max-children", type=int, default=2, help="mutmut's parallel workers (2 cores: 2)")
+    ap.add_argument("--results", type=Path, default=ROOT / "build" / "mutation" / "results.json")
+    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "mutation.md")
+    a = ap.parse_args(argv)
+    results = json.loads(a.results.read_text()) if a.results.is_file() else {}
+    modules = [] if a.c_only else (a.module or list(MODULES))
+    t_all = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="clamp-mutation-") as tmp:
+        work = scratch_copy(ROOT, Path(tmp))
+        for m in modules:
+            t0 = time.perf_counter()
+            res = run_module(ROOT, work, m, MODULES[m], a.max_children)
+            results[m] = res
+            s = score({**res["mutmut"]["status"], **res["constants"]["status"]}, EQUIVALENT)
+            print(f"{m}: {s['killed']}/{s['total'] - s['equivalent']} killed ({100 * s['score']:.0f} %), "
+                  f"{len(s['survived'])} survived, {time.perf_counter() - t0:.0f} s", flush=True)
+            _save(a, results)
+        if not a.no_c and (a.c_only or not a.module):
+            t0 = time.perf_counter()
+            res = run_c(ROOT, work, C_TESTS)
+            results[C_KEY] = res
+            s = score(res["status"], EQUIVALENT)
+            print(f"C model: {s['killed']}/{s['total'] - s['equivalent']} killed, {time.perf_counter() - t0:.0f} s")
+            _save(a, results)
+    print(f"total {time.perf_counter() - t_all:.0f} s; report in {a.out}")
+    return 0
+
+
+def _save(a, results: dict) -> None:
+    a.results.parent.mkdir(parents=True, exist_ok=True)
+    a.results.write_text(json.dumps(results, indent=1))
+    header = ["# Mutation testing of the critical parts", "",
+              "Written by `benchmarks/mutation/run.py` (see its docstring and `docs/mutation_notes.md`); do not edit "
+              "the scores by hand. Score = killed / (mutants - equivalent); a timeout counts as killed."]
+    notes = ROOT / "benchmarks" / "mutation" / "NOTES.md"
+    if notes.is_file():
+        header += ["", notes.read_text().strip()]
+    a.out.write_text(markdown(results, EQUIVALENT, header))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
