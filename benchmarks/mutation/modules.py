@@ -37,3 +37,13 @@ EQUIVALENT: dict[str, str] = {
     "classifier.severity.x_severity_of__mutmut_19":
         "np.asarray(SEVERITIES) without dtype: as _17",
 }
+
+#: functions that run only while the module is imported (they build a module constant): mutmut switches its
+#: mutants on after the import, so no test can reach them ("no tests"). Their result is tested directly
+#: instead (the test named), and their mutants are reported apart, outside the score.
+IMPORT_TIME: dict[str, str] = {
+    "classifier.model.predictive.x__edges": "builds TORQUE_EDGES_NM; tests/model/test_predictive_exact.py::"
+                                            "test_edges_as_stated states the 15 edges",
+    "classifier.features.x__per_level": "builds FEATURES (names, units, descriptions); every "
+                                   "feature test reads features by these names, units and descriptions are not tested",
+}

@@ -58,12 +58,27 @@ def run_mutmut(work: Path, module: str, tests: list[str], env: dict, max_childre
         raise RuntimeError(f"mutmut produced no results for {module}:\n{proc.stdout[-2000:]}\n{proc.stderr[-2000:]}")
     codes = json.loads(meta.read_text())["exit_code_by_key"]
     status = {k: status_by_exit_code[v] for k, v in codes.items()}
-    diffs = {}
-    for name, st in status.items():
-        if st not in ("killed", "caught by type check"):
-            out = subprocess.run([MUTMUT, "show", name], cwd=work, env=env, capture_output=True, text=True).stdout
-            diffs[name] = "\n".join(l for l in out.splitlines() if l[:1] in "+-" and l[:3] not in ("+++", "---"))
-    return {"status": status, "diffs": diffs}
+    names = [n for n, st in status.items() if st not in ("killed", "caught by type check", "timeout")]
+    return {"status": status, "diffs": _diffs(work, module, names, env)}
+
+
+_DIFFS = """import json, sys
+from mutmut.mutation.diff_apply import get_diff_for_mutant
+out = {}
+for n in json.loads(sys.argv[2]):
+    d = get_diff_for_mutant(n, path=sys.argv[1])
+    out[n] = "\\n".join(l for l in d.splitlines() if l[:1] in "+-" and l[:3] not in ("+++", "---"))
+print(json.dumps(out))
+"""
+
+
+def _diffs(work: Path, module: str, names: list[str], env: dict) -> dict:
+    """The diff of each named mutant (mutmut's own, in one process)."""
+    if not names:
+        return {}
+    r = subprocess.run([PYTHON, "-c", _DIFFS, module, json.dumps(names)], cwd=work, env=env, capture_output=True,
+                       text=True)
+    return json.loads(r.stdout) if r.returncode == 0 else {n: f"(no diff: {r.stderr[-200:]})" for n in names}
 
 
 def module_constants(path: Path) -> list[tuple]:

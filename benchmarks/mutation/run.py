@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 from .c_mutants import run_c
-from .modules import C_TESTS, EQUIVALENT, MODULES
+from .modules import C_TESTS, EQUIVALENT, IMPORT_TIME, MODULES
 from .python_mutants import run_module, scratch_copy
 from .report import markdown, score
 
@@ -45,7 +45,7 @@ def main(argv=None) -> int:
             t0 = time.perf_counter()
             res = run_module(ROOT, work, m, MODULES[m], a.max_children)
             results[m] = res
-            s = score({**res["mutmut"]["status"], **res["constants"]["status"]}, EQUIVALENT)
+            s = score({**res["mutmut"]["status"], **res["constants"]["status"]}, EQUIVALENT, IMPORT_TIME)
             print(f"{m}: {s['killed']}/{s['total'] - s['equivalent']} killed ({100 * s['score']:.0f} %), "
                   f"{len(s['survived'])} survived, {time.perf_counter() - t0:.0f} s", flush=True)
             _save(a, results)
@@ -64,12 +64,12 @@ def _save(a, results: dict) -> None:
     a.results.parent.mkdir(parents=True, exist_ok=True)
     a.results.write_text(json.dumps(results, indent=1))
     header = ["# Mutation testing of the critical parts", "",
-              "Written by `benchmarks/mutation/run.py` (see its docstring and `docs/mutation_notes.md`); do not edit "
+              "Written by `benchmarks/mutation/run.py` (see its docstring); do not edit "
               "the scores by hand. Score = killed / (mutants - equivalent); a timeout counts as killed."]
     notes = ROOT / "benchmarks" / "mutation" / "NOTES.md"
     if notes.is_file():
         header += ["", notes.read_text().strip()]
-    a.out.write_text(markdown(results, EQUIVALENT, header))
+    a.out.write_text(markdown(results, EQUIVALENT, header, IMPORT_TIME))
 
 
 if __name__ == "__main__":
