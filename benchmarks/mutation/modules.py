@@ -9,7 +9,8 @@ docstring examples. Keep each list to the tests of that module: the run's time g
 MODULES: dict[str, list[str]] = {
     "classifier/severity.py": ["tests/test_severity.py", "tests/protocol/test_study_threshold.py",
                                "classifier/severity.py"],
-    "classifier/features.py": ["tests/features/test_features.py", "tests/features/test_numerics.py"],
+    "classifier/features.py": ["tests/features/test_features.py", "tests/features/test_numerics.py",
+                               "tests/features/test_feature_pieces.py"],
     "classifier/model/predictive.py": ["tests/model/test_conformal_ranks.py", "tests/model/test_predictive_exact.py",
                                        "tests/model/test_model.py",
                                        "classifier/model/predictive.py"],
@@ -36,6 +37,18 @@ EQUIVALENT: dict[str, str] = {
         "np.asarray(SEVERITIES, dtype=None): the same names as numpy str_ instead of Python str objects",
     "classifier.severity.x_severity_of__mutmut_19":
         "np.asarray(SEVERITIES) without dtype: as _17",
+    **{f"classifier.features.x_zeta_from_peak__mutmut_{i}": "the damping-above-2 branch is dead code: the closed "
+       "form's peak at damping 2 is 1.047 < 1.05, so every t that passes the first check exceeds it; moving hi "
+       "to 3 or the branch's comparison or its NaN changes nothing" for i in (13, 16, 18, 19, 20)},
+    "classifier.features.x_zeta_from_peak__mutmut_14": "t > T(lo) instead of >=: at t = T(1e-5) exactly the "
+        "bisection returns 1e-5 to within 1e-12 as well",
+    "classifier.features.x_zeta_from_peak__mutmut_10": 'float("NAN") is NaN, as float("nan")',
+    "classifier.features.x__crossing__mutmut_19": 'float("NAN") is NaN, as float("nan")',
+    "classifier.features.x__bisect__mutmut_4": "hi - lo >= xtol: one more halving below 1e-12",
+    "classifier.features.x__bisect__mutmut_11": "f_mid >= 0: differs only when T(mid) equals t exactly",
+    "classifier.features.x__bisect__mutmut_14": "f_lo >= 0: f_lo is never exactly 0 (t < T(lo) strictly)",
+    "classifier.features.x__sorted_finite__mutmut_12": 'kind="STABLE": numpy reads the sort kind '
+        "case-insensitively",
 }
 
 #: functions that run only while the module is imported (they build a module constant): mutmut switches its

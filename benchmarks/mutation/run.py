@@ -35,8 +35,16 @@ def main(argv=None) -> int:
     ap.add_argument("--max-children", type=int, default=2, help="mutmut's parallel workers (2 cores: 2)")
     ap.add_argument("--results", type=Path, default=ROOT / "build" / "mutation" / "results.json")
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "mutation.md")
+    ap.add_argument("--merge", type=Path, action="append", default=[],
+                    help="results of another run to fold in (runs in parallel keep separate result files)")
+    ap.add_argument("--report-only", action="store_true", help="write the report from the results, run nothing")
     a = ap.parse_args(argv)
     results = json.loads(a.results.read_text()) if a.results.is_file() else {}
+    for other in a.merge:
+        results.update(json.loads(other.read_text()))
+    if a.report_only:
+        _save(a, results)
+        return 0
     modules = [] if a.c_only else (a.module or list(MODULES))
     t_all = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="clamp-mutation-") as tmp:
