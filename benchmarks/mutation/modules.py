@@ -21,7 +21,7 @@ MODULES: dict[str, list[str]] = {
     "classifier/model/protocol_domain.py": ["tests/protocol/test_domain.py",
                                             "tests/protocol/test_domain_tolerances.py"],
     "classifier/rig/sweep_law.py": ["tests/rig/test_sweep_rate_robust.py", "classifier/rig/sweep_law.py"],
-    "classifier/rig/units.py": ["tests/rig/test_bad_input.py", "tests/rig/test_sweep_analytic.py",
+    "classifier/rig/units.py": ["tests/rig/test_units_table.py", "tests/rig/test_bad_input.py",
                                 "classifier/rig/units.py"],
     "classifier/model/persistence.py": ["tests/model/test_persistence.py"],
 }
