@@ -37,3 +37,18 @@ def test_hold_after_sweep_is_the_steady_state_at_f_stop(any_fmu, f_start, f_stop
     assert r.values["x_amp"][-1] == pytest.approx(M * G / abs(D), rel=1e-5)
     assert r.values["transmissibility"][-1] == pytest.approx(abs((K + 1j * C * W) / D), rel=1e-5)
     assert r.values["phase"][-1] == pytest.approx(np.angle((K + 1j * C * W) / D), abs=1e-5)
+
+
+@pytest.mark.parametrize("f_start, f_stop", [(120.0, 140.0), (140.0, 120.0)])
+def test_base_drive_is_the_closed_form_chirp(fmu2, f_start, f_stop):
+    """a_base(t) = A sin(2 pi (f_start t + rate t^2 / 2)) during the sweep (rate signed), then the same phase
+    carried on at f_stop: the drive's phase, not only its reported frequency, follows the sweep law."""
+    rate, A = 10.0, 1.5 * G
+    rs = np.sign(f_stop - f_start) * rate
+    T = abs(f_stop - f_start) / rate
+    with ClampPipe(2, fmu2) as fmu:
+        r = fmu.run(dict(excitation=4, amp_g=1.5, f_start=f_start, f_stop=f_stop, sweep_rate=rate),
+                    stop_time=T + 0.5, output_interval=1e-3, outputs=["a_base"])
+    t = r.time
+    cycles = np.where(t <= T, f_start * t + 0.5 * rs * t ** 2, f_start * T + 0.5 * rs * T ** 2 + f_stop * (t - T))
+    assert np.max(np.abs(r.values["a_base"] - A * np.sin(2 * np.pi * cycles))) < 1e-6 * A
