@@ -57,8 +57,9 @@ def _apply(src_dir: Path, file: str, old: str, new: str) -> None:
     path.write_text(text.replace(old, new))
 
 
-def run_c(root: Path, work: Path, tests: list[str], log=print) -> dict:
-    """Every mutant of :data:`MUTANTS` against ``tests`` in the scratch copy ``work``: status per mutant."""
+def run_c(root: Path, work: Path, tests: list[str], log=print, only: set[int] | None = None) -> dict:
+    """Every mutant of :data:`MUTANTS` (or those numbered in ``only``, 1-based) against ``tests`` in the
+    scratch copy ``work``: status per mutant."""
     src = work / "fmu_src"
     pristine = {f: (src / "ClampPipe" / f).read_text() for f in ("model.c", "integrator.c")}
     build = work / "build" / "fmus-mutants"
@@ -69,6 +70,8 @@ def run_c(root: Path, work: Path, tests: list[str], log=print) -> dict:
     if clean.returncode != 0:
         raise RuntimeError(f"the FMU tests fail without a mutant:\n{clean.stdout[-3000:]}")
     for i, (file, old, new, kind, what) in enumerate(MUTANTS, 1):
+        if only and i not in only:
+            continue
         key = f"C{i:02d} {file} ({kind}): {what}"
         t0 = time.perf_counter()
         try:

@@ -28,7 +28,7 @@ MODULES: dict[str, list[str]] = {
 
 #: the FMU tests run against each C mutant (tests/fmu: closed forms, steady states, the sweep's hold)
 C_TESTS: list[str] = ["tests/fmu/test_sweep_hold.py", "tests/fmu/test_steady_state.py",
-                      "tests/fmu/test_derivatives.py", "tests/fmu/test_accuracy.py"]
+                      "tests/fmu/test_bad_input.py", "tests/fmu/test_derivatives.py", "tests/fmu/test_accuracy.py"]
 
 #: mutant name -> why it is equivalent (re-check after the module changes: mutmut numbers its mutants per
 #: function, so an edit can renumber them)

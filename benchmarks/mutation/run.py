@@ -32,6 +32,8 @@ def main(argv=None) -> int:
     ap.add_argument("--module", action="append", help="only these modules (repeatable; default: all)")
     ap.add_argument("--c-only", action="store_true", help="only the C model")
     ap.add_argument("--no-c", action="store_true", help="skip the C model")
+    ap.add_argument("--c-mutant", type=int, action="append", help="only these C mutants (numbers, repeatable); "
+                    "their results replace the earlier ones")
     ap.add_argument("--max-children", type=int, default=2, help="mutmut's parallel workers (2 cores: 2)")
     ap.add_argument("--results", type=Path, default=ROOT / "build" / "mutation" / "results.json")
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "mutation.md")
@@ -59,7 +61,12 @@ def main(argv=None) -> int:
             _save(a, results)
         if not a.no_c and (a.c_only or not a.module):
             t0 = time.perf_counter()
-            res = run_c(ROOT, work, C_TESTS)
+            res = run_c(ROOT, work, C_TESTS, only=set(a.c_mutant or []))
+            if a.c_mutant and C_KEY in results:
+                for part in ("status", "diffs", "seconds"):
+                    kept = {k: v for k, v in results[C_KEY][part].items() if k not in res["status"]}
+                    res[part] = {**kept, **res[part]}
+                res["diffs"] = {k: v for k, v in res["diffs"].items() if res["status"][k] != "killed"}
             results[C_KEY] = res
             s = score(res["status"], EQUIVALENT)
             print(f"C model: {s['killed']}/{s['total'] - s['equivalent']} killed, {time.perf_counter() - t0:.0f} s")
