@@ -51,6 +51,42 @@ EQUIVALENT: dict[str, str] = {
         "case-insensitively",
 }
 
+_P = "classifier.model.predictive."
+_NUMERIC = ("dtype=float dropped: the same for the documented (numeric) inputs, numpy's arithmetic downstream "
+            "turns ints and bools into floats")
+EQUIVALENT.update({
+    **{_P + k: _NUMERIC for k in ("x_torque_bin__mutmut_3", "x_torque_bin__mutmut_5",
+                                  "xǁTorqueDistributionǁ__init____mutmut_4", "xǁTorqueDistributionǁ__init____mutmut_6",
+                                  "xǁTorqueDistributionǁcdf__mutmut_7", "xǁTorqueDistributionǁcdf__mutmut_9",
+                                  "xǁTorqueDistributionǁquantile__mutmut_13", "xǁTorqueDistributionǁquantile__mutmut_15",
+                                  "xǁTorqueDistributionǁinterval__mutmut_9", "xǁTorqueDistributionǁinterval__mutmut_11",
+                                  "xǁTorqueDistributionǁclass_sets__mutmut_4", "xǁTorqueDistributionǁclass_sets__mutmut_6",
+                                  "xǁTorqueDistributionǁcrps_log__mutmut_7", "xǁPredictiveCalibrationǁfit__mutmut_3",
+                                  "xǁPredictiveCalibrationǁfit__mutmut_5", "xǁPredictiveCalibrationǁsets__mutmut_3",
+                                  "xǁPredictiveCalibrationǁsets__mutmut_5")},
+    _P + "xǁTorqueDistributionǁ__init____mutmut_41": "_cum[:, -1] = 2: no reader looks past the 14th edge's value "
+        "(cdf stops at bin 13, quantile's search finds the same bin, class_scores clips 1 - 2 F at 0)",
+    _P + "xǁTorqueDistributionǁcdf__mutmut_17": "the torque is clipped into the range first: the bin index is >= 0",
+    _P + "xǁTorqueDistributionǁcdf__mutmut_28": "side='left' at an edge: the bin below with fraction 1, the same CDF",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_3": "u below 0 unclipped: the fraction's clip at 0 gives the same edge",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_4": "u above 1 unclipped: the fraction's clip at 1 gives 12 N m",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_17": "clip at 2 instead of 1: as _4",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_26": "upper clip of the bin dropped: the search returns at most 14",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_41": "upper clip 16 instead of 13: as _26",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_36": "side='left' removed: it is searchsorted's default",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_44": "the empty-bin loop stops at the first bin with mass, which "
+        "lies at or after j (the rows sum to 1): a wider bound is never reached",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_45": "as _44",
+    **{_P + f"xǁTorqueDistributionǁquantile__mutmut_{i}": "after the empty-bin loop p[j] > 0: the p <= 0 branch "
+       "of the fraction is dead" for i in (53, 55, 56)},
+    **{_P + f"xǁTorqueDistributionǁquantile__mutmut_{i}": "the fraction lies in [0, 1] for u in [0, 1] (up to "
+       "rounding): its clip only guards" for i in (65, 66, 71)},
+    _P + "xǁTorqueDistributionǁinterval__mutmut_4": "level above 1 unclipped: quantile clips its u into [0, 1]",
+    _P + "xǁTorqueDistributionǁinterval__mutmut_13": "as _4",
+    _P + "xǁTorqueDistributionǁclass_sets__mutmut_1": "< instead of <= beside the 1e-12 tolerance: differs only for "
+        "a score exactly 1e-12 above the level",
+})
+
 #: functions that run only while the module is imported (they build a module constant): mutmut switches its
 #: mutants on after the import, so no test can reach them ("no tests"). Their result is tested directly
 #: instead (the test named), and their mutants are reported apart, outside the score.

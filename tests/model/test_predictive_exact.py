@@ -86,3 +86,45 @@ def test_calibration_class_of_a_torque_on_a_threshold():
     cal = PredictiveCalibration(0.9).fit(TorqueDistribution(p), ["3.0"] * 10)
     assert cal.set_levels_[1] == pytest.approx(10 / 11, abs=1e-12)
     assert cal.set_levels_[0] == cal.set_levels_[2] == cal.interval_level_
+
+
+def test_wrong_number_of_bins_is_named():
+    with pytest.raises(ValueError, match=r"^bin_proba needs 14 columns, got 13$"):
+        TorqueDistribution(np.ones((2, 13)))
+
+
+def test_negative_probabilities_are_clipped_then_normalised():
+    p = np.zeros(N_BINS)
+    p[:3] = [-0.5, 1.0, 3.0]
+    d = TorqueDistribution(p)
+    assert d.p[0].tolist() == pytest.approx([0.0, 0.25, 0.75] + [0.0] * 11)
+
+
+def test_cdf_outside_the_law_range():
+    d = TorqueDistribution(np.full((1, N_BINS), 1 / N_BINS))
+    assert d.cdf(0.3)[0] == 0.0 and d.cdf(0.5)[0] == 0.0
+    assert d.cdf(12.0)[0] == pytest.approx(1.0) and d.cdf(30.0)[0] == pytest.approx(1.0)
+
+
+def test_quantile_clipped_to_probabilities_and_at_the_ends():
+    """u outside [0, 1] is clipped; u = 0 is the lower edge of the first bin holding mass, also when the
+    last bin holds mass too; a median that falls in a gap between two bins is its lower end."""
+    e = np.asarray(TORQUE_EDGES_NM)
+    p = np.zeros((1, N_BINS))
+    p[0, 0], p[0, 13] = 0.5, 0.5
+    d = TorqueDistribution(p)
+    assert d.quantile(0.0)[0] == pytest.approx(0.5) and d.quantile(-0.2)[0] == pytest.approx(0.5)
+    assert d.quantile(1.0)[0] == pytest.approx(12.0) and d.quantile(1.7)[0] == pytest.approx(12.0)
+    assert d.median()[0] == pytest.approx(e[1])
+    last = _one_bin(13)
+    assert last.quantile(0.0)[0] == pytest.approx(e[13]) and last.median()[0] == pytest.approx(np.sqrt(e[13] * 12.0))
+    mid = _one_bin(5)
+    assert mid.quantile(0.0)[0] == pytest.approx(e[5]) and mid.quantile(1.0)[0] == pytest.approx(e[6])
+
+
+def test_interval_level_clipped():
+    d = _one_bin(5)
+    lo, hi = d.interval(-0.5)
+    assert lo[0] == pytest.approx(d.median()[0]) and hi[0] == pytest.approx(d.median()[0])
+    lo, hi = d.interval(1.5)
+    assert (lo[0], hi[0]) == pytest.approx((TORQUE_EDGES_NM[5], TORQUE_EDGES_NM[6]))
