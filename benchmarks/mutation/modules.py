@@ -18,7 +18,7 @@ MODULES: dict[str, list[str]] = {
     "classifier/model/baseline.py": ["tests/model/test_conformal_ranks.py", "tests/baseline/test_model.py"],
     "classifier/protocol.py": ["tests/protocol/test_protocol.py", "tests/protocol/test_domain.py",
                                "tests/protocol/test_domain_tolerances.py"],
-    "classifier/model/protocol_domain.py": ["tests/protocol/test_domain.py",
+    "classifier/model/protocol_domain.py": ["tests/protocol/test_domain.py", "tests/protocol/test_domain_messages.py",
                                             "tests/protocol/test_domain_tolerances.py"],
     "classifier/rig/sweep_law.py": ["tests/rig/test_sweep_rate_robust.py", "classifier/rig/sweep_law.py"],
     "classifier/rig/units.py": ["tests/rig/test_units_table.py", "tests/rig/test_bad_input.py",
