@@ -93,6 +93,7 @@ EQUIVALENT.update({
        "rounding): its clip only guards" for i in (65, 66, 71)},
     _P + "xǁTorqueDistributionǁinterval__mutmut_4": "level above 1 unclipped: quantile clips its u into [0, 1]",
     _P + "xǁTorqueDistributionǁinterval__mutmut_13": "as _4",
+    "classifier.rig.units.x_normalise_unit__mutmut_43": '"µ" to "U" and then lower-cased: "u" either way',
     _P + "xǁTorqueDistributionǁclass_sets__mutmut_1": "< instead of <= beside the 1e-12 tolerance: differs only for "
         "a score exactly 1e-12 above the level",
 })

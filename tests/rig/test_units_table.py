@@ -30,7 +30,8 @@ def test_g_units(unit):
     assert G_N == 9.80665
 
 
-@pytest.mark.parametrize("unit", ["V", "m/s", "mm", "", "ms", "m/s^3", "km/s^2", "gal", "mV/g", "m2/s", "s^-2"])
+@pytest.mark.parametrize("unit", ["V", "m/s", "mm", "", "ms", "m/s^3", "km/s^2", "gal", "mV/g", "m2/s", "s^-2", "Xg",
+                                  "ins2", "fts2"])
 def test_not_accelerations(unit):
     assert not is_acceleration_unit(unit)
     with pytest.raises(ValueError, match=re.escape(f"unit {unit!r} is not an acceleration unit")):
