@@ -20,7 +20,8 @@ MODULES: dict[str, list[str]] = {
                                "tests/protocol/test_domain_tolerances.py"],
     "classifier/model/protocol_domain.py": ["tests/protocol/test_domain.py", "tests/protocol/test_domain_messages.py",
                                             "tests/protocol/test_domain_tolerances.py"],
-    "classifier/rig/sweep_law.py": ["tests/rig/test_sweep_rate_robust.py", "classifier/rig/sweep_law.py"],
+    "classifier/rig/sweep_law.py": ["tests/rig/test_sweep_rate_robust.py", "tests/rig/test_sweep_law_exact.py",
+                                    "classifier/rig/sweep_law.py"],
     "classifier/rig/units.py": ["tests/rig/test_units_table.py", "tests/rig/test_bad_input.py",
                                 "classifier/rig/units.py"],
     "classifier/model/persistence.py": ["tests/model/test_persistence.py"],
@@ -50,6 +51,10 @@ EQUIVALENT: dict[str, str] = {
     "classifier.features.x__sorted_finite__mutmut_12": 'kind="STABLE": numpy reads the sort kind '
         "case-insensitively",
 }
+
+EQUIVALENT["C16 integrator.c (comparison): a zero gap's kinks"] = (
+    "with gap 0 the clearance spring is k x on both sides of its one kink at x = 0: the kink's events change "
+    "modes whose forces are equal, so the motion is the same (only more events)")
 
 _P = "classifier.model.predictive."
 _NUMERIC = ("dtype=float dropped: the same for the documented (numeric) inputs, numpy's arithmetic downstream "
