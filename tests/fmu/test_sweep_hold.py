@@ -39,10 +39,11 @@ def test_hold_after_sweep_is_the_steady_state_at_f_stop(any_fmu, f_start, f_stop
     assert r.values["phase"][-1] == pytest.approx(np.angle((K + 1j * C * W) / D), abs=1e-5)
 
 
-@pytest.mark.parametrize("f_start, f_stop", [(120.0, 140.0), (140.0, 120.0)])
+@pytest.mark.parametrize("f_start, f_stop", [(120.0, 135.0), (140.0, 125.0)])
 def test_base_drive_is_the_closed_form_chirp(fmu2, f_start, f_stop):
     """a_base(t) = A sin(2 pi (f_start t + rate t^2 / 2)) during the sweep (rate signed), then the same phase
-    carried on at f_stop: the drive's phase, not only its reported frequency, follows the sweep law."""
+    carried on at f_stop: the drive's phase, not only its reported frequency, follows the sweep law. (15 Hz
+    at 10 Hz/s: the sweep's rate term is 11.25 cycles, so a wrong one shows; over 20 Hz it is a whole 20.)"""
     rate, A = 10.0, 1.5 * G
     rs = np.sign(f_stop - f_start) * rate
     T = abs(f_stop - f_start) / rate
