@@ -63,8 +63,9 @@ def main(argv=None) -> int:
             t0 = time.perf_counter()
             res = run_c(ROOT, work, C_TESTS, only=set(a.c_mutant or []))
             if a.c_mutant and C_KEY in results:
+                rerun = set(res["status"])
                 for part in ("status", "diffs", "seconds"):
-                    kept = {k: v for k, v in results[C_KEY][part].items() if k not in res["status"]}
+                    kept = {k: v for k, v in results[C_KEY][part].items() if k not in rerun}
                     res[part] = {**kept, **res[part]}
                 res["diffs"] = {k: v for k, v in res["diffs"].items() if res["status"][k] != "killed"}
             results[C_KEY] = res
