@@ -26,7 +26,7 @@ def _section(title: str, res: dict, equivalent: dict, import_time: dict) -> list
     diffs = {**res["mutmut"]["diffs"], **res["constants"]["diffs"]} if "mutmut" in res else res["diffs"]
     s = score(status, equivalent, import_time)
     out = [f"### {title}", "", f"{s['killed']} of {s['total'] - s['equivalent']} non-equivalent mutants killed "
-           f"(**{100 * s['score']:.0f} %**); {s['equivalent']} equivalent.", ""]
+           f"(**{100 * s['score']:.1f} %**); {s['equivalent']} equivalent.", ""]
     if s["import"]:
         funcs = sorted({k.rsplit("__mutmut_", 1)[0] for k in s["import"]})
         out += [f"Left out, import-time code ({len(s['import'])} mutants): "
@@ -51,6 +51,6 @@ def markdown(results: dict, equivalent: dict, header: list[str], import_time: di
         s = score(status, equivalent, import_time)
         secs = sum(res["seconds"].values()) if isinstance(res.get("seconds"), dict) else 0.0
         rows.append(f"| `{name}` | {s['total']} | {s['equivalent']} | {s['killed']} | {len(s['survived'])} | "
-                    f"{100 * s['score']:.0f} % | {secs:.0f} |")
+                    f"{100 * s['score']:.1f} % | {secs:.0f} |")
         sections += _section(f"`{name}`", res, equivalent, import_time or {})
     return "\n".join(header + ["", "## Scores", ""] + rows + ["", "## Per module", ""] + sections) + "\n"
