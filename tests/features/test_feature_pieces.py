@@ -82,3 +82,14 @@ def test_no_damping_ratio_without_a_resonance(t):
 
 def test_damping_ratio_of_a_text_value():
     assert zeta_from_peak(str(_peak(0.02))) == pytest.approx(0.02, rel=1e-5)
+
+
+def test_no_complete_feature_set_is_a_clear_error():
+    """A feature dict lacking features (here all but one) refuses every set, with the one message."""
+    from classifier.features import feature_set
+
+    msg = "^no feature set is complete: the curves give no resonance and peak at any level$"
+    with pytest.raises(ValueError, match=msg):
+        feature_set({"f_res_lo_hz": 135.0})
+    with pytest.raises(ValueError, match=msg):
+        feature_set({})
