@@ -1,0 +1,114 @@
+"""The critical modules under mutation testing, each with its own tests (the only tests run against its
+mutants), and the mutants judged equivalent (no test can tell them from the original), with the reason.
+
+Test lists are pytest arguments relative to the checkout; ``classifier/...py`` entries run that module's
+docstring examples. Keep each list to the tests of that module: the run's time grows with them.
+"""
+
+#: module (path in the checkout) -> its tests
+MODULES: dict[str, list[str]] = {
+    "classifier/severity.py": ["tests/test_severity.py", "tests/protocol/test_study_threshold.py",
+                               "classifier/severity.py"],
+    "classifier/features.py": ["tests/features/test_features.py", "tests/features/test_numerics.py",
+                               "tests/features/test_feature_pieces.py"],
+    "classifier/model/predictive.py": ["tests/model/test_conformal_ranks.py", "tests/model/test_predictive_exact.py",
+                                       "tests/model/test_model.py",
+                                       "classifier/model/predictive.py"],
+    "classifier/model/torque_model.py": ["tests/model/test_model.py", "classifier/model/torque_model.py"],
+    "classifier/model/baseline.py": ["tests/model/test_conformal_ranks.py", "tests/baseline/test_model.py"],
+    "classifier/protocol.py": ["tests/protocol/test_protocol.py", "tests/protocol/test_protocol_from_curves.py",
+                               "tests/protocol/test_domain.py", "tests/protocol/test_domain_tolerances.py"],
+    "classifier/model/protocol_domain.py": ["tests/protocol/test_domain.py", "tests/protocol/test_domain_messages.py",
+                                            "tests/protocol/test_domain_tolerances.py"],
+    "classifier/rig/sweep_law.py": ["tests/rig/test_sweep_rate_robust.py", "tests/rig/test_sweep_law_exact.py",
+                                    "classifier/rig/sweep_law.py"],
+    "classifier/rig/units.py": ["tests/rig/test_units_table.py", "tests/rig/test_bad_input.py",
+                                "classifier/rig/units.py"],
+    "classifier/model/persistence.py": ["tests/model/test_persistence.py"],
+}
+
+#: the FMU tests run against each C mutant (tests/fmu: closed forms, steady states, the sweep's hold)
+C_TESTS: list[str] = ["tests/fmu/test_sweep_hold.py", "tests/fmu/test_steady_state.py",
+                      "tests/fmu/test_bad_input.py", "tests/fmu/test_derivatives.py", "tests/fmu/test_accuracy.py"]
+
+#: mutant name -> why it is equivalent (re-check after the module changes: mutmut numbers its mutants per
+#: function, so an edit can renumber them)
+EQUIVALENT: dict[str, str] = {
+    "classifier.severity.x_severity_of__mutmut_17":
+        "np.asarray(SEVERITIES, dtype=None): the same names as numpy str_ instead of Python str objects",
+    "classifier.severity.x_severity_of__mutmut_19":
+        "np.asarray(SEVERITIES) without dtype: as _17",
+    **{f"classifier.features.x_zeta_from_peak__mutmut_{i}": "the damping-above-2 branch is dead code: the closed "
+       "form's peak at damping 2 is 1.047 < 1.05, so every t that passes the first check exceeds it; moving hi "
+       "to 3 or the branch's comparison or its NaN changes nothing" for i in (13, 16, 18, 19, 20)},
+    "classifier.features.x_zeta_from_peak__mutmut_14": "t > T(lo) instead of >=: at t = T(1e-5) exactly the "
+        "bisection returns 1e-5 to within 1e-12 as well",
+    "classifier.features.x_zeta_from_peak__mutmut_10": 'float("NAN") is NaN, as float("nan")',
+    "classifier.features.x__crossing__mutmut_19": 'float("NAN") is NaN, as float("nan")',
+    "classifier.features.x__bisect__mutmut_4": "hi - lo >= xtol: one more halving below 1e-12",
+    "classifier.features.x__bisect__mutmut_11": "f_mid >= 0: differs only when T(mid) equals t exactly",
+    "classifier.features.x__bisect__mutmut_14": "f_lo >= 0: f_lo is never exactly 0 (t < T(lo) strictly)",
+    "classifier.features.x__sorted_finite__mutmut_12": 'kind="STABLE": numpy reads the sort kind '
+        "case-insensitively",
+}
+
+EQUIVALENT["C16 integrator.c (comparison): a zero gap's kinks"] = (
+    "with gap 0 the clearance spring is k x on both sides of its one kink at x = 0: the kink's events change "
+    "modes whose forces are equal, so the motion is the same (only more events)")
+
+_P = "classifier.model.predictive."
+_NUMERIC = ("dtype=float dropped: the same for the documented (numeric) inputs, numpy's arithmetic downstream "
+            "turns ints and bools into floats")
+EQUIVALENT.update({
+    **{_P + k: _NUMERIC for k in (
+        "x_torque_bin__mutmut_3",
+        "x_torque_bin__mutmut_5",
+        "xǁTorqueDistributionǁ__init____mutmut_4",
+        "xǁTorqueDistributionǁ__init____mutmut_6",
+        "xǁTorqueDistributionǁcdf__mutmut_7",
+        "xǁTorqueDistributionǁcdf__mutmut_9",
+        "xǁTorqueDistributionǁquantile__mutmut_13",
+        "xǁTorqueDistributionǁquantile__mutmut_15",
+        "xǁTorqueDistributionǁinterval__mutmut_9",
+        "xǁTorqueDistributionǁinterval__mutmut_11",
+        "xǁTorqueDistributionǁclass_sets__mutmut_4",
+        "xǁTorqueDistributionǁclass_sets__mutmut_6",
+        "xǁTorqueDistributionǁcrps_log__mutmut_7",
+        "xǁPredictiveCalibrationǁfit__mutmut_3",
+        "xǁPredictiveCalibrationǁfit__mutmut_5",
+        "xǁPredictiveCalibrationǁsets__mutmut_3",
+        "xǁPredictiveCalibrationǁsets__mutmut_5",
+    )},
+    _P + "xǁTorqueDistributionǁ__init____mutmut_41": "_cum[:, -1] = 2: no reader looks past the 14th edge's value "
+        "(cdf stops at bin 13, quantile's search finds the same bin, class_scores clips 1 - 2 F at 0)",
+    _P + "xǁTorqueDistributionǁcdf__mutmut_17": "the torque is clipped into the range first: the bin index is >= 0",
+    _P + "xǁTorqueDistributionǁcdf__mutmut_28": "side='left' at an edge: the bin below with fraction 1, the same CDF",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_3": "u below 0 unclipped: the fraction's clip at 0 gives the same edge",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_4": "u above 1 unclipped: the fraction's clip at 1 gives 12 N m",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_17": "clip at 2 instead of 1: as _4",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_26": "upper clip of the bin dropped: the search returns at most 14",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_41": "upper clip 16 instead of 13: as _26",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_36": "side='left' removed: it is searchsorted's default",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_44": "the empty-bin loop stops at the first bin with mass, which "
+        "lies at or after j (the rows sum to 1): a wider bound is never reached",
+    _P + "xǁTorqueDistributionǁquantile__mutmut_45": "as _44",
+    **{_P + f"xǁTorqueDistributionǁquantile__mutmut_{i}": "after the empty-bin loop p[j] > 0: the p <= 0 branch "
+       "of the fraction is dead" for i in (53, 55, 56)},
+    **{_P + f"xǁTorqueDistributionǁquantile__mutmut_{i}": "the fraction lies in [0, 1] for u in [0, 1] (up to "
+       "rounding): its clip only guards" for i in (65, 66, 71)},
+    _P + "xǁTorqueDistributionǁinterval__mutmut_4": "level above 1 unclipped: quantile clips its u into [0, 1]",
+    _P + "xǁTorqueDistributionǁinterval__mutmut_13": "as _4",
+    "classifier.rig.units.x_normalise_unit__mutmut_43": '"µ" to "U" and then lower-cased: "u" either way',
+    _P + "xǁTorqueDistributionǁclass_sets__mutmut_1": "< instead of <= beside the 1e-12 tolerance: differs only for "
+        "a score exactly 1e-12 above the level",
+})
+
+#: functions that run only while the module is imported (they build a module constant): mutmut switches its
+#: mutants on after the import, so no test can reach them ("no tests"). Their result is tested directly
+#: instead (the test named), and their mutants are reported apart, outside the score.
+IMPORT_TIME: dict[str, str] = {
+    "classifier.model.predictive.x__edges": "builds TORQUE_EDGES_NM; tests/model/test_predictive_exact.py::"
+                                            "test_edges_as_stated states the 15 edges",
+    "classifier.features.x__per_level": "builds FEATURES (names, units, descriptions); every "
+                                   "feature test reads features by these names, units and descriptions are not tested",
+}
