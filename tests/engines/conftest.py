@@ -1,4 +1,7 @@
-"""The engines' fixtures: skipped only where the engine's package is not installed."""
+"""The engines' fixtures: skipped only where the engine's package is not installed, or its native library cannot
+load (ecospy on Linux needs Debian's libtbb12, which `.ci/run` installs where it is missing)."""
+import importlib
+
 import pytest
 
 from classifier.fmu import fmu_path
@@ -6,7 +9,12 @@ from classifier.fmu import fmu_path
 
 @pytest.fixture(scope="session")
 def ecospy():
-    return pytest.importorskip("ecospy", reason="ecospy (the Ecos engine, `pip install ecospy`) is not installed")
+    try:
+        return importlib.import_module("ecospy")
+    except ImportError:
+        pytest.skip("ecospy (the Ecos engine, `pip install ecospy`) is not installed")
+    except OSError as exc:          # the wheel's native engine cannot load
+        pytest.skip(f"ecospy's native engine cannot load ({exc}); on Debian: apt-get install libtbb12")
 
 
 @pytest.fixture(scope="session")
