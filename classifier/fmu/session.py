@@ -24,6 +24,7 @@ from __future__ import annotations
 import itertools
 import os
 import shutil
+import threading
 from ctypes import byref
 from typing import Callable, Iterable, Mapping, Sequence
 
@@ -60,6 +61,22 @@ def _fmi2_logger():
     return _FMI2_LOGGER[0]
 
 
+#: fmpy's FMU constructors chdir into the binary's folder to load it and back to the folder they found: two
+#: threads loading at once can leave the process in the other's unzip folder, which is later deleted (every
+#: later os.getcwd() then fails). One constructor at a time, and the folder restored whatever happens.
+_LOAD_LOCK = threading.Lock()
+
+
+def _load(cls, **kwargs):
+    """``cls(**kwargs)`` (an fmpy FMU class: it loads the shared library) with the working folder kept."""
+    with _LOAD_LOCK:
+        cwd = os.getcwd()
+        try:
+            return cls(**kwargs)
+        finally:
+            os.chdir(cwd)
+
+
 def _instantiate2(md, kind, unzipdir: str, name: str, record, cs: bool, logging: bool):
     # fmpy's native proxy (it formats the variadic FMI 2 message) keeps ONE logger for the whole
     # process: the last one registered. So every FMI 2 instance registers the same logger, which
@@ -71,8 +88,8 @@ def _instantiate2(md, kind, unzipdir: str, name: str, record, cs: bool, logging:
     callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
     addLoggerProxy(byref(callbacks))
-    fmu = (FMU2Slave if cs else FMU2Model)(guid=md.guid, unzipDirectory=unzipdir,
-                                           modelIdentifier=kind.modelIdentifier, instanceName=unique)
+    fmu = _load(FMU2Slave if cs else FMU2Model, guid=md.guid, unzipDirectory=unzipdir,
+                modelIdentifier=kind.modelIdentifier, instanceName=unique)
     try:
         fmu.instantiate(callbacks=callbacks, loggingOn=logging)
     except BaseException:
@@ -83,8 +100,8 @@ def _instantiate2(md, kind, unzipdir: str, name: str, record, cs: bool, logging:
 
 
 def _instantiate3(md, kind, unzipdir: str, name: str, record, cs: bool, logging: bool):
-    fmu = (FMU3Slave if cs else FMU3Model)(guid=md.guid, unzipDirectory=unzipdir,
-                                           modelIdentifier=kind.modelIdentifier, instanceName=name)
+    fmu = _load(FMU3Slave if cs else FMU3Model, guid=md.guid, unzipDirectory=unzipdir,
+                modelIdentifier=kind.modelIdentifier, instanceName=name)
     fmu.instantiate(loggingOn=logging, logMessage=lambda env, status, cat, msg: record(status, cat, msg))
     return fmu
 
