@@ -102,18 +102,23 @@ def ecos_variable_types(fmu: str | os.PathLike, names) -> dict[str, str]:
     return found
 
 
+def _libcosim_job(job: dict, timeout: float) -> tuple[dict, dict]:
+    """Run one job in libcosim_worker.py (a subprocess: libcosimpy can crash its process); its output and values."""
+    proc = subprocess.run([sys.executable, str(HERE / "libcosim_worker.py")], input=json.dumps(job),
+                          capture_output=True, text=True, timeout=timeout)
+    if proc.returncode != 0:
+        raise RuntimeError(f"libcosim worker died ({proc.returncode}): {proc.stderr[-2000:]}")
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    return out, {k: np.array(v, float) for k, v in out["values"].items()}
+
+
 def libcosim_run(fmu: str | os.PathLike, params: dict, *, stop: float, step: float, outputs=("x",),
                  booleans=(), timeout: float = 120.0) -> EngineRun:
     """One FMU alone in libcosim, in a subprocess; step in whole nanoseconds (libcosim's clock).
     The outputs start at t = step: libcosim initializes the FMU inside its first step."""
     job = dict(fmu=os.fspath(fmu), params=params, stop=stop, step=step, outputs=list(outputs),
                booleans=list(booleans))
-    proc = subprocess.run([sys.executable, str(HERE / "libcosim_worker.py")], input=json.dumps(job),
-                          capture_output=True, text=True, timeout=timeout)
-    if proc.returncode != 0:
-        raise RuntimeError(f"libcosim worker died ({proc.returncode}): {proc.stderr[-2000:]}")
-    out = json.loads(proc.stdout.strip().splitlines()[-1])
-    values = {k: np.array(v, float) for k, v in out["values"].items()}
+    out, values = _libcosim_job(job, timeout)
     return EngineRun(np.array(out["t"]), values, out["ok"], out["message"], out["variables"])
 
 
@@ -127,10 +132,5 @@ def libcosim_system(path: str | os.PathLike, record, steps: int, step: float | N
         job["osp"] = os.fspath(path)
     else:
         job.update(ssp=os.fspath(path), step=step)
-    proc = subprocess.run([sys.executable, str(HERE / "libcosim_worker.py")], input=json.dumps(job),
-                          capture_output=True, text=True, timeout=timeout)
-    if proc.returncode != 0:
-        raise RuntimeError(f"libcosim worker died ({proc.returncode}): {proc.stderr[-2000:]}")
-    out = json.loads(proc.stdout.strip().splitlines()[-1])
-    values = {k: np.array(v, float) for k, v in out["values"].items()}
+    out, values = _libcosim_job(job, timeout)
     return EngineRun(np.array(out["t"]), values, out["ok"], out["message"])
