@@ -22,7 +22,7 @@ import numpy as np
 from ..generate.sampling import assembly_from_draws
 from ..generate.spec import SCATTERED, load_spec
 from ..physics.clamp_law import clamp_parameters, unseated_fraction
-from ..physics.rig_law import PARAMETERS, shipped_scale, to_scale
+from ..physics.rig_law import PARAMETERS, identified_parameters, shipped_scale, to_scale
 from ..resources import data_file
 
 __all__ = ["law_value", "law_scale", "scatter_sd", "seating", "SCATTER_TORQUES"]
@@ -32,15 +32,9 @@ SCATTER_TORQUES = np.geomspace(0.5, 12.0, 9)
 _DRAWS = 3000
 
 
-def _identified(p) -> dict:
-    k, m, c = np.asarray(p.k, float), np.asarray(p.m, float), np.asarray(p.c, float)
-    return {"f_n": np.sqrt(k / m) / (2 * np.pi), "zeta": c / (2 * np.sqrt(k * m)),
-            "alpha": np.asarray(p.b, float) / m, "F_c": np.asarray(p.F_c, float)}
-
-
 def law_value(name: str, torque):
     """The shipped law's identified parameter ``name`` (f_n Hz, zeta -, alpha m^-2 s^-2, F_c N) at ``torque``."""
-    return _identified(clamp_parameters(np.asarray(torque, float)))[name]
+    return identified_parameters(clamp_parameters(np.asarray(torque, float)))[name]
 
 
 #: :func:`law_value` in the parameter's fit scale
@@ -60,8 +54,8 @@ def _scatter_table() -> dict:
     for tau in SCATTER_TORQUES:
         z = rng.standard_normal((_DRAWS, len(SCATTERED)))
         draws = [assembly_from_draws(spec, i, float(tau), dict(zip(SCATTERED, row))) for i, row in enumerate(z)]
-        vals = _identified(type("P", (), {f: np.array([getattr(a, f) for a in draws])
-                                          for f in ("k", "m", "c", "b", "F_c")}))
+        vals = identified_parameters(type("P", (), {f: np.array([getattr(a, f) for a in draws])
+                                                    for f in ("k", "m", "c", "b", "F_c")}))
         for p in PARAMETERS:
             out[p].append(float(np.std(to_scale(p, vals[p]), ddof=1)))
     return {p: np.array(v) for p, v in out.items()}

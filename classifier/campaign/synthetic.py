@@ -24,6 +24,7 @@ import numpy as np
 from ..fmu import ClampPipe
 from ..generate.sampling import assembly_from_draws
 from ..generate.spec import SCATTERED, parse_spec
+from ..physics.rig_law import identified_parameters
 from ..resources import data_file
 from ..rig.csv_io import write_csv
 from ..rig.synthesize import synthesize_recording
@@ -41,9 +42,8 @@ def world_spec(law: str = "calibrated", scale: float = 1.0):
 
 
 def identified_of(a) -> dict:
-    """The identified parameters (f_n Hz, zeta, alpha m^-2 s^-2, F_c N) of a drawn assembly."""
-    return {"f_n": float(np.sqrt(a.k / a.m) / (2 * np.pi)), "zeta": float(a.c / (2 * np.sqrt(a.k * a.m))),
-            "alpha": float(a.b / a.m), "F_c": float(a.F_c)}
+    """The identified parameters (f_n Hz, zeta, alpha m^-2 s^-2, F_c N) of one drawn assembly, as floats."""
+    return {k: float(v) for k, v in identified_parameters(a).items()}
 
 
 def write_campaign(folder, clamps: list[tuple[str, float, list[str]]], *, law: str = "alternative",

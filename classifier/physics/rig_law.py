@@ -32,7 +32,8 @@ import numpy as np
 from . import clamp_law
 from .clamp import ClampAtTorque
 
-__all__ = ["KNOTS", "SCALES", "PARAMETERS", "RigLaw", "to_scale", "from_scale", "hat_basis", "shipped_scale"]
+__all__ = ["KNOTS", "SCALES", "PARAMETERS", "RigLaw", "to_scale", "from_scale", "hat_basis", "shipped_scale",
+           "identified_parameters"]
 
 PARAMETERS = ("f_n", "zeta", "alpha", "F_c")
 #: parameter -> (its fit scale, the scale's unit)
@@ -75,14 +76,17 @@ def hat_basis(torque) -> np.ndarray:
     return np.column_stack([np.interp(x, np.log(KNOTS), np.eye(len(KNOTS))[k]) for k in range(len(KNOTS))])
 
 
-def _identified(k, m, c, b, F_c) -> dict:
-    return {"f_n": np.sqrt(k / m) / (2 * np.pi), "zeta": c / (2 * np.sqrt(k * m)), "alpha": b / m, "F_c": F_c}
+def identified_parameters(clamp) -> dict:
+    """The identified (modal, per unit mass) parameters of a clamp with ``k, m, c, b, F_c`` (scalars or arrays):
+    f_n (Hz), zeta (-), alpha = b/m (m^-2 s^-2), F_c (N)."""
+    k, m, c = (np.asarray(getattr(clamp, n), float) for n in ("k", "m", "c"))
+    return {"f_n": np.sqrt(k / m) / (2 * np.pi), "zeta": c / (2 * np.sqrt(k * m)),
+            "alpha": np.asarray(clamp.b, float) / m, "F_c": np.asarray(clamp.F_c, float)}
 
 
 def shipped_scale(name: str, torque):
     """The shipped law's identified parameter ``name`` at ``torque`` (nominal nut factor), in its fit scale."""
-    p = clamp_law.clamp_parameters(np.asarray(torque, float))
-    return to_scale(name, _identified(p.k, p.m, p.c, p.b, p.F_c)[name])
+    return to_scale(name, identified_parameters(clamp_law.clamp_parameters(np.asarray(torque, float)))[name])
 
 
 @dataclass(frozen=True)
