@@ -148,9 +148,21 @@ def answer_from_inputs(model, X: np.ndarray, t0: float | None) -> dict:
         }.get(model.detector, ": log-odds of changed against unchanged"),
         "change_note": change_note(changed, joint["preload_loss_interval_nm"], model.coverage, model.false_alarm,
                                    float(raw["change_statistic"][0]) if model.detector != "classifier" else None),
-        "false_alarm_rate_stated": model.false_alarm,
+        **_false_alarm(model),
         "in_training_domain": not reasons, "out_of_domain_reasons": reasons,
     }
+
+
+def _false_alarm(model) -> dict:
+    """The stated false-alarm rate, and for a rig's model (clamp calibrate --train) the rig calibration it rests
+    on with the check of its threshold against the campaign's measured unchanged pairs (None: withdrawn)."""
+    rig = ((getattr(model, "info_", None) or getattr(model, "info", None)) or {}).get("rig_calibration")
+    if not rig:
+        return {"false_alarm_rate_stated": model.false_alarm, "rig_calibration": None}
+    check = rig.get("false_alarm_check") or {}
+    return {"false_alarm_rate_stated": check.get("false_alarm_stated", model.false_alarm),
+            "rig_calibration": {"name": rig.get("name"), "campaign_sha256": rig.get("campaign_sha256"),
+                                "bundle": rig.get("bundle"), "false_alarm_check": check.get("statement")}}
 
 
 def _read(paths, label, overrides):

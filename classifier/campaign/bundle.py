@@ -8,6 +8,9 @@
     RIG/model.clamp-model, RIG/train.parquet
                         with ``train``: the single-session model trained for the rig, and its dataset; generated
                         in ``RIG.work/`` beside the bundle (resumed there after an interruption, removed at the end)
+    RIG/baseline.clamp-baseline, RIG/pairs.parquet, RIG/pairs_spec.toml
+                        with ``train``: the rig's baseline model (:mod:`.rig_baseline`: its paired world with the
+                        measured session drift, its threshold held against the campaign's unchanged pairs)
 
 The folder is written beside its destination under a temporary name and renamed into place; an existing RIG is
 replaced only with ``overwrite``.
@@ -33,10 +36,12 @@ from ..resources import file_sha256
 from .calibrate import RigCalibration
 from .identified import PARAMETERS
 from .manifest import CampaignError
+from .cross_conformal import cross_conformal_scores
 from .report import write_report
+from .rig_baseline import rig_pairs_spec_text, train_rig_baseline
 from .rig_model import rig_spec_text, train_rig_model
 
-__all__ = ["RIG_FORMAT", "RIG_FORMAT_VERSION", "write_bundle", "identity_of"]
+__all__ = ["RIG_FORMAT", "RIG_FORMAT_VERSION", "write_bundle", "write_identified", "identity_of"]
 
 RIG_FORMAT = "clamp-rig"
 RIG_FORMAT_VERSION = 1
@@ -71,7 +76,7 @@ def _payload(cal: RigCalibration, identity: dict, models: dict | None) -> dict:
             "spec": "spec.toml", "models": models}
 
 
-def _write_identified(cal: RigCalibration, path: Path) -> None:
+def write_identified(cal: RigCalibration, path: Path) -> None:
     with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(["clamp", "session", "torque_nm", *[c for p in PARAMETERS for c in (p, f"{p}_se")], "rms_relative",
@@ -94,9 +99,22 @@ def _train(spec_text: str, out: Path, train: dict, log, cal: RigCalibration) -> 
     c = cal.campaign
     rig = {"name": out.name if c is None else c.name, "campaign_sha256": "" if c is None else c.sha256,
            "bundle": str(out)}
+    name = out.name if c is None else c.name
+    samples = int(train.get("samples", 3000))
+    scores, cross = cross_conformal_scores(cal, name=f"rig {name}", folds=int(train.get("folds", 4)),
+                                           samples=int(train.get("fold_samples", max(300, samples // 3))),
+                                           seed=int(train.get("seed", 20261218)) + 10, work=work / "folds",
+                                           workers=train.get("workers"), scheduler=train.get("scheduler"), log=log)
     summary = train_rig_model(spec, work / "train.parquet", work / "model.clamp-model", rows=cal.rows, rig=rig,
-                              workers=train.get("workers"), scheduler=train.get("scheduler"), log=log)
+                              workers=train.get("workers"), scheduler=train.get("scheduler"), log=log, scores=scores)
+    summary["recalibration"]["cross_conformal"] = cross
+    pairs_text, drift, drift_notes = rig_pairs_spec_text(cal, name=f"rig {name}", samples=int(train.get("pairs", 2500)),
+                                                  seed=int(train.get("seed", 20261218)) + 1)
+    baseline = train_rig_baseline(cal, pairs_text, work, work / "baseline.clamp-baseline", rig=rig,
+                                  workers=train.get("workers"), scheduler=train.get("scheduler"), log=log)
     return {"single_session": "model.clamp-model", "dataset": "train.parquet", **summary,
+            "baseline": {**baseline, "model": "baseline.clamp-baseline", "data_file": "pairs.parquet",
+                         "spec": "pairs_spec.toml", "drift": drift, "drift_notes": drift_notes},
             "work": str(work)}
 
 
@@ -104,8 +122,11 @@ def write_bundle(cal: RigCalibration, out: str | Path, *, overwrite: bool = Fals
                  train: dict | None = None, log=None) -> Path:
     """Write the rig bundle for ``cal`` to the folder ``out`` (module docstring); returns its path.
 
-    train : None (no model), or ``{"samples": N, "seed": S, "workers": W, "scheduler": ADDRESS}`` to generate the
-        rig's dataset and train its single-session model. log : progress lines of the training.
+    train : None (no model), or ``{"samples": N, "pairs": P, "folds": K, "fold_samples": M, "seed": S, "workers": W,
+        "scheduler": ADDRESS}`` to generate the rig's datasets (N single sessions, P pairs) and train its
+        single-session and baseline models, the former's levels from K cross-conformal folds of M clamps each
+        (:mod:`.cross_conformal`; K = 0: none, the campaign only widens the levels).
+    log : progress lines of the training.
     """
     out = Path(out)
     if out.exists() and not overwrite:
@@ -122,11 +143,12 @@ def write_bundle(cal: RigCalibration, out: str | Path, *, overwrite: bool = Fals
         (stage / "spec.toml").write_text(spec_text, encoding="utf-8")
         if models is not None:
             work = Path(models.pop("work"))
-            shutil.copy2(work / "model.clamp-model", stage / "model.clamp-model")
-            shutil.copy2(work / "train.parquet", stage / "train.parquet")
+            for f in ("model.clamp-model", "train.parquet", "baseline.clamp-baseline", "pairs.parquet",
+                      "pairs_spec.toml"):
+                shutil.copy2(work / f, stage / f)
         (stage / "rig.json").write_text(json.dumps(_payload(cal, identity, models), indent=1, default=float),
                                         encoding="utf-8")
-        _write_identified(cal, stage / "identified.csv")
+        write_identified(cal, stage / "identified.csv")
         write_report(cal, stage, identity, models)
         if out.exists():
             shutil.rmtree(out)

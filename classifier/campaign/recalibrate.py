@@ -17,25 +17,43 @@ The model was not trained on the campaign's clamps, but the rig law it was gener
 so their scores are smaller than a new clamp's: measured on a rig of 24 labelled clamps, levels set from them
 alone covered 0.53 of the rig's new clamps at a stated 0.90 (``docs/rig-calibration.md``). So the campaign can
 only widen a level, never narrow it: each new level is the larger of the simulated one and the campaign's.
-Leaving each clamp out of the law fit (cross-conformal) would need one dataset and model per fold: not done.
+
+Cross-conformal (:mod:`.cross_conformal`): each fold of clamps is left out of the law fit, its own world generated
+and a model trained on it, and the left-out clamps scored by that model; the pooled scores of every clamp are then
+those of clamps new to the law that scored them, so their levels replace the simulated ones, narrower or wider. The
+guarantee is then the cross-conformal one (Barber, Candes, Ramdas & Tibshirani 2021: at least ``1 - 2 (1 -
+coverage)`` in the worst case, about ``coverage`` in practice), and for one campaign the coverage is spread as
+:func:`coverage_spread` says (24 clamps at 90 %: 0.82-0.98 for 90 % of campaigns).
 
 Example
 -------
->>> finite_sample_bounds(24, 0.9)
-(0.9, 0.94)
+>>> finite_sample_bounds(24, 0.9), coverage_spread(24, 0.9)
+((0.9, 0.94), (0.82, 0.98))
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
+from scipy.stats import beta
 
 from ..model.predictive import TORQUE_RANGE_NM, PredictiveCalibration, conformal_level
 from ..severity import SEVERITIES, severity_index
 from .identified import IdentifiedSession
 from .scatter import first_sessions
 
-__all__ = ["recalibrate_model", "finite_sample_bounds"]
+__all__ = ["recalibrate_model", "finite_sample_bounds", "coverage_spread", "CampaignScores", "levels_from_scores"]
+
+
+def coverage_spread(n: int, coverage: float, level: float = 0.9) -> tuple[float, float]:
+    """Where the coverage of levels set from ``n`` exchangeable clamps lies for one campaign (``level`` of
+    campaigns): it is Beta(k, n + 1 - k) with k = ceil((n + 1) coverage) (Vovk 2012); rounded to 2 digits."""
+    k = math.ceil((n + 1) * coverage)
+    if k > n:
+        return 1.0, 1.0
+    a = (1 - level) / 2
+    return round(float(beta.ppf(a, k, n + 1 - k)), 2), round(float(beta.ppf(1 - a, k, n + 1 - k)), 2)
 
 
 def finite_sample_bounds(n: int, coverage: float) -> tuple[float, float]:
@@ -44,39 +62,80 @@ def finite_sample_bounds(n: int, coverage: float) -> tuple[float, float]:
     return round(coverage, 2), round(min(1.0, coverage + 1.0 / (n + 1)), 2)
 
 
-def recalibrate_model(model, rows: list[IdentifiedSession], coverage: float | None = None) -> dict:
+@dataclass
+class CampaignScores:
+    """The conformal scores of labelled clamps under one feature set's distributions: their torques (N m), the
+    torque score (:meth:`~classifier.model.predictive.TorqueDistribution.torque_score`) and the true class's
+    set score (:meth:`~classifier.model.predictive.TorqueDistribution.class_scores`); pooled over the folds
+    of a cross-conformal calibration (:mod:`.cross_conformal`) or from the final model itself."""
+
+    torque: np.ndarray
+    torque_score: np.ndarray
+    class_score: np.ndarray
+
+    @classmethod
+    def of(cls, set_model, clamps: list[IdentifiedSession]) -> "CampaignScores":
+        """The scores of the ``clamps`` that have every feature of ``set_model`` under its distribution."""
+        use = [r for r in clamps if all(np.isfinite(r.features.get(f, np.nan)) for f in set_model.features)]
+        if not use:
+            return cls(np.zeros(0), np.zeros(0), np.zeros(0))
+        X = np.array([[r.features[f] for f in set_model.features] for r in use], float)
+        torque = np.array([r.torque_nm for r in use], float)
+        dist = set_model.distribution.predict_distribution(X)
+        return cls(torque, dist.torque_score(torque), dist.class_scores()[np.arange(len(use)), severity_index(torque)])
+
+    def __add__(self, other: "CampaignScores") -> "CampaignScores":
+        return CampaignScores(*(np.concatenate([a, b]) for a, b in
+                                zip((self.torque, self.torque_score, self.class_score),
+                                    (other.torque, other.torque_score, other.class_score))))
+
+
+def levels_from_scores(sc: CampaignScores, coverage: float) -> tuple[float, list[float], list[str]]:
+    """The interval level (clamps inside the law's range only), the set levels (per class, or marginal when a
+    class is too thin: module docstring; each capped at the interval's) and the thin classes."""
+    min_per_class = math.ceil(1 / (1 - coverage)) - 1
+    inside = (sc.torque > TORQUE_RANGE_NM[0]) & (sc.torque < TORQUE_RANGE_NM[1])
+    interval = conformal_level(sc.torque_score[inside], coverage) if inside.any() else 1.0
+    ranks = severity_index(sc.torque)
+    thin = [SEVERITIES[c] for c in range(len(SEVERITIES)) if np.sum(ranks == c) < min_per_class]
+    if thin:
+        sets = [min(conformal_level(sc.class_score, coverage), interval)] * len(SEVERITIES)
+    else:
+        sets = [min(conformal_level(sc.class_score[ranks == c], coverage), interval) for c in range(len(SEVERITIES))]
+    return interval, sets, thin
+
+
+def recalibrate_model(model, rows: list[IdentifiedSession], coverage: float | None = None,
+                      scores: dict[str, CampaignScores] | None = None) -> dict:
     """Refit ``model``'s conformal levels (in place) on the labelled clamps of ``rows``; returns what was done per
-    feature set: clamps used, old and new levels, classes too thin for their own level, the finite-sample bounds."""
+    feature set: clamps used, old and new levels, classes too thin for their own level, the finite-sample bounds.
+
+    scores : per feature set, the cross-conformal scores of the campaign's clamps, each left out of the law fit
+        (:func:`.cross_conformal.cross_conformal_scores`): their levels replace the simulated ones, narrower or
+        wider. Without them the final model scores the clamps its law was fitted to, and a level can only widen.
+    """
     coverage = float(model.coverage if coverage is None else coverage)
     clamps = first_sessions(rows)
-    out = {"coverage": coverage, "clamps": len(clamps), "sets": {}}
     min_per_class = math.ceil(1 / (1 - coverage)) - 1
+    out = {"coverage": coverage, "clamps": len(clamps), "sets": {},
+           "method": "cross-conformal (clamps left out of the law fit)" if scores is not None else
+           "split conformal on the clamps of the law fit (widen only)"}
     for sm in model.set_models:
-        use = [r for r in clamps if all(np.isfinite(r.features.get(f, np.nan)) for f in sm.features)]
-        entry = {"clamps": len(use), "old": sm.manifest_entry()}
-        if len(use) < min_per_class:
-            entry["note"] = (f"{len(use)} clamps with this feature set's features: fewer than {min_per_class}, "
+        sc = scores[sm.name] if scores is not None and sm.name in scores else CampaignScores.of(sm, clamps)
+        entry = {"clamps": int(len(sc.torque)), "old": sm.manifest_entry()}
+        if len(sc.torque) < min_per_class:
+            entry["note"] = (f"{len(sc.torque)} clamps with this feature set's features: fewer than {min_per_class}, "
                              "kept the simulated levels")
             out["sets"][sm.name] = entry
             continue
-        X = np.array([[r.features[f] for f in sm.features] for r in use], float)
-        torque = np.array([r.torque_nm for r in use], float)
-        dist = sm.distribution.predict_distribution(X)
-        inside = (torque > TORQUE_RANGE_NM[0]) & (torque < TORQUE_RANGE_NM[1])
-        ranks = severity_index(torque)
-        thin = [SEVERITIES[c] for c in range(len(SEVERITIES)) if np.sum(ranks == c) < min_per_class]
-        interval_level = conformal_level(dist.torque_score(torque)[inside], coverage) if inside.any() else 1.0
-        if thin:          # marginal: the true class's score of every clamp
-            set_level = conformal_level(dist.class_scores()[np.arange(len(use)), ranks], coverage)
-            set_levels = [min(set_level, interval_level)] * len(SEVERITIES)
-        else:
-            per_class = PredictiveCalibration(coverage).fit(dist, torque)
-            set_levels = [min(v, interval_level) for v in per_class.set_levels_]
-        old_interval, old_sets = sm.calibration.interval_level_, list(sm.calibration.set_levels_)
-        interval_level = max(interval_level, old_interval)                     # widen only (module docstring)
-        set_levels = [min(max(v, o), interval_level) for v, o in zip(set_levels, old_sets)]
+        interval_level, set_levels, thin = levels_from_scores(sc, coverage)
+        if scores is None:                                                  # widen only (module docstring)
+            interval_level = max(interval_level, sm.calibration.interval_level_)
+            set_levels = [min(max(v, o), interval_level) for v, o in zip(set_levels, sm.calibration.set_levels_)]
         sm.calibration = PredictiveCalibration.from_levels(coverage, interval_level, set_levels)
+        n_inside = int(np.sum((sc.torque > TORQUE_RANGE_NM[0]) & (sc.torque < TORQUE_RANGE_NM[1])))
         entry.update(new=sm.manifest_entry(), thin_classes=thin, set_coverage="marginal" if thin else "per class",
-                     interval_clamps=int(inside.sum()), bounds=finite_sample_bounds(int(inside.sum()), coverage))
+                     interval_clamps=n_inside, bounds=finite_sample_bounds(n_inside, coverage),
+                     spread=coverage_spread(n_inside, coverage))
         out["sets"][sm.name] = entry
     return out

@@ -97,6 +97,26 @@ def _identified_table(cal: RigCalibration) -> list[str]:
     return lines
 
 
+def _baseline_section(b: dict | None) -> list[str]:
+    """The rig's baseline model: its paired world's drift, the detectors compared, the threshold's check."""
+    if not b:
+        return []
+    ds, chk = b["dataset"], b["false_alarm_check"]
+    lines = ["## The rig's baseline model", "",
+             f"`baseline.clamp-baseline`: the baseline-referenced model trained on `pairs.parquet`, {ds['samples']} "
+             f"pairs of the rig's world (`pairs_spec.toml`: installation 7.5-12 N m, the session drift the repeat "
+             f"sessions measured, each at the upper end of its interval) run through the FMU ({ds['seconds']:.0f} s); "
+             "use it with `clamp predict --baseline-model RIG --baseline B1 B2 -- C1 C2`.", ""]
+    lines += [f"- drift: {n}" for n in b.get("drift_notes", [])]
+    lines += [f"- change detector kept: {b['detector']} (detection of losses over 30 % out of fold: " +
+              ", ".join(f"{d} {_g(v, 3)}" for d, v in b["detectors_compared"].items()) + ")",
+              f"- threshold: {_g(chk['threshold_simulated'], 4)} from the simulated unchanged pairs"
+              + ("" if chk["threshold"] == chk["threshold_simulated"] else f", now {_g(chk['threshold'], 4)}"),
+              f"- against the campaign's measured unchanged pairs: {chk['statement']}"]
+    lines += [f"- left out: {s}" for s in b.get("skipped", [])]
+    return lines + [""]
+
+
 def write_report(cal: RigCalibration, out_dir: Path, identity: dict, models: dict | None = None) -> Path:
     """Write ``report.md`` and ``law.png`` into ``out_dir``; returns the report's path."""
     plot_law(cal, out_dir / "law.png")
@@ -135,30 +155,37 @@ def write_report(cal: RigCalibration, out_dir: Path, identity: dict, models: dic
                   f"`train.parquet`, {ds['samples']} clamps drawn from the rig's world (`spec.toml`) and run through the "
                   f"FMU ({ds['seconds']:.0f} s); use it with `clamp predict --model RIG/model.clamp-model FILE...`.", ""]
         recal = models.get("recalibration", {})
+        cross = recal.get("cross_conformal") or {}
+        how = (f"each scored by the model of a world fitted without it ({cross['folds']} cross-conformal folds of "
+               f"{cross['samples']} simulated clamps each), so the levels may narrow as well as widen"
+               if cross.get("folds") else
+               f"the rig law was fitted to the same clamps, so the levels may only widen ({cross.get('note', '')})")
         lines += [f"Its conformal levels were set again on the campaign's {recal.get('clamps', 0)} labelled clamps "
-                  f"(coverage {recal.get('coverage', 0):.0%}; the rig law was fitted to the same clamps, so the "
-                  "scores are not quite those of new clamps):", "",
+                  f"(coverage {recal.get('coverage', 0):.0%}; {how}). For one campaign the coverage is spread: the "
+                  "last column gives where it lies for 90 % of campaigns of that size.", "",
                   "| feature set | clamps | interval level: simulated -> campaign | set levels: simulated -> campaign "
-                  "| set coverage | classes too thin for their own level | interval coverage bounds |",
-                  "|---|---|---|---|---|---|---|"]
+                  "| set coverage | classes too thin for their own level | interval coverage bounds | spread |",
+                  "|---|---|---|---|---|---|---|---|"]
         for name, e in recal.get("sets", {}).items():
             if "new" not in e:
-                lines.append(f"| {name} | {e['clamps']} | kept | kept | | {e.get('note', '')} | |")
+                lines.append(f"| {name} | {e['clamps']} | kept | kept | | {e.get('note', '')} | | |")
                 continue
             old, new = e["old"], e["new"]
             lines.append(f"| {name} | {e['clamps']} | {old['interval_level']:.3f} -> {new['interval_level']:.3f} | "
                          f"{', '.join(f'{v:.2f}' for v in old['set_levels'])} -> "
                          f"{', '.join(f'{v:.2f}' for v in new['set_levels'])} | "
                          f"{e['set_coverage']} | {', '.join(e['thin_classes']) or 'none'} | "
-                         f"{e['bounds'][0]:.2f}-{e['bounds'][1]:.2f} ({e['interval_clamps']} clamps inside the range) |")
+                         f"{e['bounds'][0]:.2f}-{e['bounds'][1]:.2f} ({e['interval_clamps']} clamps inside the range) | "
+                         f"{e['spread'][0]:.2f}-{e['spread'][1]:.2f} |")
         lines.append("")
     else:
         lines += ["No model trained (`clamp calibrate --train` trains one); `spec.toml` is the generator spec of the "
                   "rig's world (`clamp generate --spec RIG/spec.toml`).", ""]
-    lines += ["## Not yet in this bundle", "",
-              "A baseline model for the rig and the change detector's threshold from the measured unchanged pairs, "
-              "the conformal levels with each clamp left out of the law fit, and the before/after figures on clamps "
-              "of the campaign left out (issue 21, next steps).", ""]
+    lines += _baseline_section((models or {}).get("baseline"))
+    lines += ["## Not in this bundle", "",
+              "Before/after figures on new clamps of this rig need clamps the campaign did not calibrate on; the rig "
+              "study (`python -m classifier.campaign.study`, docs/rig-calibration.md) measures them on a simulated "
+              "rig, with a learning curve of what 6-24 labelled clamps and 4-16 repeat pairs buy.", ""]
     path = out_dir / "report.md"
     path.write_text("\n".join(lines), encoding="utf-8")
     return path

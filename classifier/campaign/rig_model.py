@@ -37,16 +37,22 @@ def _toml_list(values) -> str:
     return "[" + ", ".join(f"{float(v):.10g}" for v in values) + "]"
 
 
-def rig_spec_text(law: RigLaw, *, name: str, samples: int, seed: int) -> str:
-    """The generator spec of the rig's world (module docstring)."""
-    text = data_file("specs/default.toml").read_text(encoding="utf-8")
+def rig_spec_text(law: RigLaw, *, name: str, samples: int, seed: int, pairs: dict | None = None) -> str:
+    """The generator spec of the rig's world (module docstring); with ``pairs`` (the ``[pairs]`` sigmas,
+    :func:`.rig_drift.pair_drift`) the paired world of the rig's baseline model instead: the shipped paired spec
+    (``datasets/specs/pairs.toml``: installation torques 7.5-12 N m) with the rig's law and session drift."""
+    text = data_file("specs/pairs.toml" if pairs else "specs/default.toml").read_text(encoding="utf-8")
     header = (f"# The world of rig calibration {name!r} (clamp calibrate): the default training spec with the rig's\n"
               "# clamp law and scatter ([rig_law]: departures from the shipped law at the knots, fit scales of\n"
               "# classifier/physics/rig_law.py).\n")
     text = re.sub(r'(?m)^name = ".*"$', f'name = "{name}"', text, count=1)
     text = re.sub(r"(?m)^samples = \d+.*$", f"samples = {int(samples)}", text, count=1)
     text = re.sub(r"(?m)^seed = \d+.*$", f"seed = {int(seed)}", text, count=1)
-    text = re.sub(r'(?m)^by = "torque"$', 'by = "torque"\nlaw = "rig"', text, count=1)
+    text = re.sub(r"(?m)^(seed = \d+.*)$", r'\1\nlaw = "rig"', text, count=1)
+    for key, value in (pairs or {}).items():
+        text, n = re.subn(rf"(?m)^{key} = [0-9.eE+-]+", f"{key} = {float(value):.6g}", text, count=1)
+        if n != 1:
+            raise ValueError(f"the paired spec has no {key} to set")
     d = law.as_dict()
     lines = ["", "[rig_law]", f'name = "{d["name"]}"', f"knots_nm = {_toml_list(d['knots_nm'])}"]
     lines += [f"{p} = {_toml_list(d[p])}" for p in PARAMETERS]
@@ -58,9 +64,11 @@ def rig_spec_text(law: RigLaw, *, name: str, samples: int, seed: int) -> str:
 
 
 def train_rig_model(spec_path: Path, data_path: Path, model_path: Path, *, rows=(), rig: dict | None = None,
-                    workers: int | None = None, scheduler=None, log: Callable[[str], None] | None = None) -> dict:
+                    workers: int | None = None, scheduler=None, log: Callable[[str], None] | None = None,
+                    scores: dict | None = None) -> dict:
     """Generate the rig's dataset from ``spec_path`` (resuming a run cut short), train its model and set its
-    conformal levels again on the campaign's labelled clamps ``rows`` (:mod:`.recalibrate`); ``rig`` (the
+    conformal levels again on the campaign's labelled clamps ``rows`` (:mod:`.recalibrate`; with ``scores``, their
+    cross-conformal scores, :mod:`.cross_conformal`, the levels may narrow); ``rig`` (the
     calibration's name and campaign sha256) goes into the model's info, so that its answers say what they rest on.
 
     Returns a summary: the dataset, the model file and the recalibration.
@@ -74,7 +82,7 @@ def train_rig_model(spec_path: Path, data_path: Path, model_path: Path, *, rows=
                        on_chunk=lambda i0, i1: log(f"generated samples {i0}-{i1}"))
     log(f"dataset: {summary['samples']} samples, {summary['seconds']:.0f} s; training")
     model = train([str(data_path)], families=list(RIG_FAMILIES), n_splits=5, log=log)
-    recal = recalibrate_model(model, list(rows))
+    recal = recalibrate_model(model, list(rows), scores=scores)
     model.info["rig_calibration"] = {**(rig or {}), "recalibration": recal}
     save_model(model, model_path)
     return {"dataset": {k: summary[k] for k in ("samples", "status_counts", "seconds")},

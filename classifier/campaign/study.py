@@ -18,10 +18,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import shutil
 import tempfile
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -30,14 +30,22 @@ from ..generate.spec import parse_spec
 from ..model.against_ceiling import parameter_figures
 from ..model.dataset import load_dataset
 from ..model.evaluate import evaluate_model
+from ..model.baseline_data import load_pairs
+from ..model.baseline_file import load_baseline_model
 from ..model.persistence import load_model
 from ..physics.rig_law import KNOTS, PARAMETERS, RigLaw
-from ..resources import installed_model
-from .bundle import write_bundle
-from .calibrate import calibrate, calibrate_rows
+from ..resources import SHIPPED_BASELINE, installed_model
+from .bundle import write_bundle, write_identified
+from .calibrate import calibrate_rows
+from .false_alarm import clopper_pearson
+from .identified import identify_campaign
 from .law_fit import PRIOR_SD
+from .learning_curve import learning_curve
 from .manifest import read_manifest
+from .paired_figures import paired_differences
+from .rig_drift import DEFAULT_DRIFT
 from .rig_model import rig_spec_text
+from .study_report import report
 from .synthetic import campaign_clamps, write_campaign
 
 __all__ = ["final_rig", "main"]
@@ -59,51 +67,142 @@ def _figures(metrics: dict) -> dict:
             "balanced_accuracy": metrics.get("balanced_accuracy")}
 
 
-def run(work: Path, samples: int, test: int, workers: int, log=print) -> dict:
-    """The study in ``work``; each stage whose output is there from an earlier run of the same rig is kept
-    (the campaign's files, the rig bundle, the test set), so a run cut short goes on where it stopped."""
-    truth = final_rig()
-    spec_text = rig_spec_text(truth, name="final-rig-test", samples=test, seed=777)
+#: the rig's session drift between a clamp's sessions (the ``[pairs]`` sigmas; chosen before any run, not the
+#: default world's 3 % damping / 5 % softening / 5 % friction): what the campaign's repeat pairs should find
+TRUTH_DRIFT = {"gain_sigma": 0.01, "stiffness_sigma": 0.003, "damping_sigma": 0.04, "cubic_sigma": 0.03,
+               "friction_sigma": 0.06}
+#: sessions of the campaign: s1 and s2 are calibrated from; s3 of the re-measured clamps only feeds the
+#: learning curve's 16 pairs
+MAIN_SESSIONS = ("s1", "s2")
+
+
+def _campaign(work: Path, spec, drift: dict, log) -> tuple[Path, Path]:
+    """The campaign's files (every session) and two manifests: all sessions, and the calibrated ones."""
+    folder = work / "campaign"
+    full, main = folder / "campaign_all.toml", folder / "campaign.toml"
+    if not main.exists():
+        t0 = time.perf_counter()
+        clamps = [(c, t, s + ["s3"] if len(s) > 1 else s) for c, t, s in campaign_clamps("day")]
+        written, _ = write_campaign(folder, clamps, seed=31, spec=spec, drift=drift)
+        written.rename(full)
+        blocks = full.read_text(encoding="utf-8").split("\n\n")
+        main.write_text("\n\n".join(b for b in blocks if 'session = "s3"' not in b), encoding="utf-8")
+        log(f"campaign written ({time.perf_counter() - t0:.0f} s)")
+    return full, main
+
+
+def _identified(work: Path, full: Path, workers: int, log) -> list:
+    """Every session of the full campaign identified (kept in work/identified_all.csv for a later run)."""
+    csv_path = work / "identified_all.csv"
+    campaign = read_manifest(full)
+    if csv_path.exists():
+        return _identified_rows(csv_path, campaign)
+    t0 = time.perf_counter()
+    rows = identify_campaign(campaign, workers=workers, progress=lambda d, n, r: log(f"identified {d}/{n}"))
+    write_identified(SimpleNamespace(rows=rows), csv_path)
+    (work / "identify_seconds.txt").write_text(f"{time.perf_counter() - t0:.1f}")
+    return rows
+
+
+def _dataset(work: Path, name: str, text: str, workers: int) -> Path:
+    """A dataset generated from ``text`` (kept in ``work``)."""
+    spec, out = work / f"{name}.toml", work / f"{name}.parquet"
+    spec.write_text(text)
+    if not out.exists():
+        generate(spec, out, workers=workers, progress=False)
+    return out
+
+
+def _oracle(work: Path, truth: RigLaw, prefix: str, samples: int, workers: int, log):
+    """The model family trained on the rig's TRUE world: the best this model could do with a perfect
+    calibration (kept in work/oracle.clamp-model)."""
+    from ..model.persistence import save_model
+    from ..model.train import train
+    from .rig_model import RIG_FAMILIES
+
+    path = work / "oracle.clamp-model"
+    if not path.exists():
+        data = _dataset(work, "oracle", rig_spec_text(truth, name=f"{prefix}-oracle", samples=samples, seed=779), workers)
+        save_model(train([str(data)], families=list(RIG_FAMILIES), n_splits=5, log=log), path)
+    return load_model(path)
+
+
+def default_world() -> RigLaw:
+    """The default world as a rig: the shipped law, the default scatter (the "no harm" check)."""
+    return RigLaw.shipped()
+
+
+#: the study's rigs: name -> (the spec names' prefix, the rig's law, its session drift)
+RIGS = {"final": ("final-rig", final_rig, TRUTH_DRIFT), "default": ("default-world", default_world, DEFAULT_DRIFT)}
+
+
+def run(work: Path, samples: int, test: int, workers: int, log=print, rig_name: str = "final") -> dict:
+    """The study of rig ``rig_name`` (:data:`RIGS`) in ``work``; each stage whose output is there from an earlier
+    run of the same rig is kept (the campaign's files, its identification, the rig bundle, the test sets, the
+    oracle model), so a run cut short goes on where it stopped."""
+    prefix, make_truth, truth_drift = RIGS[rig_name]
+    truth = make_truth()
+    spec_text = rig_spec_text(truth, name=f"{prefix}-test", samples=test, seed=777)
     if (work / "truth.toml").exists() and (work / "truth.toml").read_text() != spec_text:
         raise SystemExit(f"{work}: holds another rig's study; choose another --work")
     (work / "truth.toml").write_text(spec_text)
-    spec = parse_spec(spec_text, str(work / "truth.toml"))
-    clamps = campaign_clamps("day")
-    manifest = work / "campaign" / "campaign.toml"
-    if not manifest.exists():
-        t0 = time.perf_counter()
-        manifest, _ = write_campaign(work / "campaign", clamps, seed=31, spec=spec)
-        log(f"campaign written ({time.perf_counter() - t0:.0f} s)")
+    full, manifest = _campaign(work, parse_spec(spec_text, str(work / "truth.toml")), truth_drift, log)
+    rows_all = _identified(work, full, workers, log)
+    rows = [r for r in rows_all if r.session in MAIN_SESSIONS]
     rig = work / "rig"
-    if not (rig / "model.clamp-model").exists():
+    if not (rig / "baseline.clamp-baseline").exists():
         t0 = time.perf_counter()
-        campaign = read_manifest(manifest)
-        if (work / "identified").exists():     # an earlier run's identification (the costly part) of these files
-            cal = calibrate_rows(_identified_rows(work / "identified" / "identified.csv", campaign), campaign)
-        else:
-            cal = calibrate(campaign, workers=workers, progress=lambda d, n, r: log(f"identified {d}/{n}"))
-        write_bundle(cal, rig, overwrite=True, train={"samples": samples, "workers": workers}, log=log)
-        (work / "identified").mkdir(exist_ok=True)
-        shutil.copy2(rig / "identified.csv", work / "identified" / "identified.csv")
+        cal = calibrate_rows(rows, read_manifest(manifest))
+        write_bundle(cal, rig, overwrite=True, train={"samples": samples, "pairs": 2500, "workers": workers}, log=log)
         (work / "calibrate_seconds.txt").write_text(f"{time.perf_counter() - t0:.1f}")
     bundle = json.loads((rig / "rig.json").read_text())
-    t_cal = float((work / "calibrate_seconds.txt").read_text())
-    log(f"calibrated in {t_cal:.0f} s; the test clamps")
-    if not (work / "test.parquet").exists():
-        generate(work / "truth.toml", work / "test.parquet", workers=workers, progress=False)
-    data = load_dataset(work / "test.parquet")
-    out = {"calibrate_seconds": t_cal, "test_clamps": int(len(data.frame)), "samples": samples,
+    log("the test clamps and pairs")
+    data = load_dataset(work / "test.parquet") if (work / "test.parquet").exists() else \
+        load_dataset(_dataset(work, "test", spec_text, workers))
+    pairs_text = rig_spec_text(truth, name=f"{prefix}-test-pairs", samples=int(1.5 * test), seed=778,
+                               pairs={**truth_drift, "unchanged_share": 0.5})
+    test_pairs = load_pairs(_dataset(work, "test_pairs", pairs_text, workers)).frame
+    out = {"calibrate_seconds": float((work / "calibrate_seconds.txt").read_text()),
+           "identify_seconds": float((work / "identify_seconds.txt").read_text())
+           if (work / "identify_seconds.txt").exists() else None,
+           "test_clamps": int(len(data.frame)), "samples": samples, "sessions": len(rows),
            "scatter": {p: (f["scale"], f["interval"]) for p, f in bundle["scatter"].items()},
-           "warnings": bundle["warnings"]}
+           "warnings": bundle["warnings"], "baseline_bundle": {k: v for k, v in bundle["models"]["baseline"].items()
+                                                               if k not in ("dataset",)},
+           "truth_drift": truth_drift, "rig": rig_name}
     simulated, recalibrated = _rig_models(rig / "model.clamp-model", manifest)
     out["recalibration"] = recalibrated.info["rig_calibration"]["recalibration"]
+    oracle = _oracle(work, truth, prefix, samples, workers, log)
+    frames = {}
     for name, model in (("shipped model", load_model(installed_model())), ("rig model", simulated),
-                        ("rig model, recalibrated", recalibrated)):
-        metrics, _ = evaluate_model(model, data)
+                        ("rig model, recalibrated", recalibrated), ("oracle", oracle)):
+        metrics, frames[name] = evaluate_model(model, data)
         out[name] = _figures(metrics)
+    out["differences"] = paired_differences(frames["shipped model"], frames["rig model, recalibrated"])
     par = parameter_figures(data) or {}
     out["ceiling"] = {"balanced_accuracy": par.get("balanced_accuracy"), "torque_mae_nm": par.get("torque_mae_nm"),
                       "loosened_balanced_accuracy": par.get("below_7.5_balanced_accuracy")}
+    out["baseline"] = {name: baseline_rates(load_baseline_model(path), test_pairs) for name, path in
+                       (("shipped baseline model", SHIPPED_BASELINE), ("rig baseline model", rig / "baseline.clamp-baseline"))}
+    out["learning_curve"] = learning_curve(rows_all, truth)
+    return out
+
+
+def baseline_rates(model, frame) -> dict:
+    """False alarms (unchanged pairs flagged) and detection of losses over 30 % and over 0 of ``model`` on the
+    paired rows ``frame``, each with its count and its 90 % Clopper-Pearson interval."""
+    f = frame[frame["status"].eq("ok")].reset_index(drop=True)
+    answer = model.predict(f)
+    keep = np.asarray(answer["complete"], bool)
+    flag = np.asarray(answer["change"], bool)[keep]
+    g = f[keep]
+    unchanged = g["unchanged"].to_numpy(bool)
+    frac = g["loss_fraction"].to_numpy(float)
+    out = {"n": int(keep.sum()), "incomplete": int((~keep).sum())}
+    for name, sel in (("false_alarm", unchanged), ("detected_loss_gt_30pct", ~unchanged & (frac > 0.3)),
+                      ("detected_any_loss", ~unchanged)):
+        k, n = int(flag[sel].sum()), int(sel.sum())
+        out[name] = {"rate": k / n if n else None, "k": k, "n": n, "interval": list(clopper_pearson(k, n)) if n else None}
     return out
 
 
@@ -141,40 +240,6 @@ def _rig_models(path: Path, manifest: Path):
     return simulated, load_model(path)
 
 
-def _fmt(v, d=3):
-    return "-" if v is None else f"{v:.{d}f}"
-
-
-def report(r: dict) -> str:
-    rows = [("severity-set coverage (stated 0.90)", "set_coverage"), ("mean set size (classes)", "set_mean_size"),
-            ("torque MAE (N m)", "torque_mae_nm"), ("torque interval coverage (stated 0.90)", "interval_coverage"),
-            ("loosened (< 7.5 N m) balanced accuracy", "loosened_balanced_accuracy"),
-            ("3-class balanced accuracy", "balanced_accuracy")]
-    lines = ["# Calibrated to a rig unlike the default world", "",
-             "Generated by `python -m classifier.campaign.study` (module docstring: the rig, never used to choose "
-             "anything in `classifier/campaign/`). A campaign of 24 labelled clamps (6 torques x 4) and 8 repeat "
-             "pairs, written as TDMS and CSV files by the FMU, calibrated with `clamp calibrate --train` "
-             f"({r['samples']} simulated clamps of the fitted world; {r['calibrate_seconds']:.0f} s on 2 loaded "
-             f"cores); then {r['test_clamps']} new clamps of the rig.", "",
-             "| figure (new clamps of the rig) | shipped model | rig model (levels from its simulated world) | "
-             "rig model (levels widened by the campaign's 24 clamps) | ceiling: true parameters (Bayes, the rig's world) |",
-             "|---|---|---|---|---|"]
-    for label, key in rows:
-        lines.append(f"| {label} | {_fmt(r['shipped model'][key])} | {_fmt(r['rig model'][key])} | "
-                     f"{_fmt(r['rig model, recalibrated'][key])} | {_fmt(r['ceiling'].get(key))} |")
-    rc = next(iter(r["recalibration"]["sets"].values()), {})
-    lines += ["", f"Recalibration on the campaign (the first feature set): interval level "
-              f"{_fmt(rc.get('old', {}).get('interval_level'))} -> {_fmt(rc.get('new', {}).get('interval_level'))} "
-              f"({rc.get('interval_clamps')} clamps inside the law's range), set levels "
-              f"{rc.get('set_coverage')} ({', '.join(rc.get('thin_classes', [])) or 'no class'} too thin for a level of "
-              "its own at 24 clamps); the rig law was fitted to the same clamps (not quite exchangeable with new ones)."]
-    lines += ["", "Scatter the campaign found (multiple of the default world's; the rig's truth: 0.33): " +
-              ", ".join(f"{p} {_fmt(s, 2)} ({_fmt(ci[0], 2)}-{_fmt(ci[1], 2)})" if ci else f"{p} n/a"
-                        for p, (s, ci) in r["scatter"].items()) + ".", "",
-              "Warnings of the calibration: " + ("; ".join(r["warnings"]) or "none") + ".", ""]
-    return "\n".join(lines)
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="the rig-calibration study (issue 21)")
     ap.add_argument("--out", default="docs/rig-calibration.md")
@@ -182,10 +247,12 @@ def main(argv=None) -> int:
     ap.add_argument("--test", type=int, default=400)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--work", help="keep the campaign, bundle and test set here")
+    ap.add_argument("--rig", choices=tuple(RIGS), default="final",
+                    help="final: the rig unlike the default world; default: the default world itself (no harm)")
     args = ap.parse_args(argv)
     work = Path(args.work) if args.work else Path(tempfile.mkdtemp(prefix="rig-study-"))
     work.mkdir(parents=True, exist_ok=True)
-    r = run(work, args.samples, args.test, args.workers)
+    r = run(work, args.samples, args.test, args.workers, rig_name=args.rig)
     (work / "study.json").write_text(json.dumps(r, indent=1, default=float))
     Path(args.out).write_text(report(r))
     print(report(r))

@@ -6,7 +6,8 @@ never a measurement.
     python -m classifier.campaign.synthetic --out out/campaign [--size small|day]
 
 ``small``: 6 clamp sessions (3 torques x 2 clamps, one of them measured twice), about a minute to write; ``day``:
-the campaign issue 21 names, 24 labelled clamps at 6 torques and 8 of them measured again (32 sessions).
+the campaign issue 21 names, 24 labelled clamps at 6 torques (1-12 N m, 4 each) and the 8 tight ones (9 and 12 N m,
+inside the baseline model's installation range) measured again (32 sessions).
 
 Example
 -------
@@ -17,6 +18,7 @@ Example
 """
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +32,12 @@ from ..rig.csv_io import write_csv
 from ..rig.synthesize import synthesize_recording
 from ..rig.tdms_io import write_tdms
 
-__all__ = ["world_spec", "identified_of", "write_campaign", "campaign_clamps"]
+__all__ = ["world_spec", "identified_of", "write_campaign", "campaign_clamps", "drifted", "DRIFT_KEYS"]
+
+#: N m; the torques whose clamps the "day" campaign measures twice (the repeat pairs)
+REPEATED_NM = (9.0, 12.0)
+#: the session drift's sigmas, in the order their normals are drawn (the ``[pairs]`` names)
+DRIFT_KEYS = ("stiffness_sigma", "damping_sigma", "cubic_sigma", "friction_sigma", "gain_sigma")
 
 
 def world_spec(law: str = "calibrated", scale: float = 1.0):
@@ -46,9 +53,21 @@ def identified_of(a) -> dict:
     return {k: float(v) for k, v in identified_parameters(a).items()}
 
 
+def drifted(assembly, rng: np.random.Generator, drift: dict | None):
+    """One session of ``assembly``: its k, c, b and F_c multiplied by lognormal factors of ``drift``'s sigmas
+    (``stiffness_sigma``, ``damping_sigma``, ``cubic_sigma``, ``friction_sigma``; the ``[pairs]`` names) and the
+    session's sensor gain (``gain_sigma``); without ``drift`` the assembly itself and gain 1."""
+    if not drift:
+        return assembly, 1.0
+    z = rng.standard_normal(5)
+    f = {k: float(np.exp(drift.get(k, 0.0) * v)) for k, v in zip(DRIFT_KEYS, z)}
+    return dataclasses.replace(assembly, k=assembly.k * f["stiffness_sigma"], c=assembly.c * f["damping_sigma"],
+                               b=assembly.b * f["cubic_sigma"], F_c=assembly.F_c * f["friction_sigma"]), f["gain_sigma"]
+
+
 def write_campaign(folder, clamps: list[tuple[str, float, list[str]]], *, law: str = "alternative",
                    scale: float = 0.3, seed: int = 0, fleet: str | None = None, sample_rate: float = 2000.0,
-                   noise: float = 0.002, spec=None) -> tuple[Path, dict]:
+                   noise: float = 0.002, spec=None, drift: dict | None = None) -> tuple[Path, dict]:
     """Write a campaign into ``folder``.
 
     clamps : (clamp id, torque N m, sessions); each session of a clamp records the same assembly again (fresh
@@ -56,6 +75,8 @@ def write_campaign(folder, clamps: list[tuple[str, float, list[str]]], *, law: s
     fleet : a ``[fleet]`` table's TOML text to add to the manifest.
     spec : a generator spec (:class:`~classifier.generate.spec.Spec`) whose world the clamps come from, instead of
         ``law`` and ``scale``.
+    drift : session drift (:func:`drifted`): each session of a clamp is its assembly with its own drift factors
+        and sensor gain; None: every session records the same assembly.
 
     Returns the manifest's path and, per clamp, its true identified parameters.
     """
@@ -72,9 +93,11 @@ def write_campaign(folder, clamps: list[tuple[str, float, list[str]]], *, law: s
             a = assembly_from_draws(spec, 0, torque, dict(zip(SCATTERED, rng.standard_normal(len(SCATTERED)))))
             truth[clamp] = identified_of(a)
             for s in sessions:
+                session, gain = drifted(a, rng, drift)
                 for level, ext in ((1.0, "tdms"), (2.0, "csv")):
-                    rec = synthesize_recording(a.fmu_parameters(), level, "up", sample_rate=sample_rate, noise=noise,
-                                               seed=int(rng.integers(1 << 30)), fmu=fmu)
+                    rec = synthesize_recording(session.fmu_parameters(), level, "up", sample_rate=sample_rate,
+                                               noise=noise, seed=int(rng.integers(1 << 30)), fmu=fmu)
+                    rec = dataclasses.replace(rec, response=rec.response * gain)
                     name = f"{clamp}_{s}_{level:g}g.{ext}"
                     (write_tdms if ext == "tdms" else write_csv)(rec, folder / name, units="g")
                     lines += ["[[recording]]", f'file = "{name}"', f'clamp = "{clamp}"', f'session = "{s}"',
@@ -90,7 +113,7 @@ def campaign_clamps(size: str = "small") -> list[tuple[str, float, list[str]]]:
         return [("c1", 1.5, ["s1", "s2"]), ("c2", 1.5, ["s1"]), ("c3", 5.0, ["s1"]), ("c4", 5.0, ["s1"]),
                 ("c5", 10.0, ["s1"])]
     if size == "day":
-        return [(f"t{t:g}-{j}", t, ["s1", "s2"] if j < 2 and t in (2.0, 4.0, 6.0, 9.0) else ["s1"])
+        return [(f"t{t:g}-{j}", t, ["s1", "s2"] if t in REPEATED_NM else ["s1"])
                 for t in (1.0, 2.0, 4.0, 6.0, 9.0, 12.0) for j in range(4)]
     raise ValueError(f"size must be 'small' or 'day', not {size!r}")
 

@@ -1,4 +1,4 @@
-"""``clamp calibrate MANIFEST --out RIG [--train [--samples N] [--scheduler ADDRESS]] [--workers N] [--fmi 2|3]
+"""``clamp calibrate MANIFEST --out RIG [--train [--samples N] [--pairs P] [--folds K] [--scheduler ADDRESS]] [--workers N] [--fmi 2|3]
 [--overwrite] [--json]``.
 
 Calibrates the product to your rig from a campaign (a day of measurements; the manifest format:
@@ -6,8 +6,9 @@ Calibrates the product to your rig from a campaign (a day of measurements; the m
 (shrunk toward the shipped one where the campaign is thin), its assembly scatter at fixed torque, the session
 repeatability per parameter and per feature and the fleet's torque prior, and writes the rig bundle RIG/
 (rig.json, identified.csv, report.md with law.png, spec.toml: the generator spec of the rig's world); with
---train also generates the rig's dataset through the FMU and trains its single-session model
-(RIG/model.clamp-model). Progress lines go to stderr.
+--train also generates the rig's datasets through the FMU and trains its single-session model
+(RIG/model.clamp-model) and its baseline model (RIG/baseline.clamp-baseline, its change threshold held against the
+campaign's re-measured clamps). Progress lines go to stderr.
 
 Example
 -------
@@ -16,6 +17,7 @@ Example
 """
 from __future__ import annotations
 
+import json
 import sys
 import time
 from pathlib import Path
@@ -37,6 +39,11 @@ def add_parser(subparsers):
                    help="also generate the rig's dataset through the FMU and train its single-session model "
                         "(RIG/model.clamp-model; resumed in RIG.work/ after an interruption)")
     p.add_argument("--samples", type=int, default=3000, metavar="N", help="samples of the rig's dataset (default 3000)")
+    p.add_argument("--pairs", type=int, default=2500, metavar="P",
+                   help="pairs of the rig's paired dataset for its baseline model (default 2500)")
+    p.add_argument("--folds", type=int, default=4, metavar="K",
+                   help="cross-conformal folds: each leaves its clamps out of the law fit, generates that world and "
+                        "trains a model to score them (default 4; 0: none, the campaign only widens the levels)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="generate on a Dask cluster (e.g. tcp://host:8786)")
     p.add_argument("--json", action="store_true", help="print the bundle's rig.json instead of the summary")
     p.set_defaults(func=cmd_calibrate, _parser=p)
@@ -53,6 +60,10 @@ def cmd_calibrate(args) -> int:
         raise UserError(f"--workers {args.workers}: must be 1 or more")
     if args.samples < 100:
         raise UserError(f"--samples {args.samples}: the rig's model needs 100 or more")
+    if args.folds < 0 or args.folds == 1:
+        raise UserError(f"--folds {args.folds}: 0 (none) or 2 or more")
+    if args.pairs < 100:
+        raise UserError(f"--pairs {args.pairs}: the rig's baseline model needs 100 or more")
     if Path(args.out).exists() and not args.overwrite:     # before minutes of identification, not after
         raise UserError(f"--out {args.out}: exists; choose another --out or pass --overwrite")
     campaign = read_manifest(args.manifest)
@@ -65,7 +76,8 @@ def cmd_calibrate(args) -> int:
               f"{spent:.0f} s, about {left:.0f} s left", file=sys.stderr, flush=True)
 
     cal = calibrate(campaign, fmi_version=args.fmi, workers=args.workers, progress=progress)
-    train = {"samples": args.samples, "workers": args.workers, "scheduler": args.scheduler} if args.train else None
+    train = ({"samples": args.samples, "pairs": args.pairs, "folds": args.folds, "workers": args.workers,
+              "scheduler": args.scheduler} if args.train else None)
 
     def log(line):
         print(f"clamp calibrate: {line}", file=sys.stderr, flush=True)
@@ -76,7 +88,10 @@ def cmd_calibrate(args) -> int:
         return OK
     print(f"rig bundle: {out} ({len(cal.rows)} clamp sessions; report {out / 'report.md'})")
     if args.train:
-        print(f"  rig model: {out / 'model.clamp-model'} (clamp predict --model {out / 'model.clamp-model'} FILE...)")
+        print(f"  rig model: {out / 'model.clamp-model'} (clamp predict --model {out} FILE...)")
+        chk = json.loads((out / "rig.json").read_text())["models"]["baseline"]["false_alarm_check"]
+        print(f"  rig baseline model: {out / 'baseline.clamp-baseline'} (clamp predict --baseline-model {out} "
+              f"--baseline B... -- FILE...); {chk['statement']}")
     for p, f in cal.scatter.items():
         s = "cannot be estimated" if f.scale is None else f"{f.scale:.2f} x default ({f.interval[0]:.2f}-{f.interval[1]:.2f})"
         print(f"  scatter of {p}: {s}")

@@ -20,6 +20,7 @@ def cmd_predict(args) -> int:
 
     overrides = {k: v for k, v in (("base_channel", args.base_channel), ("response_channel", args.response_channel),
                                    ("units", args.units)) if v is not None}
+    args.model = _in_bundle(args.model, "model.clamp-model")
     if args.model and not Path(args.model).is_file():
         raise UserError(f"{args.model}: no such model file")
     if args.plot and not Path(args.plot).resolve().parent.is_dir():
@@ -77,13 +78,29 @@ def _cmd_baseline(args, overrides) -> int:
     from ..resources import SHIPPED_BASELINE
     from ..predict_baseline import predict_with_baseline
 
-    model = args.baseline_model or str(SHIPPED_BASELINE)
+    model = _in_bundle(args.baseline_model, "baseline.clamp-baseline") or str(SHIPPED_BASELINE)
     if not Path(model).is_file():
         raise UserError(f"{model}: no such baseline model file")
     r = predict_with_baseline(args.baseline, args.files, model, installation_torque_nm=args.installation_torque,
                               **overrides)
     print(json.dumps(r, indent=2) if args.json else baseline_text(r))
     return OK
+
+
+def _in_bundle(path: str | None, name: str) -> str | None:
+    """A rig bundle's folder (clamp calibrate --train) stands for its model file ``name``."""
+    if path and Path(path).is_dir():
+        inside = Path(path) / name
+        if not inside.is_file():
+            raise UserError(f"{path}: a folder without {name} (a rig bundle written by clamp calibrate --train?)")
+        return str(inside)
+    return path
+
+
+def _false_alarm_words(r: dict) -> str:
+    rate = r.get("false_alarm_rate_stated")
+    return ("the rate of unchanged clamps flagged is unknown: the rig's measured unchanged pairs differ more than its "
+            "world" if rate is None else f"at most {100 * rate:.0f} % of unchanged clamps are flagged")
 
 
 def baseline_text(r: dict) -> str:
@@ -107,14 +124,16 @@ def baseline_text(r: dict) -> str:
     changed = r["change_exceeds_repeatability"]
     lines.append(f"change since the baseline: {'YES, beyond' if changed else 'no, within'} the rig's repeatability "
                  f"(the curves' changes indicate {_f(r['change_statistic'])} N m against a threshold of "
-                 f"{_f(r['change_threshold'])} N m; at most {100 * r['false_alarm_rate_stated']:.0f} % of unchanged "
-                 f"clamps are flagged)" if r["change_detector"].startswith(("loss", "frequency")) else
+                 f"{_f(r['change_threshold'])} N m; {_false_alarm_words(r)})" if r["change_detector"].startswith(("loss", "frequency")) else
                  f"change since the baseline: {'YES, beyond' if changed else 'no, within'} the rig's repeatability "
-                 f"(statistic {_f(r['change_statistic'])} against {_f(r['change_threshold'])}; at most "
-                 f"{100 * r['false_alarm_rate_stated']:.0f} % of unchanged clamps are flagged)")
+                 f"(statistic {_f(r['change_statistic'])} against {_f(r['change_threshold'])}; {_false_alarm_words(r)})")
     if r.get("change_note"):
         lines.append(f"  note: {r['change_note']}")
     lines.append(f"based on: {r['basis']['text']}")
+    rig = r.get("rig_calibration")
+    if rig:
+        lines.append(f"rig calibration {rig['name']!r} (campaign {str(rig.get('campaign_sha256') or '')[:12]}): "
+                     f"{rig.get('false_alarm_check')}")
     for w in (r.get("protocol") or {}).get("warnings", []):
         lines.append(f"warning: {w}")
     return "\n".join(lines)

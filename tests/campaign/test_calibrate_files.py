@@ -14,7 +14,8 @@ from classifier.campaign.synthetic import write_campaign
 @pytest.fixture(scope="module")
 def calibrated(tmp_path_factory):
     folder = tmp_path_factory.mktemp("campaign")
-    manifest, truth = write_campaign(folder, [("c1", 2.0, ["s1", "s2"]), ("c2", 9.0, ["s1"])], seed=7)
+    manifest, truth = write_campaign(folder, [("c1", 2.0, ["s1", "s2"]), ("c2", 9.0, ["s1", "s2"])],
+                                     seed=7)
     return folder, manifest, truth
 
 
@@ -22,7 +23,7 @@ def test_the_bundle_records_what_it_rests_on(calibrated, capsys):
     folder, manifest, truth = calibrated
     assert main(["calibrate", str(manifest), "--out", str(folder / "rig")]) == 0
     captured = capsys.readouterr()
-    assert "identified 3/3 clamp sessions" in captured.err and "s left" in captured.err
+    assert "identified 4/4 clamp sessions" in captured.err and "s left" in captured.err
     rig = folder / "rig"
     assert sorted(p.name for p in rig.iterdir()) == ["identified.csv", "law.png", "report.md", "rig.json", "spec.toml"]
     data = json.loads((rig / "rig.json").read_text())
@@ -42,7 +43,7 @@ def test_the_identified_parameters_are_the_clamps_own(calibrated):
     import csv
 
     rows = list(csv.DictReader(open(folder / "rig" / "identified.csv")))
-    assert [(r["clamp"], r["session"]) for r in rows] == [("c1", "s1"), ("c1", "s2"), ("c2", "s1")]
+    assert [(r["clamp"], r["session"]) for r in rows] == [("c1", "s1"), ("c1", "s2"), ("c2", "s1"), ("c2", "s2")]
     for r in rows:
         t = truth[r["clamp"]]
         assert abs(float(r["f_n"]) - t["f_n"]) < 0.3                     # Hz
@@ -78,8 +79,9 @@ def test_train_generates_the_rigs_world_and_a_model_that_answers(calibrated, tmp
             for r in csv.DictReader(open(folder / "rig" / "identified.csv"))]
     lines = []
     rig = write_bundle(calibrate_rows(rows, read_manifest(manifest)), tmp_path / "rig",
-                       train={"samples": 120, "workers": 2}, log=lines.append)
+                       train={"samples": 120, "pairs": 150, "workers": 2}, log=lines.append)
     assert (rig / "model.clamp-model").is_file() and (rig / "train.parquet").is_file()
+    assert (rig / "baseline.clamp-baseline").is_file() and (rig / "pairs.parquet").is_file()
     assert not (tmp_path / "rig.work").exists() and any("generated samples" in x for x in lines)
     spec_sha = hashlib.sha256((rig / "spec.toml").read_bytes()).hexdigest()
     info = read_model_manifest(rig / "model.clamp-model")
@@ -97,6 +99,26 @@ def test_train_generates_the_rigs_world_and_a_model_that_answers(calibrated, tmp
                  "--prior", str(rig)]) == 0
     fleet = json.loads(capsys.readouterr().out)["fleet_prior"]
     assert fleet["name"].startswith("training prior") and 0 < fleet["p_loosened_prior"] < 1
+    # the rig's baseline model: the re-measured tight clamp (9 N m) is its measured unchanged pair, the loose one
+    # (2 N m) lies outside the installation range and is said to be left out
+    base = models["baseline"]
+    chk = base["false_alarm_check"]
+    assert chk["n"] == 1 and [p["clamp"] for p in base["measured_unchanged"]] == ["c2"]
+    assert any(s.startswith("c1 (s1/s2): 2 N m, outside the installation range") for s in base["skipped"])
+    assert base["detector"] in ("loss", "frequency") and set(base["detectors_compared"]) == {"loss", "frequency"}
+    pairs_spec = (rig / "pairs_spec.toml").read_text()
+    assert 'law = "rig"' in pairs_spec and f"damping_sigma = {base['drift']['damping_sigma']:.6g}" in pairs_spec
+    b1, b2 = (sorted(str(p) for p in folder.glob(f"c2_{s}_*")) for s in ("s1", "s2"))
+    assert main(["predict", "--baseline-model", str(rig), "--baseline", *b1, "--json", "--", *b2]) == 0
+    answer = json.loads(capsys.readouterr().out)
+    assert answer["rig_calibration"]["name"] == "synthetic: alternative law, scatter x0.3 (not a rig)"
+    assert answer["false_alarm_rate_stated"] == chk["false_alarm_stated"]
+    assert answer["change_statistic"] == pytest.approx(base["measured_unchanged"][0]["change_statistic"], abs=1e-3)
+    assert "## The rig's baseline model" in (rig / "report.md").read_text()
+    # a folder without the model file is refused by name
+    (tmp_path / "empty").mkdir()
+    assert main(["predict", "--baseline-model", str(tmp_path / "empty"), "--baseline", *b1, "--", *b2]) == 2
+    assert "a folder without baseline.clamp-baseline" in capsys.readouterr().err
 
 
 def test_recalibration_on_the_campaign_sets_the_levels_from_its_clamps():
