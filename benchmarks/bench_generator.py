@@ -84,7 +84,7 @@ def time_baseline(spec_path: Path, samples: int) -> float:
     spec = load_spec(spec_path)
     proto = spec.protocol
     step = float(spec.grid[1] - spec.grid[0])
-    dwell = step / proto.rate if proto.kind == "sweep" else proto.dwell
+    dwell = step / proto.rate_hz_per_s if proto.kind == "sweep" else proto.dwell
     t = time.perf_counter()
     for i in range(samples):
         a, _ = draw_assembly(spec, i)
@@ -104,7 +104,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     full = load_spec(args.spec)
     print(f"spec {args.spec}: {full.samples} samples, levels {full.excitation.levels_g} g, "
-          f"{full.protocol.kind} {full.protocol.f_low:g}-{full.protocol.f_high:g} Hz, tolerance {full.protocol.tolerance:g}")
+          f"{full.protocol.kind} {full.protocol.swept[0]:g}-{full.protocol.swept[1]:g} Hz, tolerance {full.protocol.tolerance:g}")
     print(f"cores {os.cpu_count()}, load average before {os.getloadavg()[0]:.2f}")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)

@@ -1,13 +1,20 @@
 """The one currency of the project: a transmissibility curve.
 
 Both the generator (FMU runs) and the rig readers (recordings) produce
-:class:`TransmissibilityCurve` objects; features are computed from curves only.
+:class:`TransmissibilityCurve` objects; features are computed from curves only. Each curve carries how it
+was measured, typed: ``curve.protocol`` (:class:`classifier.protocol.Protocol`, one level, one direction).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
+
+from .protocol import Protocol, protocol_of
+
+#: the ``meta`` keys that held a curve's protocol before ``curve.protocol``: read into it, then dropped
+OLD_PROTOCOL_KEYS = ("protocol", "rate_hz_per_s", "sweep_rate_hz_s", "rate_source", "g_n", "dwell_s", "step_hz",
+                     "f_start_hz", "f_stop_hz", "level_g_measured")
 
 
 @dataclass
@@ -20,6 +27,11 @@ class TransmissibilityCurve:
     level_g : base acceleration amplitude in g (the rig's unit; 1 g = g_n m/s^2).
     direction : ``"up"`` or ``"down"``.
     source : where it came from (e.g. ``"fmu"``, a file name).
+    meta : what else the maker records (the reader's windows, the file, ...), untyped.
+    protocol : how it was measured (:class:`~classifier.protocol.Protocol`), or None when nothing says
+        (:func:`classifier.protocol.protocol_of` then gives what its data show). A curve made with the
+        protocol in ``meta``, as before (``meta["protocol"]``, ``"rate_hz_per_s"``, ``"g_n"``, ...: see
+        :data:`OLD_PROTOCOL_KEYS`), gets it here, read by :meth:`Protocol.from_meta`, and not in ``meta``.
     """
 
     frequency: np.ndarray
@@ -28,6 +40,7 @@ class TransmissibilityCurve:
     direction: str = "up"
     source: str = ""
     meta: dict = field(default_factory=dict)
+    protocol: Protocol | None = None
 
     def __post_init__(self):
         self.frequency = np.asarray(self.frequency, dtype=float)
@@ -36,6 +49,23 @@ class TransmissibilityCurve:
             raise ValueError("frequency and transmissibility must be 1-D arrays of equal length")
         if self.direction not in ("up", "down"):
             raise ValueError(f"direction must be 'up' or 'down', not {self.direction!r}")
+        if self.meta is None:
+            self.meta = {}
+        if any(k in self.meta for k in OLD_PROTOCOL_KEYS):
+            if self.protocol is None:
+                self.protocol = Protocol.from_meta(self.meta, self.frequency, self.direction, float(self.level_g))
+            self.meta = {k: v for k, v in self.meta.items() if k not in OLD_PROTOCOL_KEYS}
+
+    @property
+    def g_n(self) -> float | None:
+        """m/s^2 per g of ``level_g``, when the curve's protocol states it (else None)."""
+        return self.protocol.g_n if self.protocol is not None else None
+
+    def with_protocol(self, protocol: Protocol | None = None, **changes) -> "TransmissibilityCurve":
+        """A copy with ``protocol`` (default: this curve's, :func:`~classifier.protocol.protocol_of`) changed by
+        ``changes`` (field=value of :class:`~classifier.protocol.Protocol`); the arrays are shared."""
+        p = protocol if protocol is not None else protocol_of(self)
+        return replace(self, protocol=replace(p, **changes) if changes else p)
 
     def peak(self) -> tuple[float, float]:
         """Resonance frequency (Hz) and peak transmissibility, by a parabola through the

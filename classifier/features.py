@@ -353,7 +353,7 @@ def _merge(curves: Sequence[TransmissibilityCurve]) -> TransmissibilityCurve:
         warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns stay NaN
         mean = np.nanmean(stack, axis=0)
     c = curves[0]
-    return TransmissibilityCurve(f0, mean, c.level_g, c.direction, c.source, dict(c.meta))
+    return TransmissibilityCurve(f0, mean, c.level_g, c.direction, c.source, dict(c.meta), c.protocol)
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -448,7 +448,7 @@ def compute_features(curves: Sequence[TransmissibilityCurve], g_n: float | None 
     ----------
     curves : one or more curves (any levels, 'up' and/or 'down'). Per-level features use the up-sweep
         if present; the hysteresis features need both directions at that level.
-    g_n : m/s^2 per g for the response amplitude; default: the curves' ``meta["g_n"]``, else 9.80665.
+    g_n : m/s^2 per g for the response amplitude; default: the curves' ``protocol.g_n``, else 9.80665.
     smooth_fraction : Savitzky-Golay window as a fraction of the half-power bandwidth before measuring
         (suppresses measurement noise; 0 = raw samples).
 
@@ -462,7 +462,7 @@ def compute_features(curves: Sequence[TransmissibilityCurve], g_n: float | None 
     if not curves:
         raise ValueError("compute_features needs at least one curve")
     if g_n is None:
-        g_n = float(next((c.meta["g_n"] for c in curves if "g_n" in c.meta), G_STANDARD))
+        g_n = float(next((c.g_n for c in curves if c.g_n is not None), G_STANDARD))
     groups: dict[tuple[int, str], list[TransmissibilityCurve]] = {}
     for c in curves:
         if not (np.isfinite(c.level_g) and c.level_g > 0):

@@ -24,8 +24,7 @@ from .errors import ClampError
 from .features import compute_features, feature_set
 from .generate.spec import SpecError
 from .model.persistence import load_predictor, read_manifest
-from .model.protocol_domain import assess_protocol, crop_to_band
-from .protocol import Protocol
+from .model.protocol_domain import assess_protocol, crop_to_band, trained_protocol
 from .rig.dispatch import load_curves
 from .severity import SEVERITY_THRESHOLDS_NM
 
@@ -85,7 +84,7 @@ def checked_protocol(curves, model_file: Path, build_model: bool = False):
     trained and cached (:func:`classifier.model.on_demand.model_for_protocol`, a few minutes once) and used.
     A model that records no training protocol is used with a warning."""
     try:
-        trained = Protocol.from_model(model_file)
+        trained = trained_protocol(model_file)
     except (ValueError, SpecError) as exc:
         return curves, model_file, {"ok": None, "reasons": [], "notes": [],
                                     "warnings": [f"the recordings' protocol is not checked: {exc}"]}
@@ -94,7 +93,7 @@ def checked_protocol(curves, model_file: Path, build_model: bool = False):
         from .model.on_demand import model_for_protocol     # generation and training: only when asked for
 
         model_file = Path(model_for_protocol(check.measured))
-        trained = Protocol.from_model(model_file)
+        trained = trained_protocol(model_file)
         check = assess_protocol(curves, trained)
     if not check.ok:
         hint = ("; clamp predict --build-model trains a model for the recordings' own protocol (a few minutes, "

@@ -27,6 +27,7 @@ from threadpoolctl import threadpool_limits
 from .errors import ClampError
 from .features import compute_features
 from .generate.pairs import pair_features
+from .generate.spec import spec_protocol
 from .model.baseline import BASELINE_SESSION_FEATURES, BaselineModel
 from .model.baseline_file import load_baseline_model
 from .model.baseline_answer import change_note, installation_law, joint_answer, training_spec
@@ -35,7 +36,6 @@ from .model.dataset import SEVERITIES
 from .model.predictive import TORQUE_RANGE_NM
 from .model.protocol_domain import assess_protocol, crop_to_band
 from .predict import refuse_repeated
-from .protocol import Protocol
 from .rig.dispatch import load_curves
 from .severity import SEVERITY_THRESHOLDS_NM
 
@@ -167,7 +167,7 @@ def _checked_protocol(model, a_curves, b_curves):
     if spec is None:
         return a_curves, b_curves, {"ok": None, "reasons": [], "warnings": [
             "the recordings' protocol is not checked: the baseline model records no training spec"]}
-    trained = Protocol.from_spec(spec)
+    trained = spec_protocol(spec).without_run_settings()
     check = assess_protocol(list(a_curves) + list(b_curves), trained)
     if not check.ok:
         raise BaselineInputError(

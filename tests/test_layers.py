@@ -8,8 +8,8 @@ from .import_graph import circles, edges_of, graph, module_files, part_of
 ROOT = Path(__file__).resolve().parents[1] / "classifier"
 
 #: the package root (``classifier/__init__``: its version) belongs to the base too
-BASE = {"lazy", "errors", "limits", "locks", "severity", "units", "curves", "resources", "paper_data", "fmu_enums",
-        "__init__"}
+BASE = {"lazy", "errors", "limits", "locks", "severity", "units", "curves", "protocol", "resources", "paper_data",
+        "fmu_enums", "__init__"}
 #: part -> the parts it may import (besides itself and BASE)
 ALLOWED = {
     "physics": set(),
@@ -19,7 +19,6 @@ ALLOWED = {
     "generate": {"physics", "features", "fmu"},
     "identify": {"physics", "features", "fmu", "rig"},
     "model": {"physics", "features", "fmu", "rig", "generate", "identify", "protocol"},
-    "protocol": {"generate", "model", "rig"},
     "cosim": {"physics", "fmu"},
     "paper": {"physics"},
     "calibration": {"physics", "fmu"},

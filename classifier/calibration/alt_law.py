@@ -20,9 +20,10 @@ import time
 import numpy as np
 
 from ..fmu import ClampPipe
-from ..fmu.rig_protocol import SweepProtocol, run_sweep
+from ..fmu.rig_protocol import run_sweep
 from ..physics import clamp_law as default_law
 from ..physics import clamp_law_alt as alt
+from ..protocol import Protocol
 from ..units import G_PAPER
 from .least_squares import calibrate
 from .rig_rows import TARGETS, steady_state_peak
@@ -42,7 +43,7 @@ def fmu_rows(law_at, tolerance=FMU_TOLERANCE) -> np.ndarray:
     with ClampPipe(2) as fmu:
         for tq, ag, _, _ in TARGETS:
             curve, status, message = run_sweep(fmu, law_at(tq).fmu_parameters(), ag, "up",
-                                               SweepProtocol(tolerance=tolerance, g_n=G_PAPER))
+                                               Protocol.sweep(tolerance=tolerance, g_n=G_PAPER))
             if status != "ok":
                 raise RuntimeError(f"FMU sweep at {tq} N m, {ag} g: {status}: {message}")
             out.append(curve.peak())

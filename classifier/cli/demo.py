@@ -56,8 +56,9 @@ class _Stages:
 
 
 def _rig_protocol(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
-    from ..fmu.rig_protocol import SweepProtocol, run_sweep
+    from ..fmu.rig_protocol import run_sweep
     from ..paper_data import rig_tables
+    from ..protocol import Protocol
 
     stages.start("rig protocol at 1, 5, 10 N m, 1 g and 2 g (Tables 3-5)")
     table = rig_tables()
@@ -65,7 +66,7 @@ def _rig_protocol(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
     for _, row in table.iterrows():
         torque, level = float(row.torque_nm), float(row.level_g)
         curve, status, message = run_sweep(fmu, {"spring": Spring.CLAMP_LAW, "torque": torque}, level, "up",
-                                           SweepProtocol(tolerance=1e-7))
+                                           Protocol.sweep(tolerance=1e-7))
         if curve is None:
             rows.append(dict(torque_nm=torque, level_g=level, status=status, message=message))
             continue
@@ -104,8 +105,9 @@ def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
     """Resonance frequency against the displacement amplitude at resonance, FMU sweeps and HB1."""
     import numpy as np
 
-    from ..fmu.rig_protocol import SweepProtocol, run_sweep
+    from ..fmu.rig_protocol import run_sweep
     from ..physics.clamp_law import clamp_parameters
+    from ..protocol import Protocol
     from ..physics.harmonic_balance import hb1_backbone
 
     stages.start("backbone: sweeps at 0.5-2.5 g")
@@ -117,7 +119,7 @@ def _backbone(fmu, out: Path, stages: _Stages, plt) -> list[dict]:
         f_res, amp = [], []
         for level in BACKBONE_LEVELS_G:
             curve, status, _ = run_sweep(fmu, {"spring": Spring.CLAMP_LAW, "torque": torque}, level, "up",
-                                         SweepProtocol(f_low=120.0, f_high=145.0, tolerance=1e-6))
+                                         Protocol.sweep(f_low=120.0, f_high=145.0, tolerance=1e-6))
             if curve is None:
                 continue
             f, T = curve.peak()
@@ -219,7 +221,7 @@ def _baseline_predictions(out: Path, baseline_path: Path, stages: _Stages) -> li
             sessions[name] = []
             for level in (1.0, 2.0):
                 rec = synthesize_recording({"spring": Spring.CLAMP_LAW, "torque": torque}, level, "up", sample_rate=2000.0,
-                                           f_low=proto.f_low, f_high=proto.f_high, rate=proto.rate, noise=0.002,
+                                           f_low=proto.swept[0], f_high=proto.swept[1], rate=proto.rate_hz_per_s, noise=0.002,
                                            seed=100 + 10 * k + int(level), fmu=fmu)
                 path = rec_dir / f"baseline_clamp_{name.replace(' ', '_')}_{level:g}g_up.csv"
                 write_csv(rec, path)

@@ -20,10 +20,9 @@ Example
 0.000644...
 """
 from .build import FmuBuildError, build_fmus, casing_fmu_path, fmu_path, fmu_identity, source_dir
-from .rig_protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
+from .rig_protocol import run_stepped, run_sweep
 from .runner import ClampPipe, RunResult
 from .session import FmuCallError, FmuSession, simulate
 
 __all__ = ["FmuBuildError", "build_fmus", "casing_fmu_path", "fmu_path", "fmu_identity", "source_dir", "ClampPipe",
-           "FmuCallError", "FmuSession", "RunResult", "simulate", "SweepProtocol", "SteppedSineProtocol",
-           "run_sweep", "run_stepped"]
+           "FmuCallError", "FmuSession", "RunResult", "simulate", "run_sweep", "run_stepped"]

@@ -9,56 +9,45 @@ A stepped sine (:func:`run_stepped`) holds the base sine at each frequency for a
 drive periods and reads the FMU's ``transmissibility`` (the fundamental over the last complete
 period) at its end; one FMU run for the whole staircase: the drive frequency is a tunable
 parameter, so setting it between steps carries the motion and the drive's phase over.
+
+Both take the protocol as :class:`classifier.protocol.Protocol` (the drive's band, rate or step and dwell,
+g_n, and the run's ``resolution`` and ``tolerance``: :meth:`Protocol.sweep`, :meth:`Protocol.stepped`, or a
+spec's ``spec.protocol``); each curve comes back with the protocol it was run with (its level and direction,
+the band it covers) in ``curve.protocol``.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import replace
 from typing import Mapping
 
 import numpy as np
 
 from ..curves import TransmissibilityCurve
 from ..fmu_enums import Excitation
-from ..units import G_PAPER  # m/s^2
+from ..protocol import Protocol
 from .runner import ClampPipe
 from .session import FmuCallError
 
 
-@dataclass(frozen=True)
-class SweepProtocol:
-    """A sine sweep of the base.
-
-    f_low, f_high : Hz, the band swept.
-    rate : Hz/s, sweep rate (linear in frequency).
-    resolution : Hz between recorded points of the curve.
-    g_n : m/s^2, the value of one g (the paper's 9.8 by default, to reproduce its tables).
-    tolerance : relative tolerance of the FMU's integrator.
-    """
-
-    f_low: float = 110.0
-    f_high: float = 150.0
-    rate: float = 1.0
-    resolution: float = 0.05
-    g_n: float = G_PAPER
-    tolerance: float = 1e-7
-
-
 def run_sweep(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, direction: str = "up",
-              protocol: SweepProtocol = SweepProtocol()) -> tuple[TransmissibilityCurve | None, str, str]:
+              protocol: Protocol = Protocol.sweep()) -> tuple[TransmissibilityCurve | None, str, str]:
     """Run one sweep; return (curve or None, status, message).
 
     clamp : FMU parameters that define the clamp, e.g. ``{"spring": Spring.CLAMP_LAW, "torque": 5.0}`` or
         ``{"spring": Spring.CUBIC, "k": ..., "c": ..., "b": ..., "F_c": ...}`` (:mod:`classifier.fmu_enums`).
     level_g : base acceleration amplitude (g).
-    direction : ``"up"`` (f_low -> f_high) or ``"down"``.
+    direction : ``"up"`` (low -> high end of ``protocol.drive_band``) or ``"down"``.
+    protocol : a sweep: the drive's band, ``rate_hz_per_s``, ``g_n``, ``resolution`` (Hz between recorded
+        points) and ``tolerance`` (the FMU integrator's relative tolerance).
     """
     if direction not in ("up", "down"):
         raise ValueError(f"direction must be 'up' or 'down', not {direction!r}")
-    f0, f1 = (protocol.f_low, protocol.f_high) if direction == "up" else (protocol.f_high, protocol.f_low)
-    duration = abs(f1 - f0) / protocol.rate
+    f0, f1 = protocol.start_stop(direction)
+    rate = protocol.rate_hz_per_s
+    duration = abs(f1 - f0) / rate
     params = dict(clamp)
-    params.update(excitation=Excitation.BASE_SWEEP, amp_g=level_g, f_start=f0, f_stop=f1, sweep_rate=protocol.rate, g_n=protocol.g_n)
-    dt = protocol.resolution / protocol.rate
+    params.update(excitation=Excitation.BASE_SWEEP, amp_g=level_g, f_start=f0, f_stop=f1, sweep_rate=rate, g_n=protocol.g_n)
+    dt = protocol.resolution / rate
     result = fmu.run(params, stop_time=duration, output_interval=dt, outputs=("f_drive", "transmissibility"),
                      tolerance=protocol.tolerance)
     if not result.ok:
@@ -68,51 +57,27 @@ def run_sweep(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, direct
     # the first drive periods have no latched value yet
     keep = np.arange(len(f)) * dt > 3.0 / min(f0, f1)
     curve = TransmissibilityCurve(f[keep], T[keep], level_g, direction, source="fmu",
-                                  meta={"rate_hz_per_s": protocol.rate, "g_n": protocol.g_n})
+                                  protocol=_as_run(protocol, f[keep], direction, level_g))
     return curve, "ok", ""
 
 
-@dataclass(frozen=True)
-class SteppedSineProtocol:
-    """A stepped sine of the base.
-
-    f_low, f_high : Hz, the band; points every ``step`` Hz from the start end (the far end included).
-    step : Hz between points.
-    dwell : s at each point, rounded up to a whole number of drive periods (so the base
-        acceleration, A sin(2 pi f (t - t_k)), is continuous, zero, at every change of frequency).
-    g_n : m/s^2, the value of one g. tolerance : the FMU integrator's relative tolerance.
-    """
-
-    f_low: float = 110.0
-    f_high: float = 150.0
-    step: float = 0.1
-    dwell: float = 0.5
-    g_n: float = G_PAPER
-    tolerance: float = 3e-6
-
-    def frequencies(self, direction: str = "up") -> np.ndarray:
-        """The points in the order visited (Hz)."""
-        n = int(np.floor((self.f_high - self.f_low) / self.step + 1e-9))
-        f = self.f_low + self.step * np.arange(n + 1)
-        if f[-1] < self.f_high - 1e-9:
-            f = np.append(f, self.f_high)
-        return f if direction == "up" else f[::-1]
-
-
 def run_stepped(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, direction: str = "up",
-                protocol: SteppedSineProtocol = SteppedSineProtocol()
-                ) -> tuple[TransmissibilityCurve | None, str, str]:
+                protocol: Protocol = Protocol.stepped()) -> tuple[TransmissibilityCurve | None, str, str]:
     """Run one stepped sine; return (curve or None, status, message), like :func:`run_sweep`.
 
     Example
     -------
     >>> with ClampPipe() as fmu:                                                   # doctest: +SKIP
     ...     curve, status, _ = run_stepped(fmu, {"spring": 1}, 1.0, "up",
-    ...                                    SteppedSineProtocol(125, 145, step=0.5, dwell=0.3))
+    ...                                    Protocol.stepped(125, 145, step=0.5, dwell=0.3))
+
+    protocol : a stepped sine: the drive's band, ``step`` (Hz between points, from the band's low end, the
+        high end included), ``dwell`` (s at each point, rounded up to a whole number of drive periods, so the
+        base acceleration is continuous, zero, at every change of frequency), ``g_n``, ``tolerance``.
     """
     if direction not in ("up", "down"):
         raise ValueError(f"direction must be 'up' or 'down', not {direction!r}")
-    freqs = protocol.frequencies(direction)
+    freqs = protocol.stepped_frequencies(direction)
     params = dict(clamp)
     params.update(excitation=Excitation.BASE_SWEEP, amp_g=level_g, f_start=float(freqs[0]), f_stop=float(freqs[0]),
                   sweep_rate=1.0, g_n=protocol.g_n)
@@ -137,5 +102,15 @@ def run_stepped(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, dire
         s.terminate()  # leave the instance as ClampPipe.run expects to find it: instantiated
         s.reset()
     curve = TransmissibilityCurve(freqs, T, level_g, direction, source="fmu",
-                                  meta={"dwell_s": protocol.dwell, "step_hz": protocol.step, "g_n": protocol.g_n})
+                                  protocol=_as_run(protocol, freqs, direction, level_g))
     return curve, "ok", ""
+
+
+def _as_run(protocol: Protocol, frequency: np.ndarray, direction: str, level_g: float) -> Protocol:
+    """The protocol of one curve run with ``protocol``: its direction and level, the band it covers, the
+    drive's band swept."""
+    lo, hi = protocol.drive_band
+    if np.size(frequency) >= 2 and np.max(frequency) > np.min(frequency):
+        lo, hi = float(np.min(frequency)), float(np.max(frequency))
+    return replace(protocol, f_low=lo, f_high=hi, direction=direction, levels_g=(float(level_g),),
+                   swept=protocol.drive_band)

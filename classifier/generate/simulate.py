@@ -16,25 +16,19 @@ Example
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
 from ..severity import severity_index
 from ..curves import TransmissibilityCurve
 from ..features import compute_features
-from ..fmu.rig_protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
+from ..fmu.rig_protocol import run_stepped, run_sweep
 from .sampling import draw_assembly
 from .spec import Spec, curve_key
 
 ASSEMBLY_COLUMNS = ("torque", "severity", "severity_rank", "clearance", "nut_factor", "preload", "unseated",
                     "m", "k", "c", "b", "F_c", "v_eps")
-
-
-def _protocol(spec: Spec):
-    p = spec.protocol
-    if p.kind == "sweep":
-        return run_sweep, SweepProtocol(p.f_low, p.f_high, p.rate, p.resolution, spec.excitation.g_n, p.tolerance)
-    return run_stepped, SteppedSineProtocol(p.f_low, p.f_high, p.step, p.dwell, spec.excitation.g_n, p.tolerance)
 
 
 def measure_session(spec: Spec, assembly, rng: np.random.Generator, fmu, *, gain: float = 1.0,
@@ -50,10 +44,11 @@ def measure_session(spec: Spec, assembly, rng: np.random.Generator, fmu, *, gain
     ``(status, message)``.
     """
     row: dict = {}
-    run, protocol = _protocol(spec)
+    protocol = spec.protocol
+    run = run_sweep if protocol.kind == "sweep" else run_stepped
     curves, clean, problems = [], [], []
     for level in spec.excitation.levels_g:
-        for direction in spec.protocol.directions:
+        for direction in protocol.directions:
             key = curve_key(direction, level)
             noise = rng.standard_normal(len(spec.grid))  # drawn whatever happens: streams stay aligned
             try:
@@ -67,11 +62,12 @@ def measure_session(spec: Spec, assembly, rng: np.random.Generator, fmu, *, gain
             T_clean = curve.on_grid(spec.grid)
             T = T_clean * gain * (1.0 + spec.noise_rel * noise)
             order = slice(None) if direction == "up" else slice(None, None, -1)
-            meta = {"g_n": spec.excitation.g_n}
-            stored = TransmissibilityCurve(spec.grid[order], T[order], level, direction, source="fmu", meta=meta)
+            on_grid = replace(curve.protocol, f_low=float(spec.grid[0]), f_high=float(spec.grid[-1]))
+            stored = TransmissibilityCurve(spec.grid[order], T[order], level, direction, source="fmu",
+                                           protocol=on_grid)
             curves.append(stored)
             clean.append(TransmissibilityCurve(spec.grid[order], T_clean[order], level, direction, source="fmu",
-                                               meta=dict(meta)))
+                                               protocol=on_grid))
             row[f"{prefix}T_{key}"] = T.tolist()
             row[f"{prefix}status_{key}"] = "ok"
             try:

@@ -26,6 +26,7 @@ from ..units import G_PAPER
 from .. import limits
 from ..errors import ClampError
 from ..physics.rig_law import RigLaw
+from ..protocol import Protocol
 
 SCATTERED = ("nut_factor", "k", "c", "b", "F_c", "m", "clearance")
 DISTRIBUTIONS = ("uniform", "log-uniform", "choice")
@@ -59,23 +60,6 @@ class Draw:
         if self.distribution == "log-uniform":
             return math.exp(math.log(self.low) + (math.log(self.high) - math.log(self.low)) * u)
         return self.values[min(int(u * len(self.values)), len(self.values) - 1)]
-
-
-@dataclass(frozen=True)
-class Protocol:
-    """The rig protocol. kind ``sweep``: linear sine sweep at ``rate`` (Hz/s); kind ``stepped``:
-    stepped sine, ``step`` (Hz) between points, ``dwell`` (s) at each, state carried over.
-    ``resolution`` (Hz) is the spacing of the raw sweep record before it is put on the grid."""
-
-    kind: str
-    f_low: float
-    f_high: float
-    directions: tuple[str, ...]
-    rate: float
-    step: float
-    dwell: float
-    resolution: float
-    tolerance: float
 
 
 @dataclass(frozen=True)
@@ -129,7 +113,7 @@ class Spec:
     scatter: dict                # parameter -> "law" or a lognormal sigma (float >= 0)
     scatter_scale: float         # multiplies every "law" sigma
     excitation: Excitation
-    protocol: Protocol
+    protocol: Protocol           # what the spec asks for: the grid's band, the drive's band as ``swept``
     grid: np.ndarray             # Hz, increasing
     noise_rel: float             # relative sensor noise on stored transmissibility (1 sigma)
     law: str = "calibrated"      # the clamp law the assemblies follow: a key of LAWS
@@ -305,7 +289,6 @@ def parse_spec(text: str, path: str = "<spec>") -> Spec:
     resolution = pr.number("resolution", 0.05, low=0.0, low_open=True, high=f_high - f_low)
     tolerance = pr.number("tolerance", 3e-6, low=1e-12, high=1e-3)
     pr.finish()
-    protocol = Protocol(kind, f_low, f_high, DIRECTIONS[direction], rate, step, dwell, resolution, tolerance)
 
     gr = top.table("grid")
     g_lo = gr.number("f_min", required=True)
@@ -322,6 +305,11 @@ def parse_spec(text: str, path: str = "<spec>") -> Spec:
     gr.finish()
     grid = np.round(g_lo + g_step * np.arange(n), 9)
     grid = grid[grid <= g_hi + 1e-9]
+    stepped = kind == "stepped"
+    protocol = Protocol(kind, float(grid[0]), float(grid[-1]), direction, None if stepped else rate,
+                        dwell if stepped else None, tuple(sorted(float(v) for v in levels)), g_n,
+                        step=step if stepped else None, swept=(f_low, f_high), resolution=resolution,
+                        tolerance=tolerance)
 
     no = top.table("noise", required=False)
     noise_rel = 0.0
@@ -374,6 +362,20 @@ def _pairs(r: _Reader | None, by: str, torque: Draw | None) -> PairSpec | None:
     if lowest < 0.5 - 1e-12:
         r.fail("loss", f"torque.min x (1 - loss max) = {lowest:.3g} N m is below the law's range (0.5 N m)")
     return PairSpec(float(share), loss, float(gain), float(stiff), *map(float, drift))
+
+
+def spec_protocol(spec) -> Protocol:
+    """The protocol a spec asks for (``spec.protocol``): of a :class:`Spec`, a spec file (path or bundled
+    name) or a spec's TOML text. Raises :class:`SpecError` for a bad spec.
+
+    >>> p = spec_protocol("datasets/specs/default.toml")
+    >>> p.kind, p.f_low, p.f_high, p.direction, p.rate_hz_per_s, p.levels_g, p.g_n, p.swept
+    ('sweep', 111.0, 149.0, 'up', 1.0, (1.0, 2.0), 9.8, (110.0, 150.0))
+    """
+    if not isinstance(spec, Spec):
+        text = str(spec)
+        spec = parse_spec(text) if "\n" in text or "[" in text else load_spec(text)
+    return spec.protocol
 
 
 def bundled_specs() -> list[str]:

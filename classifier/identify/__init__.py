@@ -33,7 +33,7 @@ __all__ = ["Estimate", "Identification", "TorqueFit", "export_fmu", "fit_torque"
 
 def load_curve_files(paths: Sequence[str | os.PathLike]) -> list:
     """Curves of the files (curve tables or rig recordings) through ``classifier.rig.load_curves``; a curve
-    keeps the sweep rate its file states or its recording shows (``meta["sweep_rate_hz_s"]``, read by
+    keeps the sweep rate its file states or its recording shows (``curve.protocol.rate_hz_per_s``, read by
     :func:`classifier.identify.fmu_sweep.sweep_rate`). Raises :class:`classifier.rig.RigDataError` naming the
     file.
     """

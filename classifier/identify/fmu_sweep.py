@@ -1,11 +1,10 @@
 """Transmissibility of a clamp model along the data's own sweeps, simulated with the ClampPipe FMU.
 
-Each data curve is re-run as the rig ran it: same direction, same band (the curve's frequency range, or
-``meta["f_start_hz"]`` / ``meta["f_stop_hz"]`` when the reader recorded a wider sweep), same rate
-(:func:`sweep_rate`: ``meta["rate_hz_per_s"]``, else the rig reader's measured ``meta["sweep_rate_hz_s"]``,
-else the default 1 Hz/s of the paper), same g_n (``meta["g_n"]``, else
-9.80665 m/s^2); the FMU curve is interpolated (linearly, 0.02-0.05 Hz apart) at the data's frequencies.
-This keeps the sweep-rate lag and the jumps that steady-state HB1 lacks.
+Each data curve is re-run as the rig ran it (:func:`sweep_setup`, from ``curve.protocol``): same direction,
+same band (the curve's frequency range, widened to the drive's ``swept`` band when the reader measured a wider
+sweep), same rate (:func:`sweep_rate`: the curve's ``rate_hz_per_s``, else the default 1 Hz/s of the paper),
+same g_n (else 9.80665 m/s^2); the FMU curve is interpolated (linearly, 0.02-0.05 Hz apart) at the data's
+frequencies. This keeps the sweep-rate lag and the jumps that steady-state HB1 lacks.
 
 Example
 -------
@@ -17,94 +16,67 @@ from __future__ import annotations
 
 import os
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import replace
 from typing import Sequence
 
 import numpy as np
 
 from ..curves import TransmissibilityCurve
 from ..fmu import ClampPipe
-from ..fmu.rig_protocol import SweepProtocol, run_sweep
+from ..fmu.rig_protocol import run_sweep
 from ..physics.clamp import ClampParameters
+from ..protocol import RATE_ASSUMED, RATE_GIVEN, Protocol, protocol_of
 from ..units import G_STANDARD as G_N
 
-__all__ = ["FmuSweeper", "SweepSetup", "sweep_setup", "sweep_rate", "with_sweep_rate", "RATE_DEFAULT"]
+__all__ = ["FmuSweeper", "sweep_setup", "sweep_rate", "with_sweep_rate", "RATE_DEFAULT"]
 
 #: Hz/s, sweep rate assumed when a curve does not record one (the paper's protocol).
 RATE_DEFAULT = 1.0
 
 
-@dataclass(frozen=True)
-class SweepSetup:
-    """How one curve was swept: band (Hz), direction, rate (Hz/s), level (g), g_n (m/s^2), output step (Hz)."""
-
-    f_low: float
-    f_high: float
-    direction: str
-    rate: float
-    level_g: float
-    g_n: float
-    resolution: float
-
-    @property
-    def duration(self) -> float:
-        """Sweep duration, s."""
-        return (self.f_high - self.f_low) / self.rate
-
-
 def sweep_rate(curve: TransmissibilityCurve, default: float = RATE_DEFAULT) -> tuple[float, str]:
-    """(rate in Hz/s, where it came from) of ``curve``: ``meta["rate_hz_per_s"]`` (a curve table's or the
-    user's), else ``meta["sweep_rate_hz_s"]`` (measured by the rig readers, :mod:`classifier.rig.sweep`, or stated
-    in a curve table, :mod:`classifier.rig.curve_table`), else
-    ``default``. Every path that re-runs a curve's sweep (identification, torque fits, predict) reads it here.
+    """(rate in Hz/s, where it came from) of ``curve``: its protocol's ``rate_hz_per_s`` and ``rate_source``
+    (given, measured by the rig reader, stated in a curve table), else ``default``, assumed.
 
     >>> from classifier.curves import TransmissibilityCurve
     >>> c = TransmissibilityCurve(np.array([1.0, 2.0]), np.ones(2), 1.0, "up", "x", {"sweep_rate_hz_s": -2.0})
     >>> sweep_rate(c)
     (2.0, 'measured by the rig reader')
     """
-    meta = curve.meta or {}
-    read = "stated in the curve table" if meta.get("format") == "curve_table" else "measured by the rig reader"
-    for key, where in (("rate_hz_per_s", "given"), ("sweep_rate_hz_s", read)):
-        v = meta.get(key)
-        try:
-            v = abs(float(v))
-        except (TypeError, ValueError):
-            continue
-        if np.isfinite(v) and v > 0:
-            return v, where
-    return float(default), "assumed (the paper's protocol)"
+    p = curve.protocol
+    if p is not None and p.rate_hz_per_s is not None:
+        return float(p.rate_hz_per_s), p.rate_source or RATE_GIVEN
+    return float(default), RATE_ASSUMED
 
 
 def with_sweep_rate(curves: Sequence[TransmissibilityCurve], rate: float | None = None) -> list[TransmissibilityCurve]:
-    """Copies of ``curves`` whose ``meta["rate_hz_per_s"]`` is set: ``rate`` (Hz/s) if given and the curve
-    has none, else :func:`sweep_rate`'s; with ``meta["rate_source"]`` saying where it came from."""
+    """Copies of ``curves`` whose protocol states a rate: their own, else ``rate`` (Hz/s, given) if given, else
+    :data:`RATE_DEFAULT` (assumed); ``protocol.rate_source`` says where it came from."""
     out = []
     for c in curves:
-        meta = dict(c.meta or {})
-        if rate is not None and "rate_hz_per_s" not in meta and "sweep_rate_hz_s" not in meta:
-            r, where = float(rate), "given"
-        else:
-            r, where = sweep_rate(c)
-        meta["rate_hz_per_s"] = r
-        meta.setdefault("rate_source", where)
-        out.append(TransmissibilityCurve(c.frequency, c.transmissibility, c.level_g, c.direction, c.source, meta))
+        p = protocol_of(c)
+        if p.rate_hz_per_s is None:
+            r, where = (float(rate), RATE_GIVEN) if rate is not None else sweep_rate(c)
+            p = replace(p, rate_hz_per_s=r, rate_source=where)
+        elif p.rate_source is None:
+            p = replace(p, rate_source=RATE_GIVEN)
+        out.append(c.with_protocol(p))
     return out
 
 
-def sweep_setup(curve: TransmissibilityCurve, rate: float | None = None, g_n: float | None = None) -> SweepSetup:
-    """The sweep that produced ``curve`` (explicit ``rate``/``g_n`` override the curve's meta)."""
-    meta = curve.meta or {}
+def sweep_setup(curve: TransmissibilityCurve, rate: float | None = None, g_n: float | None = None) -> Protocol:
+    """The FMU run that re-makes ``curve``: a sweep over its band and the drive's, in its direction, at its
+    level, rate and g_n (explicit ``rate``/``g_n`` override the curve's), recording every 0.02-0.05 Hz."""
+    p = protocol_of(curve)
     f = curve.frequency
     lo, hi = float(np.min(f)), float(np.max(f))
-    fs, fe = meta.get("f_start_hz"), meta.get("f_stop_hz")
-    if fs is not None and fe is not None:
-        lo, hi = min(lo, float(fs), float(fe)), max(hi, float(fs), float(fe))
+    if p.swept is not None:
+        lo, hi = min(lo, p.swept[0]), max(hi, p.swept[1])
     r = float(rate) if rate is not None else sweep_rate(curve)[0]
-    gn = float(g_n if g_n is not None else meta.get("g_n", G_N))
+    gn = float(g_n if g_n is not None else (p.g_n if p.g_n is not None else G_N))
     spacing = float(np.median(np.abs(np.diff(np.sort(f))))) if f.size > 1 else 0.05
     res = float(np.clip(spacing / 2.0, 0.02, 0.05))
-    return SweepSetup(lo, hi, curve.direction, r, float(curve.level_g), gn, res)
+    return Protocol("sweep", lo, hi, curve.direction, r, None, (float(curve.level_g),), gn, resolution=res)
 
 
 class FmuSweeper:
@@ -140,13 +112,14 @@ class FmuSweeper:
     def __exit__(self, *exc):
         self.close()
 
-    def run(self, model: ClampParameters, setup: SweepSetup, instance: int = 0
+    def run(self, model: ClampParameters, setup: Protocol, instance: int = 0
             ) -> tuple[TransmissibilityCurve | None, str, str]:
-        """One FMU sweep on FMU instance ``instance`` (curve in visit order, status, message)."""
-        proto = SweepProtocol(setup.f_low, setup.f_high, setup.rate, setup.resolution, setup.g_n, self.tolerance)
-        return run_sweep(self._fmus[instance], model.fmu_parameters(), setup.level_g, setup.direction, proto)
+        """One FMU sweep (``setup``: :func:`sweep_setup`'s) on FMU instance ``instance`` (curve in visit order,
+        status, message), at this sweeper's tolerance."""
+        return run_sweep(self._fmus[instance], model.fmu_parameters(), setup.levels_g[0], setup.direction,
+                         replace(setup, tolerance=self.tolerance))
 
-    def _runs(self, model: ClampParameters, setups: Sequence[SweepSetup]) -> list:
+    def _runs(self, model: ClampParameters, setups: Sequence[Protocol]) -> list:
         """The sweeps of ``setups`` in order, side by side on up to ``workers`` instances."""
         n = min(self.workers, len(setups))
         self.n_runs += len(setups)
@@ -164,7 +137,7 @@ class FmuSweeper:
         return [self.run(model, s, instance) for s in setups]
 
     def transmissibility(self, model: ClampParameters, curves: Sequence[TransmissibilityCurve],
-                         setups: Sequence[SweepSetup] | None = None) -> list[np.ndarray]:
+                         setups: Sequence[Protocol] | None = None) -> list[np.ndarray]:
         """FMU transmissibility at each curve's frequencies (NaN for a curve whose run failed)."""
         setups = setups or [sweep_setup(c) for c in curves]
         out = []

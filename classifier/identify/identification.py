@@ -27,7 +27,7 @@ Example
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 import numpy as np
@@ -35,6 +35,7 @@ from scipy.optimize import least_squares
 
 from ..curves import TransmissibilityCurve
 from .fmu_sweep import FmuSweeper, sweep_rate, sweep_setup
+from ..protocol import RATE_GIVEN, protocol_of
 from ..physics.clamp import V_EPS_DEFAULT, ClampParameters
 from ..physics.clamp_law import M_PIPE as M_DEFAULT
 from ..physics.hb1_friction import EPS_HB1_MAX, hb1_sweep
@@ -151,8 +152,9 @@ def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2) -
 
     Needs >= ``min_levels`` distinct levels, >= 8 finite positive points per curve, finite positive level_g.
     Non-finite or non-positive points are dropped, and so are the points of the first SETTLE_S = 0.5 s of
-    the sweep at its rate (:func:`classifier.identify.fmu_sweep.sweep_rate`; its start transient, ~7 time constants at zeta = 0.017); the sweep start and stop are kept
-    in ``meta["f_start_hz"]``, ``meta["f_stop_hz"]`` so the FMU re-runs the whole sweep from rest.
+    the sweep at its rate (:func:`classifier.identify.fmu_sweep.sweep_rate`; its start transient, ~7 time
+    constants at zeta = 0.017); the drive's band is kept in ``protocol.swept`` (the reader's, else the
+    curve's own) so the FMU re-runs the whole sweep from rest.
     Returns copies (``meta["trimmed"] = True``); a curve already trimmed passes through.
     """
     out = []
@@ -166,18 +168,18 @@ def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2) -
         ok = np.isfinite(c.frequency) & np.isfinite(c.transmissibility) & (c.transmissibility > 0) & (c.frequency > 0)
         f, T = c.frequency[ok], c.transmissibility[ok]
         meta = dict(c.meta or {})
+        p = protocol_of(c)
         if f.size:
-            start = float(f.min() if c.direction == "up" else f.max())
-            meta.setdefault("f_start_hz", start)
-            meta.setdefault("f_stop_hz", float(f.max() if c.direction == "up" else f.min()))
-            settle = SETTLE_S * sweep_rate(c)[0]
-            keep = np.abs(f - float(meta["f_start_hz"])) > settle
+            if p.swept is None and f.max() > f.min():
+                p = replace(p, swept=(float(f.min()), float(f.max())))
+            start = p.start_stop(c.direction)[0] if p.swept is not None else float(f[0])
+            keep = np.abs(f - start) > SETTLE_S * sweep_rate(c)[0]
             f, T = f[keep], T[keep]
         if f.size < 8:
             raise ValueError(f"{name}: needs at least 8 finite positive points after the first {SETTLE_S} s "
                              f"of the sweep, has {int(f.size)}")
         meta["trimmed"] = True
-        out.append(TransmissibilityCurve(f, T, float(c.level_g), c.direction, c.source, meta))
+        out.append(TransmissibilityCurve(f, T, float(c.level_g), c.direction, c.source, meta, p))
     levels = sorted({round(c.level_g, 9) for c in out})
     if len(levels) < min_levels:
         raise ValueError(f"identification needs curves at two or more base levels, got {levels} g")
@@ -195,7 +197,7 @@ def initial_guess(curves, mass: float = M_DEFAULT, g_n: float = G_N) -> np.ndarr
     for c in (by_level[0], by_level[-1]):
         fp, Tp = c.peak()
         W = 2 * np.pi * fp
-        A = c.level_g * float((c.meta or {}).get("g_n", g_n))
+        A = c.level_g * float(c.g_n or g_n)
         pts.append((W, Tp, Tp * A / W**2))
     (W1, T1, a1), (W2, T2, a2) = pts
     if abs(a1**2 - a2**2) > 1e-30:
@@ -244,7 +246,7 @@ def _covariance(jac_u: np.ndarray, residual: np.ndarray, scale: np.ndarray) -> n
 
 def _hb1_curves(theta, curves, mass, v_eps, g_n):
     p = model_of(theta, mass, v_eps)
-    return [hb1_sweep(c.frequency, c.level_g, c.direction, p, float((c.meta or {}).get("g_n", g_n)))[0]
+    return [hb1_sweep(c.frequency, c.level_g, c.direction, p, float(c.g_n or g_n))[0]
             for c in curves]
 
 
@@ -279,7 +281,7 @@ def _thin_curves(curves, thin) -> list[TransmissibilityCurve]:
     for c, idx in zip(curves, thin):
         i = idx - offset
         out.append(TransmissibilityCurve(c.frequency[i], c.transmissibility[i], c.level_g, c.direction, c.source,
-                                         c.meta))
+                                         c.meta, c.protocol))
         offset += c.frequency.size
     return out
 
@@ -449,6 +451,17 @@ def _estimates(theta, cov, mass, v_eps) -> dict:
     return e
 
 
+def _stated(c: TransmissibilityCurve, g_n: float | None, rate: float | None) -> TransmissibilityCurve:
+    """``c`` with ``g_n`` (m/s^2) and ``rate`` (Hz/s, given) where its protocol does not state them."""
+    p = protocol_of(c)
+    changes = {}
+    if g_n is not None and p.g_n is None:
+        changes["g_n"] = float(g_n)
+    if rate is not None and p.rate_hz_per_s is None:
+        changes.update(rate_hz_per_s=float(rate), rate_source=RATE_GIVEN)
+    return c.with_protocol(p, **changes) if changes else c
+
+
 def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT,
              method: str = "fmu", fmi_version: int = 2, g_n: float | None = None,
              rate: float | None = None) -> Identification:
@@ -462,8 +475,8 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
     method : ``"fmu"`` (HB1 fit, then refined on FMU sweeps; final numbers from the FMU) or ``"hb1"``
         (HB1 numbers; the FMU is still run once to confirm them).
     fmi_version : FMU used for refinement / confirmation.
-    g_n : m/s^2 per g if the curves' meta does not say (default 9.80665).
-    rate : Hz/s sweep rate if the curves' meta does not say (default 1 Hz/s).
+    g_n : m/s^2 per g if the curves' protocol does not say (default 9.80665).
+    rate : Hz/s sweep rate if the curves' protocol does not say (default 1 Hz/s).
 
     Returns
     -------
@@ -476,15 +489,7 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
     if not (np.isfinite(v_eps) and v_eps > 0):
         raise ValueError(f"v_eps must be a positive velocity in m/s, got {v_eps!r}")
     gn = G_N if g_n is None else float(g_n)
-    given = []
-    for c in curves:
-        meta = dict(c.meta or {})
-        if g_n is not None:
-            meta.setdefault("g_n", gn)
-        if rate is not None:
-            meta.setdefault("rate_hz_per_s", float(rate))
-        given.append(TransmissibilityCurve(c.frequency, c.transmissibility, c.level_g, c.direction, c.source, meta))
-    curves = check_curves(given)
+    curves = check_curves([_stated(c, g_n, rate) for c in curves])
     hb1 = fit_hb1(curves, mass, v_eps, gn, points=HB1_START_POINTS if method == "fmu" else None)
     with FmuSweeper(fmi_version) as sim:
         fmu_stage = refine_fmu(curves, hb1, mass, v_eps, sweeper=sim) if method == "fmu" else None
@@ -497,7 +502,7 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
     est = _estimates(final.theta, final.cov, mass, v_eps)
     eps_max = 0.0
     for c in curves:
-        _, a = hb1_sweep(c.frequency, c.level_g, c.direction, model, float(c.meta.get("g_n", gn)))
+        _, a = hb1_sweep(c.frequency, c.level_g, c.direction, model, float(c.g_n or gn))
         eps_max = max(eps_max, float(np.nanmax(nonlinearity_eps(a, model.w_n, model.alpha))))
     b, F = est["b"], est["F_c"]
     b_zero = abs(b.value) < 2 * b.sigma
@@ -524,6 +529,6 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
         s = sweep_setup(c)
         info.append({"source": c.source, "level_g": c.level_g, "direction": c.direction,
                      "n_points": int(c.frequency.size), "f_low_hz": s.f_low, "f_high_hz": s.f_high,
-                     "rate_hz_per_s": s.rate, "g_n": s.g_n, "resolution_hz": s.resolution})
+                     "rate_hz_per_s": s.rate_hz_per_s, "g_n": s.g_n, "resolution_hz": s.resolution})
     return Identification(model, final.method, est, final.cov, final.rms_relative, final.r2, float(fmu_rms), hb1,
                           fmu_stage, eps_max, eps_max <= EPS_HB1_MAX, bool(b_zero and F_zero), msgs, info)

@@ -38,7 +38,7 @@ def plot_identification(curves: Sequence[TransmissibilityCurve], ident: Identifi
         f = c.frequency[order]
         label = f"{c.level_g:g} g {c.direction}"
         ax.plot(f, c.transmissibility[order], ".", ms=2, color=color, label=f"data {label}")
-        T_hb1, _ = hb1_sweep(f, c.level_g, c.direction, ident.model, float(c.meta.get("g_n", G_N)))
+        T_hb1, _ = hb1_sweep(f, c.level_g, c.direction, ident.model, float(c.g_n or G_N))
         ax.plot(f, T_hb1, "-", lw=1, color=color, label=f"HB1 {label}")
         ref = T_hb1
         if fmu_curves is not None:

@@ -135,7 +135,7 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
             if method == "fmu":
                 T = sim.transmissibility(p, curves, setups)
             else:
-                T = [hb1_sweep(c.frequency, c.level_g, c.direction, p, float(c.meta.get("g_n", G_N)))[0]
+                T = [hb1_sweep(c.frequency, c.level_g, c.direction, p, float(c.g_n or G_N))[0]
                      for c in curves]
             r = relative_residuals(T, curves)
             cache[tau] = float(r @ r)
@@ -318,8 +318,8 @@ def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: flo
     params = {n: e.as_dict() for n, e in ident.estimates.items()}
     names = ("omega_n^2 = k/m", "c/m", "b/m", "F_c/m")
     observed = [names[i] for i in range(4) if mask[i]]
-    sweeps = [{"level_g": float(c.level_g), "direction": c.direction, "rate_hz_per_s": float(c.meta["rate_hz_per_s"]),
-               "rate_source": c.meta.get("rate_source", "")} for c in curves]
+    sweeps = [{"level_g": float(c.level_g), "direction": c.direction, "rate_hz_per_s": c.protocol.rate_hz_per_s,
+               "rate_source": c.protocol.rate_source or ""} for c in curves]
     seconds = {"identification": t1 - t0, "posterior": t2 - t1, "law_curves": t3 - t2, "total": t3 - t0}
     return PhysicsTorque(med, (lo, hi), float(level), dict(zip(SEVERITIES, map(float, P))), median_class, in_iv,
                          res.quantity, misfit, params, observed, notes, sweeps, _method(law, posterior, res.quantity),

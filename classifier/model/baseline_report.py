@@ -145,7 +145,7 @@ def _other_protocol(single, pairs: PairData) -> str | None:
     if a is None or b is None or a == b:
         return None
     def words(m):
-        return (f"{m[0].kind} {m[0].f_low:g}-{m[0].f_high:g} Hz {'/'.join(m[0].directions)} at {m[0].rate:g} Hz/s, "
+        return (f"{m[0].kind} {m[0].swept[0]:g}-{m[0].swept[1]:g} Hz {'/'.join(m[0].directions)} at {m[0].rate_hz_per_s:g} Hz/s, "
                 f"{' and '.join(f'{v:g}' for v in m[1].levels_g)} g")
 
     return (f"the single-session model was trained on another protocol ({words(a)}) than the pairs were "

@@ -47,7 +47,7 @@ from ..protocol import Protocol
 from ..resources import installed_model
 from ..rig import load_curves
 from .persistence import save_model
-from .protocol_domain import assess_protocol
+from .protocol_domain import assess_protocol, trained_protocol
 from .train import train
 
 #: Samples of an on-demand training set. Measured on the 2 shared cores of the build machine, default spec at
@@ -121,7 +121,7 @@ def protocol_spec_text(protocol: Protocol, base_spec=BASE_SPEC, samples: int = D
     pr["kind"] = kind
     pr["direction"] = protocol.direction
     if kind == "sweep":
-        rate = protocol.rate if protocol.rate is not None else float(pr.get("rate", 1.0))
+        rate = protocol.rate_hz_per_s if protocol.rate_hz_per_s is not None else float(pr.get("rate", 1.0))
         pr["rate"] = quantised_rate(rate)
     else:
         if protocol.dwell is not None:
@@ -248,7 +248,7 @@ def main(argv=None) -> int:  # pragma: no cover - a measurement and a convenienc
     ap.add_argument("--cache", default=None)
     a = ap.parse_args(argv)
     curves = [c for f in a.files for c in load_curves(f)]
-    check = assess_protocol(curves, Protocol.from_model(installed_model()))
+    check = assess_protocol(curves, trained_protocol(installed_model()))
     print("measured:", check.measured.describe() if check.measured else "; ".join(check.notes))
     for line in check.reasons + check.warnings:
         print("  " + line)

@@ -1,12 +1,13 @@
 """Is a set of curves measured the way a model's training data were? The protocol half of the domain.
 
-:func:`check_protocol` gives one line per reason the curves lie outside a model's training
-:class:`~classifier.protocol.Protocol` (empty: inside); :func:`protocol_warnings` the caveats that do not
-refuse an answer (a curve table states no sweep rate: the answer then assumes the trained one);
-:func:`assess_protocol` both, with the measured protocol. Each line names the file and its value against the
-model's.
+:func:`trained_protocol` reads the :class:`~classifier.protocol.Protocol` a model file was trained on;
+:func:`check_protocol` gives one line per reason the curves lie outside it (empty: inside), each curve's
+protocol compared with the model's by the one comparison, :func:`classifier.protocol.refusals`;
+:func:`protocol_warnings` the caveats that do not refuse an answer (a curve table states no sweep rate: the
+answer then assumes the trained one, :func:`classifier.protocol.caveats`); :func:`assess_protocol` both, with
+the measured protocol. Each line names the file and its value against the model's.
 
-What is checked, per curve (its ``meta["protocol"]``, written by :mod:`classifier.rig`):
+What is checked, per curve (its ``curve.protocol``, written by :mod:`classifier.rig`):
 
 ============  =========================================================================================
 kind          stepped sine against sweep (either way), and a sweep that is not linear (log, irregular)
@@ -54,33 +55,63 @@ measures the level to better than 0.1 %); a recording outside it gets a model at
 
 Example
 -------
->>> from classifier.protocol import Protocol
+>>> from classifier.generate.spec import spec_protocol
 >>> from classifier.rig import load_curves
->>> trained = Protocol.from_spec("datasets/specs/default.toml")
+>>> trained = spec_protocol("datasets/specs/default.toml")
 >>> curves = load_curves("datasets/rig_samples/sweep_1g_down.mat")           # doctest: +SKIP
 >>> check_protocol(curves, trained)                                           # doctest: +SKIP
 ['sweep_1g_down.mat: a down-sweep; the model was trained on up-sweeps only', ...]
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Iterable, Sequence
 
-import numpy as np
-
-from ..units import G_STANDARD
 from ..curves import TransmissibilityCurve
-from ..protocol import Protocol, curve_protocol
+from ..errors import ClampError
+from ..generate.spec import spec_protocol
+from ..protocol import (BAND_TOL_HZ, DWELL_TOL, LEVEL_TOL, RATE_TOL, STEP_TOL, Protocol, caveats,  # noqa: F401
+                        protocol_of, refusals)
+from .persistence import read_manifest
 
-#: relative sweep-rate tolerance (see the module docstring for the measurement behind it)
-RATE_TOL = 0.10
-#: relative tolerance of the base amplitude (m/s^2) against the nearest trained level
-LEVEL_TOL = 0.01
-#: Hz a curve may fall short of each end of the model's curve band (the reader drops ~2 windows at the ends)
-BAND_TOL_HZ = 0.15
-#: stepped sine: relative shortfall of the dwell and excess of the step that are tolerated
-DWELL_TOL = 0.2
-STEP_TOL = 0.2
+__all__ = ["BAND_TOL_HZ", "DWELL_TOL", "LEVEL_TOL", "RATE_TOL", "STEP_TOL", "ProtocolCheck", "UnknownTraining",
+           "assess_protocol", "check_protocol", "crop_to_band", "load_protocol", "protocol_warnings",
+           "trained_protocol"]
+
+
+class UnknownTraining(ClampError, ValueError):
+    """A model file that records no training protocol, or several: the message names the file."""
+
+
+def trained_protocol(path: str | os.PathLike) -> Protocol:
+    """The protocol a model file was trained on: the spec of its training data (stored in the manifest's
+    ``info["data"]["sources"][i]["metadata"]["spec"]``), the FMU's run settings left out.
+
+    Raises :class:`UnknownTraining` when the manifest records no spec, or its sources were made with
+    different protocols (one line naming the file); :class:`~classifier.generate.spec.SpecError` for a spec
+    that no longer parses.
+    """
+    info = read_manifest(path).get("info", {})
+    found = []
+    for src in info.get("data", {}).get("sources", []):
+        text = (src.get("metadata") or {}).get("spec") if isinstance(src, dict) else None
+        if text:
+            found.append(spec_protocol(text).without_run_settings())
+    if not found:
+        raise UnknownTraining(f"{path}: the model file records no training spec: its protocol is unknown")
+    if any(p != found[0] for p in found[1:]):
+        raise UnknownTraining(f"{path}: the model was trained on data of different protocols: "
+                              + "; ".join(sorted({p.describe() for p in found})))
+    return found[0]
+
+
+def load_protocol(path: str | os.PathLike) -> Protocol:
+    """The protocol of a model file (``.clamp-model``: :func:`trained_protocol`) or a spec file (``.toml``:
+    what it asks for, the FMU's run settings left out)."""
+    p = Path(path)
+    return spec_protocol(p).without_run_settings() if p.suffix == ".toml" else trained_protocol(p)
 
 
 def _name(curve: TransmissibilityCurve) -> str:
@@ -88,83 +119,17 @@ def _name(curve: TransmissibilityCurve) -> str:
     return f"{src} ({curve.level_g:g} g, {curve.direction})"
 
 
-def _kind_word(kind: str | None) -> str:
-    return {"sweep": "a sine sweep", "stepped": "a stepped sine"}.get(kind, "an unknown excitation")
-
-
-def _level_reason(curve, p: dict, trained: Protocol) -> str | None:
-    g_t = trained.g_n if trained.g_n is not None else (p.get("g_n") or G_STANDARD)
-    g_c = p.get("g_n") or g_t                          # a curve without g_n is taken in the model's g
-    level = p.get("level_g_measured") or p.get("level_g") or curve.level_g
-    amp = float(level) * float(g_c)                    # m/s^2
-    trained_amp = np.asarray(trained.levels_g, float) * g_t
-    rel = np.abs(amp / trained_amp - 1.0)
-    if float(rel.min()) <= LEVEL_TOL:
-        return None
-    names = " and ".join(f"{v:g} g" for v in trained.levels_g)
-    return (f"{_name(curve)}: base level {level:.3g} g ({amp:.3g} m/s^2); the model was trained at {names} "
-            f"({', '.join(f'{a:.3g}' for a in trained_amp)} m/s^2, tolerance +-{100 * LEVEL_TOL:.0f} %)")
-
-
-def _curve_reasons(curve: TransmissibilityCurve, trained: Protocol) -> list[str]:
-    p = curve_protocol(curve)
-    name = _name(curve)
-    out = []
-    kind = p.get("kind")
-    if kind is not None and trained.kind is not None and kind != trained.kind:
-        out.append(f"{name}: {_kind_word(kind)}; the model was trained on {_kind_word(trained.kind)}")
-    law = p.get("sweep_law")
-    if kind == "sweep" and law not in (None, "linear"):
-        extra = (f", {p['log_rate_per_s']:.3g} 1/s in ln f" if law == "log" and p.get("log_rate_per_s") else "")
-        out.append(f"{name}: a {law} sweep (a straight line through frequency against time leaves "
-                   f"{p['rate_fit_rms_hz']:.3g} Hz RMS{extra}); the model was trained on linear sweeps")
-    if curve.direction not in trained.directions:
-        out.append(f"{name}: a {curve.direction}-sweep; the model was trained on "
-                   f"{' and '.join(trained.directions)}-sweeps only")
-    rate = p.get("rate_hz_s")
-    if (trained.kind == "sweep" and kind in ("sweep", None) and law in (None, "linear") and rate is not None
-            and trained.rate is not None):                      # a log sweep has no one rate: said above
-        if abs(rate / trained.rate - 1.0) > RATE_TOL:
-            out.append(f"{name}: swept at {rate:.3g} Hz/s; the model was trained at {trained.rate:g} Hz/s "
-                       f"(tolerance +-{100 * RATE_TOL:.0f} %)")
-    if trained.kind == "stepped" and kind == "stepped":
-        dwell, step = p.get("dwell_s"), p.get("step_hz")
-        if dwell is not None and trained.dwell and dwell < trained.dwell * (1 - DWELL_TOL):
-            out.append(f"{name}: dwells {dwell:.3g} s per frequency; the model was trained with "
-                       f"{trained.dwell:g} s (at least {trained.dwell * (1 - DWELL_TOL):.3g} s tolerated)")
-        if step is not None and trained.step and step > trained.step * (1 + STEP_TOL):
-            out.append(f"{name}: steps of {step:.3g} Hz; the model was trained with {trained.step:g} Hz "
-                       f"(at most {trained.step * (1 + STEP_TOL):.3g} Hz tolerated)")
-    lo, hi = float(p["f_low_hz"]), float(p["f_high_hz"])
-    if lo > trained.f_low + BAND_TOL_HZ or hi < trained.f_high - BAND_TOL_HZ:
-        out.append(f"{name}: covers {lo:.2f}-{hi:.2f} Hz; the model's curves cover {trained.f_low:g}-"
-                   f"{trained.f_high:g} Hz and its features are read on that band")
-    level = _level_reason(curve, p, trained)
-    if level:
-        out.append(level)
-    return out
-
-
 def check_protocol(curves: Iterable[TransmissibilityCurve], trained: Protocol) -> list[str]:
     """Reasons (one line each, naming the file and its value against the model's) why the curves lie outside
     the model's training protocol ``trained``; empty when they lie inside. Warnings that do not refuse an
     answer are in :func:`protocol_warnings`."""
-    return [r for c in curves for r in _curve_reasons(c, trained)]
+    return [r for c in curves for r in refusals(trained, protocol_of(c), _name(c), c.level_g)]
 
 
 def protocol_warnings(curves: Iterable[TransmissibilityCurve], trained: Protocol) -> list[str]:
     """Caveats that leave the answer standing but must be said: a curve whose sweep rate is unknown (a curve
     table has no time) is taken to be swept at the trained rate."""
-    out = []
-    for c in curves:
-        p = curve_protocol(c)
-        if trained.kind == "sweep" and p.get("kind") in ("sweep", None) and p.get("rate_hz_s") is None:
-            out.append(f"{_name(c)}: sweep rate unknown (a curve table has no time); the answer assumes the "
-                       f"model's {trained.rate:g} Hz/s")
-        if p.get("kind") is None and trained.kind is not None:
-            out.append(f"{_name(c)}: excitation unknown (a curve table); the answer assumes "
-                       f"{_kind_word(trained.kind)} like the model's")
-    return out
+    return [w for c in curves for w in caveats(trained, protocol_of(c), _name(c))]
 
 
 @dataclass
@@ -196,7 +161,7 @@ def assess_protocol(curves: Sequence[TransmissibilityCurve], trained: Protocol) 
     try:
         measured = Protocol.from_curves(curves)
         notes = []
-    except ValueError as exc:
+    except ValueError as exc:            # ProtocolError: the curves share no band
         measured, notes = None, [str(exc)]
     return ProtocolCheck(check_protocol(curves, trained), protocol_warnings(curves, trained), trained, measured,
                          notes)
@@ -217,6 +182,6 @@ def crop_to_band(curves: Iterable[TransmissibilityCurve], trained: Protocol) -> 
         meta = dict(c.meta or {})
         meta["cropped_to_hz"] = [lo, hi]
         out.append(TransmissibilityCurve(c.frequency[keep], c.transmissibility[keep], c.level_g, c.direction,
-                                         c.source, meta))
+                                         c.source, meta, c.protocol))
     return out
 

@@ -23,6 +23,7 @@ Example
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -30,7 +31,7 @@ import pandas as pd
 from ..curves import TransmissibilityCurve
 from ..features import compute_features
 from ..fmu import ClampPipe
-from ..fmu.rig_protocol import SweepProtocol, run_sweep
+from ..fmu.rig_protocol import run_sweep
 from ..generate.sampling import draw_assembly
 from ..generate.spec import load_spec
 from ..resources import data_file, installed_model
@@ -45,7 +46,7 @@ def _curves(fmu, spec, assembly, rate, direction, noise, level_scale=1.0):
     """The stored curves (both levels) of one assembly at one rate and direction, like the generator's; the
     base is driven at ``level_scale`` times each level while the curve keeps the nominal level's label."""
     p = spec.protocol
-    proto = SweepProtocol(p.f_low, p.f_high, rate, p.resolution, spec.excitation.g_n, p.tolerance)
+    proto = replace(p, rate_hz_per_s=rate)
     out = []
     for j, level in enumerate(spec.excitation.levels_g):
         curve, status, _ = run_sweep(fmu, assembly.fmu_parameters(), level * level_scale, direction, proto)
@@ -72,7 +73,7 @@ def rate_sensitivity(n_assemblies: int = 60, rates=(0.5, 0.8, 0.9, 0.95, 1.05, 1
     model = None
     if model_path is not None:
         model = load_model(model_path)
-    trained = spec.protocol.rate
+    trained = spec.protocol.rate_hz_per_s
     rng = np.random.default_rng(seed)
     cases = ([("noise", trained, "up", 1.0)] + [(f"{r:g} Hz/s", r, "up", 1.0) for r in rates]
              + [("down", trained, "down", 1.0)] + [(f"level x{s:g}", trained, "up", s) for s in level_scales])

@@ -10,7 +10,7 @@ Read a recording of one sweep (CSV, NI TDMS, UFF 58, MATLAB .mat v5/v7.3), get a
 Modules: :mod:`.recording` (the :class:`Recording`, unit conversion), :mod:`.dispatch` (format detection),
 one reader/writer module per format (:mod:`.csv_io`, :mod:`.tdms_io`, :mod:`.uff_io`, :mod:`.mat_io`,
 :mod:`.curve_table`), :mod:`.sweep` (tracking :mod:`.tracking` + window fits :mod:`.window_fits`; how the recording
-was swept, ``curve.meta["protocol"]``: :mod:`.sweep_law`),
+was swept, ``curve.protocol``: :mod:`.sweep_law`),
 :mod:`.synthesize` (FMU recordings), :mod:`.samples` (the example files). Layouts:
 ``datasets/rig_samples/README.md``. Every problem with a file is a :class:`RigDataError` (a ValueError)
 whose one-line message starts with the file name.

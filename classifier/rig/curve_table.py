@@ -10,8 +10,9 @@ Layout::
 ``direction`` is optional (default ``up``); so is ``sweep_rate_hz_s`` (Hz/s, one value per curve), also given
 as a comment line ``# sweep_rate_hz_s: 1.0``; ``# g_n: 9.8`` states m/s^2 per g; other columns are ignored.
 Values are written with 8 significant digits. Rows with the same level and direction form one curve, in the order of the file (the sweep order). Every
-curve's ``meta["protocol"]`` (:func:`classifier.rig.sweep_law.table_protocol`) holds its range, direction
-and level; without a stated rate its ``kind`` and ``rate_hz_s`` are None (unknown: a table has no time).
+curve's ``protocol`` (:func:`classifier.rig.sweep_law.table_protocol`) holds its range, direction, level and
+g_n; without a stated rate its ``kind`` and ``rate_hz_per_s`` are None (unknown: a table has no time). The
+file's ``sweep_rate_hz_s`` column and comment keep their name (files written before read the same).
 
 Example
 -------
@@ -81,16 +82,11 @@ def read_curve_table(path) -> list[TransmissibilityCurve]:
                 raise RigDataError(path, f"the curve at {level:g} g ({direction}) has several sweep rates "
                                          f"({', '.join(f'{r:g}' for r in rates)} Hz/s); one per curve")
             rate = float(rates[0])
-        extra = {"g_n": g_n} if g_n is not None else {}
-        if rate is not None:
-            extra["sweep_rate_hz_s"] = rate
         protocol = table_protocol(g["frequency_hz"].to_numpy(), direction, float(level), g_n, rate)
-        if rate is not None:
-            protocol["kind"] = "sweep"
+        stated = {k: v for k, v in meta.items() if k not in ("g_n", "sweep_rate_hz_s")}   # in the protocol
         curves.append(TransmissibilityCurve(g["frequency_hz"].to_numpy(), g["transmissibility"].to_numpy(),
                                             float(level), direction, os.path.basename(path),
-                                            {"file": path, "format": "curve_table", **meta, **extra,
-                                             "protocol": protocol}))
+                                            {"file": path, "format": "curve_table", **stated}, protocol))
     return curves
 
 
@@ -122,21 +118,14 @@ def read_table_any(path):
     return df, parse_meta(comments), comments
 
 
-def _known_rate(curve: TransmissibilityCurve) -> float | None:
-    """The sweep rate (Hz/s) a curve knows: its protocol's, else the rate it was swept at
-    (``meta["rate_hz_per_s"]``, FMU-made curves), else None."""
-    meta = curve.meta or {}
-    rate = (meta.get("protocol") or {}).get("rate_hz_s")
-    return rate if rate is not None else meta.get("rate_hz_per_s")
-
-
 def write_curve_table(curves: Iterable[TransmissibilityCurve], path) -> Path:
     """Write curves in the layout of this module (one block of rows per curve). The sweep rate (Hz/s)
-    (:func:`_known_rate`) goes into a ``sweep_rate_hz_s`` column when every curve knows it, and a common g_n
-    (m/s^2) into a ``# g_n:`` line, so that reading the table back keeps them. Returns the path written."""
+    (``curve.protocol.rate_hz_per_s``) goes into a ``sweep_rate_hz_s`` column when every curve knows it, and a
+    common g_n (m/s^2) into a ``# g_n:`` line, so that reading the table back keeps them. Returns the path
+    written."""
     curves = list(curves)
-    rates = [_known_rate(c) for c in curves]
-    g_ns = {(c.meta.get("protocol") or {}).get("g_n", c.meta.get("g_n")) for c in curves}
+    rates = [c.protocol.rate_hz_per_s if c.protocol is not None else None for c in curves]
+    g_ns = {c.g_n for c in curves}
     rows = []
     for c, rate in zip(curves, rates):
         cols = {"frequency_hz": c.frequency, "transmissibility": c.transmissibility, "level_g": c.level_g,

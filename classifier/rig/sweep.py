@@ -15,11 +15,12 @@ Steps (all SI inside; g only for ``level_g``):
    frequency change, the changes coming in steps): one point per dwell, the median over the windows of the
    dwell's settled part (its last ``1 - settle`` fraction);
 5. transmissibility = |response fundamental| / |base fundamental|; level = median base amplitude / g_n,
-   rounded to 0.1 g (0.01 g below 0.5 g); the measured value, its spread and everything per window are kept
-   in ``curve.meta``; direction from the frequency trend; points in sweep order;
-6. the sweep as it was run, ``curve.meta["protocol"]`` (:func:`classifier.rig.sweep_law.measure_sweep`):
+   rounded to 0.1 g (0.01 g below 0.5 g); its spread and everything per window are kept in ``curve.meta``;
+   direction from the frequency trend; points in sweep order;
+6. the sweep as it was run, ``curve.protocol`` (:func:`classifier.rig.sweep_law.measure_sweep`):
    kind, direction, range covered, rate (Hz/s, a robust linear fit of frequency against time, its residual
-   telling a linear sweep from a log sweep), dwell and step of a stepped sine, level (g) and g_n (m/s^2).
+   telling a linear sweep from a log sweep), dwell and step of a stepped sine, the measured level (g,
+   ``levels_g``) and g_n (m/s^2).
 
 Example
 -------
@@ -28,12 +29,13 @@ Example
 >>> fs = 5000.0; t = np.arange(int(4 * fs)) / fs; th = 2 * np.pi * (150 * t - 0.5 * 5.0 * t ** 2)  # 150 -> 130 Hz
 >>> g = 9.80665; rec = Recording(1.02 * g * np.sin(th), 3.06 * g * np.sin(th - 0.3), fs)
 >>> c = sweep_to_curve(rec)
->>> c.direction, c.level_g, round(c.meta["level_g_measured"], 3), bool(np.allclose(c.transmissibility, 3.0, rtol=1e-4))
+>>> c.direction, c.level_g, round(c.protocol.levels_g[0], 3), bool(np.allclose(c.transmissibility, 3.0, rtol=1e-4))
 ('down', 1.0, 1.02, True)
 """
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -114,16 +116,15 @@ def sweep_to_curve(rec: Recording, *, n_periods: float = N_PERIODS, settle: floa
     level = nominal_level(measured) if level_g is None else float(level_g)
     swept = measure_sweep(w["time"][idx], f, t_start=rec.t0, t_stop=rec.t0 + (rec.n - 1) / rec.sample_rate,
                           dwell_groups=dwells, direction=found)
-    swept.update(level_g=level, level_g_measured=measured, g_n=float(rec.g_n))
-    meta = _meta(rec, w, idx, swept, "continuous" if dwells is None else "stepped", band, window, hop, t_out)
+    swept = replace(swept, direction=direction or found, levels_g=(measured,), g_n=float(rec.g_n))
+    meta = _meta(rec, w, idx, "continuous" if dwells is None else "stepped", band, window, hop, t_out)
     if direction is not None and direction != found:
         meta["direction_found"] = found
     if timings is not None:
         timings["track"] = tracked - clock
         timings["fit"] = time.perf_counter() - tracked
     return TransmissibilityCurve(f_out, T_out, level, direction or found,
-                                 source if source is not None else (rec.source or "rig"),
-                                 meta)
+                                 source if source is not None else (rec.source or "rig"), meta, swept)
 
 
 def _analysis_windows(rec: Recording, n_periods: float) -> tuple[tuple[float, float], int, int]:
@@ -192,18 +193,14 @@ def _direction(rec: Recording, f_out: np.ndarray, span: float) -> str:
     return "up" if up_travel >= down_travel else "down"
 
 
-def _meta(rec: Recording, w: dict, idx: np.ndarray, swept: dict, mode: str, band, window: int, hop: int,
+def _meta(rec: Recording, w: dict, idx: np.ndarray, mode: str, band, window: int, hop: int,
           t_out: np.ndarray) -> dict:
-    """Steps 5-6: ``curve.meta``: the measured level and its spread, the sweep as run, every window's fit."""
+    """Step 5: ``curve.meta``: the level's spread, every window's fit (the sweep as run is ``curve.protocol``)."""
     fs = rec.sample_rate
     base_amp = w["base_amplitude"][idx]
     return {
-        "level_g_measured": swept["level_g_measured"],
         "level_spread": float((np.percentile(base_amp, 95) - np.percentile(base_amp, 5)) / np.median(base_amp)),
-        "g_n": rec.g_n,
         "mode": mode,
-        "sweep_rate_hz_s": swept["rate_hz_s"] if mode == "continuous" else float("nan"),
-        "protocol": swept,
         "band_hz": band,
         "window_s": window / fs,
         "hop_s": hop / fs,

@@ -1,15 +1,16 @@
 """How a recording was swept, measured from its tracked drive frequency: the protocol as it was run.
 
 :func:`measure_sweep` takes the drive frequency of the analysis windows (Hz) against their centre times (s)
-and returns the ``curve.meta["protocol"]`` dict of a curve read from a recording:
+and returns the :class:`~classifier.protocol.Protocol` of a curve read from a recording (``curve.protocol``;
+:mod:`classifier.rig.sweep` adds the measured level and g_n):
 
 ``kind``
     ``"sweep"`` (continuous) or ``"stepped"`` (dwells at constant frequency).
 ``direction``
     ``"up"`` or ``"down"`` (the trend of the frequency).
-``f_low_hz``, ``f_high_hz``
-    the frequency range the curve actually covers (its lowest and highest point).
-``rate_hz_s``
+``f_low``, ``f_high``
+    the frequency range the curve actually covers (its lowest and highest point), Hz.
+``rate_hz_per_s``
     sweep rate (Hz/s, > 0): the slope of a straight line fitted to frequency against time, robustly
     (points more than 5 scaled MADs off the line are left out, then refitted). None for a stepped sine.
 ``rate_fit_rms_hz``
@@ -17,22 +18,24 @@ and returns the ``curve.meta["protocol"]`` dict of a curve read from a recording
     within :data:`LINEAR_RMS_HZ` + :data:`LINEAR_RMS_REL` x span, else ``"log"`` when ln f against time fits
     at least three times better (an exponential sweep, ``log_rate_per_s`` = d ln f / dt, 1/s), else
     ``"irregular"``.
-``f_start_hz``, ``f_stop_hz``
+``swept``, :meth:`~classifier.protocol.Protocol.start_stop`
     the fitted line at the record's first and last sample: the band the drive swept, including the ends
     the processing drops (for a stepped sine: the first and last dwell's frequency).
-``dwell_s``, ``step_hz``
+``dwell``, ``step``
     stepped sine: mean dwell (s) between the changes of frequency (each change midway between the last window
     of one dwell and the first of the next; first to last change over their number less one, so the record's
     cut ends do not enter) and median frequency step (Hz); else None.
-``level_g``, ``level_g_measured``, ``g_n``
-    nominal and measured base level (g) and the value of one g (m/s^2) used to convert it.
+
+:func:`table_protocol` is the protocol of a processed curve (a curve table: no time).
 
 Example
 -------
 >>> import numpy as np
+
+from ..protocol import RATE_MEASURED, RATE_STATED, Protocol
 >>> t = np.linspace(0.1, 9.9, 200); f = 150.0 - 2.0 * t                      # a 2 Hz/s down-sweep
 >>> m = measure_sweep(t, f, t_start=0.0, t_stop=10.0)
->>> m["kind"], m["direction"], round(m["rate_hz_s"], 6), m["sweep_law"], round(m["f_start_hz"], 6)
+>>> m.kind, m.direction, round(m.rate_hz_per_s, 6), m.sweep_law, round(m.start_stop()[0], 6)
 ('sweep', 'down', 2.0, 'linear', 150.0)
 """
 from __future__ import annotations
@@ -71,8 +74,8 @@ def _dwell(t: np.ndarray, groups: list[np.ndarray], centres: np.ndarray) -> floa
 
 
 def measure_sweep(t: np.ndarray, f: np.ndarray, *, t_start: float, t_stop: float,
-                  dwell_groups: list[np.ndarray] | None = None, direction: str | None = None) -> dict:
-    """The sweep as measured (see the module docstring for the keys).
+                  dwell_groups: list[np.ndarray] | None = None, direction: str | None = None) -> Protocol:
+    """The sweep as measured (see the module docstring for the fields; no level: ``levels_g`` is empty).
 
     Parameters
     ----------
@@ -83,43 +86,43 @@ def measure_sweep(t: np.ndarray, f: np.ndarray, *, t_start: float, t_stop: float
     """
     t = np.asarray(t, float)
     f = np.asarray(f, float)
-    out = {"kind": "sweep", "direction": direction, "f_low_hz": float(np.min(f)), "f_high_hz": float(np.max(f)),
-           "rate_hz_s": None, "rate_fit_rms_hz": None, "sweep_law": None, "log_rate_per_s": None,
-           "f_start_hz": None, "f_stop_hz": None, "dwell_s": None, "step_hz": None}
+    lo, hi = float(np.min(f)), float(np.max(f))
     if dwell_groups is not None:
         centres = np.array([np.mean(t[g]) for g in dwell_groups])
         freqs = np.array([np.median(f[g]) for g in dwell_groups])
-        out.update(kind="stepped", f_start_hz=float(freqs[0]), f_stop_hz=float(freqs[-1]),
-                   dwell_s=_dwell(t, dwell_groups, centres),
-                   step_hz=float(np.median(np.abs(np.diff(freqs)))))
         if direction is None:
-            out["direction"] = "up" if freqs[-1] >= freqs[0] else "down"
-        return out
+            direction = "up" if freqs[-1] >= freqs[0] else "down"
+        return Protocol("stepped", lo, hi, direction, None, _dwell(t, dwell_groups, centres), (), None,
+                        step=float(np.median(np.abs(np.diff(freqs)))), swept=_band(freqs[0], freqs[-1]))
     a, b, rms, _ = _robust_line(t, f)
     span = float(np.max(f) - np.min(f))
-    law = "linear"
+    law, log_rate = "linear", None
     if rms > LINEAR_RMS_HZ + LINEAR_RMS_REL * span:
         law = "irregular"
         if np.all(f > 0):
             la, lb, _, keep = _robust_line(t, np.log(f))
             log_rms = float(np.sqrt(np.mean((f[keep] - np.exp(la + lb * t[keep])) ** 2)))
             if log_rms * 3 <= rms:
-                law = "log"
-                out["log_rate_per_s"] = abs(lb)
-    out.update(rate_hz_s=abs(b), rate_fit_rms_hz=rms, sweep_law=law, f_start_hz=a + b * t_start,
-               f_stop_hz=a + b * t_stop)
+                law, log_rate = "log", abs(lb)
     if direction is None:
-        out["direction"] = "up" if b >= 0 else "down"
-    return out
+        direction = "up" if b >= 0 else "down"
+    rate = abs(b) if abs(b) > 0 else None
+    return Protocol("sweep", lo, hi, direction, rate, None, (), None, swept=_band(a + b * t_start, a + b * t_stop),
+                    sweep_law=law, rate_fit_rms_hz=rms, log_rate_per_s=log_rate,
+                    rate_source=RATE_MEASURED if rate is not None else None)
+
+
+def _band(start: float, stop: float) -> tuple[float, float] | None:
+    """(low, high) of a drive's start and stop frequencies (None when they are one)."""
+    lo, hi = sorted((float(start), float(stop)))
+    return (lo, hi) if hi > lo else None
 
 
 def table_protocol(frequency: np.ndarray, direction: str, level_g: float, g_n: float | None,
-                   rate_hz_s: float | None = None) -> dict:
-    """The ``meta["protocol"]`` of a processed curve (no time): the covered range, the direction and level;
-    the kind and rate are unknown (None) unless the table states a rate (Hz/s)."""
+                   rate_hz_per_s: float | None = None) -> Protocol:
+    """The protocol of a processed curve (no time): the covered range, the direction and level; the kind
+    and rate are unknown (None) unless the table states a rate (Hz/s): then a sweep at that rate."""
     f = np.asarray(frequency, float)
-    rate = None if rate_hz_s is None or not np.isfinite(rate_hz_s) else abs(float(rate_hz_s))
-    return {"kind": None, "direction": direction, "f_low_hz": float(np.nanmin(f)), "f_high_hz": float(np.nanmax(f)),
-            "rate_hz_s": rate, "rate_fit_rms_hz": None, "sweep_law": None, "log_rate_per_s": None,
-            "f_start_hz": None, "f_stop_hz": None, "dwell_s": None, "step_hz": None,
-            "level_g": float(level_g), "level_g_measured": None, "g_n": g_n}
+    rate = None if rate_hz_per_s is None or not np.isfinite(rate_hz_per_s) else abs(float(rate_hz_per_s))
+    return Protocol("sweep" if rate is not None else None, float(np.nanmin(f)), float(np.nanmax(f)), direction,
+                    rate, None, (float(level_g),), g_n, rate_source=RATE_STATED if rate is not None else None)
