@@ -13,7 +13,7 @@ from classifier.features import FEATURE_NAMES, FEATURES, compute_features
 from classifier.model.dataset import severity_of
 
 #: a faster protocol than the rig's (4 Hz/s, 0.1 Hz points): enough for the plumbing, ~0.05 s per sweep
-FAST = dict(f_low=115.0, f_high=150.0, rate=4.0, resolution=0.1)
+FAST = dict(f_low=115.0, f_high=150.0, rate_hz_per_s=4.0, resolution=0.1)
 
 
 def clamp_of_torque(torque, rng):
@@ -44,10 +44,11 @@ def write_parquet(frame, path, spec=None):
 def fmu_curves():
     """Curves of 24 scattered assemblies (torques cycling over the three classes), 1 g and 2 g, up and down."""
     from classifier.fmu import ClampPipe
-    from classifier.fmu.rig_protocol import SweepProtocol, run_sweep
+    from classifier.fmu.rig_protocol import run_sweep
+    from classifier.protocol import Protocol
 
     rng = np.random.default_rng(7)
-    proto = SweepProtocol(**FAST)
+    proto = Protocol.sweep(**FAST)
     torques = np.tile([1.0, 2.0, 4.0, 6.0, 9.0, 11.0], 4) * np.exp(0.05 * rng.standard_normal(24))
     out = []
     with ClampPipe() as fmu:

@@ -8,14 +8,15 @@ def rows_through_fmu(clamp_for) -> dict:
     """The paper's protocol (110-150 Hz up-sweep at 1 Hz/s, g = 9.8 m/s^2) through the FMU for every row of
     Tables 3-5; ``clamp_for(torque)`` gives the FMU parameters of the clamp at that torque (N m)."""
     from classifier.fmu import ClampPipe
-    from classifier.fmu.rig_protocol import SweepProtocol, run_sweep
+    from classifier.fmu.rig_protocol import run_sweep
+    from classifier.protocol import Protocol
     from classifier.paper_data import rig_tables
 
     rows = {}
     with ClampPipe(2) as fmu:
         for _, row in rig_tables().iterrows():
             curve, status, message = run_sweep(fmu, clamp_for(float(row.torque_nm)), float(row.level_g), "up",
-                                               SweepProtocol(tolerance=1e-8))
+                                               Protocol.sweep(tolerance=1e-8))
             assert status == "ok", message
             rows[(row.torque_nm, row.level_g)] = (curve.peak(), (row.frequency_hz, row.transmissibility))
     return rows

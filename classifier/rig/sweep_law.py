@@ -31,8 +31,6 @@ and returns the :class:`~classifier.protocol.Protocol` of a curve read from a re
 Example
 -------
 >>> import numpy as np
-
-from ..protocol import RATE_MEASURED, RATE_STATED, Protocol
 >>> t = np.linspace(0.1, 9.9, 200); f = 150.0 - 2.0 * t                      # a 2 Hz/s down-sweep
 >>> m = measure_sweep(t, f, t_start=0.0, t_stop=10.0)
 >>> m.kind, m.direction, round(m.rate_hz_per_s, 6), m.sweep_law, round(m.start_stop()[0], 6)
@@ -41,6 +39,8 @@ from ..protocol import RATE_MEASURED, RATE_STATED, Protocol
 from __future__ import annotations
 
 import numpy as np
+
+from ..protocol import RATE_MEASURED, RATE_STATED, Protocol
 
 LINEAR_RMS_HZ = 0.02     # Hz: residual of a linear sweep's fit allowed for noise in the tracked frequency
 LINEAR_RMS_REL = 0.002   # of the span: a log sweep over 110-150 Hz leaves ~0.4 Hz RMS (1 % of the span)

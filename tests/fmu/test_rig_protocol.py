@@ -6,7 +6,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from classifier.fmu import ClampPipe
-from classifier.fmu.rig_protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
+from classifier.fmu.rig_protocol import run_stepped, run_sweep
+from classifier.protocol import Protocol
 
 G = 9.8
 
@@ -50,7 +51,7 @@ def scipy_stepped(p, level_g, freqs, dwell):
 
 def test_stepped_linear_matches_closed_form(fmu):
     m, k, c = 0.162, 1.2e5, 5.4
-    proto = SteppedSineProtocol(120.0, 150.0, step=0.5, dwell=0.6, g_n=G, tolerance=1e-8)
+    proto = Protocol.stepped(120.0, 150.0, step=0.5, dwell=0.6, g_n=G, tolerance=1e-8)
     for direction in ("up", "down"):
         curve, status, _ = run_stepped(fmu, {"spring": 1, "m": m, "k": k, "c": c, "b": 0.0, "F_c": 0.0},
                                        1.0, direction, proto)
@@ -60,7 +61,7 @@ def test_stepped_linear_matches_closed_form(fmu):
 
 def test_stepped_carries_the_state_through_a_jump(fmu):
     p = {"m": 0.162, "k": 1.2e5, "c": 3.0, "b": -1.0e10, "F_c": 0.0, "v_eps": 0.01}
-    proto = SteppedSineProtocol(127.0, 139.0, step=0.5, dwell=0.3, g_n=G, tolerance=1e-8)
+    proto = Protocol.stepped(127.0, 139.0, step=0.5, dwell=0.3, g_n=G, tolerance=1e-8)
     curves = {}
     for direction in ("up", "down"):
         curve, status, msg = run_stepped(fmu, {"spring": 1, **p}, 2.0, direction, proto)
@@ -74,13 +75,13 @@ def test_stepped_carries_the_state_through_a_jump(fmu):
 
 
 def test_stepped_reports_an_escape(fmu):
-    proto = SteppedSineProtocol(125.0, 140.0, step=0.5, dwell=0.3, g_n=G)
+    proto = Protocol.stepped(125.0, 140.0, step=0.5, dwell=0.3, g_n=G)
     curve, status, msg = run_stepped(fmu, {"spring": 1, "m": 0.162, "k": 1.2e5, "c": 3.0, "b": -1e11},
                                      20.0, "up", proto)
     assert curve is None and status == "escape" and "escaped" in msg
     # the instance is usable afterwards, by either protocol
     curve, status, _ = run_sweep(fmu, {"spring": 1, "b": 0.0}, 1.0, "up",
-                                 SweepProtocol(125.0, 145.0, rate=4.0, tolerance=1e-6))
+                                 Protocol.sweep(125.0, 145.0, rate_hz_per_s=4.0, tolerance=1e-6))
     assert status == "ok" and len(curve.frequency) > 50
 
 

@@ -13,8 +13,8 @@ def test_default_spec_is_the_training_set():
     s = load_spec(DEFAULT)
     assert s.samples == 10_000
     assert s.excitation.levels_g == (1.0, 2.0)
-    assert s.protocol.kind == "sweep" and s.protocol.rate == 1.0 and s.protocol.directions == ("up",)
-    assert (s.protocol.f_low, s.protocol.f_high) == (110.0, 150.0)
+    assert s.protocol.kind == "sweep" and s.protocol.rate_hz_per_s == 1.0 and s.protocol.directions == ("up",)
+    assert s.protocol.swept == (110.0, 150.0) and (s.protocol.f_low, s.protocol.f_high) == (111.0, 149.0)
     assert (s.torque.distribution, s.torque.low, s.torque.high) == ("log-uniform", 0.5, 12.0)
     assert s.curve_keys() == ["up_1g", "up_2g"]
     np.testing.assert_allclose(s.grid, np.arange(111.0, 149.05, 0.1), atol=1e-9)

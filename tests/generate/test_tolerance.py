@@ -3,7 +3,9 @@ import numpy as np
 import pytest
 
 from classifier.fmu import ClampPipe
-from classifier.fmu.rig_protocol import SweepProtocol, run_sweep
+from dataclasses import replace
+
+from classifier.fmu.rig_protocol import run_sweep
 from classifier.generate.spec import load_spec
 from classifier.physics.clamp_law import clamp_parameters
 
@@ -19,7 +21,7 @@ def test_default_tolerance_is_converged(fmu2, torque):
     with ClampPipe(2, path=fmu2) as fmu:
         for level in spec.excitation.levels_g:
             curves = [run_sweep(fmu, clamp, level, "up",
-                                SweepProtocol(p.f_low, p.f_high, p.rate, p.resolution, spec.excitation.g_n, tol))[0]
+                                replace(p, tolerance=tol))[0]
                       for tol in (p.tolerance, 1e-10)]
             coarse, fine = (c.on_grid(spec.grid) for c in curves)
             assert np.max(np.abs(coarse / fine - 1)) < 1e-3

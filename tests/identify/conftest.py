@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from classifier.fmu import ClampPipe
-from classifier.fmu.rig_protocol import SweepProtocol, run_sweep
+from classifier.fmu.rig_protocol import run_sweep
+from classifier.protocol import Protocol
 from classifier.identify import identify, law_model
 from classifier.physics.clamp import ClampParameters
 
@@ -19,7 +20,7 @@ def make_curves(clamp: dict, seed: int, levels=((1.0, 0.1), (2.0, 0.05)), direct
     with ClampPipe(2) as fmu:
         for level, resolution in levels:
             curve, status, message = run_sweep(fmu, clamp, level, direction,
-                                               SweepProtocol(120.0, 150.0, 1.0, resolution, G_N, 1e-7))
+                                               Protocol.sweep(120.0, 150.0, 1.0, resolution, G_N, 1e-7))
             assert status == "ok", message
             curve.transmissibility = curve.transmissibility * (1 + NOISE * rng.standard_normal(curve.frequency.size))
             curve.source = f"fmu-{level:g}g"

@@ -28,7 +28,7 @@ def test_round_trip_of_curve_table(linear_curves, tables):
     assert c.level_g == linear_curves[0].level_g and c.direction == "up"
     assert np.allclose(c.frequency, linear_curves[0].frequency, rtol=1e-8, atol=0)   # 8 significant digits
     assert np.allclose(c.transmissibility, linear_curves[0].transmissibility, rtol=1e-7, atol=0)
-    assert c.meta["sweep_rate_hz_s"] == linear_curves[0].meta["rate_hz_per_s"]
+    assert c.protocol.rate_hz_per_s == linear_curves[0].protocol.rate_hz_per_s
 
 
 def test_identify_json_fmu_and_plot(tables, tmp_path, capsys):

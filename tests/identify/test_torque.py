@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from classifier.fmu import ClampPipe
-from classifier.fmu.rig_protocol import SweepProtocol, run_sweep
+from classifier.fmu.rig_protocol import run_sweep
+from classifier.protocol import Protocol
 from classifier.identify import fit_torque, law_model, severity
 from classifier.units import G_STANDARD as G_N
 from classifier.identify.torque import physics_torque
@@ -41,7 +42,7 @@ def _fmu_curves(params: dict, seed: int):
     out = []
     with ClampPipe(2) as fmu:
         for level in (1.0, 2.0):
-            c, status, msg = run_sweep(fmu, params, level, "up", SweepProtocol(110.0, 150.0, 1.0, 0.05, G_N, 3e-6))
+            c, status, msg = run_sweep(fmu, params, level, "up", Protocol.sweep(110.0, 150.0, 1.0, 0.05, G_N, 3e-6))
             assert status == "ok", msg
             keep = (c.frequency >= 111.0) & (c.frequency <= 149.0)
             c.frequency, c.transmissibility = c.frequency[keep], c.transmissibility[keep]
@@ -109,5 +110,5 @@ def test_one_sweep_rate_for_every_path():
     via_identify = load_curve_files(files)
     for a, b in zip(direct, via_identify):
         assert sweep_setup(a) == sweep_setup(b)
-        assert sweep_setup(a).rate == pytest.approx(2.0, abs=0.01)
-    assert all(c.meta["rate_source"] == "measured by the rig reader" for c in with_sweep_rate(direct))
+        assert sweep_setup(a).rate_hz_per_s == pytest.approx(2.0, abs=0.01)
+    assert all(c.protocol.rate_source == "measured by the rig reader" for c in with_sweep_rate(direct))

@@ -1,5 +1,6 @@
 """check_protocol: one reason per kind of mismatch, naming the file and both values; none for a match."""
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -7,12 +8,12 @@ import pytest
 
 from classifier.curves import TransmissibilityCurve
 from classifier.model.protocol_domain import (BAND_TOL_HZ, LEVEL_TOL, RATE_TOL, assess_protocol, check_protocol,
-                                              crop_to_band, protocol_warnings)
+                                              crop_to_band, load_protocol, protocol_warnings, trained_protocol)
 from classifier.protocol import Protocol
 from classifier.rig import load_curves
 
 ROOT = Path(__file__).resolve().parents[2]
-DEFAULT = Protocol.from_spec(ROOT / "datasets" / "specs" / "default.toml")   # 111-149 Hz, up, 1 Hz/s, 1 g & 2 g
+DEFAULT = load_protocol(ROOT / "datasets" / "specs" / "default.toml")   # 111-149 Hz, up, 1 Hz/s, 1 g & 2 g
 
 
 def test_matching_recording_has_no_reason(sdof_curve):
@@ -20,7 +21,7 @@ def test_matching_recording_has_no_reason(sdof_curve):
     assert check_protocol(curves, DEFAULT) == []
     assert protocol_warnings(curves, DEFAULT) == []
     check = assess_protocol(curves, DEFAULT)
-    assert check.ok and check.measured.rate == pytest.approx(1.0, rel=0.01)
+    assert check.ok and check.measured.rate_hz_per_s == pytest.approx(1.0, rel=0.01)
     json.dumps(check.as_dict())
 
 
@@ -62,8 +63,7 @@ def test_band_not_covering_the_grid(sdof_curve):
     # a sweep a little wider than the grid on both sides is fine, and one short by less than the tolerance
     assert check_protocol([sdof_curve(1.0, f_low=105.0, f_high=155.0)], DEFAULT) == []
     short = TransmissibilityCurve(np.linspace(111 + 0.5 * BAND_TOL_HZ, 149, 50), np.ones(50), 1.0, "up", "t.csv",
-                                  {"protocol": {**c.meta["protocol"], "f_low_hz": 111 + 0.5 * BAND_TOL_HZ,
-                                                "f_high_hz": 149.0}})
+                                  protocol=replace(c.protocol, f_low=111 + 0.5 * BAND_TOL_HZ, f_high=149.0))
     assert check_protocol([short], DEFAULT) == []
 
 
@@ -127,7 +127,7 @@ def test_sample_files_against_the_shipped_model():
     rate and band; the down-sweep also for its direction."""
     from classifier.default_model import default_model_path
 
-    trained = Protocol.from_model(default_model_path(build=False))
+    trained = trained_protocol(default_model_path(build=False))
     assert trained == DEFAULT
     reasons = check_protocol(load_curves(ROOT / "datasets" / "rig_samples" / "sweep_1g_down.mat"), trained)
     assert len(reasons) == 3

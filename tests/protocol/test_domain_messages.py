@@ -34,11 +34,14 @@ def test_no_warning_when_the_model_kind_is_unknown_too():
     assert protocol_warnings([table()], unknown) == []
 
 
-def test_unknown_excitation_named_in_a_refusal():
-    stepped = Protocol("stepped", 111.0, 149.0, "up", None, 0.5, (1.0, 2.0), 9.8, step=0.5)
-    c = table(meta={"protocol": {"kind": "chirp-ish", "f_low_hz": 110.0, "f_high_hz": 150.0, "level_g": 1.0}})
-    assert check_protocol([c], stepped) == ["t.csv (1 g, up): an unknown excitation; the model was trained on a "
-                                            "stepped sine"]
+def test_an_unknown_kind_of_excitation_is_refused_where_the_curve_is_made():
+    """An old ``meta["protocol"]`` naming a kind that is neither sweep nor stepped sine: the curve cannot be
+    made (the one protocol type has two kinds and "unknown"), with the field and the value named."""
+    from classifier.protocol import ProtocolError
+
+    with pytest.raises(ProtocolError, match=r"^Protocol.kind must be one of \('sweep', 'stepped'\) or None, "
+                                            r"not 'chirp-ish'$"):
+        table(meta={"protocol": {"kind": "chirp-ish", "f_low_hz": 110.0, "f_high_hz": 150.0, "level_g": 1.0}})
 
 
 def test_level_in_the_curves_g_when_the_model_has_none():

@@ -12,7 +12,7 @@ import classifier.model.on_demand as on_demand
 from classifier.generate.spec import parse_spec
 from classifier.model.on_demand import (OnDemandError, cache_key, model_for_protocol, protocol_spec_text,
                                         quantised_rate)
-from classifier.model.protocol_domain import check_protocol
+from classifier.model.protocol_domain import check_protocol, load_protocol, trained_protocol
 from classifier.protocol import Protocol
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -29,15 +29,15 @@ def test_spec_for_a_protocol():
     base = parse_spec(BASE.read_text())
     assert spec.samples == 60 and spec.seed == base.seed and spec.scatter == base.scatter
     assert spec.noise_rel == base.noise_rel and spec.torque == base.torque
-    assert (spec.protocol.kind, spec.protocol.rate, spec.protocol.directions) == ("sweep", 4.0, ("up",))
-    assert (spec.protocol.f_low, spec.protocol.f_high) == (125.0, 145.0)
+    assert (spec.protocol.kind, spec.protocol.rate_hz_per_s, spec.protocol.directions) == ("sweep", 4.0, ("up",))
+    assert spec.protocol.swept == (125.0, 145.0)
     assert spec.grid[0] == pytest.approx(126.1) and spec.grid[-1] == pytest.approx(143.9)   # inside 126.03-143.97
     assert spec.excitation.levels_g == (1.0, 2.0) and spec.excitation.g_n == 9.80665
     down = Protocol("stepped", 120.0, 140.0, "down", None, 0.4, (1.5,), None, step=0.2)
     s2 = parse_spec(protocol_spec_text(down, BASE, samples=10))
     assert (s2.protocol.kind, s2.protocol.dwell, s2.protocol.step, s2.protocol.directions) == \
         ("stepped", 0.4, 0.2, ("down",))
-    assert (s2.protocol.f_low, s2.protocol.f_high) == (119.0, 141.0)      # no known sweep band: 1 Hz outside
+    assert s2.protocol.swept == (119.0, 141.0)      # no known sweep band: 1 Hz outside
     assert s2.excitation.g_n == base.excitation.g_n                       # unknown g_n: the base spec's
     assert tomllib.loads(text)["dataset"]["name"] == "default-protocol"
 
@@ -55,7 +55,7 @@ def test_quantised_rate():
 
 def test_cache_key(monkeypatch):
     a = protocol_spec_text(FAST, BASE, 60)
-    b = protocol_spec_text(Protocol(**{**FAST.__dict__, "rate": 2.0}), BASE, 60)
+    b = protocol_spec_text(Protocol(**{**FAST.__dict__, "rate_hz_per_s": 2.0}), BASE, 60)
     assert cache_key(a) == cache_key(a) != cache_key(b)
     assert cache_key(a) != cache_key(protocol_spec_text(FAST, BASE, 61))
     before = cache_key(a)
@@ -83,9 +83,9 @@ def test_build_and_what_it_leaves(built):
     assert path.parent == cache / "protocol-models" and path.suffix == ".clamp-model"
     assert _leftovers(cache) == sorted([path.name, path.stem + ".toml"])     # the model and its spec only
     model = load_model(path)
-    assert model.info["protocol"]["rate"] == FAST.rate
-    trained = Protocol.from_model(path)
-    assert (trained.rate, trained.direction, trained.levels_g) == (4.0, "up", (1.0, 2.0))
+    assert model.info["protocol"]["rate_hz_per_s"] == FAST.rate_hz_per_s
+    trained = trained_protocol(path)
+    assert (trained.rate_hz_per_s, trained.direction, trained.levels_g) == (4.0, "up", (1.0, 2.0))
     assert (trained.f_low, trained.f_high, trained.swept) == (pytest.approx(126.1), pytest.approx(143.9),
                                                               (125.0, 145.0))
 
@@ -94,8 +94,8 @@ def test_recording_of_that_protocol_is_inside_its_model(built, sdof_curve):
     """The recording that asked for the model passes its check; against the default model it did not."""
     _, path, _ = built
     curves = [sdof_curve(1.0, "up", 125.0, 145.0, 4.0), sdof_curve(2.0, "up", 125.0, 145.0, 4.0)]
-    assert check_protocol(curves, Protocol.from_model(path)) == []
-    assert check_protocol(curves, Protocol.from_spec(BASE)) != []
+    assert check_protocol(curves, trained_protocol(path)) == []
+    assert check_protocol(curves, load_protocol(BASE)) != []
 
 
 def test_second_call_is_a_cache_hit(built, monkeypatch):
@@ -142,7 +142,7 @@ def test_two_processes_build_once(built, tmp_path, monkeypatch):
         shutil.copyfile(data, out)
 
     monkeypatch.setattr(on_demand, "_generate", fake)
-    other = Protocol(**{**FAST.__dict__, "rate": 3.0})
+    other = Protocol(**{**FAST.__dict__, "rate_hz_per_s": 3.0})
     results = []
     threads = [threading.Thread(target=lambda: results.append(
         model_for_protocol(other, BASE, cache_dir=tmp_path / "c", **TINY))) for _ in range(2)]

@@ -13,7 +13,6 @@ from classifier.model.protocol_study_data import Sizes, ensure_data
 from classifier.model.protocol_study_report import write_markdown
 from classifier.model.protocol_study_specs import (CANDIDATES, SETTLING_S, curve_seconds, rig_minutes, spec_text,
                                                    with_changes)
-from classifier.protocol import Protocol
 
 
 @pytest.mark.parametrize("name", list(CANDIDATES))
@@ -21,9 +20,9 @@ def test_candidate_specs_say_the_protocol(name):
     c = CANDIDATES[name]
     for paired in (False, True):
         spec = parse_spec(spec_text(c, 10, 3, paired), f"{name}.toml")
-        p = Protocol.from_spec(spec)
+        p = spec.protocol
         assert (p.kind, p.direction, p.levels_g, p.swept) == (c.kind, c.direction, c.levels_g, (c.f_low, c.f_high))
-        assert p.rate == (c.rate if c.kind == "sweep" else None)
+        assert p.rate_hz_per_s == (c.rate if c.kind == "sweep" else None)
         assert (spec.pairs is not None) == paired and spec.samples == 10 and spec.seed == 3
         assert spec.grid[0] == c.f_low + 1 and spec.grid[-1] == pytest.approx(c.f_high - 1)
 

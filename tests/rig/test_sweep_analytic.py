@@ -21,8 +21,8 @@ def test_pure_tones_exact():
     np.testing.assert_allclose(c.frequency, 120 + 4.0 * tc, atol=1e-3)
     np.testing.assert_allclose(c.transmissibility, 2.0 + 0.5 * tc, rtol=2e-4)
     np.testing.assert_allclose(c.meta["windows"]["lag"], -0.4, atol=1e-3)
-    assert c.meta["level_g_measured"] == pytest.approx(1.5, rel=1e-4) and c.level_g == 1.5
-    assert c.meta["sweep_rate_hz_s"] == pytest.approx(4.0, rel=1e-3)
+    assert c.protocol.levels_g[0] == pytest.approx(1.5, rel=1e-4) and c.level_g == 1.5
+    assert c.protocol.rate_hz_per_s == pytest.approx(4.0, rel=1e-3)
 
 
 @pytest.mark.parametrize("rate", [0.5, 1.0])
@@ -71,7 +71,7 @@ def test_level_direction_and_overrides():
     rec = chirp_recording(135.0, 0.02, 0.97, 140.0, 132.0, 4.0, 5000.0)
     c = sweep_to_curve(rec)
     assert c.direction == "down" and c.level_g == 1.0
-    assert c.meta["level_g_measured"] == pytest.approx(0.97, rel=1e-3)
+    assert c.protocol.levels_g[0] == pytest.approx(0.97, rel=1e-3)
     c2 = sweep_to_curve(rec, level_g=1.25, direction="up", source="x")
     assert c2.level_g == 1.25 and c2.direction == "up" and c2.meta["direction_found"] == "down" and c2.source == "x"
     assert [nominal_level(x) for x in (0.96, 1.04, 1.96, 0.333)] == [1.0, 1.0, 2.0, 0.33]
@@ -108,5 +108,5 @@ def test_known_ratio_any_setting(fs, ratio, lag, dc, level, f0, rate):
     c = sweep_to_curve(Recording(base, ratio * level * G_N * np.sin(th + lag) - dc, fs))
     np.testing.assert_allclose(c.transmissibility, ratio, rtol=1e-4)
     assert c.direction == ("up" if rate > 0 else "down")
-    assert c.meta["level_g_measured"] == pytest.approx(level, rel=1e-4)
+    assert c.protocol.levels_g[0] == pytest.approx(level, rel=1e-4)
     np.testing.assert_allclose(c.frequency, f_start + rate * c.meta["time_s"], atol=2e-3 * abs(rate) + 1e-3)

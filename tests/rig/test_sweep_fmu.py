@@ -36,7 +36,7 @@ def test_noise_offsets_harmonics_dropped(fmu_recording):
     assert np.isnan(rec.base).sum() == 40
     curve = sweep_to_curve(rec)
     check_peak(rec, curve)
-    assert curve.meta["level_g_measured"] == pytest.approx(1.0, abs=0.005)
+    assert curve.protocol.levels_g[0] == pytest.approx(1.0, abs=0.005)
 
 
 def test_harmonics_do_not_bias(fmu_recording):

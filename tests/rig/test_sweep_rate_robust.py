@@ -43,9 +43,9 @@ CASES = {
 def test_up_sweep_rate_within_one_percent(case, seed):
     t, f, total = tracked(110.0, 1.0, 40.0, seed=seed, **CASES[case])
     m = measure_sweep(t, f, t_start=0.0, t_stop=total)
-    assert m["rate_hz_s"] == pytest.approx(1.0, rel=0.01)
-    assert m["direction"] == "up" and m["sweep_law"] == "linear"
-    assert m["f_start_hz"] == pytest.approx(110.0, abs=0.1)      # the line at the record's first sample
+    assert m.rate_hz_per_s == pytest.approx(1.0, rel=0.01)
+    assert m.direction == "up" and m.sweep_law == "linear"
+    assert m.start_stop()[0] == pytest.approx(110.0, abs=0.1)      # the line at the record's first sample
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -53,9 +53,9 @@ def test_down_sweep_rate_within_one_percent(case):
     t, f, total = tracked(150.0, -2.0, 20.0, seed=3, **{**CASES[case], "dropout": (8.0, 10.0)}
                           if "dropout" in CASES[case] else CASES[case])
     m = measure_sweep(t, f, t_start=0.0, t_stop=total)
-    assert m["rate_hz_s"] == pytest.approx(2.0, rel=0.01)
-    assert m["direction"] == "down" and m["sweep_law"] == "linear"
-    assert m["f_start_hz"] == pytest.approx(150.0, abs=0.1)
+    assert m.rate_hz_per_s == pytest.approx(2.0, rel=0.01)
+    assert m.direction == "down" and m.sweep_law == "linear"
+    assert m.start_stop()[0] == pytest.approx(150.0, abs=0.1)
 
 
 @pytest.mark.parametrize("f0, rate, sweep_s, hold_s", [(110.0, 1.0, 40.0, 0.0), (110.0, 1.0, 40.0, 5.0),
@@ -65,4 +65,4 @@ def test_outliers_and_hold_do_not_enter_the_residual(f0, rate, sweep_s, hold_s):
     hold (a hold half shed leaves 0.05-0.1 Hz)."""
     t, f, total = tracked(f0, rate, sweep_s, hold_s=hold_s, outliers=12)
     m = measure_sweep(t, f, t_start=0.0, t_stop=total)
-    assert m["rate_fit_rms_hz"] == pytest.approx(0.005, rel=0.2)
+    assert m.rate_fit_rms_hz == pytest.approx(0.005, rel=0.2)
