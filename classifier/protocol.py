@@ -61,6 +61,8 @@ BAND_TOL_HZ = 0.15
 DWELL_TOL = 0.2
 STEP_TOL = 0.2
 
+#: Hz/s, the sweep rate taken for a curve that states none (the paper's protocol: 110-150 Hz at 1 Hz/s)
+RATE_DEFAULT = 1.0
 #: where a curve's sweep rate came from (``Protocol.rate_source``)
 RATE_GIVEN = "given"
 RATE_MEASURED = "measured by the rig reader"
@@ -180,6 +182,15 @@ class Protocol:
     def to_json(self) -> str:
         """Canonical JSON (sorted keys): the protocol's identity."""
         return json.dumps(self.as_dict(), sort_keys=True)
+
+    def with_rate(self, rate_hz_per_s: float | None = None) -> "Protocol":
+        """This protocol with its sweep rate known: its own (unless only assumed), else ``rate_hz_per_s``
+        (given), else :data:`RATE_DEFAULT` (assumed); ``rate_source`` says which."""
+        if rate_hz_per_s is not None and (self.rate_hz_per_s is None or self.rate_source == RATE_ASSUMED):
+            return replace(self, rate_hz_per_s=float(rate_hz_per_s), rate_source=RATE_GIVEN)
+        if self.rate_hz_per_s is None:
+            return replace(self, rate_hz_per_s=RATE_DEFAULT, rate_source=RATE_ASSUMED)
+        return self if self.rate_source is not None else replace(self, rate_source=RATE_GIVEN)
 
     def without_run_settings(self) -> "Protocol":
         """The rig's protocol alone: the FMU's ``resolution`` and ``tolerance`` left out."""

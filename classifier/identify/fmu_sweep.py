@@ -25,13 +25,13 @@ from ..curves import TransmissibilityCurve
 from ..fmu import ClampPipe
 from ..fmu.rig_protocol import run_sweep
 from ..physics.clamp import ClampParameters
-from ..protocol import RATE_ASSUMED, RATE_GIVEN, Protocol, protocol_of
+from ..protocol import RATE_ASSUMED, RATE_DEFAULT as RATE_PAPER, Protocol, protocol_of
 from ..units import G_STANDARD as G_N
 
 __all__ = ["FmuSweeper", "sweep_setup", "sweep_rate", "with_sweep_rate", "RATE_DEFAULT"]
 
 #: Hz/s, sweep rate assumed when a curve does not record one (the paper's protocol).
-RATE_DEFAULT = 1.0
+RATE_DEFAULT = RATE_PAPER
 
 
 def sweep_rate(curve: TransmissibilityCurve, default: float = RATE_DEFAULT) -> tuple[float, str]:
@@ -43,37 +43,30 @@ def sweep_rate(curve: TransmissibilityCurve, default: float = RATE_DEFAULT) -> t
     >>> sweep_rate(c)
     (2.0, 'measured by the rig reader')
     """
-    p = curve.protocol
-    if p is not None and p.rate_hz_per_s is not None:
-        return float(p.rate_hz_per_s), p.rate_source or RATE_GIVEN
-    return float(default), RATE_ASSUMED
+    p = protocol_of(curve)
+    if p.rate_hz_per_s is None:
+        return float(default), RATE_ASSUMED
+    p = p.with_rate()
+    return float(p.rate_hz_per_s), p.rate_source
 
 
 def with_sweep_rate(curves: Sequence[TransmissibilityCurve], rate: float | None = None) -> list[TransmissibilityCurve]:
-    """Copies of ``curves`` whose protocol states a rate: their own, else ``rate`` (Hz/s, given) if given, else
-    :data:`RATE_DEFAULT` (assumed); ``protocol.rate_source`` says where it came from."""
-    out = []
-    for c in curves:
-        p = protocol_of(c)
-        if p.rate_hz_per_s is None:
-            r, where = (float(rate), RATE_GIVEN) if rate is not None else sweep_rate(c)
-            p = replace(p, rate_hz_per_s=r, rate_source=where)
-        elif p.rate_source is None:
-            p = replace(p, rate_source=RATE_GIVEN)
-        out.append(c.with_protocol(p))
-    return out
+    """Copies of ``curves`` whose protocol states a rate (:meth:`~classifier.protocol.Protocol.with_rate`):
+    their own, else ``rate`` (Hz/s, given) if given, else :data:`RATE_DEFAULT` (assumed)."""
+    return [c.with_protocol(protocol_of(c).with_rate(rate)) for c in curves]
 
 
-def sweep_setup(curve: TransmissibilityCurve, rate: float | None = None, g_n: float | None = None) -> Protocol:
-    """The FMU run that re-makes ``curve``: a sweep over its band and the drive's, in its direction, at its
-    level, rate and g_n (explicit ``rate``/``g_n`` override the curve's), recording every 0.02-0.05 Hz."""
-    p = protocol_of(curve)
+def sweep_setup(curve: TransmissibilityCurve) -> Protocol:
+    """The FMU run that re-makes ``curve`` (one that :func:`classifier.identify.identification.check_curves`
+    passed: its protocol complete): a sweep over its band and the drive's, in its direction, at its level,
+    rate (else :data:`RATE_DEFAULT`) and g_n (else 9.80665 m/s^2), recording every 0.02-0.05 Hz."""
+    p = curve.protocol if curve.protocol is not None else protocol_of(curve)
     f = curve.frequency
     lo, hi = float(np.min(f)), float(np.max(f))
     if p.swept is not None:
         lo, hi = min(lo, p.swept[0]), max(hi, p.swept[1])
-    r = float(rate) if rate is not None else sweep_rate(curve)[0]
-    gn = float(g_n if g_n is not None else (p.g_n if p.g_n is not None else G_N))
+    r = float(p.rate_hz_per_s) if p.rate_hz_per_s is not None else RATE_DEFAULT
+    gn = float(p.g_n) if p.g_n is not None else G_N
     spacing = float(np.median(np.abs(np.diff(np.sort(f))))) if f.size > 1 else 0.05
     res = float(np.clip(spacing / 2.0, 0.02, 0.05))
     return Protocol("sweep", lo, hi, curve.direction, r, None, (float(curve.level_g),), gn, resolution=res)
@@ -86,7 +79,8 @@ class FmuSweeper:
     workers : FMU instances run side by side, one curve each, in threads (the FMU's C code runs without
         Python's lock); default: 2 when the machine has 2 or more cores, else 1. The answers do not depend
         on it (each sweep starts from the instance's reset).
-    ``n_runs`` counts the sweeps run (for reports).
+    ``n_runs`` counts the sweeps run (for reports); ``last_setups`` holds the runs of the last
+    :meth:`transmissibility` (:func:`sweep_setup`'s protocols).
     """
 
     def __init__(self, fmi_version: int = 2, tolerance: float = 1e-7, path=None, workers: int | None = None):
@@ -97,6 +91,7 @@ class FmuSweeper:
         self.tolerance = tolerance
         self.n_runs = 0
         self.last_status: list[tuple[str, str]] = []
+        self.last_setups: list[Protocol] = []
 
     def close(self):
         if self._pool is not None:
@@ -141,7 +136,7 @@ class FmuSweeper:
         """FMU transmissibility at each curve's frequencies (NaN for a curve whose run failed)."""
         setups = setups or [sweep_setup(c) for c in curves]
         out = []
-        self.last_status = []
+        self.last_status, self.last_setups = [], list(setups)
         for c, (sim, status, message) in zip(curves, self._runs(model, setups)):
             self.last_status.append((status, message))
             if sim is None:

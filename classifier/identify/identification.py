@@ -34,8 +34,8 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from ..curves import TransmissibilityCurve
-from .fmu_sweep import FmuSweeper, sweep_rate, sweep_setup
-from ..protocol import RATE_GIVEN, protocol_of
+from .fmu_sweep import FmuSweeper
+from ..protocol import protocol_of
 from ..physics.clamp import V_EPS_DEFAULT, ClampParameters
 from ..physics.clamp_law import M_PIPE as M_DEFAULT
 from ..physics.hb1_friction import EPS_HB1_MAX, hb1_sweep
@@ -147,33 +147,38 @@ def model_of(theta, mass: float, v_eps: float) -> ClampParameters:
     return ClampParameters.from_modal(f_n, zeta, alpha, max(F_c, 0.0), m=mass, v_eps=v_eps)
 
 
-def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2) -> list[TransmissibilityCurve]:
-    """Validate curves for identification; raises ValueError naming the problem.
+def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2, rate: float | None = None,
+                 g_n: float | None = None) -> list[TransmissibilityCurve]:
+    """Validate curves for identification and complete their protocol; raises ValueError naming the problem.
 
     Needs >= ``min_levels`` distinct levels, >= 8 finite positive points per curve, finite positive level_g.
+    Each curve's protocol gets its sweep rate (its own, else ``rate`` Hz/s given, else the paper's 1 Hz/s
+    assumed: :meth:`classifier.protocol.Protocol.with_rate`) and ``g_n`` (m/s^2) where it states none.
     Non-finite or non-positive points are dropped, and so are the points of the first SETTLE_S = 0.5 s of
-    the sweep at its rate (:func:`classifier.identify.fmu_sweep.sweep_rate`; its start transient, ~7 time
-    constants at zeta = 0.017); the drive's band is kept in ``protocol.swept`` (the reader's, else the
-    curve's own) so the FMU re-runs the whole sweep from rest.
-    Returns copies (``meta["trimmed"] = True``); a curve already trimmed passes through.
+    the sweep at that rate (its start transient, ~7 time constants at zeta = 0.017); the drive's band is kept
+    in ``protocol.swept`` (the reader's, else the curve's own) so the FMU re-runs the whole sweep from rest.
+    Returns copies (``meta["trimmed"] = True``); a curve already trimmed passes through (given a rate where
+    its own was only assumed).
     """
     out = []
     for i, c in enumerate(curves):
         name = c.source or f"curve {i}"
+        p = protocol_of(c).with_rate(rate)
+        if g_n is not None and p.g_n is None:
+            p = replace(p, g_n=float(g_n))
         if c.meta.get("trimmed"):
-            out.append(c)
+            out.append(c if p == c.protocol else replace(c, protocol=p))
             continue
         if not (np.isfinite(c.level_g) and c.level_g > 0):
             raise ValueError(f"{name}: level_g must be a positive number of g, got {c.level_g!r}")
         ok = np.isfinite(c.frequency) & np.isfinite(c.transmissibility) & (c.transmissibility > 0) & (c.frequency > 0)
         f, T = c.frequency[ok], c.transmissibility[ok]
         meta = dict(c.meta or {})
-        p = protocol_of(c)
         if f.size:
             if p.swept is None and f.max() > f.min():
                 p = replace(p, swept=(float(f.min()), float(f.max())))
-            start = p.start_stop(c.direction)[0] if p.swept is not None else float(f[0])
-            keep = np.abs(f - start) > SETTLE_S * sweep_rate(c)[0]
+            start = float(f[0]) if p.swept is None else p.swept[0] if c.direction == "up" else p.swept[1]
+            keep = np.abs(f - start) > SETTLE_S * p.rate_hz_per_s
             f, T = f[keep], T[keep]
         if f.size < 8:
             raise ValueError(f"{name}: needs at least 8 finite positive points after the first {SETTLE_S} s "
@@ -374,8 +379,7 @@ def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = 
     every free parameter, judged (and the covariance taken) on a new finite-difference Jacobian;
     at most ``max_iterations`` steps.
     """
-    curves = check_curves(curves)
-    setups = [sweep_setup(c, rate=rate, g_n=g_n) for c in curves]
+    curves = check_curves(curves, rate=rate, g_n=g_n)
     sig = np.sqrt(np.clip(np.diag(start.cov), 0, None))
     D = np.clip(np.where(np.isfinite(sig), sig, _SIGMA_CAP), _SIGMA_FLOOR, _SIGMA_CAP)
     theta0 = np.asarray(start.theta, float).copy()
@@ -389,7 +393,7 @@ def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = 
     def curves_at(u):
         key = tuple(np.round(u, 12))
         if key not in cache:
-            cache[key] = sim.transmissibility(model_of(theta0 + D * u, mass, v_eps), curves, setups)
+            cache[key] = sim.transmissibility(model_of(theta0 + D * u, mass, v_eps), curves)
         return cache[key]
 
     def fun(u):
@@ -451,17 +455,6 @@ def _estimates(theta, cov, mass, v_eps) -> dict:
     return e
 
 
-def _stated(c: TransmissibilityCurve, g_n: float | None, rate: float | None) -> TransmissibilityCurve:
-    """``c`` with ``g_n`` (m/s^2) and ``rate`` (Hz/s, given) where its protocol does not state them."""
-    p = protocol_of(c)
-    changes = {}
-    if g_n is not None and p.g_n is None:
-        changes["g_n"] = float(g_n)
-    if rate is not None and p.rate_hz_per_s is None:
-        changes.update(rate_hz_per_s=float(rate), rate_source=RATE_GIVEN)
-    return c.with_protocol(p, **changes) if changes else c
-
-
 def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v_eps: float = V_EPS_DEFAULT,
              method: str = "fmu", fmi_version: int = 2, g_n: float | None = None,
              rate: float | None = None) -> Identification:
@@ -489,7 +482,7 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
     if not (np.isfinite(v_eps) and v_eps > 0):
         raise ValueError(f"v_eps must be a positive velocity in m/s, got {v_eps!r}")
     gn = G_N if g_n is None else float(g_n)
-    curves = check_curves([_stated(c, g_n, rate) for c in curves])
+    curves = check_curves(curves, rate=rate, g_n=g_n)
     hb1 = fit_hb1(curves, mass, v_eps, gn, points=HB1_START_POINTS if method == "fmu" else None)
     with FmuSweeper(fmi_version) as sim:
         fmu_stage = refine_fmu(curves, hb1, mass, v_eps, sweeper=sim) if method == "fmu" else None
@@ -525,8 +518,7 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
     if not final.success:
         msgs.append(f"the {final.method} fit did not converge: {final.message}")
     info = []
-    for c in curves:
-        s = sweep_setup(c)
+    for c, s in zip(curves, sim.last_setups):
         info.append({"source": c.source, "level_g": c.level_g, "direction": c.direction,
                      "n_points": int(c.frequency.size), "f_low_hz": s.f_low, "f_high_hz": s.f_high,
                      "rate_hz_per_s": s.rate_hz_per_s, "g_n": s.g_n, "resolution_hz": s.resolution})

@@ -56,7 +56,7 @@ from ..physics.clamp_law import clamp_parameters
 from ..physics.hb1_friction import hb1_sweep
 from ..physics.torque_posterior import TorquePosterior, observation_from_modal
 from ..units import G_STANDARD as G_N
-from .fmu_sweep import FmuSweeper, sweep_setup, with_sweep_rate
+from .fmu_sweep import FmuSweeper
 from .identification import PARAMETERS, check_curves, identify, relative_residuals
 
 __all__ = ["PhysicsTorque", "physics_torque", "TorqueFit", "fit_torque", "law_model", "severity", "TORQUE_RANGE",
@@ -121,11 +121,10 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
     """
     if method not in ("fmu", "hb1"):
         raise ValueError(f"method must be 'fmu' or 'hb1', not {method!r}")
-    curves = check_curves(with_sweep_rate(curves))
+    curves = check_curves(curves)
     n = int(sum(c.frequency.size for c in curves))
     own = sweeper is None and method == "fmu"
     sim = FmuSweeper(fmi_version) if own else sweeper
-    setups = [sweep_setup(c) for c in curves]
     cache: dict[float, float] = {}
 
     def ssr(tau: float) -> float:
@@ -133,7 +132,7 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
         if tau not in cache:
             p = law_model(tau)
             if method == "fmu":
-                T = sim.transmissibility(p, curves, setups)
+                T = sim.transmissibility(p, curves)
             else:
                 T = [hb1_sweep(c.frequency, c.level_g, c.direction, p, float(c.g_n or G_N))[0]
                      for c in curves]
@@ -280,7 +279,7 @@ def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: flo
     Raises ValueError (too few levels or points, bad level) like :func:`classifier.identify.identification.identify`.
     """
     t0 = time.perf_counter()
-    curves = check_curves(with_sweep_rate(curves, rate))
+    curves = check_curves(curves, rate=rate)
     if posterior is None:
         posterior = TorquePosterior(law=law, label=label)
     law = posterior.law
