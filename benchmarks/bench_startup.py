@@ -104,13 +104,13 @@ def _median_times(fn, repeat: int) -> tuple[float, float]:
 def physics_in_process(repeat: int) -> list[tuple[str, tuple[float, float]]]:
     """The physics torque's parts on the two protocol recordings, in this process (FMU loaded once)."""
     sys.path.insert(0, str(ROOT))
-    from classifier.identify.fmu_sweep import FmuSweeper, with_sweep_rate
+    from classifier.identify.fmu_sweep import FmuSweeper
     from classifier.identify.identification import check_curves, identify
     from classifier.identify.torque import physics_torque, law_model
     from classifier.rig.dispatch import load_curves
 
     curves = [c for name in ("protocol_1g_up.tdms", "protocol_2g_up.tdms") for c in load_curves(SAMPLES / name)]
-    trimmed = check_curves(with_sweep_rate(curves))
+    trimmed = check_curves(curves)
     with FmuSweeper() as sim:
         sim.transmissibility(law_model(3.0), trimmed)
         one = _median_times(lambda: sim.transmissibility(law_model(3.0), trimmed), repeat)

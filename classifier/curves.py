@@ -10,7 +10,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .protocol import Protocol, protocol_of
+from .protocol import Protocol, protocol_of, shown_by
 
 #: the ``meta`` keys that held a curve's protocol before ``curve.protocol``: read into it, then dropped
 OLD_PROTOCOL_KEYS = ("protocol", "rate_hz_per_s", "sweep_rate_hz_s", "rate_source", "g_n", "dwell_s", "step_hz",
@@ -28,10 +28,11 @@ class TransmissibilityCurve:
     direction : ``"up"`` or ``"down"``.
     source : where it came from (e.g. ``"fmu"``, a file name).
     meta : what else the maker records (the reader's windows, the file, ...), untyped.
-    protocol : how it was measured (:class:`~classifier.protocol.Protocol`), or None when nothing says
-        (:func:`classifier.protocol.protocol_of` then gives what its data show). A curve made with the
-        protocol in ``meta``, as before (``meta["protocol"]``, ``"rate_hz_per_s"``, ``"g_n"``, ...: see
-        :data:`OLD_PROTOCOL_KEYS`), gets it here, read by :meth:`Protocol.from_meta`, and not in ``meta``.
+    protocol : how it was measured (:class:`~classifier.protocol.Protocol`); a curve made without one gets
+        what its data show (:func:`classifier.protocol.shown_by`: band, direction, level; None only when they
+        show none: fewer than two frequencies, no level). A curve made with the protocol in ``meta``, as before
+        (``meta["protocol"]``, ``"rate_hz_per_s"``, ``"g_n"``, ...: :data:`OLD_PROTOCOL_KEYS`), gets it here,
+        read by :meth:`Protocol.from_meta`, and not in ``meta``.
     """
 
     frequency: np.ndarray
@@ -55,6 +56,8 @@ class TransmissibilityCurve:
             if self.protocol is None:
                 self.protocol = Protocol.from_meta(self.meta, self.frequency, self.direction, float(self.level_g))
             self.meta = {k: v for k, v in self.meta.items() if k not in OLD_PROTOCOL_KEYS}
+        if self.protocol is None:
+            self.protocol = shown_by(self.frequency, self.direction, self.level_g)
 
     @property
     def g_n(self) -> float | None:

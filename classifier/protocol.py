@@ -183,15 +183,6 @@ class Protocol:
         """Canonical JSON (sorted keys): the protocol's identity."""
         return json.dumps(self.as_dict(), sort_keys=True)
 
-    def with_rate(self, rate_hz_per_s: float | None = None) -> "Protocol":
-        """This protocol with its sweep rate known: its own (unless only assumed), else ``rate_hz_per_s``
-        (given), else :data:`RATE_DEFAULT` (assumed); ``rate_source`` says which."""
-        if rate_hz_per_s is not None and (self.rate_hz_per_s is None or self.rate_source == RATE_ASSUMED):
-            return replace(self, rate_hz_per_s=float(rate_hz_per_s), rate_source=RATE_GIVEN)
-        if self.rate_hz_per_s is None:
-            return replace(self, rate_hz_per_s=RATE_DEFAULT, rate_source=RATE_ASSUMED)
-        return self if self.rate_source is not None else replace(self, rate_source=RATE_GIVEN)
-
     def without_run_settings(self) -> "Protocol":
         """The rig's protocol alone: the FMU's ``resolution`` and ``tolerance`` left out."""
         return replace(self, resolution=None, tolerance=None)
@@ -287,10 +278,22 @@ class Protocol:
 
 def protocol_of(curve) -> Protocol:
     """The protocol ``curve`` was measured with: the one it carries (``curve.protocol``), else what its data
-    show (the band it covers, its direction and level; kind, rate and g_n unknown)."""
+    show (the band it covers, its direction and level; kind, rate and g_n unknown); ProtocolError for a curve
+    whose data show no band (fewer than two frequencies) or no level."""
     if getattr(curve, "protocol", None) is not None:
         return curve.protocol
     return Protocol.from_meta({}, curve.frequency, curve.direction, curve.level_g)
+
+
+def shown_by(frequency, direction: str, level_g: float) -> Protocol | None:
+    """What a curve's data alone show of its protocol (its band, direction and level; nothing else known), or
+    None when they show no protocol: fewer than two distinct finite frequencies > 0, or no level > 0."""
+    f = np.asarray(frequency, float)
+    f = f[np.isfinite(f) & (f > 0)]
+    level = float(level_g)
+    if f.size < 2 or not f.max() > f.min() or not (math.isfinite(level) and level > 0):
+        return None
+    return Protocol(None, float(f.min()), float(f.max()), direction, None, None, (level,), None)
 
 
 def _band(frequency) -> tuple[float, float]:

@@ -25,10 +25,10 @@ from ..curves import TransmissibilityCurve
 from ..fmu import ClampPipe
 from ..fmu.rig_protocol import run_sweep
 from ..physics.clamp import ClampParameters
-from ..protocol import RATE_ASSUMED, RATE_DEFAULT as RATE_PAPER, Protocol, protocol_of
+from ..protocol import RATE_ASSUMED, RATE_DEFAULT as RATE_PAPER, RATE_GIVEN, Protocol, protocol_of
 from ..units import G_STANDARD as G_N
 
-__all__ = ["FmuSweeper", "sweep_setup", "sweep_rate", "with_sweep_rate", "RATE_DEFAULT"]
+__all__ = ["FmuSweeper", "sweep_setup", "sweep_rate", "RATE_DEFAULT"]
 
 #: Hz/s, sweep rate assumed when a curve does not record one (the paper's protocol).
 RATE_DEFAULT = RATE_PAPER
@@ -46,21 +46,14 @@ def sweep_rate(curve: TransmissibilityCurve, default: float = RATE_DEFAULT) -> t
     p = protocol_of(curve)
     if p.rate_hz_per_s is None:
         return float(default), RATE_ASSUMED
-    p = p.with_rate()
-    return float(p.rate_hz_per_s), p.rate_source
-
-
-def with_sweep_rate(curves: Sequence[TransmissibilityCurve], rate: float | None = None) -> list[TransmissibilityCurve]:
-    """Copies of ``curves`` whose protocol states a rate (:meth:`~classifier.protocol.Protocol.with_rate`):
-    their own, else ``rate`` (Hz/s, given) if given, else :data:`RATE_DEFAULT` (assumed)."""
-    return [c.with_protocol(protocol_of(c).with_rate(rate)) for c in curves]
+    return float(p.rate_hz_per_s), p.rate_source or RATE_GIVEN
 
 
 def sweep_setup(curve: TransmissibilityCurve) -> Protocol:
     """The FMU run that re-makes ``curve`` (one that :func:`classifier.identify.identification.check_curves`
     passed: its protocol complete): a sweep over its band and the drive's, in its direction, at its level,
     rate (else :data:`RATE_DEFAULT`) and g_n (else 9.80665 m/s^2), recording every 0.02-0.05 Hz."""
-    p = curve.protocol if curve.protocol is not None else protocol_of(curve)
+    p = curve.protocol
     f = curve.frequency
     lo, hi = float(np.min(f)), float(np.max(f))
     if p.swept is not None:

@@ -35,14 +35,14 @@ from scipy.optimize import least_squares
 
 from ..curves import TransmissibilityCurve
 from .fmu_sweep import FmuSweeper
-from ..protocol import protocol_of
+from ..protocol import RATE_ASSUMED, RATE_DEFAULT, RATE_GIVEN, Protocol
 from ..physics.clamp import V_EPS_DEFAULT, ClampParameters
 from ..physics.clamp_law import M_PIPE as M_DEFAULT
 from ..physics.hb1_friction import EPS_HB1_MAX, hb1_sweep
 from ..physics.validity import nonlinearity_eps
 from ..units import G_STANDARD as G_N
 
-__all__ = ["PARAMETERS", "UNITS", "Estimate", "FitStage", "Identification", "check_curves", "initial_guess",
+__all__ = ["PARAMETERS", "UNITS", "Estimate", "FitStage", "Identification", "check_curves", "completed", "initial_guess",
            "fit_hb1", "refine_fmu", "identify", "model_of", "relative_residuals"]
 
 PARAMETERS = ("f_n", "zeta", "alpha", "F_c")
@@ -153,7 +153,7 @@ def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2, r
 
     Needs >= ``min_levels`` distinct levels, >= 8 finite positive points per curve, finite positive level_g.
     Each curve's protocol gets its sweep rate (its own, else ``rate`` Hz/s given, else the paper's 1 Hz/s
-    assumed: :meth:`classifier.protocol.Protocol.with_rate`) and ``g_n`` (m/s^2) where it states none.
+    assumed, :func:`completed`) and ``g_n`` (m/s^2) where it states none.
     Non-finite or non-positive points are dropped, and so are the points of the first SETTLE_S = 0.5 s of
     the sweep at that rate (its start transient, ~7 time constants at zeta = 0.017); the drive's band is kept
     in ``protocol.swept`` (the reader's, else the curve's own) so the FMU re-runs the whole sweep from rest.
@@ -163,21 +163,26 @@ def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2, r
     out = []
     for i, c in enumerate(curves):
         name = c.source or f"curve {i}"
-        p = protocol_of(c).with_rate(rate)
-        if g_n is not None and p.g_n is None:
-            p = replace(p, g_n=float(g_n))
         if c.meta.get("trimmed"):
-            out.append(c if p == c.protocol else replace(c, protocol=p))
+            p = completed(c.protocol, rate, g_n) if c.protocol is not None else None
+            out.append(c if p is c.protocol else replace(c, protocol=p))
             continue
         if not (np.isfinite(c.level_g) and c.level_g > 0):
             raise ValueError(f"{name}: level_g must be a positive number of g, got {c.level_g!r}")
         ok = np.isfinite(c.frequency) & np.isfinite(c.transmissibility) & (c.transmissibility > 0) & (c.frequency > 0)
         f, T = c.frequency[ok], c.transmissibility[ok]
         meta = dict(c.meta or {})
-        if f.size:
-            if p.swept is None and f.max() > f.min():
+        p = c.protocol
+        if p is None:           # fewer than two frequencies: nothing is left after the settling time
+            f, T = f[:0], T[:0]
+        else:
+            p = completed(p, rate, g_n)
+            if p.swept is None and f.size and f.max() > f.min():
                 p = replace(p, swept=(float(f.min()), float(f.max())))
-            start = float(f[0]) if p.swept is None else p.swept[0] if c.direction == "up" else p.swept[1]
+            if p.swept is not None:
+                start = p.swept[0] if c.direction == "up" else p.swept[1]
+            else:
+                start = float(f[0]) if f.size else 0.0
             keep = np.abs(f - start) > SETTLE_S * p.rate_hz_per_s
             f, T = f[keep], T[keep]
         if f.size < 8:
@@ -189,6 +194,22 @@ def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2, r
     if len(levels) < min_levels:
         raise ValueError(f"identification needs curves at two or more base levels, got {levels} g")
     return out
+
+
+def completed(p: Protocol, rate: float | None = None, g_n: float | None = None) -> Protocol:
+    """``p`` with its sweep rate known (its own unless only assumed, else ``rate`` Hz/s given, else the paper's
+    :data:`~classifier.protocol.RATE_DEFAULT`, assumed; ``rate_source`` says which) and ``g_n`` (m/s^2) where
+    it states none."""
+    changes = {}
+    if rate is not None and (p.rate_hz_per_s is None or p.rate_source == RATE_ASSUMED):
+        changes.update(rate_hz_per_s=float(rate), rate_source=RATE_GIVEN)
+    elif p.rate_hz_per_s is None:
+        changes.update(rate_hz_per_s=RATE_DEFAULT, rate_source=RATE_ASSUMED)
+    elif p.rate_source is None:
+        changes["rate_source"] = RATE_GIVEN
+    if g_n is not None and p.g_n is None:
+        changes["g_n"] = float(g_n)
+    return replace(p, **changes) if changes else p
 
 
 def initial_guess(curves, mass: float = M_DEFAULT, g_n: float = G_N) -> np.ndarray:

@@ -102,7 +102,8 @@ def test_one_sweep_rate_for_every_path():
     """A rig file's measured rate is used whether the curves come through clamp identify's loader or the rig
     readers directly (clamp predict): the shipped 2 Hz/s samples."""
     from classifier.identify import load_curve_files
-    from classifier.identify.fmu_sweep import sweep_setup, with_sweep_rate
+    from classifier.identify.fmu_sweep import sweep_setup
+    from classifier.identify.identification import check_curves
     from classifier.rig.dispatch import load_curves
 
     files = ["datasets/rig_samples/sweep_1g_up.csv", "datasets/rig_samples/sweep_2g_up.tdms"]
@@ -111,4 +112,4 @@ def test_one_sweep_rate_for_every_path():
     for a, b in zip(direct, via_identify):
         assert sweep_setup(a) == sweep_setup(b)
         assert sweep_setup(a).rate_hz_per_s == pytest.approx(2.0, abs=0.01)
-    assert all(c.protocol.rate_source == "measured by the rig reader" for c in with_sweep_rate(direct))
+    assert all(c.protocol.rate_source == "measured by the rig reader" for c in check_curves(direct))

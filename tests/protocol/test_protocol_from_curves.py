@@ -79,4 +79,5 @@ def test_protocol_of_a_stepped_curve_with_old_meta_keys():
     no_step = protocol_of(TransmissibilityCurve(F, np.ones(F.size), 1.0, "up", "s.csv", {"dwell_s": 0.5}))
     assert math.isnan(no_step.step)
     bare = TransmissibilityCurve(F, np.ones(F.size), 1.0, "up", "s.csv", None)
-    assert bare.protocol is None and protocol_of(bare).kind is None and protocol_of(bare).levels_g == (1.0,)
+    assert bare.protocol == protocol_of(bare) and bare.protocol.kind is None and bare.protocol.levels_g == (1.0,)
+    assert TransmissibilityCurve(F[:1], np.ones(1), 1.0, "up").protocol is None        # one point: no band
