@@ -155,8 +155,8 @@ def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2, r
     Each curve's protocol gets its sweep rate (its own, else ``rate`` Hz/s given, else the paper's 1 Hz/s
     assumed, :func:`completed`) and ``g_n`` (m/s^2) where it states none.
     Non-finite or non-positive points are dropped, and so are the points of the first SETTLE_S = 0.5 s of
-    the sweep at that rate (its start transient, ~7 time constants at zeta = 0.017); the drive's band is kept
-    in ``protocol.swept`` (the reader's, else the curve's own) so the FMU re-runs the whole sweep from rest.
+    the sweep at that rate (its start transient, ~7 time constants at zeta = 0.017); the band before that cut
+    is kept in ``protocol.swept`` so the FMU re-runs the whole sweep from rest.
     Returns copies (``meta["trimmed"] = True``); a curve already trimmed passes through (given a rate where
     its own was only assumed).
     """
@@ -177,8 +177,8 @@ def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2, r
             f, T = f[:0], T[:0]
         else:
             p = completed(p, rate, g_n)
-            if p.swept is None and f.size and f.max() > f.min():
-                p = replace(p, swept=(float(f.min()), float(f.max())))
+            # the sweep re-run from its first point (a measured drive band, p.swept, is not used: as before)
+            p = replace(p, swept=(float(f.min()), float(f.max())) if f.size and f.max() > f.min() else None)
             if p.swept is not None:
                 start = p.swept[0] if c.direction == "up" else p.swept[1]
             else:
