@@ -1,8 +1,8 @@
 """Transmissibility of a clamp model along the data's own sweeps, simulated with the ClampPipe FMU.
 
 Each data curve is re-run as the rig ran it (:func:`sweep_setup`, from ``curve.protocol``): same direction,
-same band (the curve's frequency range, widened to the drive's ``swept`` band when the reader measured a wider
-sweep), same rate (:func:`sweep_rate`: the curve's ``rate_hz_per_s``, else the default 1 Hz/s of the paper),
+same band (the curve's frequency range, widened to its protocol's ``swept`` band: for a curve that
+:func:`~classifier.identify.identification.check_curves` passed, its band before the settling cut), same rate (:func:`sweep_rate`: the curve's ``rate_hz_per_s``, else the default 1 Hz/s of the paper),
 same g_n (else 9.80665 m/s^2); the FMU curve is interpolated (linearly, 0.02-0.05 Hz apart) at the data's
 frequencies. This keeps the sweep-rate lag and the jumps that steady-state HB1 lacks.
 
