@@ -1,11 +1,10 @@
 """Transmissibility of a clamp model along the data's own sweeps, simulated with the ClampPipe FMU.
 
-Each data curve is re-run as the rig ran it: same direction, same band (the curve's frequency range, or
-``meta["f_start_hz"]`` / ``meta["f_stop_hz"]`` when the reader recorded a wider sweep), same rate
-(:func:`sweep_rate`: ``meta["rate_hz_per_s"]``, else the rig reader's measured ``meta["sweep_rate_hz_s"]``,
-else the default 1 Hz/s of the paper), same g_n (``meta["g_n"]``, else
-9.80665 m/s^2); the FMU curve is interpolated (linearly, 0.02-0.05 Hz apart) at the data's frequencies.
-This keeps the sweep-rate lag and the jumps that steady-state HB1 lacks.
+Each data curve is re-run as the rig ran it (:func:`sweep_setup`, from ``curve.protocol``): same direction,
+same band (the curve's frequency range, widened to its protocol's ``swept`` band: for a curve that
+:func:`~classifier.identify.identification.check_curves` passed, its band before the settling cut), same rate (:func:`sweep_rate`: the curve's ``rate_hz_per_s``, else the default 1 Hz/s of the paper),
+same g_n (else 9.80665 m/s^2); the FMU curve is interpolated (linearly, 0.02-0.05 Hz apart) at the data's
+frequencies. This keeps the sweep-rate lag and the jumps that steady-state HB1 lacks.
 
 Example
 -------
@@ -17,94 +16,53 @@ from __future__ import annotations
 
 import os
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import replace
 from typing import Sequence
 
 import numpy as np
 
 from ..curves import TransmissibilityCurve
 from ..fmu import ClampPipe
-from ..fmu.rig_protocol import SweepProtocol, run_sweep
+from ..fmu.rig_protocol import run_sweep
 from ..physics.clamp import ClampParameters
+from ..protocol import RATE_ASSUMED, RATE_DEFAULT as RATE_PAPER, RATE_GIVEN, Protocol, protocol_of
 from ..units import G_STANDARD as G_N
 
-__all__ = ["FmuSweeper", "SweepSetup", "sweep_setup", "sweep_rate", "with_sweep_rate", "RATE_DEFAULT"]
+__all__ = ["FmuSweeper", "sweep_setup", "sweep_rate", "RATE_DEFAULT"]
 
 #: Hz/s, sweep rate assumed when a curve does not record one (the paper's protocol).
-RATE_DEFAULT = 1.0
-
-
-@dataclass(frozen=True)
-class SweepSetup:
-    """How one curve was swept: band (Hz), direction, rate (Hz/s), level (g), g_n (m/s^2), output step (Hz)."""
-
-    f_low: float
-    f_high: float
-    direction: str
-    rate: float
-    level_g: float
-    g_n: float
-    resolution: float
-
-    @property
-    def duration(self) -> float:
-        """Sweep duration, s."""
-        return (self.f_high - self.f_low) / self.rate
+RATE_DEFAULT = RATE_PAPER
 
 
 def sweep_rate(curve: TransmissibilityCurve, default: float = RATE_DEFAULT) -> tuple[float, str]:
-    """(rate in Hz/s, where it came from) of ``curve``: ``meta["rate_hz_per_s"]`` (a curve table's or the
-    user's), else ``meta["sweep_rate_hz_s"]`` (measured by the rig readers, :mod:`classifier.rig.sweep`, or stated
-    in a curve table, :mod:`classifier.rig.curve_table`), else
-    ``default``. Every path that re-runs a curve's sweep (identification, torque fits, predict) reads it here.
+    """(rate in Hz/s, where it came from) of ``curve``: its protocol's ``rate_hz_per_s`` and ``rate_source``
+    (given, measured by the rig reader, stated in a curve table), else ``default``, assumed.
 
     >>> from classifier.curves import TransmissibilityCurve
     >>> c = TransmissibilityCurve(np.array([1.0, 2.0]), np.ones(2), 1.0, "up", "x", {"sweep_rate_hz_s": -2.0})
     >>> sweep_rate(c)
     (2.0, 'measured by the rig reader')
     """
-    meta = curve.meta or {}
-    read = "stated in the curve table" if meta.get("format") == "curve_table" else "measured by the rig reader"
-    for key, where in (("rate_hz_per_s", "given"), ("sweep_rate_hz_s", read)):
-        v = meta.get(key)
-        try:
-            v = abs(float(v))
-        except (TypeError, ValueError):
-            continue
-        if np.isfinite(v) and v > 0:
-            return v, where
-    return float(default), "assumed (the paper's protocol)"
+    p = protocol_of(curve)
+    if p.rate_hz_per_s is None:
+        return float(default), RATE_ASSUMED
+    return float(p.rate_hz_per_s), p.rate_source or RATE_GIVEN
 
 
-def with_sweep_rate(curves: Sequence[TransmissibilityCurve], rate: float | None = None) -> list[TransmissibilityCurve]:
-    """Copies of ``curves`` whose ``meta["rate_hz_per_s"]`` is set: ``rate`` (Hz/s) if given and the curve
-    has none, else :func:`sweep_rate`'s; with ``meta["rate_source"]`` saying where it came from."""
-    out = []
-    for c in curves:
-        meta = dict(c.meta or {})
-        if rate is not None and "rate_hz_per_s" not in meta and "sweep_rate_hz_s" not in meta:
-            r, where = float(rate), "given"
-        else:
-            r, where = sweep_rate(c)
-        meta["rate_hz_per_s"] = r
-        meta.setdefault("rate_source", where)
-        out.append(TransmissibilityCurve(c.frequency, c.transmissibility, c.level_g, c.direction, c.source, meta))
-    return out
-
-
-def sweep_setup(curve: TransmissibilityCurve, rate: float | None = None, g_n: float | None = None) -> SweepSetup:
-    """The sweep that produced ``curve`` (explicit ``rate``/``g_n`` override the curve's meta)."""
-    meta = curve.meta or {}
+def sweep_setup(curve: TransmissibilityCurve) -> Protocol:
+    """The FMU run that re-makes ``curve`` (one that :func:`classifier.identify.identification.check_curves`
+    passed: its protocol complete): a sweep over its band and the drive's, in its direction, at its level,
+    rate (else :data:`RATE_DEFAULT`) and g_n (else 9.80665 m/s^2), recording every 0.02-0.05 Hz."""
+    p = curve.protocol
     f = curve.frequency
     lo, hi = float(np.min(f)), float(np.max(f))
-    fs, fe = meta.get("f_start_hz"), meta.get("f_stop_hz")
-    if fs is not None and fe is not None:
-        lo, hi = min(lo, float(fs), float(fe)), max(hi, float(fs), float(fe))
-    r = float(rate) if rate is not None else sweep_rate(curve)[0]
-    gn = float(g_n if g_n is not None else meta.get("g_n", G_N))
+    if p.swept is not None:
+        lo, hi = min(lo, p.swept[0]), max(hi, p.swept[1])
+    r = float(p.rate_hz_per_s) if p.rate_hz_per_s is not None else RATE_DEFAULT
+    gn = float(p.g_n) if p.g_n is not None else G_N
     spacing = float(np.median(np.abs(np.diff(np.sort(f))))) if f.size > 1 else 0.05
     res = float(np.clip(spacing / 2.0, 0.02, 0.05))
-    return SweepSetup(lo, hi, curve.direction, r, float(curve.level_g), gn, res)
+    return Protocol("sweep", lo, hi, curve.direction, r, None, (float(curve.level_g),), gn, resolution=res)
 
 
 class FmuSweeper:
@@ -114,7 +72,8 @@ class FmuSweeper:
     workers : FMU instances run side by side, one curve each, in threads (the FMU's C code runs without
         Python's lock); default: 2 when the machine has 2 or more cores, else 1. The answers do not depend
         on it (each sweep starts from the instance's reset).
-    ``n_runs`` counts the sweeps run (for reports).
+    ``n_runs`` counts the sweeps run (for reports); ``last_setups`` holds the runs of the last
+    :meth:`transmissibility` (:func:`sweep_setup`'s protocols).
     """
 
     def __init__(self, fmi_version: int = 2, tolerance: float = 1e-7, path=None, workers: int | None = None):
@@ -125,6 +84,7 @@ class FmuSweeper:
         self.tolerance = tolerance
         self.n_runs = 0
         self.last_status: list[tuple[str, str]] = []
+        self.last_setups: list[Protocol] = []
 
     def close(self):
         if self._pool is not None:
@@ -140,13 +100,14 @@ class FmuSweeper:
     def __exit__(self, *exc):
         self.close()
 
-    def run(self, model: ClampParameters, setup: SweepSetup, instance: int = 0
+    def run(self, model: ClampParameters, setup: Protocol, instance: int = 0
             ) -> tuple[TransmissibilityCurve | None, str, str]:
-        """One FMU sweep on FMU instance ``instance`` (curve in visit order, status, message)."""
-        proto = SweepProtocol(setup.f_low, setup.f_high, setup.rate, setup.resolution, setup.g_n, self.tolerance)
-        return run_sweep(self._fmus[instance], model.fmu_parameters(), setup.level_g, setup.direction, proto)
+        """One FMU sweep (``setup``: :func:`sweep_setup`'s) on FMU instance ``instance`` (curve in visit order,
+        status, message), at this sweeper's tolerance."""
+        return run_sweep(self._fmus[instance], model.fmu_parameters(), setup.levels_g[0], setup.direction,
+                         replace(setup, tolerance=self.tolerance))
 
-    def _runs(self, model: ClampParameters, setups: Sequence[SweepSetup]) -> list:
+    def _runs(self, model: ClampParameters, setups: Sequence[Protocol]) -> list:
         """The sweeps of ``setups`` in order, side by side on up to ``workers`` instances."""
         n = min(self.workers, len(setups))
         self.n_runs += len(setups)
@@ -164,11 +125,11 @@ class FmuSweeper:
         return [self.run(model, s, instance) for s in setups]
 
     def transmissibility(self, model: ClampParameters, curves: Sequence[TransmissibilityCurve],
-                         setups: Sequence[SweepSetup] | None = None) -> list[np.ndarray]:
+                         setups: Sequence[Protocol] | None = None) -> list[np.ndarray]:
         """FMU transmissibility at each curve's frequencies (NaN for a curve whose run failed)."""
         setups = setups or [sweep_setup(c) for c in curves]
         out = []
-        self.last_status = []
+        self.last_status, self.last_setups = [], list(setups)
         for c, (sim, status, message) in zip(curves, self._runs(model, setups)):
             self.last_status.append((status, message))
             if sim is None:

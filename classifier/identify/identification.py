@@ -27,21 +27,22 @@ Example
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 import numpy as np
 from scipy.optimize import least_squares
 
 from ..curves import TransmissibilityCurve
-from .fmu_sweep import FmuSweeper, sweep_rate, sweep_setup
+from .fmu_sweep import FmuSweeper
+from ..protocol import RATE_ASSUMED, RATE_DEFAULT, RATE_GIVEN, Protocol
 from ..physics.clamp import V_EPS_DEFAULT, ClampParameters
 from ..physics.clamp_law import M_PIPE as M_DEFAULT
 from ..physics.hb1_friction import EPS_HB1_MAX, hb1_sweep
 from ..physics.validity import nonlinearity_eps
 from ..units import G_STANDARD as G_N
 
-__all__ = ["PARAMETERS", "UNITS", "Estimate", "FitStage", "Identification", "check_curves", "initial_guess",
+__all__ = ["PARAMETERS", "UNITS", "Estimate", "FitStage", "Identification", "check_curves", "completed", "initial_guess",
            "fit_hb1", "refine_fmu", "identify", "model_of", "relative_residuals"]
 
 PARAMETERS = ("f_n", "zeta", "alpha", "F_c")
@@ -146,42 +147,69 @@ def model_of(theta, mass: float, v_eps: float) -> ClampParameters:
     return ClampParameters.from_modal(f_n, zeta, alpha, max(F_c, 0.0), m=mass, v_eps=v_eps)
 
 
-def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2) -> list[TransmissibilityCurve]:
-    """Validate curves for identification; raises ValueError naming the problem.
+def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2, rate: float | None = None,
+                 g_n: float | None = None) -> list[TransmissibilityCurve]:
+    """Validate curves for identification and complete their protocol; raises ValueError naming the problem.
 
     Needs >= ``min_levels`` distinct levels, >= 8 finite positive points per curve, finite positive level_g.
+    Each curve's protocol gets its sweep rate (its own, else ``rate`` Hz/s given, else the paper's 1 Hz/s
+    assumed, :func:`completed`) and ``g_n`` (m/s^2) where it states none.
     Non-finite or non-positive points are dropped, and so are the points of the first SETTLE_S = 0.5 s of
-    the sweep at its rate (:func:`classifier.identify.fmu_sweep.sweep_rate`; its start transient, ~7 time constants at zeta = 0.017); the sweep start and stop are kept
-    in ``meta["f_start_hz"]``, ``meta["f_stop_hz"]`` so the FMU re-runs the whole sweep from rest.
-    Returns copies (``meta["trimmed"] = True``); a curve already trimmed passes through.
+    the sweep at that rate (its start transient, ~7 time constants at zeta = 0.017); the band before that cut
+    is kept in ``protocol.swept`` so the FMU re-runs the whole sweep from rest.
+    Returns copies (``meta["trimmed"] = True``); a curve already trimmed passes through (given a rate where
+    its own was only assumed).
     """
     out = []
     for i, c in enumerate(curves):
         name = c.source or f"curve {i}"
         if c.meta.get("trimmed"):
-            out.append(c)
+            p = completed(c.protocol, rate, g_n) if c.protocol is not None else None
+            out.append(c if p is c.protocol else replace(c, protocol=p))
             continue
         if not (np.isfinite(c.level_g) and c.level_g > 0):
             raise ValueError(f"{name}: level_g must be a positive number of g, got {c.level_g!r}")
         ok = np.isfinite(c.frequency) & np.isfinite(c.transmissibility) & (c.transmissibility > 0) & (c.frequency > 0)
         f, T = c.frequency[ok], c.transmissibility[ok]
         meta = dict(c.meta or {})
-        if f.size:
-            start = float(f.min() if c.direction == "up" else f.max())
-            meta.setdefault("f_start_hz", start)
-            meta.setdefault("f_stop_hz", float(f.max() if c.direction == "up" else f.min()))
-            settle = SETTLE_S * sweep_rate(c)[0]
-            keep = np.abs(f - float(meta["f_start_hz"])) > settle
+        p = c.protocol
+        if p is None:           # fewer than two frequencies: nothing is left after the settling time
+            f, T = f[:0], T[:0]
+        else:
+            p = completed(p, rate, g_n)
+            # the sweep re-run from its first point (a measured drive band, p.swept, is not used: as before)
+            p = replace(p, swept=(float(f.min()), float(f.max())) if f.size and f.max() > f.min() else None)
+            if p.swept is not None:
+                start = p.swept[0] if c.direction == "up" else p.swept[1]
+            else:
+                start = float(f[0]) if f.size else 0.0
+            keep = np.abs(f - start) > SETTLE_S * p.rate_hz_per_s
             f, T = f[keep], T[keep]
         if f.size < 8:
             raise ValueError(f"{name}: needs at least 8 finite positive points after the first {SETTLE_S} s "
                              f"of the sweep, has {int(f.size)}")
         meta["trimmed"] = True
-        out.append(TransmissibilityCurve(f, T, float(c.level_g), c.direction, c.source, meta))
+        out.append(TransmissibilityCurve(f, T, float(c.level_g), c.direction, c.source, meta, p))
     levels = sorted({round(c.level_g, 9) for c in out})
     if len(levels) < min_levels:
         raise ValueError(f"identification needs curves at two or more base levels, got {levels} g")
     return out
+
+
+def completed(p: Protocol, rate: float | None = None, g_n: float | None = None) -> Protocol:
+    """``p`` with its sweep rate known (its own unless only assumed, else ``rate`` Hz/s given, else the paper's
+    :data:`~classifier.protocol.RATE_DEFAULT`, assumed; ``rate_source`` says which) and ``g_n`` (m/s^2) where
+    it states none."""
+    changes = {}
+    if rate is not None and (p.rate_hz_per_s is None or p.rate_source == RATE_ASSUMED):
+        changes.update(rate_hz_per_s=float(rate), rate_source=RATE_GIVEN)
+    elif p.rate_hz_per_s is None:
+        changes.update(rate_hz_per_s=RATE_DEFAULT, rate_source=RATE_ASSUMED)
+    elif p.rate_source is None:
+        changes["rate_source"] = RATE_GIVEN
+    if g_n is not None and p.g_n is None:
+        changes["g_n"] = float(g_n)
+    return replace(p, **changes) if changes else p
 
 
 def initial_guess(curves, mass: float = M_DEFAULT, g_n: float = G_N) -> np.ndarray:
@@ -195,7 +223,7 @@ def initial_guess(curves, mass: float = M_DEFAULT, g_n: float = G_N) -> np.ndarr
     for c in (by_level[0], by_level[-1]):
         fp, Tp = c.peak()
         W = 2 * np.pi * fp
-        A = c.level_g * float((c.meta or {}).get("g_n", g_n))
+        A = c.level_g * float(c.g_n or g_n)
         pts.append((W, Tp, Tp * A / W**2))
     (W1, T1, a1), (W2, T2, a2) = pts
     if abs(a1**2 - a2**2) > 1e-30:
@@ -244,7 +272,7 @@ def _covariance(jac_u: np.ndarray, residual: np.ndarray, scale: np.ndarray) -> n
 
 def _hb1_curves(theta, curves, mass, v_eps, g_n):
     p = model_of(theta, mass, v_eps)
-    return [hb1_sweep(c.frequency, c.level_g, c.direction, p, float((c.meta or {}).get("g_n", g_n)))[0]
+    return [hb1_sweep(c.frequency, c.level_g, c.direction, p, float(c.g_n or g_n))[0]
             for c in curves]
 
 
@@ -279,7 +307,7 @@ def _thin_curves(curves, thin) -> list[TransmissibilityCurve]:
     for c, idx in zip(curves, thin):
         i = idx - offset
         out.append(TransmissibilityCurve(c.frequency[i], c.transmissibility[i], c.level_g, c.direction, c.source,
-                                         c.meta))
+                                         c.meta, c.protocol))
         offset += c.frequency.size
     return out
 
@@ -372,8 +400,7 @@ def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = 
     every free parameter, judged (and the covariance taken) on a new finite-difference Jacobian;
     at most ``max_iterations`` steps.
     """
-    curves = check_curves(curves)
-    setups = [sweep_setup(c, rate=rate, g_n=g_n) for c in curves]
+    curves = check_curves(curves, rate=rate, g_n=g_n)
     sig = np.sqrt(np.clip(np.diag(start.cov), 0, None))
     D = np.clip(np.where(np.isfinite(sig), sig, _SIGMA_CAP), _SIGMA_FLOOR, _SIGMA_CAP)
     theta0 = np.asarray(start.theta, float).copy()
@@ -387,7 +414,7 @@ def refine_fmu(curves, start: FitStage, mass: float = M_DEFAULT, v_eps: float = 
     def curves_at(u):
         key = tuple(np.round(u, 12))
         if key not in cache:
-            cache[key] = sim.transmissibility(model_of(theta0 + D * u, mass, v_eps), curves, setups)
+            cache[key] = sim.transmissibility(model_of(theta0 + D * u, mass, v_eps), curves)
         return cache[key]
 
     def fun(u):
@@ -462,8 +489,8 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
     method : ``"fmu"`` (HB1 fit, then refined on FMU sweeps; final numbers from the FMU) or ``"hb1"``
         (HB1 numbers; the FMU is still run once to confirm them).
     fmi_version : FMU used for refinement / confirmation.
-    g_n : m/s^2 per g if the curves' meta does not say (default 9.80665).
-    rate : Hz/s sweep rate if the curves' meta does not say (default 1 Hz/s).
+    g_n : m/s^2 per g if the curves' protocol does not say (default 9.80665).
+    rate : Hz/s sweep rate if the curves' protocol does not say (default 1 Hz/s).
 
     Returns
     -------
@@ -476,15 +503,7 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
     if not (np.isfinite(v_eps) and v_eps > 0):
         raise ValueError(f"v_eps must be a positive velocity in m/s, got {v_eps!r}")
     gn = G_N if g_n is None else float(g_n)
-    given = []
-    for c in curves:
-        meta = dict(c.meta or {})
-        if g_n is not None:
-            meta.setdefault("g_n", gn)
-        if rate is not None:
-            meta.setdefault("rate_hz_per_s", float(rate))
-        given.append(TransmissibilityCurve(c.frequency, c.transmissibility, c.level_g, c.direction, c.source, meta))
-    curves = check_curves(given)
+    curves = check_curves(curves, rate=rate, g_n=g_n)
     hb1 = fit_hb1(curves, mass, v_eps, gn, points=HB1_START_POINTS if method == "fmu" else None)
     with FmuSweeper(fmi_version) as sim:
         fmu_stage = refine_fmu(curves, hb1, mass, v_eps, sweeper=sim) if method == "fmu" else None
@@ -497,7 +516,7 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
     est = _estimates(final.theta, final.cov, mass, v_eps)
     eps_max = 0.0
     for c in curves:
-        _, a = hb1_sweep(c.frequency, c.level_g, c.direction, model, float(c.meta.get("g_n", gn)))
+        _, a = hb1_sweep(c.frequency, c.level_g, c.direction, model, float(c.g_n or gn))
         eps_max = max(eps_max, float(np.nanmax(nonlinearity_eps(a, model.w_n, model.alpha))))
     b, F = est["b"], est["F_c"]
     b_zero = abs(b.value) < 2 * b.sigma
@@ -520,10 +539,9 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
     if not final.success:
         msgs.append(f"the {final.method} fit did not converge: {final.message}")
     info = []
-    for c in curves:
-        s = sweep_setup(c)
+    for c, s in zip(curves, sim.last_setups):
         info.append({"source": c.source, "level_g": c.level_g, "direction": c.direction,
                      "n_points": int(c.frequency.size), "f_low_hz": s.f_low, "f_high_hz": s.f_high,
-                     "rate_hz_per_s": s.rate, "g_n": s.g_n, "resolution_hz": s.resolution})
+                     "rate_hz_per_s": s.rate_hz_per_s, "g_n": s.g_n, "resolution_hz": s.resolution})
     return Identification(model, final.method, est, final.cov, final.rms_relative, final.r2, float(fmu_rms), hb1,
                           fmu_stage, eps_max, eps_max <= EPS_HB1_MAX, bool(b_zero and F_zero), msgs, info)

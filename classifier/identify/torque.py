@@ -56,7 +56,7 @@ from ..physics.clamp_law import clamp_parameters
 from ..physics.hb1_friction import hb1_sweep
 from ..physics.torque_posterior import TorquePosterior, observation_from_modal
 from ..units import G_STANDARD as G_N
-from .fmu_sweep import FmuSweeper, sweep_setup, with_sweep_rate
+from .fmu_sweep import FmuSweeper
 from .identification import PARAMETERS, check_curves, identify, relative_residuals
 
 __all__ = ["PhysicsTorque", "physics_torque", "TorqueFit", "fit_torque", "law_model", "severity", "TORQUE_RANGE",
@@ -121,11 +121,10 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
     """
     if method not in ("fmu", "hb1"):
         raise ValueError(f"method must be 'fmu' or 'hb1', not {method!r}")
-    curves = check_curves(with_sweep_rate(curves))
+    curves = check_curves(curves)
     n = int(sum(c.frequency.size for c in curves))
     own = sweeper is None and method == "fmu"
     sim = FmuSweeper(fmi_version) if own else sweeper
-    setups = [sweep_setup(c) for c in curves]
     cache: dict[float, float] = {}
 
     def ssr(tau: float) -> float:
@@ -133,9 +132,9 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
         if tau not in cache:
             p = law_model(tau)
             if method == "fmu":
-                T = sim.transmissibility(p, curves, setups)
+                T = sim.transmissibility(p, curves)
             else:
-                T = [hb1_sweep(c.frequency, c.level_g, c.direction, p, float(c.meta.get("g_n", G_N)))[0]
+                T = [hb1_sweep(c.frequency, c.level_g, c.direction, p, float(c.g_n or G_N))[0]
                      for c in curves]
             r = relative_residuals(T, curves)
             cache[tau] = float(r @ r)
@@ -280,7 +279,7 @@ def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: flo
     Raises ValueError (too few levels or points, bad level) like :func:`classifier.identify.identification.identify`.
     """
     t0 = time.perf_counter()
-    curves = check_curves(with_sweep_rate(curves, rate))
+    curves = check_curves(curves, rate=rate)
     if posterior is None:
         posterior = TorquePosterior(law=law, label=label)
     law = posterior.law
@@ -318,8 +317,8 @@ def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: flo
     params = {n: e.as_dict() for n, e in ident.estimates.items()}
     names = ("omega_n^2 = k/m", "c/m", "b/m", "F_c/m")
     observed = [names[i] for i in range(4) if mask[i]]
-    sweeps = [{"level_g": float(c.level_g), "direction": c.direction, "rate_hz_per_s": float(c.meta["rate_hz_per_s"]),
-               "rate_source": c.meta.get("rate_source", "")} for c in curves]
+    sweeps = [{"level_g": float(c.level_g), "direction": c.direction, "rate_hz_per_s": c.protocol.rate_hz_per_s,
+               "rate_source": c.protocol.rate_source or ""} for c in curves]
     seconds = {"identification": t1 - t0, "posterior": t2 - t1, "law_curves": t3 - t2, "total": t3 - t0}
     return PhysicsTorque(med, (lo, hi), float(level), dict(zip(SEVERITIES, map(float, P))), median_class, in_iv,
                          res.quantity, misfit, params, observed, notes, sweeps, _method(law, posterior, res.quantity),
