@@ -25,6 +25,7 @@ ALLOWED = {
     "calibration": {"physics", "fmu"},
     "default_model": {"model", "generate"},
     "predict": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol", "default_model"},
+    "studies": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol"},
     "campaign": {"physics", "features", "fmu", "rig", "generate", "identify", "model"},
     "predict_baseline": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol",
                          "default_model", "predict"},
@@ -36,7 +37,7 @@ KNOWN_DEBT: set[tuple[str, str]] = set()
 #: circles that pass through an import inside a function or a lazy export (issue 24 item 2 removes them);
 #: each entry is the sorted group of modules; may only shrink.
 KNOWN_CIRCLES: set[tuple[str, ...]] = {
-    ("classifier.model.baseline", "classifier.model.baseline_file", "classifier.model.baseline_study"),
+    ("classifier.model.baseline", "classifier.model.baseline_file"),
 }
 
 

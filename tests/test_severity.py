@@ -36,7 +36,7 @@ def test_unknown_name_is_refused_by_name():
 def test_every_name_of_the_tight_edge_is_7_5():
     """The loosened / tight decision's threshold (pairs, baseline, protocol study) is the vocabulary's."""
     from classifier.generate.pairs import LOOSENED_BELOW_NM
-    from classifier.model.protocol_study_eval import LOOSENED_NM
+    from classifier.studies.protocol_study_eval import LOOSENED_NM
 
     assert LOOSENED_BELOW_NM == 7.5 and LOOSENED_NM == 7.5
 

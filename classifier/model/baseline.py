@@ -281,9 +281,3 @@ def __getattr__(name: str):
 
         return getattr(baseline_file, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-if __name__ == "__main__":  # pragma: no cover - the study's command, kept under its old name
-    from .baseline_study import main
-
-    raise SystemExit(main())

@@ -8,10 +8,10 @@ import pandas as pd
 import pytest
 
 from classifier.generate.spec import parse_spec
-from classifier.model.protocol_study import run_study
-from classifier.model.protocol_study_data import Sizes, ensure_data
-from classifier.model.protocol_study_report import write_markdown
-from classifier.model.protocol_study_specs import (CANDIDATES, SETTLING_S, curve_seconds, rig_minutes, spec_text,
+from classifier.studies.protocol_study import run_study
+from classifier.studies.protocol_study_data import Sizes, ensure_data
+from classifier.studies.protocol_study_report import write_markdown
+from classifier.studies.protocol_study_specs import (CANDIDATES, SETTLING_S, curve_seconds, rig_minutes, spec_text,
                                                    with_changes)
 from classifier.protocol import Protocol
 

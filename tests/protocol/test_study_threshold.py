@@ -3,7 +3,7 @@ torques on either side of it by 0.01 N m are scored on their own side."""
 import numpy as np
 import pytest
 
-from classifier.model.protocol_study_eval import LOOSENED_NM, PairRows, SingleRows
+from classifier.studies.protocol_study_eval import LOOSENED_NM, PairRows, SingleRows
 
 # a decision that is right for every row when the threshold is 7.5 N m: p(loosened) 0.9 below, 0.1 above
 TORQUE = np.array([2.99, 3.01, 7.0, 7.2, 7.49, 7.5, 7.51, 9.0])

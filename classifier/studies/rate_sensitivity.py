@@ -1,6 +1,6 @@
 """How much the curve features, and a model's answers, move with the sweep rate and direction.
 
-``python -m classifier.model.rate_sensitivity [--assemblies N] [--model MODEL]`` draws N assemblies of the
+``python -m classifier.studies.rate_sensitivity [--assemblies N] [--model MODEL]`` draws N assemblies of the
 default spec (``datasets/specs/default.toml``), runs each through the FMU at 1 and 2 g on the spec's band at
 several sweep rates (Hz/s), up and down, puts every curve on the spec's grid with one fixed draw of the
 spec's sensor noise (so that a difference between two rates is the rate's alone), and reports per rate
@@ -34,7 +34,7 @@ from ..fmu.rig_protocol import SweepProtocol, run_sweep
 from ..generate.sampling import draw_assembly
 from ..generate.spec import load_spec
 from ..resources import data_file, installed_model
-from .persistence import load_model
+from ..model.persistence import load_model
 
 MAIN = ("f_res_lo_hz", "f_res_hi_hz", "T_peak_lo", "T_peak_hi", "df_res_hz", "dT_peak")
 RELATIVE = ("T_peak_lo", "T_peak_hi")        # reported as relative changes; the others in their own unit

@@ -1,16 +1,16 @@
 """The protocol study (issue 17): which rig protocol carries the most information per minute of rig time.
 
-For each candidate protocol (:data:`~classifier.model.protocol_study_specs.CANDIDATES`) the study generates a
+For each candidate protocol (:data:`~classifier.studies.protocol_study_specs.CANDIDATES`) the study generates a
 single-session and a paired training and test set (cached, resumable, seeded:
 :mod:`.protocol_study_data`), trains the single-session and the baseline model on them and reports their
 held-out figures beside the ceilings (:mod:`.protocol_study_eval`), with bootstrap intervals and paired
 differences on the same clamps (:mod:`.protocol_study_stats`), against the rig minutes of one session
-(:func:`~classifier.model.protocol_study_specs.rig_minutes`). :mod:`.protocol_study_report` writes
+(:func:`~classifier.studies.protocol_study_specs.rig_minutes`). :mod:`.protocol_study_report` writes
 ``docs/protocol-study.md`` and picks the recommended protocol.
 
 One command::
 
-    python -m classifier.model.protocol_study --out docs/protocol-study.md
+    python -m classifier.studies.protocol_study --out docs/protocol-study.md
 
 (about 25-30 minutes on two cores the first time; a second run reuses the data and takes a few minutes).
 ``--candidates``, ``--sizes``, ``--root``, ``--workers``, ``--n-boot`` change the defaults, ``--json``
@@ -93,8 +93,8 @@ def run_study(candidates: Sequence[str | Candidate] = DEFAULT_CANDIDATES, sizes:
 
 
 def main(argv=None) -> int:
-    """``python -m classifier.model.protocol_study --out docs/protocol-study.md``."""
-    ap = argparse.ArgumentParser(prog="python -m classifier.model.protocol_study", description=__doc__.split("\n")[0])
+    """``python -m classifier.studies.protocol_study --out docs/protocol-study.md``."""
+    ap = argparse.ArgumentParser(prog="python -m classifier.studies.protocol_study", description=__doc__.split("\n")[0])
     ap.add_argument("--out", default="docs/protocol-study.md", help="the Markdown report (default: %(default)s)")
     ap.add_argument("--json", default=None, help="also write the figures as JSON")
     ap.add_argument("--candidates", nargs="+", default=list(DEFAULT_CANDIDATES), choices=list(CANDIDATES),
@@ -113,7 +113,7 @@ def main(argv=None) -> int:
         print(f"protocol study: {exc}", file=sys.stderr)
         return 2
     study["settings"]["seconds"] = round(time.perf_counter() - t0, 1)
-    study["settings"]["command"] = "python -m classifier.model.protocol_study " + " ".join(argv or sys.argv[1:])
+    study["settings"]["command"] = "python -m classifier.studies.protocol_study " + " ".join(argv or sys.argv[1:])
     write_markdown(study, args.out)
     if args.json:
         Path(args.json).write_text(json.dumps(study, indent=1, default=float), encoding="utf-8")

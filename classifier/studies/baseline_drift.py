@@ -8,7 +8,7 @@ and detection rate (changed clamps flagged) move with the drift. Models: any bas
 
 Usage
 -----
-``python -m classifier.model.baseline_drift --train pairs.parquet --detectors loss frequency
+``python -m classifier.studies.baseline_drift --train pairs.parquet --detectors loss frequency
 --models old=classifier/shipped/baseline.clamp-baseline --heldout none=drift_none.parquet
 damping=drift_damping.parquet ... --out table.md [--save-dir DIR]``
 """
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .baseline_data import load_pairs
+from ..model.baseline_data import load_pairs
 
 
 def rates(model, frame) -> dict:
@@ -28,9 +28,9 @@ def rates(model, frame) -> dict:
     prints them (the joint distribution, :mod:`classifier.model.baseline_answer`): loosened balanced
     accuracy and preload-loss MAE with the installation torque unknown (the training law assumed) and
     known, of ``model`` on a paired frame (complete rows with status ok)."""
-    from .baseline_answer import installation_law, joint_answer
-    from .baseline_figures import baseline_metrics
-    from .evaluate import binary_metrics
+    from ..model.baseline_answer import installation_law, joint_answer
+    from ..model.baseline_figures import baseline_metrics
+    from ..model.evaluate import binary_metrics
 
     ok = frame["status"].eq("ok").to_numpy()
     f = frame[ok].reset_index(drop=True)
@@ -96,10 +96,10 @@ def _pairs_arg(values) -> dict:
 def main(argv=None) -> int:
     from threadpoolctl import threadpool_limits
 
-    from .baseline_file import load_baseline_model, save_baseline_model
-    from .train import train_baseline
+    from ..model.baseline_file import load_baseline_model, save_baseline_model
+    from ..model.train import train_baseline
 
-    ap = argparse.ArgumentParser(prog="python -m classifier.model.baseline_drift", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m classifier.studies.baseline_drift", description=__doc__.splitlines()[0])
     ap.add_argument("--train", nargs="*", default=[], help="paired training files (models trained here)")
     ap.add_argument("--detectors", nargs="*", default=["loss", "frequency"])
     ap.add_argument("--install-view", action="store_true", help="also train the measured+install view")
@@ -120,7 +120,7 @@ def main(argv=None) -> int:
                 save_baseline_model(m, path, info=getattr(m, "info", None))
                 print(f"saved {path}")
     if args.train and args.install_view:
-        from .baseline import BaselineModel
+        from ..model.baseline import BaselineModel
 
         with threadpool_limits(1):
             m = BaselineModel(view="measured+install", families=["logistic"], detector=args.detectors[-1]).fit(

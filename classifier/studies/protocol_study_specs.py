@@ -131,7 +131,7 @@ def spec_text(c: Candidate, samples: int, seed: int, paired: bool = False) -> st
     """The generator spec (TOML) of candidate ``c``: ``samples`` assemblies (pairs if ``paired``)."""
     g_lo, g_hi = _grid(c)
     lines = [f"# protocol study (issue 17), candidate {c.name!r}: {c.describe()}",
-             f"# {c.why}" if c.why else "#", "# written by classifier.model.protocol_study_specs.spec_text", "",
+             f"# {c.why}" if c.why else "#", "# written by classifier.studies.protocol_study_specs.spec_text", "",
              "[dataset]", f'name = "{c.name}{"_pairs" if paired else ""}"', f"samples = {int(samples)}",
              f"seed = {int(seed)}", 'by = "torque"', "", "[torque]", 'distribution = "log-uniform"']
     if paired:
@@ -157,7 +157,7 @@ def with_changes(c: Candidate, **kw) -> Candidate:
     return replace(c, **kw)
 
 
-#: the candidates of the default study (``python -m classifier.model.protocol_study``), in table order
+#: the candidates of the default study (``python -m classifier.studies.protocol_study``), in table order
 DEFAULT_CANDIDATES: tuple[str, ...] = ("paper", "rate_2", "four_levels_rate_2", "narrow", "rate_0.5",
                                        "four_levels", "up_down", "stepped")
 

@@ -1,11 +1,11 @@
 """The protocol study's data: four generated files per candidate protocol, cached and resumable.
 
-For each candidate (:mod:`classifier.model.protocol_study_specs`) the study needs a single-session training
+For each candidate (:mod:`classifier.studies.protocol_study_specs`) the study needs a single-session training
 and test set and a paired training and test set. :func:`ensure_data` writes their specs and generates them
 under ``ROOT/<candidate>/`` (``train.parquet``, ``test.parquet``, ``pairs_train.parquet``,
 ``pairs_test.parquet``, each beside its ``.toml``) with :func:`classifier.generate.run.generate`: a file
 already made from the same spec is reused, an interrupted one is completed (``resume``), so the study can be
-stopped and started again at no cost. The seeds are fixed (:data:`~classifier.model.protocol_study_specs.SEEDS`):
+stopped and started again at no cost. The seeds are fixed (:data:`~classifier.studies.protocol_study_specs.SEEDS`):
 every candidate's files hold the same assemblies.
 
 Example

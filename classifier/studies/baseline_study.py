@@ -1,9 +1,9 @@
-"""Every view of the baseline model trained and compared: ``python -m classifier.model.baseline_study``
+"""Every view of the baseline model trained and compared: ``python -m classifier.studies.baseline_study``
 (also ``python -m classifier.model.baseline``).
 
-    python -m classifier.model.baseline_study --train pairs.parquet --test pairs_heldout.parquet \
+    python -m classifier.studies.baseline_study --train pairs.parquet --test pairs_heldout.parquet \
         [--views measured noise_free ...] [--families logistic] [--detector loss] [--json OUT]
-    python -m classifier.model.baseline_study --cv A.parquet B.parquet ...
+    python -m classifier.studies.baseline_study --cv A.parquet B.parquet ...
 
 The first prints the held-out figures of each view (:data:`~classifier.model.baseline_data.VIEWS`) as a
 Markdown table with issue 17's targets; the second the cross-validated figures of each paired file alone
@@ -20,9 +20,9 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
-from .baseline import DETECTORS, BaselineModel
-from .baseline_data import KNOWN_INSTALL, VIEWS, view_matrix
-from .baseline_figures import baseline_metrics, markdown_table, summary_line
+from ..model.baseline import DETECTORS, BaselineModel
+from ..model.baseline_data import KNOWN_INSTALL, VIEWS, view_matrix
+from ..model.baseline_figures import baseline_metrics, markdown_table, summary_line
 
 
 def evaluate_views(train: pd.DataFrame, test: pd.DataFrame, views: Sequence[str] = VIEWS, log=None,
@@ -70,7 +70,7 @@ def main(argv=None) -> int:
     """``--train A.parquet --test B.parquet [--views ...] [--json OUT]``: the held-out figures of every view,
     as a Markdown table (and JSON); or ``--cv A.parquet B.parquet ...``: the cross-validated figures of each
     file alone (the sensitivity to a spec's assumptions)."""
-    ap = argparse.ArgumentParser(prog="python -m classifier.model.baseline_study", description=main.__doc__)
+    ap = argparse.ArgumentParser(prog="python -m classifier.studies.baseline_study", description=main.__doc__)
     ap.add_argument("--train", nargs="+")
     ap.add_argument("--test", nargs="+")
     ap.add_argument("--cv", nargs="+", help="paired files, each cross-validated alone")

@@ -20,11 +20,11 @@ import numpy as np
 import pandas as pd
 
 from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM
-from .against_ceiling import compare
-from .baseline import BaselineModel, baseline_metrics, view_matrix
-from .dataset import load_dataset
-from .evaluate import binary_metrics, evaluate_model
-from .train import train
+from ..model.against_ceiling import compare
+from ..model.baseline import BaselineModel, baseline_metrics, view_matrix
+from ..model.dataset import load_dataset
+from ..model.evaluate import binary_metrics, evaluate_model
+from ..model.train import train
 
 #: the baseline views evaluated: the usable model and its two ceilings
 PAIR_VIEWS = ("measured", "noise_free", "true_parameters")

@@ -2,7 +2,7 @@
 difference between two candidates measured on the same clamps.
 
 Rows are any object with ``ids`` (one assembly id per test row) and ``figures(idx) -> {name: value}``
-(:class:`~classifier.model.protocol_study_eval.SingleRows`, ``PairRows``). :func:`bootstrap` resamples the
+(:class:`~classifier.studies.protocol_study_eval.SingleRows`, ``PairRows``). :func:`bootstrap` resamples the
 rows with replacement (``n_boot`` times, a seeded generator) and gives the percentile interval of every
 figure. :func:`paired_difference` resamples the assemblies both candidates have (their test sets share
 their seed, so the same id is the same clamp), with the same indices for both, and gives the interval of
