@@ -27,7 +27,8 @@ from threadpoolctl import threadpool_limits
 from .errors import ClampError
 from .features import compute_features
 from .generate.pairs import pair_features
-from .model.baseline import BASELINE_SESSION_FEATURES, BaselineModel
+from .model.baseline import BaselineModel
+from .model.baseline_data import BASELINE_SESSION_FEATURES
 from .model.baseline_file import load_baseline_model
 from .model.baseline_answer import change_note, installation_law, joint_answer, training_spec
 from .model.baseline_words import reason_in_words

@@ -36,9 +36,7 @@ KNOWN_DEBT: set[tuple[str, str]] = set()
 
 #: circles that pass through an import inside a function or a lazy export (issue 24 item 2 removes them);
 #: each entry is the sorted group of modules; may only shrink.
-KNOWN_CIRCLES: set[tuple[str, ...]] = {
-    ("classifier.model.baseline", "classifier.model.baseline_file"),
-}
+KNOWN_CIRCLES: set[tuple[str, ...]] = set()
 
 
 def _violations(root: Path) -> set[tuple[str, str]]:

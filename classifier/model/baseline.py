@@ -20,8 +20,8 @@ features) it gives
 
 The other jobs live beside it: the views and paired files (:mod:`~classifier.model.baseline_data`), the
 figures (:mod:`~classifier.model.baseline_figures`), the model file (:mod:`~classifier.model.baseline_file`),
-the study of every view (:mod:`~classifier.model.baseline_study`, ``python -m classifier.model.baseline``)
-and the report's section (:mod:`~classifier.model.baseline_report`).
+the report's section (:mod:`~classifier.model.baseline_report`) and, outside the model, the study of every view
+(:mod:`classifier.studies.baseline_study`, ``python -m classifier.studies.baseline_study``).
 
 Example
 -------
@@ -43,9 +43,8 @@ from threadpoolctl import threadpool_limits
 
 from ..generate.pairs import LOOSENED_BELOW_NM
 from ..severity import SEVERITY_THRESHOLDS_NM, severity_index
-from .baseline_data import (BASELINE_SESSION_FEATURES, KNOWN_INSTALL, VIEWS, split_view,  # noqa: F401 (re-exported)
-                            view_columns, view_matrix)
-from .baseline_figures import TARGETS, baseline_metrics, markdown_table, summary_line  # noqa: F401 (re-exported)
+from .baseline_data import VIEWS, split_view, view_columns, view_matrix
+from .baseline_figures import baseline_metrics
 from .ood import DomainGuard
 from .predictive import PredictiveCalibration, TorqueDistribution
 from .torque_model import N_BINS, TorqueBinClassifier, choose_family, distribution_families
@@ -272,12 +271,3 @@ class BaselineModel:
         """The out-of-fold answers on the training rows (cross-validated figures)."""
         return self._answer(TorqueDistribution(self.oof_["torque_bin_proba"]), self.oof_["loss"], self.oof_change_)
 
-
-def __getattr__(name: str):
-    """The model file's functions moved to :mod:`classifier.model.baseline_file` (which imports this
-    module); reachable here by their old names."""
-    if name in ("save_baseline_model", "load_baseline_model", "BASELINE_FORMAT", "BASELINE_FORMAT_VERSION"):
-        from . import baseline_file  # here, not at the top: baseline_file imports this module
-
-        return getattr(baseline_file, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -120,7 +120,7 @@ def summary_line(m: dict) -> str:
 
 
 def markdown_table(results: dict) -> str:
-    """The held-out figures of :func:`classifier.model.baseline_study.evaluate_views` as a Markdown table,
+    """The held-out figures of :func:`classifier.studies.baseline_study.evaluate_views` as a Markdown table,
     targets and baselines beside."""
     rows = ["| view | loosened BA (>= 0.97) | loss MAE N m (<= 1) | loss 90 % int. cover / width | "
             "false alarms (<= 0.02) | detected: changed / >20 % / loosened | detector BA loosened vs unchanged | "

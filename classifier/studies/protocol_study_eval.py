@@ -21,7 +21,9 @@ import pandas as pd
 
 from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM
 from ..model.against_ceiling import compare
-from ..model.baseline import BaselineModel, baseline_metrics, view_matrix
+from ..model.baseline import BaselineModel
+from ..model.baseline_data import view_matrix
+from ..model.baseline_figures import baseline_metrics
 from ..model.dataset import load_dataset
 from ..model.evaluate import binary_metrics, evaluate_model
 from ..model.train import train

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from ..model.baseline import TARGETS
+from ..model.baseline_figures import TARGETS
 from .protocol_study_stats import paired_difference
 
 #: (mode, figure, +1 higher is better / -1 lower is better, label)
