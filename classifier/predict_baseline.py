@@ -118,7 +118,7 @@ def answer_from_inputs(model, X: np.ndarray, t0: float | None) -> dict:
     joint distribution (:func:`classifier.model.baseline_answer.joint_answer`), the detector, the domain
     check (reasons in words; out of the domain the set is empty and no class is named)."""
     with threadpool_limits(1):
-        raw = model.predict_matrix(X)
+        raw = model.answer_matrix(X)
         dist = model.distribution_.predict_distribution(X)
     law = installation_law(model)
     joint = joint_answer(dist, model.calibration_, t0, law)

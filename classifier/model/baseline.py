@@ -26,7 +26,9 @@ the report's section (:mod:`~classifier.model.baseline_report`) and, outside the
 Example
 -------
 >>> model = BaselineModel().fit(pd.read_parquet("out/pairs.parquet"))            # doctest: +SKIP
->>> out = model.predict(pd.read_parquet("out/pairs_heldout.parquet"))             # doctest: +SKIP
+>>> held_out = pd.read_parquet("out/pairs_heldout.parquet")                        # doctest: +SKIP
+>>> model.predict(held_out)[:3], model.predict_proba(held_out)[:3]               # doctest: +SKIP
+>>> out = model.answer(held_out)                                                  # doctest: +SKIP
 >>> out["torque_now_nm"][:3], out["loss_low_nm"][:3], out["change"][:3]           # doctest: +SKIP
 """
 from __future__ import annotations
@@ -90,15 +92,29 @@ def _groups(f: pd.DataFrame) -> np.ndarray:
 class BaselineModel:
     """Torque now, preload lost and a change detector from paired sessions (see the module docstring).
 
+    Shaped like a scikit-learn estimator (parameters in the constructor, fitted attributes ending in ``_``,
+    ``predict`` and ``predict_proba`` answering arrays) but not one: it learns three targets of a paired
+    frame at once (``torque_now``, ``preload_loss``, ``unchanged``), with the rows' ``status`` and the CV
+    groups (``sample``, ``group``) from the same frame, so ``fit`` takes that frame, not ``(X, y)``;
+    ``sklearn.utils.estimator_checks`` (which feeds bare arrays) does not apply.
+
     Parameters
     ----------
-    view : which inputs (:data:`VIEWS`); ``measured`` for a usable model, the others for ceilings.
-    coverage : stated coverage of the torque interval, the severity set and the loss interval (0.9).
-    false_alarm : the largest share of unchanged clamps the change detector may flag (0.02).
-    families : torque-distribution families to compare (default: all of ``distribution_families``).
-    n_splits : GroupKFold folds (grouped by pair) for the family choice and every calibration.
-    columns : explicit input columns instead of the view's (then ``view`` is only a name).
-    detector : the change detector's statistic (:data:`DETECTORS`); its threshold is calibrated either way.
+    view : str, default="measured"
+        Which inputs (:data:`VIEWS`); ``measured`` for a usable model, the others for ceilings.
+    coverage : float, default=0.9
+        Stated coverage of the torque interval, the severity set and the loss interval.
+    false_alarm : float, default=0.02
+        The largest share of unchanged clamps the change detector may flag.
+    families : sequence of str, optional
+        Torque-distribution families to compare (default: all of ``distribution_families``).
+    n_splits : int, default=5
+        GroupKFold folds (grouped by pair) for the family choice and every calibration.
+    random_state : int, default=0
+    columns : sequence of str, optional
+        Explicit input columns instead of the view's (then ``view`` is only a name).
+    detector : str, default="loss"
+        The change detector's statistic (:data:`DETECTORS`); its threshold is calibrated either way.
     """
 
     def __init__(self, view: str = "measured", coverage: float = 0.9, false_alarm: float = 0.02,
@@ -129,10 +145,25 @@ class BaselineModel:
         return self.columns if self.columns is not None else view_columns(self.view)
 
     # ------------------------------------------------------------------ fit
-    def fit(self, frame: pd.DataFrame, log: Callable[[str], None] | None = None,
+    def fit(self, frame: pd.DataFrame, *, log: Callable[[str], None] | None = None,
             n_jobs: int = 1) -> "BaselineModel":
-        """Fit on a paired frame (rows with status ok and complete inputs; the rest are counted in
-        ``dropped_``). ``n_jobs`` caps the estimators' threads (many small fits: threads only cost)."""
+        """Fit on a paired frame.
+
+        Parameters
+        ----------
+        frame : DataFrame of shape (n_pairs, n_columns)
+            Paired rows (:func:`~classifier.model.baseline_data.load_pairs`): the view's inputs and the
+            targets ``torque_now`` (N m), ``preload_loss`` (N m of torque), ``unchanged`` (0/1); rows with
+            status ok and complete inputs are used, the rest counted in ``dropped_``.
+        log : callable, optional
+            Receives one line per step.
+        n_jobs : int, default=1
+            Caps the estimators' threads (many small fits: threads only cost).
+
+        Returns
+        -------
+        self
+        """
         with threadpool_limits(limits=max(1, n_jobs)):
             return self._fit(frame, log or (lambda s: None))
 
@@ -157,7 +188,7 @@ class BaselineModel:
         self.install_range_ = (float(inst.min()), float(inst.max()))   # N m, the installations it saw
         self.n_unchanged_ = int(unchanged.sum())
         self.oof_ = {"torque_bin_proba": torque_oof, "loss": loss_oof, "index": f.index.to_numpy()}
-        self.guard_ = DomainGuard().fit(X, self.input_names)
+        self.guard_ = DomainGuard().fit(X, feature_names=self.input_names)
         self.cv_ = baseline_metrics(f, self.oof_answer(), self.prior_loosened_)
         log(f"  {self.view}: chose {self.family_}; loss interval widened by {self.loss_widen_nm_:.3f} N m; change "
             f"threshold ({self.detector}) {self.change_threshold_:.3f} from {self.n_unchanged_} unchanged pairs")
@@ -172,7 +203,7 @@ class BaselineModel:
             t0 = time.perf_counter()
             proba = np.zeros((len(X), N_BINS))
             for tr, te in folds:
-                proba[te] = TorqueBinClassifier(fams[name]).fit(X[tr], tau[tr]).predict_bin_proba(X[te])
+                proba[te] = TorqueBinClassifier(fams[name]).fit(X[tr], tau[tr]).predict_proba(X[te])
             oof[name] = proba
             scores[name] = float(np.mean(TorqueDistribution(proba).crps_log(tau)))
             log(f"  {self.view}: {name}: ranked probability score {scores[name]:.4f} ({time.perf_counter() - t0:.1f} s)")
@@ -244,23 +275,35 @@ class BaselineModel:
             return self.change_model_.predict(X[:, cols])
         return self.change_model_.decision_function(X)
 
-    def predict_matrix(self, X: np.ndarray) -> dict:
-        """Answers for inputs X (n, p) of this model's view (all finite): arrays keyed as in :meth:`predict`."""
+    def answer_matrix(self, X: np.ndarray) -> dict:
+        """Answers for inputs X, ndarray of shape (n_samples, n_inputs) of this model's view (all finite):
+        arrays keyed as in :meth:`answer`."""
         X = np.asarray(X, dtype=float)
         loss_q = np.column_stack([m.predict(X) for m in self.loss_models_])
         stat = self.change_statistic(X, loss_q)
         return self._answer(self.distribution_.predict_distribution(X), loss_q, stat)
 
-    def predict(self, frame: pd.DataFrame) -> dict:
-        """Answers for a paired frame: ``torque_now_nm`` (median) with ``torque_now_low_nm/high_nm`` (conformal
-        interval), ``proba`` (n, 3) and ``sets`` (n, 3, SEVERITIES order), ``best`` (rank), ``p_loosened``,
-        ``loss_nm`` with ``loss_low_nm/high_nm``, ``change`` (exceeds the repeatability) and
-        ``change_statistic`` (the detector's); ``complete`` marks the rows with every input finite (others are NaN)."""
+    def predict(self, frame: pd.DataFrame) -> np.ndarray:
+        """The torque now (median of its distribution) of each pair: ndarray of shape (n_pairs,), N m; NaN
+        where an input is missing. The rest of the answer: :meth:`answer`."""
+        return self.answer(frame)["torque_now_nm"]
+
+    def predict_proba(self, frame: pd.DataFrame) -> np.ndarray:
+        """Probabilities of the severity classes now: ndarray of shape (n_pairs, 3), columns in
+        :data:`~classifier.severity.SEVERITIES` order; NaN where an input is missing."""
+        return self.answer(frame)["proba"]
+
+    def answer(self, frame: pd.DataFrame) -> dict:
+        """Every answer for a paired frame, each an ndarray with one row per pair: ``torque_now_nm`` (median,
+        (n,)) with ``torque_now_low_nm/high_nm`` (conformal interval), ``proba`` (n, 3) and ``sets`` (n, 3, in
+        SEVERITIES order), ``best`` (n,) (rank), ``p_loosened``, ``loss_nm`` with ``loss_low_nm/high_nm``,
+        ``change`` (exceeds the repeatability) and ``change_statistic`` (the detector's), each (n,);
+        ``complete`` (n,) marks the rows with every input finite (others are NaN)."""
         X = self.inputs(frame)
         complete = np.all(np.isfinite(X), axis=1)
         out = {"complete": complete}
         if complete.any():
-            part = self.predict_matrix(X[complete])
+            part = self.answer_matrix(X[complete])
             for k, v in part.items():
                 full = np.full((len(X),) + v.shape[1:], np.nan if v.dtype.kind == "f" else 0, dtype=v.dtype)
                 full[complete] = v

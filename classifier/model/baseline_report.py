@@ -69,7 +69,7 @@ def _figures(m: BaselineModel, pairs: BaselinePairs) -> dict:
     train = pairs.train.frame
     train_loss = train.loc[complete_rows(train, m.view), "preload_loss"].to_numpy(float)
     test = _ok(pairs.test.frame)
-    return baseline_metrics(test, m.predict(test), m.prior_loosened_, train_loss)
+    return baseline_metrics(test, m.answer(test), m.prior_loosened_, train_loss)
 
 
 def _ceiling_models(pairs: BaselinePairs, log) -> dict:

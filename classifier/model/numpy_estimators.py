@@ -20,7 +20,7 @@ Example
 >>> est = {"kind": "logistic", "classes": np.array([0, 13]), "mean": np.zeros(1), "scale": np.ones(1),
 ...        "coef": np.array([[2.0]]), "intercept": np.array([0.0])}
 >>> m = NumpyTorqueBins(est, bins=np.array([0, 13]), bin_prior=np.full(14, 1 / 14), smoothing=0.0)
->>> [round(float(v), 3) for v in m.predict_bin_proba([[0.0]])[0][[0, 13]]]
+>>> [round(float(v), 3) for v in m.predict_proba([[0.0]])[0][[0, 13]]]
 [0.5, 0.5]
 """
 from __future__ import annotations
@@ -136,8 +136,17 @@ class NumpyTorqueBins:
         est = {"kind": scalars["kind"], **{k: v for k, v in arrays.items() if k not in ("bins", "bin_prior")}}
         return cls(est, arrays["bins"], arrays["bin_prior"], scalars["smoothing"])
 
-    def predict_bin_proba(self, X) -> np.ndarray:
-        """(n, 14) bin probabilities."""
+    def predict_proba(self, X) -> np.ndarray:
+        """Probabilities of the torque bins, as :meth:`TorqueBinClassifier.predict_proba`.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+
+        Returns
+        -------
+        ndarray of shape (n_samples, N_BINS)
+        """
         X = np.atleast_2d(np.asarray(X, dtype=float))
         full = np.zeros((len(X), N_BINS))
         e = self.est
@@ -153,4 +162,5 @@ class NumpyTorqueBins:
         return (1 - self.smoothing) * full + self.smoothing * self.bin_prior_
 
     def predict_distribution(self, X) -> TorqueDistribution:
-        return TorqueDistribution(self.predict_bin_proba(X))
+        """:meth:`predict_proba` of X (n_samples, n_features) as a torque distribution."""
+        return TorqueDistribution(self.predict_proba(X))

@@ -14,7 +14,7 @@ Example
 -------
 >>> import numpy as np
 >>> rng = np.random.default_rng(0); X = rng.normal(size=(500, 2))
->>> g = DomainGuard().fit(X, ["a_hz", "b"], units={"a_hz": "Hz", "b": "-"})
+>>> g = DomainGuard().fit(X, feature_names=["a_hz", "b"], units={"a_hz": "Hz", "b": "-"})
 >>> g.check(np.array([0.1, -0.2]))
 []
 >>> g.check(np.array([9.0, 0.0]))[0].startswith("a_hz = 9 Hz is above the training range")
@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 from sklearn.base import BaseEstimator
 from sklearn.covariance import LedoitWolf
+from sklearn.utils.validation import check_array
 
 from .domain_check import DomainCheck
 
@@ -32,11 +33,18 @@ from .domain_check import DomainCheck
 class DomainGuard(BaseEstimator):
     """Training-domain check for feature vectors.
 
+    A scikit-learn estimator (``fit(X, y=None)``, the names and units as keywords; ``sklearn.utils.
+    estimator_checks`` passes, ``tests/model/test_sklearn_conventions.py``); it answers with
+    :meth:`distances` and :meth:`check`, not ``predict``.
+
     Parameters
     ----------
-    tolerance : robust standard deviations allowed beyond the training range per feature.
-    joint_factor : multiple of the training Mahalanobis distances' 99.5 % quantile allowed.
-    quantile : tail probability defining the per-feature training range (0.001: the 0.1 % - 99.9 % range).
+    tolerance : float, default=1.0
+        Robust standard deviations allowed beyond the training range per feature.
+    joint_factor : float, default=1.5
+        Multiple of the training Mahalanobis distances' 99.5 % quantile allowed.
+    quantile : float, default=0.001
+        Tail probability defining the per-feature training range (0.001: the 0.1 % - 99.9 % range).
     """
 
     def __init__(self, tolerance: float = 1.0, joint_factor: float = 1.5, quantile: float = 0.001):
@@ -44,9 +52,28 @@ class DomainGuard(BaseEstimator):
         self.joint_factor = joint_factor
         self.quantile = quantile
 
-    def fit(self, X, feature_names, units=None):
-        """Fit on training features X (n, p), names and optional units {name: unit}."""
-        X = np.asarray(X, dtype=float)
+    def fit(self, X, y=None, *, feature_names=None, units=None) -> "DomainGuard":
+        """Fit on training features.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+        y : None
+            Ignored (the domain is of the features alone).
+        feature_names : sequence of str of length n_features, optional
+            The features' names, for the reasons; default: a DataFrame's columns, else ``x0``, ``x1``, ...
+        units : dict of str to str, optional
+            Unit of each named feature, for the reasons.
+
+        Returns
+        -------
+        self
+        """
+        columns = [str(c) for c in X.columns] if hasattr(X, "columns") else None
+        X = check_array(X, dtype=float)
+        if feature_names is None:
+            feature_names = columns or [f"x{j}" for j in range(X.shape[1])]
+        self.n_features_in_ = X.shape[1]
         self.feature_names_ = list(feature_names)
         self.units_ = [str((units or {}).get(n, "")) for n in self.feature_names_]
         self.center_ = np.median(X, axis=0)
@@ -68,7 +95,8 @@ class DomainGuard(BaseEstimator):
         return np.einsum("ij,jk,ik->i", D, self.precision_, D)
 
     def distances(self, X) -> np.ndarray:
-        """Mahalanobis distances of rows of X (robustly standardised units)."""
+        """Mahalanobis distances of rows of X, array-like of shape (n_samples, n_features), in robustly
+        standardised units: ndarray of shape (n_samples,)."""
         Z = (np.atleast_2d(np.asarray(X, dtype=float)) - self.center_) / self.scale_
         return np.sqrt(self._d2(Z))
 

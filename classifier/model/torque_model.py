@@ -34,6 +34,7 @@ from sklearn.linear_model import LogisticRegression
 from sklearn.neighbors import KNeighborsClassifier
 from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import StandardScaler
+from sklearn.utils.validation import check_array, check_is_fitted
 
 from .predictive import TORQUE_EDGES_NM, TorqueDistribution, torque_bin
 
@@ -63,24 +64,63 @@ def choose_family(scores: dict[str, float], tie: float = 0.01) -> str:
     return next(n for n in order if scores[n] <= best * (1 + tie))
 
 
+def check_features(estimator, X) -> np.ndarray:
+    """X as a float (n_samples, n_features) array, its width that of ``estimator``'s training features
+    (``n_features_in_``; a model file written before it was recorded is not checked). Raises ValueError."""
+    X = check_array(X, dtype=float)
+    expected = getattr(estimator, "n_features_in_", None)
+    if expected is not None and X.shape[1] != expected:
+        raise ValueError(f"X has {X.shape[1]} features, but {type(estimator).__name__} is expecting {expected} "
+                         f"features as input")
+    return X
+
+
 class TorqueBinClassifier(BaseEstimator):
-    """Torque distribution from features.
+    """Torque distribution from features: a classifier over the torque bins, trained on torques in N m.
+
+    A scikit-learn estimator (``get_params``/``set_params``/``clone``; ``sklearn.utils.estimator_checks``
+    passes, ``tests/model/test_sklearn_conventions.py``): ``fit(X, y)`` with ``y`` the torques in N m, and
+    ``predict_proba`` gives the probabilities of all :data:`N_BINS` bins (:attr:`classes_`), whether or not the
+    training torques visited them.
 
     Parameters
     ----------
-    estimator : a scikit-learn multi-class classifier (or Pipeline) with ``predict_proba``.
-    smoothing : share of the probability spread over all bins in proportion to their (add-one) training
-        frequency, so that no bin is impossible (default 0.01).
+    estimator : estimator
+        A scikit-learn multi-class classifier (or Pipeline) with ``predict_proba``, cloned at ``fit``.
+    smoothing : float, default=0.01
+        Share of the probability spread over all bins in proportion to their (add-one) training frequency,
+        so that no bin is impossible.
+
+    Attributes
+    ----------
+    bins_ : ndarray of shape (n_seen,)
+        The bins the training torques fell in.
+    bin_prior_ : ndarray of shape (N_BINS,)
+        Add-one training frequencies of the bins.
+    estimator_ : estimator or None
+        The fitted clone (None when every training torque fell in one bin).
     """
 
     def __init__(self, estimator, smoothing: float = 0.01):
         self.estimator = estimator
         self.smoothing = smoothing
 
-    def fit(self, X, torque_nm) -> "TorqueBinClassifier":
-        """Fit on features X (n, p) and torques (n,) in N m."""
-        X = np.asarray(X, dtype=float)
-        bins = torque_bin(torque_nm)
+    def fit(self, X, y) -> "TorqueBinClassifier":
+        """Fit on features and torques.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+        y : array-like of shape (n_samples,)
+            Tightening torques, N m.
+
+        Returns
+        -------
+        self
+        """
+        X = check_array(X, dtype=float)
+        self.n_features_in_ = X.shape[1]
+        bins = torque_bin(y)
         self.bins_ = np.unique(bins)
         counts = np.bincount(bins, minlength=N_BINS).astype(float) + 1.0
         self.bin_prior_ = counts / counts.sum()
@@ -90,9 +130,25 @@ class TorqueBinClassifier(BaseEstimator):
             self.estimator_ = clone(self.estimator).fit(X, bins)
         return self
 
-    def predict_bin_proba(self, X) -> np.ndarray:
-        """(n, 14) bin probabilities."""
-        X = np.asarray(X, dtype=float)
+    @property
+    def classes_(self) -> np.ndarray:
+        """The torque bins, the columns of :meth:`predict_proba`: ndarray of shape (N_BINS,)."""
+        return np.arange(N_BINS)
+
+    def predict_proba(self, X) -> np.ndarray:
+        """Probabilities of the torque bins.
+
+        Parameters
+        ----------
+        X : array-like of shape (n_samples, n_features)
+
+        Returns
+        -------
+        ndarray of shape (n_samples, N_BINS)
+            Rows sum to 1; column j is the bin ``TORQUE_EDGES_NM[j] <= torque < TORQUE_EDGES_NM[j + 1]``.
+        """
+        check_is_fitted(self)
+        X = check_features(self, X)
         full = np.zeros((len(X), N_BINS))
         if self.estimator_ is None:
             full[:, self.bins_[0]] = 1.0
@@ -101,4 +157,6 @@ class TorqueBinClassifier(BaseEstimator):
         return (1 - self.smoothing) * full + self.smoothing * self.bin_prior_
 
     def predict_distribution(self, X) -> TorqueDistribution:
-        return TorqueDistribution(self.predict_bin_proba(X))
+        """The torque distribution of each row of X (n_samples, n_features): :meth:`predict_proba` as a
+        :class:`~classifier.model.predictive.TorqueDistribution`."""
+        return TorqueDistribution(self.predict_proba(X))

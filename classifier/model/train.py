@@ -65,7 +65,7 @@ def _oof_distribution(base, X, torque, folds) -> np.ndarray:
     """(n, bins) out-of-fold bin probabilities of one family."""
     proba = np.zeros((len(X), N_BINS))
     for tr, te in folds:
-        proba[te] = TorqueBinClassifier(base).fit(X[tr], torque[tr]).predict_bin_proba(X[te])
+        proba[te] = TorqueBinClassifier(base).fit(X[tr], torque[tr]).predict_proba(X[te])
     return proba
 
 
@@ -92,7 +92,7 @@ def _fit_set(name, features, data: Dataset, n_splits, coverage, families, guard_
     calibration = PredictiveCalibration(coverage).fit(TorqueDistribution(oof[fam]), torque)
     t0 = time.perf_counter()
     distribution = TorqueBinClassifier(families[fam]).fit(X, torque)
-    guard = DomainGuard(**guard_params).fit(X, features, units=FEATURE_UNITS)
+    guard = DomainGuard(**guard_params).fit(X, feature_names=features, units=FEATURE_UNITS)
     log(f"  {name}: chose {fam}; refitted on all rows ({time.perf_counter() - t0:.1f} s)")
     sm = SetModel(name, list(features), distribution, calibration, guard, fam, prior, {})
     oof_frame = _oof_frame(sm, oof[fam])

@@ -34,7 +34,7 @@ def rates(model, frame) -> dict:
 
     ok = frame["status"].eq("ok").to_numpy()
     f = frame[ok].reset_index(drop=True)
-    answer = model.predict(f)
+    answer = model.answer(f)
     met = baseline_metrics(f, answer, model.prior_loosened_)
     keep = answer["complete"]
     g = f[keep]

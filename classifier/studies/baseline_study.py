@@ -37,7 +37,7 @@ def evaluate_views(train: pd.DataFrame, test: pd.DataFrame, views: Sequence[str]
         ok = train["status"].eq("ok").to_numpy()
         tr = train[ok & np.all(np.isfinite(view_matrix(train, v)), axis=1)]
         test_ok = test[test["status"].eq("ok").to_numpy()]
-        out[v] = {"test": baseline_metrics(test_ok, m.predict(test_ok), m.prior_loosened_,
+        out[v] = {"test": baseline_metrics(test_ok, m.answer(test_ok), m.prior_loosened_,
                                            tr["preload_loss"].to_numpy(float)),
                   "cv": m.cv_,
                   "family": m.family_, "change_threshold": m.change_threshold_, "detector": m.detector,

@@ -120,7 +120,7 @@ def _ok(frame: pd.DataFrame) -> pd.DataFrame:
 def _pair_view(train: pd.DataFrame, test: pd.DataFrame, view: str, log) -> tuple[dict, PairRows]:
     m = BaselineModel(view=view, families=PAIR_FAMILIES).fit(train, log=log)
     tr = train[np.all(np.isfinite(view_matrix(train, view)), axis=1)]
-    answer = m.predict(test)
+    answer = m.answer(test)
     met = baseline_metrics(test, answer, m.prior_loosened_, tr["preload_loss"].to_numpy(float))
     keep = answer["complete"]
     t = test[keep]

@@ -66,7 +66,7 @@ def test_the_frequency_detector_keeps_its_false_alarm_rate_under_damping_drift()
     fa = {}
     for d in ("loss", "frequency"):
         m = BaselineModel(families=["logistic"], detector=d, n_splits=3).fit(train)
-        out = m.predict(test)
+        out = m.answer(test)
         u = test["unchanged"].to_numpy(bool)
         fa[d] = float(out["change"][u].mean())
         detect = float(out["change"][~u].mean())

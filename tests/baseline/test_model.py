@@ -43,7 +43,7 @@ def test_conformal_quantile_by_hand():
 
 def test_coverage_on_fresh_pairs(fitted):
     test = synthetic_pairs(3000, 2)
-    a = fitted.predict(test)
+    a = fitted.answer(test)
     m = baseline_metrics(test, a, fitted.prior_loosened_)
     sd = math.sqrt(0.9 * 0.1 / 3000)
     assert abs(m["torque_now"]["interval_coverage"] - 0.9) < 4 * sd + 0.01
@@ -68,12 +68,12 @@ def fitted_detector(request, fitted):
 def test_false_alarms_on_unchanged_pairs_at_the_stated_rate(fitted_detector):
     fitted = fitted_detector
     fresh = synthetic_pairs(6000, 3, unchanged_share=1.0)
-    rate = float(np.mean(fitted.predict(fresh)["change"]))
+    rate = float(np.mean(fitted.answer(fresh)["change"]))
     sd = math.sqrt(0.02 * 0.98 / 6000)
     assert rate <= 0.02 + 4 * sd + 0.01           # at most the stated 2 % (finite-sample conformal bound)
     assert rate >= 0.002                           # and not a detector that never flags
     changed = synthetic_pairs(3000, 4, unchanged_share=0.0)
-    a = fitted.predict(changed)
+    a = fitted.answer(changed)
     big = changed["loss_fraction"].to_numpy() > 0.3
     assert np.mean(a["change"][big]) > 0.97        # a 30 % loss is ten noise sigmas: always seen
 
@@ -82,7 +82,7 @@ def test_saved_model_predicts_the_same(fitted, tmp_path):
     path = save_baseline_model(fitted, tmp_path / "m.clamp-baseline", info={"data": "synthetic"})
     loaded = load_baseline_model(path)
     test = synthetic_pairs(50, 5)
-    a, b = fitted.predict(test), loaded.predict(test)
+    a, b = fitted.answer(test), loaded.answer(test)
     for k in ("torque_now_nm", "torque_now_low_nm", "loss_nm", "loss_high_nm", "change", "p_loosened"):
         np.testing.assert_array_equal(a[k], b[k])
     assert loaded.cv_["false_alarm_rate"] == pytest.approx(fitted.cv_["false_alarm_rate"])

@@ -251,7 +251,7 @@ def read_any(path: Path, kind: str) -> None:
         from threadpoolctl import threadpool_limits
         m = load_baseline_model(path)
         with threadpool_limits(limits=1):             # OpenMP start-up on a shared machine: seconds per call
-            out = m.predict_matrix(np.ones((1, len(m.input_names))))
+            out = m.answer_matrix(np.ones((1, len(m.input_names))))
         proba = np.asarray(out["proba"], float)
         if not (np.all(np.isfinite(proba)) and np.all(np.isfinite(out["torque_now_nm"]))):
             raise AssertionError("baseline answer not finite")

@@ -92,7 +92,7 @@ def test_conformal_levels_cover_fresh_assemblies():
 def test_torque_model_on_a_constant_bin_and_unseen_bins():
     X = np.zeros((10, 1))
     one = TorqueBinClassifier(distribution_families()["logistic"]).fit(X, np.full(10, 5.0))
-    p = one.predict_bin_proba(X[:1])[0]
+    p = one.predict_proba(X[:1])[0]
     assert p.argmax() == torque_bin(5.0) and p.min() > 0 and p.sum() == pytest.approx(1)
 
 
@@ -100,7 +100,7 @@ def test_domain_guard_names_the_feature_and_distance():
     rng = np.random.default_rng(3)
     a = rng.normal(size=3000)
     X = np.column_stack([a, a + 0.05 * rng.normal(size=3000)])
-    g = DomainGuard().fit(X, ["f_hz", "g"], units={"f_hz": "Hz"})
+    g = DomainGuard().fit(X, feature_names=["f_hz", "g"], units={"f_hz": "Hz"})
     flagged = np.mean([bool(g.check(x)) for x in X[:500]])
     assert flagged < 0.02
     r = g.check(np.array([10.0, 10.0]))

@@ -39,7 +39,7 @@ def test_numpy_estimator_agrees_with_scikit_learn(family):
     fitted = TorqueBinClassifier(distribution_families()[family]).fit(X, t)
     fast = NumpyTorqueBins.from_parts(*export_bins(fitted))
     Q = np.vstack([_features(_torques(300, rng), rng), X[:5]])       # new rows, and training rows (distance 0)
-    ref, got = fitted.predict_bin_proba(Q), fast.predict_bin_proba(Q)
+    ref, got = fitted.predict_proba(Q), fast.predict_proba(Q)
     assert np.allclose(got, ref, rtol=1e-12, atol=1e-15)
     assert np.allclose(got.sum(axis=1), 1.0)
     d_ref, d_got = fitted.predict_distribution(Q), fast.predict_distribution(Q)
@@ -54,10 +54,10 @@ def test_binary_logistic_and_constant_bins():
     assert len(fitted.estimator_.classes_) == 2
     fast = NumpyTorqueBins.from_parts(*export_bins(fitted))
     Q = np.linspace(-1, 3, 41)[:, None]
-    assert np.allclose(fast.predict_bin_proba(Q), fitted.predict_bin_proba(Q), rtol=1e-12, atol=1e-15)
+    assert np.allclose(fast.predict_proba(Q), fitted.predict_proba(Q), rtol=1e-12, atol=1e-15)
     one = TorqueBinClassifier(distribution_families()["logistic"]).fit(X[:10], np.full(10, 5.0))
-    assert np.array_equal(NumpyTorqueBins.from_parts(*export_bins(one)).predict_bin_proba(Q),
-                          one.predict_bin_proba(Q))
+    assert np.array_equal(NumpyTorqueBins.from_parts(*export_bins(one)).predict_proba(Q),
+                          one.predict_proba(Q))
 
 
 def test_tree_family_has_no_numpy_path():

@@ -90,7 +90,7 @@ def test_the_section_figures_recomputed_from_the_saved_model(trained, data):
     model = load_baseline_model(trained / "m.clamp-baseline")
     test = pd.read_parquet(data["pairs_test"])
     test = test[test["status"] == "ok"]
-    a = model.predict(test)
+    a = model.answer(test)
     ok = a["complete"]
     t = test[ok]
     p = a["p_loosened"][ok]
