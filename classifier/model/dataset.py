@@ -37,7 +37,7 @@ import pyarrow.parquet as pq
 
 from ..features import FEATURE_NAMES
 from ..resources import file_sha256
-from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_of, severity_rank  # noqa: F401 (re-exported)
+from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_of, severity_rank  # noqa: F401 (SEVERITIES: classifier.model's public name)
 
 LABEL_COLUMNS = ("torque_nm", "severity", "group", "sample_id", "status")
 METADATA_KEYS = ("spec_sha256", "spec", "seed", "package_version", "fmu_guid")

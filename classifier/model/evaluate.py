@@ -13,8 +13,7 @@ import numpy as np
 import pandas as pd
 from sklearn.metrics import balanced_accuracy_score, confusion_matrix, log_loss, precision_recall_fscore_support
 
-from ..severity import severity_index
-from .dataset import SEVERITIES, SEVERITY_THRESHOLDS_NM
+from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_index
 
 
 def severity_metrics(true_rank: np.ndarray, proba: np.ndarray, pred: np.ndarray | None = None) -> dict:

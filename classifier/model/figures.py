@@ -17,8 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..features import FEATURES
-from ..severity import SEVERITY_THRESHOLDS_NM
-from .dataset import SEVERITIES
+from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM
 
 _COLORS = {"severe": "tab:red", "loose": "tab:orange", "tight": "tab:green"}
 

@@ -29,9 +29,10 @@ from ..units import G_PAPER
 from ..features import features_of_peak_table
 from ..generate.progress import ProgressLines
 from ..paper_data import rig_tables
+from ..severity import SEVERITIES, severity_of
 from .against_ceiling import compare, markdown as ceiling_markdown
 from .baseline_report import baseline_markdown, baseline_section
-from .dataset import SEVERITIES, Dataset, severity_of, shared_assemblies
+from .dataset import Dataset, shared_assemblies
 from .evaluate import evaluate_model
 from .law_shift import markdown as shift_markdown, physical_vs_curves
 from .figures import (plot_calibration, plot_confusion, plot_features_vs_torque, plot_importance,  # noqa: F401

@@ -38,9 +38,10 @@ from sklearn.model_selection import GroupKFold
 from threadpoolctl import threadpool_limits
 
 from ..features import EXTRA_FEATURE_SETS, FEATURE_SETS, FEATURE_UNITS
+from ..severity import SEVERITIES
 from .baseline import BaselineModel
 from .baseline_data import PairData
-from .dataset import SEVERITIES, Dataset, dataset_from_frame, load_dataset
+from .dataset import Dataset, dataset_from_frame, load_dataset
 from .evaluate import prediction_metrics, trivial_baselines
 from .ood import DomainGuard
 from .predictive import PredictiveCalibration, TorqueDistribution
