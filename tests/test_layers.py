@@ -25,6 +25,7 @@ ALLOWED = {
     "calibration": {"physics", "fmu"},
     "default_model": {"model", "generate"},
     "predict": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol", "default_model"},
+    "training_report": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol"},
     "studies": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol"},
     "campaign": {"physics", "features", "fmu", "rig", "generate", "identify", "model"},
     "predict_baseline": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol",

@@ -190,8 +190,8 @@ def _train_baseline(out: Path, stages: _Stages):
 
 
 def _report(out: Path, model, baseline, pairs, stages: _Stages) -> dict:
-    from ..model.baseline_report import BaselinePairs
-    from ..model.report import write_report
+    from ..training_report.baseline_report import BaselinePairs
+    from ..training_report.report import write_report
 
     stages.start("report (grouped cross-validation of both modes, the baseline mode beside its ceilings)")
     write_report(model, out / "report", importance_repeats=1, pairs=BaselinePairs(baseline, pairs))
@@ -322,7 +322,7 @@ def _summary(out: Path, rows, backbone, training, predictions, baseline_results,
         lines.append(f"| {p['true_torque_nm']:g} N m | {members} | "
                      f"{pr.get('severe', 0):.2f} / {pr.get('loose', 0):.2f} / {pr.get('tight', 0):.2f} | "
                      f"{p['torque_nm']:.2f} | {lo:.2f} - {hi:.2f} | {'yes' if p['in_training_domain'] else 'no'} | {phys} |")
-    from ..model.report import metrics_markdown
+    from ..training_report.report import metrics_markdown
 
     m = training.get("metrics", {})
     lines += ["", "## Training", "", f"dataset: {training['generate'].get('samples')} samples "

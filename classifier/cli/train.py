@@ -7,7 +7,7 @@
 
 With ``--pairs`` (paired files, :mod:`classifier.generate.pairs`) the baseline model
 (:mod:`classifier.model.baseline`) is trained beside the single-session one and the report gets its section
-(:mod:`classifier.model.baseline_report`). Nothing is written until everything is: the report, the model
+(:mod:`classifier.training_report.baseline_report`). Nothing is written until everything is: the report, the model
 and the baseline model are written under temporary names and renamed at the end.
 
 Wire it with ``add_train_parser(subparsers)``; the parser's ``func`` returns the exit status (0), and a
@@ -143,9 +143,9 @@ def _write_all(args, model, baseline, data, test, extra_sets, pairs, pairs_test,
     """Report, model file and baseline model file, each first written beside its target under a temporary
     name and renamed only when everything is written: a failure leaves no file half made."""
     from ..model.baseline_file import save_baseline_model
-    from ..model.baseline_report import BaselinePairs
+    from ..training_report.baseline_report import BaselinePairs
     from ..model.persistence import save_model
-    from ..model.report import write_report
+    from ..training_report.report import write_report
 
     staging = Staging()
     try:

@@ -20,7 +20,7 @@ features) it gives
 
 The other jobs live beside it: the views and paired files (:mod:`~classifier.model.baseline_data`), the
 figures (:mod:`~classifier.model.baseline_figures`), the model file (:mod:`~classifier.model.baseline_file`),
-the report's section (:mod:`~classifier.model.baseline_report`) and, outside the model, the study of every view
+the report's section (:mod:`~classifier.training_report.baseline_report`) and, outside the model, the study of every view
 (:mod:`classifier.studies.baseline_study`, ``python -m classifier.studies.baseline_study``).
 
 Example

@@ -8,7 +8,7 @@
 The first prints the held-out figures of each view (:data:`~classifier.model.baseline_data.VIEWS`) as a
 Markdown table with issue 17's targets; the second the cross-validated figures of each paired file alone
 (e.g. specs differing in one repeatability assumption). ``clamp train --pairs`` puts the same comparison
-into the training report (:mod:`classifier.model.baseline_report`).
+into the training report (:mod:`classifier.training_report.baseline_report`).
 """
 from __future__ import annotations
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from classifier.features import FEATURES
-from classifier.model import figures
+from classifier.training_report import figures
 from classifier.severity import SEVERITY_THRESHOLDS_NM
 
 

@@ -14,8 +14,8 @@ Example
 """
 from __future__ import annotations
 
-from .dataset import Dataset
-from .evaluate import evaluate_model
+from ..model.dataset import Dataset
+from ..model.evaluate import evaluate_model
 
 #: (key, label) of the compared figures.
 FIGURES = (("balanced_accuracy", "3-class balanced accuracy"),
@@ -34,7 +34,7 @@ def _pick(m: dict, key: str):
 
 def physical_vs_curves(model, train: Dataset, tests: dict[str, Dataset], log=None) -> dict:
     """{test name: {"curves": figures, "physical": figures}} for the main model and a physical-input one."""
-    from .train import train as train_model
+    from ..model.train import train as train_model
 
     settings = model.info.get("settings", {})
     physical = train_model(data=train, feature_sets=["two_level_physical"], families=[model.set_models[0].family],

@@ -7,7 +7,7 @@ Files written by :func:`write_report`::
                                  metrics (if test data were given) beside the ceilings and trivial baselines,
                                  the paper's Tables 3-5 classified
     report.md                    the held-out figures beside the ceilings, and the pictures; with paired
-                                 data, the baseline mode's section (:mod:`classifier.model.baseline_report`)
+                                 data, the baseline mode's section (:mod:`classifier.training_report.baseline_report`)
     confusion_<set>.png          grouped-CV (out-of-fold) confusion matrix of the richest feature set
     calibration_<set>.png        reliability curves, one per class (out-of-fold probabilities)
     importance_<set>.png         permutation importance (rise of the ranked probability score), grouped CV
@@ -30,14 +30,14 @@ from ..features import features_of_peak_table
 from ..generate.progress import ProgressLines
 from ..paper_data import rig_tables
 from ..severity import SEVERITIES, severity_of
-from .against_ceiling import compare, markdown as ceiling_markdown
+from ..model.against_ceiling import compare, markdown as ceiling_markdown
 from .baseline_report import baseline_markdown, baseline_section
-from .dataset import Dataset, shared_assemblies
-from .evaluate import evaluate_model
+from ..model.dataset import Dataset, shared_assemblies
+from ..model.evaluate import evaluate_model
 from .law_shift import markdown as shift_markdown, physical_vs_curves
 from .figures import (plot_calibration, plot_confusion, plot_features_vs_torque, plot_importance,  # noqa: F401
                       reliability, set_label)
-from .torque_model import TorqueBinClassifier
+from ..model.torque_model import TorqueBinClassifier
 
 
 def paper_predictions(model) -> list[dict]:
@@ -85,7 +85,7 @@ def write_report(model, out_dir: str | os.PathLike, train_data: Dataset | None =
     importance_repeats : permutation repeats per fold.
     extra_tests : name -> Dataset, other held-out sets (e.g. from another clamp law) reported beside it.
     log : progress lines.
-    pairs : a :class:`~classifier.model.baseline_report.BaselinePairs` (the fitted baseline model, its
+    pairs : a :class:`~classifier.training_report.baseline_report.BaselinePairs` (the fitted baseline model, its
         training and held-out pairs): adds the baseline mode's section (``metrics.json["baseline_mode"]``).
 
     Raises ValueError when a test set shares assemblies with the training data (the figures would leak).

@@ -35,10 +35,10 @@ from ..features import FEATURE_NAMES
 from ..generate.pairs import LOOSENED_BELOW_NM
 from ..generate.spec import SpecError, parse_spec
 from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_index
-from .baseline import BaselineModel
-from .baseline_data import PairData, complete_rows
-from .baseline_figures import HEADLINE, TARGETS, baseline_metrics, headline, meets_targets
-from .evaluate import below_decision, binary_metrics
+from ..model.baseline import BaselineModel
+from ..model.baseline_data import PairData, complete_rows
+from ..model.baseline_figures import HEADLINE, TARGETS, baseline_metrics, headline, meets_targets
+from ..model.evaluate import below_decision, binary_metrics
 
 #: the views trained beside the model: its two ceilings and the session alone
 CEILING_VIEWS = ("noise_free", "true_parameters", "current_only")
