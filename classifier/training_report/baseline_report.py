@@ -252,7 +252,7 @@ def baseline_markdown(section: dict) -> str:
              f"{100 * TARGETS['false_alarm_rate']:g} % of unchanged training pairs above it). Figures on {where}, "
              "beside its own ceilings (the same pipeline, every family compared, on noise-free pairs and on the "
              "true drawn parameters of both sessions), today's session alone and the single-session model "
-             "(`classifier/model/baseline_report.py` says how each column is made).", ""]
+             "(`classifier/training_report/baseline_report.py` says how each column is made).", ""]
     skipped = [f"{name}: {why}" for name, why in section.get("skipped_views", {}).items()]
     notes = ["", "Not shown: " + "; ".join(skipped) + "."] if skipped else []
     return "\n".join(lines + _table(section) + [""] + _reading(section) + notes)

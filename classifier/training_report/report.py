@@ -35,8 +35,7 @@ from .baseline_report import baseline_markdown, baseline_section
 from ..model.dataset import Dataset, shared_assemblies
 from ..model.evaluate import evaluate_model
 from .law_shift import markdown as shift_markdown, physical_vs_curves
-from .figures import (plot_calibration, plot_confusion, plot_features_vs_torque, plot_importance,  # noqa: F401
-                      reliability, set_label)
+from .figures import plot_calibration, plot_confusion, plot_features_vs_torque, plot_importance, set_label
 from ..model.torque_model import TorqueBinClassifier
 
 

@@ -221,7 +221,7 @@ def test_generator_small_spec_loads_with_canonical_names(tmp_path):
 
 
 def test_weighted_reliability_matches_hand_count():
-    from classifier.training_report.report import reliability
+    from classifier.training_report.figures import reliability
 
     y = np.array([0, 1, 0, 1, 1, 1])
     p = np.array([0.1, 0.1, 0.2, 0.9, 0.9, 0.95])
