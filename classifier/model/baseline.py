@@ -44,7 +44,7 @@ from sklearn.model_selection import GroupKFold
 from threadpoolctl import threadpool_limits
 
 from ..generate.pairs import LOOSENED_BELOW_NM
-from ..severity import SEVERITY_THRESHOLDS_NM, severity_index
+from ..severity import severity_index
 from .baseline_data import VIEWS, split_view, view_columns, view_matrix
 from .baseline_figures import baseline_metrics
 from .ood import DomainGuard

@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from ..generate.pairs import LOOSENED_BELOW_NM
-from ..severity import SEVERITY_THRESHOLDS_NM, severity_index
+from ..severity import severity_index
 from .evaluate import binary_metrics, set_metrics, severity_metrics, torque_metrics
 
 #: issue 17's targets: loosened (tight -> below 7.5 N m) balanced accuracy >= 0.97, preload-loss MAE

@@ -27,7 +27,7 @@ import math
 import numpy as np
 from scipy.stats import rankdata
 
-from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_index
+from ..severity import SEVERITIES, severity_index
 from ..physics.torque_posterior import TorquePosterior, observation
 
 __all__ = ["CEILING_KEYS", "DECISION_THRESHOLDS_NM", "ceiling_from_parameters", "ceiling_from_posterior",

@@ -34,7 +34,7 @@ import pandas as pd
 from ..features import FEATURE_NAMES
 from ..generate.pairs import LOOSENED_BELOW_NM
 from ..generate.spec import SpecError, parse_spec
-from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_index
+from ..severity import SEVERITIES, severity_index
 from ..model.baseline import BaselineModel
 from ..model.baseline_data import PairData, complete_rows
 from ..model.baseline_figures import HEADLINE, TARGETS, baseline_metrics, headline, meets_targets
