@@ -28,7 +28,8 @@ from .errors import ClampError
 from .features import compute_features
 from .generate.pairs import pair_features
 from .generate.spec import spec_protocol
-from .model.baseline import BASELINE_SESSION_FEATURES, BaselineModel
+from .model.baseline import BaselineModel
+from .model.baseline_data import BASELINE_SESSION_FEATURES
 from .model.baseline_file import load_baseline_model
 from .model.baseline_answer import change_note, installation_law, joint_answer, training_spec
 from .model.baseline_words import reason_in_words
@@ -117,7 +118,7 @@ def answer_from_inputs(model, X: np.ndarray, t0: float | None) -> dict:
     joint distribution (:func:`classifier.model.baseline_answer.joint_answer`), the detector, the domain
     check (reasons in words; out of the domain the set is empty and no class is named)."""
     with threadpool_limits(1):
-        raw = model.predict_matrix(X)
+        raw = model.answer_matrix(X)
         dist = model.distribution_.predict_distribution(X)
     law = installation_law(model)
     joint = joint_answer(dist, model.calibration_, t0, law)

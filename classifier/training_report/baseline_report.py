@@ -34,11 +34,11 @@ import pandas as pd
 from ..features import FEATURE_NAMES
 from ..generate.pairs import LOOSENED_BELOW_NM
 from ..generate.spec import SpecError, parse_spec
-from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_index
-from .baseline import BaselineModel
-from .baseline_data import PairData, complete_rows
-from .baseline_figures import HEADLINE, TARGETS, baseline_metrics, headline, meets_targets
-from .evaluate import below_decision, binary_metrics
+from ..severity import SEVERITIES, severity_index
+from ..model.baseline import BaselineModel
+from ..model.baseline_data import PairData, complete_rows
+from ..model.baseline_figures import HEADLINE, TARGETS, baseline_metrics, headline, meets_targets
+from ..model.evaluate import below_decision, binary_metrics
 
 #: the views trained beside the model: its two ceilings and the session alone
 CEILING_VIEWS = ("noise_free", "true_parameters", "current_only")
@@ -69,7 +69,7 @@ def _figures(m: BaselineModel, pairs: BaselinePairs) -> dict:
     train = pairs.train.frame
     train_loss = train.loc[complete_rows(train, m.view), "preload_loss"].to_numpy(float)
     test = _ok(pairs.test.frame)
-    return baseline_metrics(test, m.predict(test), m.prior_loosened_, train_loss)
+    return baseline_metrics(test, m.answer(test), m.prior_loosened_, train_loss)
 
 
 def _ceiling_models(pairs: BaselinePairs, log) -> dict:
@@ -252,7 +252,7 @@ def baseline_markdown(section: dict) -> str:
              f"{100 * TARGETS['false_alarm_rate']:g} % of unchanged training pairs above it). Figures on {where}, "
              "beside its own ceilings (the same pipeline, every family compared, on noise-free pairs and on the "
              "true drawn parameters of both sessions), today's session alone and the single-session model "
-             "(`classifier/model/baseline_report.py` says how each column is made).", ""]
+             "(`classifier/training_report/baseline_report.py` says how each column is made).", ""]
     skipped = [f"{name}: {why}" for name, why in section.get("skipped_views", {}).items()]
     notes = ["", "Not shown: " + "; ".join(skipped) + "."] if skipped else []
     return "\n".join(lines + _table(section) + [""] + _reading(section) + notes)

@@ -20,11 +20,13 @@ import numpy as np
 import pandas as pd
 
 from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM
-from .against_ceiling import compare
-from .baseline import BaselineModel, baseline_metrics, view_matrix
-from .dataset import load_dataset
-from .evaluate import binary_metrics, evaluate_model
-from .train import train
+from ..model.against_ceiling import compare
+from ..model.baseline import BaselineModel
+from ..model.baseline_data import view_matrix
+from ..model.baseline_figures import baseline_metrics
+from ..model.dataset import load_dataset
+from ..model.evaluate import binary_metrics, evaluate_model
+from ..model.train import train
 
 #: the baseline views evaluated: the usable model and its two ceilings
 PAIR_VIEWS = ("measured", "noise_free", "true_parameters")
@@ -118,7 +120,7 @@ def _ok(frame: pd.DataFrame) -> pd.DataFrame:
 def _pair_view(train: pd.DataFrame, test: pd.DataFrame, view: str, log) -> tuple[dict, PairRows]:
     m = BaselineModel(view=view, families=PAIR_FAMILIES).fit(train, log=log)
     tr = train[np.all(np.isfinite(view_matrix(train, view)), axis=1)]
-    answer = m.predict(test)
+    answer = m.answer(test)
     met = baseline_metrics(test, answer, m.prior_loosened_, tr["preload_loss"].to_numpy(float))
     keep = answer["complete"]
     t = test[keep]
