@@ -19,7 +19,7 @@ Curves and files written before this type held the protocol in ``curve.meta`` (`
 ``"rate_hz_per_s"``, ``"sweep_rate_hz_s"``, ``"g_n"``, ``"dwell_s"``, ...): :meth:`Protocol.from_meta` reads
 those keys, and :class:`~classifier.curves.TransmissibilityCurve` does so for a curve made with them.
 
-Tolerances of the comparison (measured with ``python -m classifier.model.rate_sensitivity --assemblies 60``;
+Tolerances of the comparison (measured with ``python -m classifier.studies.rate_sensitivity --assemblies 60``;
 the table and the argument are in :mod:`classifier.model.protocol_domain`): the sweep rate +-:data:`RATE_TOL`,
 the base amplitude (m/s^2) +-:data:`LEVEL_TOL`, the band :data:`BAND_TOL_HZ` short of each end, a stepped sine's
 dwell :data:`DWELL_TOL` shorter and its step :data:`STEP_TOL` coarser; the direction never.

@@ -19,7 +19,7 @@ stepped       dwell shorter than the trained one by more than :data:`DWELL_TOL`,
               more than :data:`STEP_TOL`
 ============  =========================================================================================
 
-Why these tolerances (measured with ``python -m classifier.model.rate_sensitivity --assemblies 60``: 60
+Why these tolerances (measured with ``python -m classifier.studies.rate_sensitivity --assemblies 60``: 60
 assemblies of the default spec through the FMU, 1 and 2 g, one fixed draw of the spec's 0.5 % sensor noise
 so that differences are the protocol's alone; median |change| against the same assembly at 1 Hz/s up, and the
 change that redrawing the noise alone makes):

@@ -99,7 +99,7 @@ CANDIDATES: dict[str, Candidate] = {c.name: c for c in (
 
 
 def stepped_points(c: Candidate) -> np.ndarray:
-    """The stepped sine's frequencies (Hz), as ``classifier.generate.protocol.SteppedSineProtocol`` visits
+    """The stepped sine's frequencies (Hz), as a stepped ``classifier.protocol.Protocol`` visits
     them going up: every ``step`` from f_low, f_high included."""
     n = int(math.floor((c.f_high - c.f_low) / c.step + 1e-9))
     f = c.f_low + c.step * np.arange(n + 1)
