@@ -28,6 +28,8 @@ ALLOWED = {
     "campaign": {"physics", "features", "fmu", "rig", "generate", "identify", "model"},
     "predict_baseline": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol",
                          "default_model", "predict"},
+    "demo": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol", "default_model",
+             "predict", "predict_baseline"},
 }
 #: (file, imported part) pairs that break the rule today (issue 15 lists them); fix one, delete its line.
 KNOWN_DEBT: set[tuple[str, str]] = set()

@@ -105,7 +105,7 @@ def test_the_demo_summary_shows_the_command_that_gives_its_baseline_answers(tmp_
     demo made: the same baseline and today's files, the same baseline model (the demo's own, not the
     shipped one the bare ``--baseline`` form uses)."""
     from classifier import predict_baseline
-    from classifier.cli import demo
+    from classifier.demo import recordings, summary
     from classifier.cli.main import main
 
     model = tmp_path / "demo.clamp-baseline"
@@ -115,11 +115,11 @@ def test_the_demo_summary_shows_the_command_that_gives_its_baseline_answers(tmp_
     results = [{"session": k, "true_torque_now_nm": 10.0, "true_preload_loss_nm": 0.0,
                 "preload_loss_interval_nm": [0.0, 1.0], "change_exceeds_repeatability": False,
                 "preload_loss_nm": 0.5, "severity_set": ["tight"],
-                "command": demo.baseline_command(model, files["installation"], files[k])}
+                "command": recordings.baseline_command(model, files["installation"], files[k])}
                for k in ("unchanged", "loss")]
-    summary = "\n".join(demo._baseline_summary(results, {}))
-    assert problems(summary, build_parser()) == []
-    shown = [c for c in commands(summary) if "--baseline-model" in c.words]
+    text = "\n".join(summary.baseline_summary(results, {}))
+    assert problems(text, build_parser()) == []
+    shown = [c for c in commands(text) if "--baseline-model" in c.words]
     assert len(shown) == 2
     calls = []
     monkeypatch.setattr(predict_baseline, "predict_with_baseline",
