@@ -4,12 +4,12 @@
                    [--tolerance RTOL] [--out CSV]
 
 The variables ``--set`` and ``--outputs`` accept are read from the model description's template in
-``fmu_src/ClampPipe/`` (the text ``clamp simulate --help`` lists), so the help needs no FMU build.
+``fmu_src/ClampPipe/`` (:mod:`classifier.fmu.model_variables`; the text ``clamp simulate --help`` lists), so
+the help needs no FMU build.
 """
 from __future__ import annotations
 
 import sys
-from functools import lru_cache
 from pathlib import Path
 
 from .errors import FLAGGED, OK, UserError
@@ -18,48 +18,22 @@ from .parser import did_you_mean
 CSV_FORMAT = "%.10g"   # ten significant digits: far below the integrator's tolerance, far fewer than repr
 
 
-@lru_cache(maxsize=1)
-def variables() -> dict[str, dict]:
-    """name -> {causality, unit, start, description} from the FMI 2 model-description template."""
-    from xml.etree import ElementTree  # stdlib, small; only needed for simulate's help and checks
-
-    from ..resources import fmu_sources
-
-    try:
-        root = ElementTree.parse(fmu_sources() / "ClampPipe" / "modelDescription_fmi2.xml.in").getroot()
-    except (OSError, ElementTree.ParseError, FileNotFoundError):
-        return {}
-    out = {}
-    for v in root.iter("ScalarVariable"):
-        typ = next(iter(v), None)
-        out[v.get("name")] = {"causality": v.get("causality"), "unit": (typ.get("unit") if typ is not None else None)
-                              or "", "start": typ.get("start") if typ is not None else None,
-                              "description": v.get("description", "")}
-    return out
-
-
-def settable() -> list[str]:
-    return [n for n, v in variables().items() if v["causality"] in ("parameter", "input")]
-
-
-def recordable() -> list[str]:
-    return [n for n, v in variables().items() if v["causality"] in ("output", "calculatedParameter")]
-
-
 def _help_table() -> str:
     import textwrap  # stdlib, small
+
+    from ..fmu.model_variables import recordable_names, settable_names, template_variables
 
     def row(head: str, text: str) -> str:
         return textwrap.fill(text, width=110, initial_indent=head, subsequent_indent=" " * len(head))
 
     rows = ["settable with --set NAME=VALUE (SI units; amp_g in g; spring and excitation as integers):"]
-    for name in settable():
-        v = variables()[name]
+    for name in settable_names():
+        v = template_variables()[name]
         rows.append(row(f"  {name:11s} {v['unit'] or '-':6s} default {v['start'] or '-':9s} ", v["description"]))
     rows.append("")
     rows.append("recordable with --outputs NAME ... (default x v a_abs F_support):")
-    for name in recordable():
-        v = variables()[name]
+    for name in recordable_names():
+        v = template_variables()[name]
         rows.append(row(f"  {name:17s} {v['unit'] or '-':6s} ", v["description"]))
     return "\n".join(rows)
 
@@ -86,6 +60,7 @@ def run(args) -> int:
     import numpy as np  # heavy: only when a simulation runs
 
     from ..fmu import ClampPipe
+    from ..fmu.model_variables import template_variables
 
     params = dict(_parse_assignment(s) for s in args.set or [])
     if not (args.stop_time > 0 and args.step > 0):
@@ -96,7 +71,7 @@ def run(args) -> int:
         out = Path(args.out)
         if not out.parent.is_dir():
             raise UserError(f"--out {args.out}: folder {out.parent} does not exist")
-    _check_names(params, args.outputs, variables() or {})
+    _check_names(params, args.outputs, template_variables())
     with ClampPipe(args.fmi) as fmu:
         _check_names(params, args.outputs, fmu.variables)
         r = fmu.run(params, stop_time=args.stop_time, output_interval=args.step, outputs=args.outputs,

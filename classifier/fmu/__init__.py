@@ -9,7 +9,9 @@
 - :mod:`.runner` holds :class:`ClampPipe`, the ClampPipe FMU loaded once for many runs;
 - :mod:`.rig_protocol` runs the rig's protocol through it: a sine sweep (:func:`run_sweep`) or a
   stepped sine (:func:`run_stepped`), each giving a transmissibility curve.
-- :mod:`.ssp_fmpy` runs an SSP package with fmpy's SSP support (:func:`simulate_ssp_with_set`).
+- :mod:`.ssp_fmpy` runs an SSP package with fmpy's SSP support (:func:`simulate_ssp_with_set`);
+- :mod:`.model_variables` lists the ClampPipe variables from the model-description template (no build,
+  no fmpy).
 
 Example
 -------
@@ -19,11 +21,21 @@ Example
 >>> r.values["x"].max()                                           # doctest: +SKIP
 0.000644...
 """
-from .build import FmuBuildError, build_fmus, casing_fmu_path, fmu_path, fmu_identity, source_dir
-from .rig_protocol import SteppedSineProtocol, SweepProtocol, run_stepped, run_sweep
-from .runner import ClampPipe, RunResult
-from .session import FmuCallError, FmuSession, simulate
+from ..lazy import lazy_exports
+
+#: public name -> the module of this package that defines it; imported on first use (PEP 562), so that
+#: :mod:`.model_variables` (the template's variables, for ``clamp simulate --help``) costs no fmpy import
+_EXPORTS = {
+    "FmuBuildError": "build", "build_fmus": "build", "casing_fmu_path": "build", "fmu_path": "build",
+    "fmu_identity": "build", "source_dir": "build",
+    "SweepProtocol": "rig_protocol", "SteppedSineProtocol": "rig_protocol", "run_sweep": "rig_protocol",
+    "run_stepped": "rig_protocol",
+    "ClampPipe": "runner", "RunResult": "runner",
+    "FmuCallError": "session", "FmuSession": "session", "simulate": "session",
+}
 
 __all__ = ["FmuBuildError", "build_fmus", "casing_fmu_path", "fmu_path", "fmu_identity", "source_dir", "ClampPipe",
            "FmuCallError", "FmuSession", "RunResult", "simulate", "SweepProtocol", "SteppedSineProtocol",
            "run_sweep", "run_stepped"]
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
