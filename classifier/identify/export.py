@@ -38,7 +38,7 @@ from xml.etree import ElementTree as ET
 from ..fmu_enums import Excitation, Spring
 from ..fmu import fmu_path
 from .identification import PARAMETERS, Identification
-from .rebuild import CONFIG_DEFAULTS, build_with_defaults
+from ..fmu.defaults_build import CONFIG_DEFAULTS, build_with_defaults
 
 __all__ = ["export_fmu", "read_identification", "TOOL_NAME"]
 

@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 
 # private names of fmu/build.py: fmu/ is to export them as public names (cmake_executable, fmi_headers_dir)
-from ..fmu.build import FmuBuildError, cmake_executable, fmi_headers, source_dir
+from .build import FmuBuildError, cmake_executable, fmi_headers, source_dir
 
 __all__ = ["build_with_defaults", "CONFIG_DEFAULTS"]
 
