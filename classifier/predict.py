@@ -347,7 +347,7 @@ def _fmt(v, digits=2) -> str:
     return "n/a" if v is None else f"{v:.{digits}f}"
 
 
-def _text(result: PredictResult) -> str:
+def prediction_text(result: PredictResult) -> str:
     """The answer in words: the decision first (P(loosened), the thresholds, what the prior alone says), then
     the set, the torque and its interval, then the curves, the basis, the physics torque and the features."""
     cov = 100 * result.coverage
@@ -471,7 +471,7 @@ def _fitted_curves(curves):
         return None
 
 
-def _plot(result: PredictResult, paths, png: Path, overrides, physics: bool = True) -> None:
+def plot_prediction(result: PredictResult, paths, png: Path, overrides, physics: bool = True) -> None:
     """One panel per measured level and direction: the measured curve, the spread (10-90 % band and median)
     of the training assemblies' curves at the answer's low end, median and high end torques (so the picture
     shows why the answer is what it is: the measured curve lies in the bands of the torques the answer

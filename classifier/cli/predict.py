@@ -16,7 +16,7 @@ from .errors import OK, UserError
 def cmd_predict(args) -> int:
     # the readers, features and model (numpy, scipy; sklearn and skops only for a model without a numpy
     # part): only when predicting
-    from ..predict import _plot, _text, predict_files
+    from ..predict import plot_prediction, predict_files, prediction_text
 
     overrides = {k: v for k, v in (("base_channel", args.base_channel), ("response_channel", args.response_channel),
                                    ("units", args.units)) if v is not None}
@@ -38,8 +38,8 @@ def cmd_predict(args) -> int:
               f"python -m classifier.model.persistence MODEL adds the numpy part when its families allow)",
               file=sys.stderr)
     if args.plot:
-        _plot(result, args.files, Path(args.plot), overrides, physics=not args.no_physics)
-    print(json.dumps(result.to_dict(), indent=2) if args.json else _text(result))
+        plot_prediction(result, args.files, Path(args.plot), overrides, physics=not args.no_physics)
+    print(json.dumps(result.to_dict(), indent=2) if args.json else prediction_text(result))
     return OK
 
 

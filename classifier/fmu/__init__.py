@@ -2,7 +2,9 @@
 
 - :mod:`.build` builds the ClampPipe and EngineCasing FMUs (CMake) and finds them
   (:func:`fmu_path`, :func:`casing_fmu_path`: the engine-casing vibration source that drives
-  ClampPipe's ``a_base_in`` in co-simulations);
+  ClampPipe's ``a_base_in`` in co-simulations); :func:`~.build.run_cmake` is the one CMake run;
+- :mod:`.defaults_build` builds a ClampPipe FMU whose compiled-in defaults are given values (the
+  calibrated FMU of ``clamp identify --out``);
 - :mod:`.session` holds :class:`FmuSession`, one instance of any FMU (FMI 2 or 3, Co-Simulation or
   Model Exchange): the one place that tells the FMI versions apart; :func:`simulate` runs a
   Co-Simulation FMU on a fixed step;

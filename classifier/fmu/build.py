@@ -82,6 +82,29 @@ def fmi_headers() -> Path:
     return path
 
 
+def run_cmake(build_dir: str | os.PathLike, fmu_out: str | os.PathLike, definitions: dict[str, str] | None = None,
+              quiet: bool = True, what: str = "FMU build") -> None:
+    """Configure ``fmu_src/`` with CMake into ``build_dir`` and build it (2 jobs): the FMUs land in ``fmu_out``.
+
+    definitions : further cache entries, ``-DNAME=VALUE`` (e.g. ``{"CLAMP_DEFAULTS": "K=1.2e5"}``).
+    quiet : capture the compiler's output (it goes into the error) rather than show it.
+    what : the build's name in the error's first line.
+
+    Raises :class:`FmuBuildError`: first line ``<what> failed: <command> ...``, then the last 4,000
+    characters of the compiler's output.
+    """
+    cmake = cmake_executable()
+    configure = [cmake, "-S", str(source_dir()), "-B", str(build_dir), "-DCMAKE_BUILD_TYPE=Release",
+                 f"-DFMI_HEADERS_DIR={fmi_headers()}", f"-DCLAMP_FMU_OUT={fmu_out}"]
+    configure += [f"-D{name}={value}" for name, value in (definitions or {}).items()]
+    configure.append(f"-DPython3_EXECUTABLE={sys.executable}")
+    for command in (configure, [cmake, "--build", str(build_dir), "-j", "2"]):
+        proc = subprocess.run(command, capture_output=quiet, text=True)
+        if proc.returncode != 0:
+            detail = (proc.stdout or "") + (proc.stderr or "")
+            raise FmuBuildError(f"{what} failed: {' '.join(command[:3])} ...\n{detail[-4000:]}")
+
+
 def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None = None,
                quiet: bool = True, models: tuple[str, ...] = MODELS) -> dict[int, Path]:
     """Configure and build the FMUs with CMake; leave only the FMU files of ``models`` in ``out_dir``.
@@ -114,15 +137,7 @@ def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None =
     with tempfile.TemporaryDirectory(prefix="clamp-fmu-build-") as tmp:
         build = Path(build_dir).resolve() if build_dir else Path(tmp) / "cmake"
         staging = Path(tmp) / "fmus"
-        cmake = cmake_executable()
-        configure = [cmake, "-S", str(source_dir()), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
-                     f"-DFMI_HEADERS_DIR={fmi_headers()}", f"-DCLAMP_FMU_OUT={staging}",
-                     f"-DPython3_EXECUTABLE={sys.executable}"]
-        for command in (configure, [cmake, "--build", str(build), "-j", "2"]):
-            proc = subprocess.run(command, capture_output=quiet, text=True)
-            if proc.returncode != 0:
-                detail = (proc.stdout or "") + (proc.stderr or "")
-                raise FmuBuildError(f"FMU build failed: {' '.join(command[:3])} ...\n{detail[-4000:]}")
+        run_cmake(build, staging, quiet=quiet)
         missing = [f"{m}-fmi{v}.fmu" for m in MODELS for v in FMI_VERSIONS
                    if not (staging / f"{m}-fmi{v}.fmu").is_file()]
         if missing:

@@ -4,10 +4,11 @@
 
 From curves at two or more base levels: f_n, zeta, b (alpha = b/m), F_c with standard errors and goodness of
 fit (:func:`identify`: HB1 fit, refined on FMU sweeps), the best-fitting torque of the calibrated clamp law
-(:func:`fit_torque`), and a ClampPipe FMU whose defaults are the identified clamp (:func:`export_fmu`).
+(:func:`fit_torque`), and a ClampPipe FMU whose defaults are the identified clamp (:func:`export_fmu`; the
+build is :mod:`classifier.fmu.defaults_build`'s).
 
 Modules: :mod:`.identification` (the fit: HB1 least squares refined on FMU sweeps), :mod:`.fmu_sweep` (the
-data's sweeps through the FMU), :mod:`.torque`, :mod:`.export` + :mod:`.rebuild` (calibrated FMU),
+data's sweeps through the FMU), :mod:`.torque`, :mod:`.export` (calibrated FMU),
 :mod:`.plot`; curve tables and recordings are read by :mod:`classifier.rig`; ``clamp identify`` is :mod:`classifier.cli.identify`.
 
 Example

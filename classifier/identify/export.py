@@ -11,8 +11,9 @@ What changes against the package's FMU:
   name="clamp-identify"`` (FMI 2) or ``Annotations/Annotation type="clamp-identify"`` (FMI 3).
 
 The ClampPipe binary initialises its parameters from compiled-in defaults, not from the XML. So by default
-(``rebuild=True``) the binary is recompiled from a copy of ``fmu_src/`` with those defaults set to the same
-values (:mod:`.rebuild`, ~2 s): XML start values and the binary's initial values then agree, as FMI requires,
+(``rebuild=True``) the binary is recompiled from ``fmu_src/`` with those defaults set to the same values
+(:func:`classifier.fmu.defaults_build.build_with_start_values`, ~2 s; the sources are not copied, CMake gets
+the values): XML start values and the binary's initial values then agree, as FMI requires,
 and the instantiation token is the new build's own (binary and XML agree on it). With ``rebuild=False`` the
 package's binary and token are kept and only the XML changes: the start values are then *declared* only,
 and an importer must apply them (``fmpy.simulate_fmu(path, apply_default_start_values=True)``).
@@ -35,10 +36,10 @@ from importlib import metadata
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
-from ..fmu_enums import Excitation, Spring
+from ..fmu_enums import SELECTORS, Excitation, Spring
 from ..fmu import fmu_path
 from .identification import PARAMETERS, Identification
-from ..fmu.defaults_build import CONFIG_DEFAULTS, build_with_defaults
+from ..fmu.defaults_build import build_with_start_values
 
 __all__ = ["export_fmu", "read_identification", "TOOL_NAME"]
 
@@ -153,9 +154,9 @@ def export_fmu(ident: Identification, out: str | os.PathLike, fmi_version: int =
     starts = _start_values(ident, ref)
     with tempfile.TemporaryDirectory(prefix="clamp-identify-") as work:
         if rebuild:
-            defaults = {CONFIG_DEFAULTS[k]: float(v) for k, v in starts.items() if k not in ("spring", "excitation")}
-            defaults.update(SPRING="SPRING_CUBIC", EXCITATION="EXCITATION_BASE_SWEEP")
-            source = build_with_defaults(defaults, fmi_version, work)
+            values = {k: float(v) for k, v in starts.items() if k not in SELECTORS}
+            values.update(spring=Spring.CUBIC, excitation=Excitation.BASE_SWEEP)
+            source = build_with_start_values(values, fmi_version, work)
         elif source is None:
             source = fmu_path(fmi_version)
         _write(ident, out, fmi_version, data_files, source, ref, starts)

@@ -9,7 +9,7 @@ endif()
 set(LAW_NOTE "calibrated to the paper's Tables 3-5 over 0.5-12 N m: softening cubic, viscous damping and regularised Coulomb friction from the torque; see docs/clamp-law.md")
 
 # compiled-in defaults other than config.h's, NAME=VALUE for DEFAULT_NAME (a calibrated FMU:
-# classifier/identify/rebuild.py passes -DCLAMP_DEFAULTS="K=1.2e5;SPRING=SPRING_CUBIC")
+# classifier/fmu/defaults_build.py passes -DCLAMP_DEFAULTS="K=1.2e5;SPRING=SPRING_CUBIC")
 set(CLAMP_DEFAULTS "" CACHE STRING "ClampPipe build-time defaults, NAME=VALUE;... (DEFAULT_NAME of config.h)")
 
 add_fmu(MODEL ClampPipe

@@ -81,12 +81,12 @@ def test_cli_output_from_the_result(flag, capsys):
 def test_an_answer_without_a_prediction_prints_and_serialises():
     """No feature set complete: no probabilities, no P(loosened), no interval. The text says n/a, the JSON
     holds nulls (valid JSON, no NaN), and nothing raises."""
-    from classifier.predict import _text
+    from classifier.predict import prediction_text
 
     r = predict_files(FULL, physics=False)
     empty = dataclasses.replace(r, severity_set=[], severity=None, best_guess="", p_loosened=None,
                                 probabilities={k: None for k in r.probabilities}, torque_nm=None,
                                 torque_interval_nm=[None, None])
-    text = _text(empty)
+    text = prediction_text(empty)
     assert "P(torque < 7.5 N m) = n/a" in text and "severe n/a" in text
     assert json.loads(json.dumps(empty.to_dict(), allow_nan=False))["p_loosened"] is None
