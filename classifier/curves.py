@@ -8,6 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from .errors import InvalidArgumentError, UnusableDataError
 
 
 @dataclass
@@ -33,9 +34,9 @@ class TransmissibilityCurve:
         self.frequency = np.asarray(self.frequency, dtype=float)
         self.transmissibility = np.asarray(self.transmissibility, dtype=float)
         if self.frequency.shape != self.transmissibility.shape or self.frequency.ndim != 1:
-            raise ValueError("frequency and transmissibility must be 1-D arrays of equal length")
+            raise InvalidArgumentError("frequency and transmissibility must be 1-D arrays of equal length")
         if self.direction not in ("up", "down"):
-            raise ValueError(f"direction must be 'up' or 'down', not {self.direction!r}")
+            raise InvalidArgumentError(f"direction must be 'up' or 'down', not {self.direction!r}")
 
     def peak(self) -> tuple[float, float]:
         """Resonance frequency (Hz) and peak transmissibility, by a parabola through the
@@ -60,7 +61,7 @@ def peak_of(frequency: np.ndarray, values: np.ndarray) -> tuple[float, float]:
     y = np.asarray(values, float)
     ok = np.isfinite(y)
     if ok.sum() < 3:
-        raise ValueError("a curve needs at least three finite points to locate its peak")
+        raise UnusableDataError("a curve needs at least three finite points to locate its peak")
     f, y = f[ok], y[ok]
     i = int(np.argmax(y))
     if i == 0 or i == len(y) - 1:

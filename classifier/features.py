@@ -40,6 +40,7 @@ from typing import Iterable, Mapping, Sequence
 import numpy as np
 
 from .curves import TransmissibilityCurve, peak_of
+from .errors import InvalidArgumentError, UnusableDataError
 
 __all__ = [
     "Feature", "FEATURES", "FEATURE_NAMES", "FEATURE_UNITS", "FeatureSet", "FEATURE_SETS", "EXTRA_FEATURE_SETS",
@@ -177,7 +178,7 @@ def feature_set(curves_or_features) -> FeatureSet:
     for fs in FEATURE_SETS:
         if all(np.isfinite(x.get(n, np.nan)) for n in fs.features):
             return fs
-    raise ValueError("no feature set is complete: the curves give no resonance and peak at any level")
+    raise UnusableDataError("no feature set is complete: the curves give no resonance and peak at any level")
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -420,11 +421,11 @@ def peak_features(levels_g: Iterable[float], f_res_hz: Iterable[float], t_peak: 
     """
     rows = sorted(zip(map(float, levels_g), map(float, f_res_hz), map(float, t_peak)))
     if not rows:
-        raise ValueError("a peak table needs at least one level")
+        raise UnusableDataError("a peak table needs at least one level")
     if len({round(r[0] / _LEVEL_TOL) for r in rows}) != len(rows):
-        raise ValueError("a peak table needs one row per level")
+        raise UnusableDataError("a peak table needs one row per level")
     if any(r[0] <= 0 or not all(np.isfinite(r)) for r in rows):
-        raise ValueError("levels must be > 0 g and all values finite")
+        raise UnusableDataError("levels must be > 0 g and all values finite")
     x = _empty()
     lv, fr, tp = map(list, zip(*rows))
     _fill_peaks(x, lv, fr, tp, g_n)
@@ -460,13 +461,13 @@ def compute_features(curves: Sequence[TransmissibilityCurve], g_n: float | None 
     """
     curves = list(curves)
     if not curves:
-        raise ValueError("compute_features needs at least one curve")
+        raise InvalidArgumentError("compute_features needs at least one curve")
     if g_n is None:
         g_n = float(next((c.meta["g_n"] for c in curves if "g_n" in c.meta), G_STANDARD))
     groups: dict[tuple[int, str], list[TransmissibilityCurve]] = {}
     for c in curves:
         if not (np.isfinite(c.level_g) and c.level_g > 0):
-            raise ValueError(f"curve level must be > 0 g, got {c.level_g!r}")
+            raise UnusableDataError(f"curve level must be > 0 g, got {c.level_g!r}")
         groups.setdefault((round(c.level_g / _LEVEL_TOL), c.direction), []).append(c)
     keys = sorted({k for k, _ in groups})
     per_level = []  # (level, primary shape, hysteresis tuple)

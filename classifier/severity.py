@@ -16,6 +16,7 @@ Each threshold sits between two neighbours 0.01 N m apart, so moving either one 
 from __future__ import annotations
 
 import numpy as np
+from .errors import InvalidArgumentError
 
 #: Ordered severity classes (ordinal: rank 0 worst).
 SEVERITIES: tuple[str, ...] = ("severe", "loose", "tight")
@@ -49,4 +50,4 @@ def severity_rank(names) -> np.ndarray:
     try:
         return np.array([lookup[str(n)] for n in names], dtype=int)
     except KeyError as exc:
-        raise ValueError(f"unknown severity {exc.args[0]!r}; expected one of {', '.join(SEVERITIES)}") from None
+        raise InvalidArgumentError(f"unknown severity {exc.args[0]!r}; expected one of {', '.join(SEVERITIES)}") from None

@@ -16,6 +16,7 @@ import math
 import sys
 from pathlib import Path
 
+from ..errors import ClampError
 from .errors import OK, UserError
 
 __all__ = ["add_identify_parser", "cmd_identify"]
@@ -90,7 +91,7 @@ def cmd_identify(args) -> int:
     try:
         ident, curves = identify_files(args.files, mass=args.mass, method=args.method, fmi_version=args.fmi,
                                        g_n=args.g_n, rate=args.sweep_rate)
-    except ValueError as exc:  # RigDataError, too few levels ...
+    except ClampError as exc:  # RigDataError, too few levels ...: the input; any other error is a bug (exit 3)
         raise UserError(str(exc).splitlines()[0]) from None
     torque = None
     if not args.no_torque:

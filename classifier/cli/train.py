@@ -33,6 +33,7 @@ import tempfile
 from pathlib import Path
 
 
+from ..errors import ClampError
 from .errors import OK, UserError
 from .parser import did_you_mean
 
@@ -239,7 +240,7 @@ def cmd_train(args) -> int:
         pairs, pairs_test = _load_pairs(args, data)
         model, baseline = _fit_models(args, data, pairs, log)
         _write_all(args, model, baseline, data, test, extra_sets, pairs, pairs_test, log)
-    except (ValueError, FileNotFoundError) as exc:
+    except ClampError as exc:   # the data's or the options' fault (exit 2); anything else is a bug (exit 3)
         msg = str(exc).splitlines()[0]
         if "usable rows" in msg or "no feature set could be trained" in msg:
             msg += f" (clamp train needs at least {MIN_ROWS} complete rows from {args.splits} assemblies)"

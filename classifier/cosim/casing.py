@@ -48,6 +48,7 @@ from typing import Mapping
 import numpy as np
 
 from ..units import G_STANDARD
+from ..errors import InvalidArgumentError
 
 TWO_PI = 2.0 * math.pi
 _MASK64 = (1 << 64) - 1
@@ -102,17 +103,17 @@ def _params(p: Mapping) -> dict:
         lo, hi = RANGES[name]
         if name in _INTEGERS:
             if isinstance(value, bool) or int(value) != value:
-                raise ValueError(f"{name} = {value!r} is not an integer")
+                raise InvalidArgumentError(f"{name} = {value!r} is not an integer")
             value = int(value)
         else:
             value = float(value)
             if not math.isfinite(value):
-                raise ValueError(f"{name} = {value} is not a finite number")
+                raise InvalidArgumentError(f"{name} = {value} is not a finite number")
         if not lo <= value <= hi:
-            raise ValueError(f"{name} = {value:.9g} is outside its range [{lo:g}, {hi:g}]")
+            raise InvalidArgumentError(f"{name} = {value:.9g} is outside its range [{lo:g}, {hi:g}]")
         q[name] = value
     if not q["noise_f_low"] < q["noise_f_high"]:
-        raise ValueError(f"noise_f_low = {q['noise_f_low']:.9g} Hz must be below "
+        raise InvalidArgumentError(f"noise_f_low = {q['noise_f_low']:.9g} Hz must be below "
                          f"noise_f_high = {q['noise_f_high']:.9g} Hz")
     return q
 

@@ -35,6 +35,7 @@ import numpy as np
 from ..errors import ClampError
 from ..fmu_enums import Excitation, Spring
 from ..fmu.session import DISCARD, FmuCallError, FmuSession
+from ..errors import InvalidArgumentError
 
 #: ClampPipe outputs recorded by default.
 CLAMP_OUTPUTS = ("x", "v", "a_abs", "F_support")
@@ -124,19 +125,19 @@ class CoSimMaster:
     def run_fixed(self, t_end: float, step: float, hold: str = "average", t0: float = 0.0) -> CoSimResult:
         """Fixed communication step ``step`` (s) from ``t0`` to ``t_end`` (s)."""
         if not (step > 0 and t_end > t0):
-            raise ValueError(f"need step > 0 and t_end > t0, got step={step}, t0={t0}, t_end={t_end}")
+            raise InvalidArgumentError(f"need step > 0 and t_end > t0, got step={step}, t0={t0}, t_end={t_end}")
         n = int(round((t_end - t0) / step))
         if abs(n * step - (t_end - t0)) > 1e-9 * max(1.0, t_end):
-            raise ValueError(f"t_end - t0 = {t_end - t0} s is not a whole number of steps of {step} s")
+            raise InvalidArgumentError(f"t_end - t0 = {t_end - t0} s is not a whole number of steps of {step} s")
         return self.run_points(np.linspace(t0, t_end, n + 1), hold)
 
     def run_points(self, points: Sequence[float], hold: str = "average") -> CoSimResult:
         """Communication steps between the given increasing points (s): variable steps."""
         if hold not in HOLDS:
-            raise ValueError(f"hold must be one of {HOLDS}, not {hold!r}")
+            raise InvalidArgumentError(f"hold must be one of {HOLDS}, not {hold!r}")
         pts = np.asarray(points, dtype=float)
         if pts.ndim != 1 or pts.size < 2 or not np.all(np.diff(pts) > 0):
-            raise ValueError("points must be at least two strictly increasing times")
+            raise InvalidArgumentError("points must be at least two strictly increasing times")
         pair = self._open(pts[0], hold)
         try:
             out = np.full((pts.size, len(self.outputs)), np.nan)
@@ -182,9 +183,9 @@ class CoSimMaster:
         max_steps : trials (accepted + rejected) after which the run stops with status "error".
         """
         if hold not in HOLDS:
-            raise ValueError(f"hold must be one of {HOLDS}, not {hold!r}")
+            raise InvalidArgumentError(f"hold must be one of {HOLDS}, not {hold!r}")
         if not (0 < h_min <= h_init <= h_max) or not (t_end > t0) or not (rtol > 0):
-            raise ValueError("need 0 < h_min <= h_init <= h_max, t_end > t0 and rtol > 0")
+            raise InvalidArgumentError("need 0 < h_min <= h_init <= h_max, t_end > t0 and rtol > 0")
         pair = self._open(t0, hold)
         try:
             run = _Adaptive(t0, h_init, h_min, h_max, rtol, 2 if hold == "average" else 1)
@@ -374,7 +375,7 @@ def relative_error(result_values: np.ndarray, reference_values: np.ndarray) -> f
     ref = np.asarray(reference_values, dtype=float)
     scale = np.max(np.abs(ref))
     if not scale > 0:
-        raise ValueError("the reference is zero everywhere: a relative error is undefined")
+        raise InvalidArgumentError("the reference is zero everywhere: a relative error is undefined")
     return float(np.max(np.abs(np.asarray(result_values, dtype=float) - ref)) / scale)
 
 

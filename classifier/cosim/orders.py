@@ -18,6 +18,7 @@ True
 from __future__ import annotations
 
 import numpy as np
+from ..errors import InvalidArgumentError
 from scipy.signal.windows import blackmanharris
 
 
@@ -42,13 +43,13 @@ def order_track(t: np.ndarray, y: np.ndarray, theta: np.ndarray, order: int = 1,
     y = np.asarray(y, dtype=float)
     theta = np.asarray(theta, dtype=float)
     if not (t.shape == y.shape == theta.shape) or t.ndim != 1:
-        raise ValueError("t, y and theta must be 1-D arrays of the same length")
+        raise InvalidArgumentError("t, y and theta must be 1-D arrays of the same length")
     dt = np.diff(t)
     if t.size < 3 or not np.allclose(dt, dt[0], rtol=1e-6, atol=0):
-        raise ValueError("t must be uniformly spaced with at least 3 samples")
+        raise InvalidArgumentError("t must be uniformly spaced with at least 3 samples")
     n_win = int(round(window / dt[0]))
     if n_win < 8 or n_win > t.size:
-        raise ValueError(f"window = {window} s gives {n_win} samples; need 8..{t.size}")
+        raise InvalidArgumentError(f"window = {window} s gives {n_win} samples; need 8..{t.size}")
     hop_n = max(1, int(round((hop if hop else window / 4) / dt[0])))
     w = blackmanharris(n_win, sym=True)
     w /= w.sum()

@@ -28,6 +28,7 @@ from scipy.integrate import solve_ivp
 
 from ..physics.clamp_law import clamp_parameters
 from .casing import CasingSignal, casing_acceleration
+from ..errors import InvalidArgumentError
 
 CLAMP_KEYS = ("m", "k", "c", "b", "F_c", "v_eps")
 
@@ -78,7 +79,7 @@ class ReferenceSolution:
     def __call__(self, t) -> dict[str, np.ndarray]:
         t = np.asarray(t, dtype=float)
         if t.min() < self.t0 - 1e-12 or t.max() > self.t_end + 1e-12:
-            raise ValueError(f"times outside the solved span [{self.t0}, {self.t_end}] s")
+            raise InvalidArgumentError(f"times outside the solved span [{self.t0}, {self.t_end}] s")
         m, k, c, b, fc, ve = (self.clamp[key] for key in CLAMP_KEYS)
         x, v = self._sol(t)
         f_support = c * v + k * x + b * x ** 3 + fc * np.tanh(v / ve)

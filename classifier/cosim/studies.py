@@ -27,6 +27,7 @@ from .container import build_container, simulate_container
 from .master import CoSimMaster, convergence_order, relative_error
 from .orders import order_transmissibility
 from .reference import ReferenceSolution, clamp_coefficients, solve_reference
+from ..errors import InvalidArgumentError
 
 #: A short run-up through the resonance, for convergence: 1x from 125 to 145 Hz in 1 s.
 CONVERGENCE_CASING = {"f_shaft_start": 125.0, "f_shaft_stop": 145.0, "run_up_rate": 20.0, "run_up_start": 0.0}
@@ -63,10 +64,10 @@ def convergence_study(clamp_fmu, casing_fmu, torque: float = 5.0, t_end: float =
     coarse = max(list(steps) + list(container_steps))
     n = int(round(t_end / coarse))
     if abs(n * coarse - t_end) > 1e-9 * t_end:
-        raise ValueError(f"t_end = {t_end} s is not a whole number of the coarsest step {coarse} s")
+        raise InvalidArgumentError(f"t_end = {t_end} s is not a whole number of the coarsest step {coarse} s")
     for h in list(steps) + list(container_steps):
         if abs(coarse / h - round(coarse / h)) > 1e-9:
-            raise ValueError(f"step {h} s does not divide the coarsest step {coarse} s")
+            raise InvalidArgumentError(f"step {h} s does not divide the coarsest step {coarse} s")
     t_common = coarse * np.arange(n + 1)
     ref = solve_reference(clamp_coefficients(torque), casing, t_common)
     master = CoSimMaster(clamp_fmu, casing_fmu, torque=torque, casing_start=casing)

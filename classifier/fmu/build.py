@@ -24,7 +24,7 @@ from xml.etree import ElementTree
 
 import fmpy
 
-from ..errors import ClampError
+from ..errors import ClampError, InvalidArgumentError
 from ..resources import fmu_cache, fmu_sources
 
 FMI_VERSIONS = (2, 3)
@@ -130,7 +130,7 @@ def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None =
     """
     unknown = [m for m in models if m not in MODELS]
     if unknown:
-        raise ValueError(f"models: {', '.join(unknown)} not among {', '.join(MODELS)}")
+        raise InvalidArgumentError(f"models: {', '.join(unknown)} not among {', '.join(MODELS)}")
     models = ("ClampPipe",) + tuple(m for m in models if m != "ClampPipe")
     out = Path(out_dir).resolve()
     out.mkdir(parents=True, exist_ok=True)
@@ -166,9 +166,9 @@ def fmu_path(fmi_version: int = 2, model: str = "ClampPipe") -> Path:
     Safe to call from several processes at once: a file lock serialises the check and the build.
     """
     if fmi_version not in FMI_VERSIONS:
-        raise ValueError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
+        raise InvalidArgumentError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
     if model not in MODELS:
-        raise ValueError(f"model must be one of {', '.join(MODELS)}, not {model!r}")
+        raise InvalidArgumentError(f"model must be one of {', '.join(MODELS)}, not {model!r}")
     cache = _cache_dir()
     cache.mkdir(parents=True, exist_ok=True)
     stamp = cache / "sources.sha256"

@@ -18,6 +18,7 @@ from fmpy import extract, read_model_description
 
 from .build import fmu_path
 from .session import FmuCallError, FmuSession, record_run
+from ..errors import InvalidArgumentError
 
 __all__ = ["ClampPipe", "FmuCallError", "RunResult", "DEFAULT_OUTPUTS"]
 
@@ -154,7 +155,7 @@ class ClampPipe:
         RunResult
         """
         if not (stop_time > start_time) or not (output_interval > 0):
-            raise ValueError("need stop_time > start_time and output_interval > 0")
+            raise InvalidArgumentError("need stop_time > start_time and output_interval > 0")
         s = self.restart()
         outputs = list(outputs)
         n = int(round((stop_time - start_time) / output_interval))

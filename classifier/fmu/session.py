@@ -36,8 +36,17 @@ from fmpy.fmi2 import (FMU2Model, FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi
 from fmpy.fmi3 import FMU3Model, FMU3Slave
 from fmpy.logging import addLoggerProxy
 
+from ..errors import ClampError, InvalidArgumentError
+
 #: An FMI call that returned Error or Discard (raised by the session's methods).
 FmuCallError = FMICallException
+
+
+class FmuFileError(ClampError, ValueError):
+    """An FMU file this package cannot use as asked: without the interface asked for, of an FMI version other
+    than 2 and 3, or without the variables or records asked for. The message names the file."""
+
+
 #: The status code of an FMI Discard (the FMU refused a step: e.g. a response escaping its well).
 DISCARD = 2
 
@@ -187,13 +196,13 @@ class FmuSession:
         self.path, self.name, self.interface = str(path), name, interface
         md = self.model_description = model_description or read_model_description(self.path)
         if interface not in INTERFACES:
-            raise ValueError(f"interface must be one of {INTERFACES}, not {interface!r}")
+            raise InvalidArgumentError(f"interface must be one of {INTERFACES}, not {interface!r}")
         kind = md.coSimulation if interface == "CoSimulation" else md.modelExchange
         if kind is None:
-            raise ValueError(f"{self.path}: the FMU has no {interface} interface")
+            raise FmuFileError(f"{self.path}: the FMU has no {interface} interface")
         self.fmi_version = int(md.fmiVersion.split(".")[0])
         if self.fmi_version not in (2, 3):
-            raise ValueError(f"{self.path}: FMI version {md.fmiVersion} is not supported (2.0 or 3.0)")
+            raise FmuFileError(f"{self.path}: FMI version {md.fmiVersion} is not supported (2.0 or 3.0)")
         self.variables = {v.name: v for v in md.modelVariables}
         self.messages: list[tuple[int, str, str]] = messages if messages is not None else []
         self._own_dir = unzipdir is None

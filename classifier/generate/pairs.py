@@ -49,7 +49,7 @@ from ..curves import TransmissibilityCurve
 from ..features import FEATURE_NAMES, compute_features
 from .sampling import assembly_from_draws, sample_rng, severity_of
 from .simulate import measure_session
-from .spec import SCATTERED, Spec
+from .spec import SCATTERED, Spec, SpecError
 
 #: N m: a clamp is loosened when its torque now is below this (the tight class's lower edge)
 LOOSENED_BELOW_NM = SEVERITY_THRESHOLDS_NM[1]
@@ -174,7 +174,7 @@ def draw_pair(spec: Spec, index: int):
     """The two sessions' assemblies and rig states of pair ``index``, and the stream (positioned for the
     sensor noise). Returns ``(labels, (assembly_a, gain_a), (assembly_b, gain_b), rng)``."""
     if spec.pairs is None:
-        raise ValueError(f"{spec.path}: no [pairs] table: not a paired spec")
+        raise SpecError(f"{spec.path}: no [pairs] table: not a paired spec")
     ps = spec.pairs
     rng = sample_rng(spec.seed, index)
     tau_install = spec.torque.sample(rng)

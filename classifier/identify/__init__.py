@@ -22,10 +22,11 @@ from __future__ import annotations
 import os
 from typing import Sequence
 
+from ..errors import ClampError, UnusableDataError
 from ..physics.hb1_friction import hb1_sweep
 from ..rig import RigDataError, load_curves
 from .export import export_fmu, read_identification
-from .identification import Estimate, Identification, identify
+from .identification import Estimate, Identification, check_curves, identify
 from .torque import TorqueFit, fit_torque, law_model, severity
 
 __all__ = ["Estimate", "Identification", "TorqueFit", "export_fmu", "fit_torque", "hb1_sweep", "identify",
@@ -50,7 +51,17 @@ def load_curve_files(paths: Sequence[str | os.PathLike]) -> list:
 def identify_files(paths: Sequence[str | os.PathLike], **kwargs) -> tuple[Identification, list]:
     """:func:`identify` on the curves of files (curve tables or rig recordings); returns (result, curves).
 
+    Curves that cannot be identified (one level only, too few points, a level that is not a positive number
+    of g) raise :class:`classifier.errors.UnusableDataError` naming the value; an unreadable file raises
+    :class:`classifier.rig.RigDataError`.
+
     >>> ident, curves = identify_files(["sweep_1g.csv", "sweep_2g.csv"], mass=0.162)   # doctest: +SKIP
     """
     curves = load_curve_files(paths)
+    try:
+        check_curves(curves)
+    except ClampError:
+        raise
+    except ValueError as exc:   # check_curves only validates: each of its ValueErrors is about the files' curves
+        raise UnusableDataError(str(exc)) from None
     return identify(curves, **kwargs), curves

@@ -40,6 +40,8 @@ from ..fmu_enums import SELECTORS, Excitation, Spring
 from ..fmu import fmu_path
 from .identification import PARAMETERS, Identification
 from ..fmu.defaults_build import build_with_start_values
+from ..errors import InvalidArgumentError
+from ..fmu.session import FmuFileError
 
 __all__ = ["export_fmu", "read_identification", "TOOL_NAME"]
 
@@ -111,7 +113,7 @@ def _set_starts(root: ET.Element, fmi_version: int, starts: dict):
         found.add(name)
     missing = set(starts) - found
     if missing:
-        raise ValueError(f"the FMU has no variable(s) {sorted(missing)}")
+        raise FmuFileError(f"the FMU has no variable(s) {sorted(missing)}")
 
 
 def _insert_record(root: ET.Element, fmi_version: int, rec: ET.Element):
@@ -146,7 +148,7 @@ def export_fmu(ident: Identification, out: str | os.PathLike, fmi_version: int =
     rebuild : compile the binary with the identified values as its defaults (see module doc).
     """
     if fmi_version not in (2, 3):
-        raise ValueError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
+        raise InvalidArgumentError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
     out = Path(out)
     if not out.parent.is_dir():
         raise FileNotFoundError(f"folder {out.parent} does not exist")
@@ -168,7 +170,7 @@ def _write(ident, out: Path, fmi_version, data_files, source, ref, starts):
         xml = zin.read("modelDescription.xml")
         root = ET.fromstring(xml, parser=ET.XMLParser(target=ET.TreeBuilder(insert_comments=True)))
         if root.get("fmiVersion", "").split(".")[0] != str(fmi_version):
-            raise ValueError(f"{source} is FMI {root.get('fmiVersion')}, not {fmi_version}")
+            raise FmuFileError(f"{source} is FMI {root.get('fmiVersion')}, not {fmi_version}")
         _set_starts(root, fmi_version, starts)
         de = root.find("DefaultExperiment")
         if de is None:
@@ -209,7 +211,7 @@ def read_identification(path: str | os.PathLike) -> dict:
     if rec is None:
         rec = root.find(f"Annotations/Annotation[@type='{TOOL_NAME}']/Identification")
     if rec is None:
-        raise ValueError(f"{path} has no {TOOL_NAME} record")
+        raise FmuFileError(f"{path} has no {TOOL_NAME} record")
     out = {p.get("name"): (float(p.get("value")), float(p.get("sigma"))) for p in rec.findall("Parameter")}
     out.update(date=rec.get("date"), method=rec.get("method"), linear=rec.get("linear") == "true")
     return out

@@ -58,6 +58,7 @@ from ..physics.torque_posterior import TorquePosterior, observation_from_modal
 from ..units import G_STANDARD as G_N
 from .fmu_sweep import FmuSweeper, sweep_setup, with_sweep_rate
 from .identification import PARAMETERS, check_curves, identify, relative_residuals
+from ..errors import InvalidArgumentError, UnusableDataError
 
 __all__ = ["PhysicsTorque", "physics_torque", "TorqueFit", "fit_torque", "law_model", "severity", "TORQUE_RANGE",
            "MISFIT_ALPHA"]
@@ -120,7 +121,7 @@ def fit_torque(curves: Sequence[TransmissibilityCurve], method: str = "fmu", n_g
     confidence : level of the profile interval.
     """
     if method not in ("fmu", "hb1"):
-        raise ValueError(f"method must be 'fmu' or 'hb1', not {method!r}")
+        raise InvalidArgumentError(f"method must be 'fmu' or 'hb1', not {method!r}")
     curves = check_curves(with_sweep_rate(curves))
     n = int(sum(c.frequency.size for c in curves))
     own = sweeper is None and method == "fmu"
@@ -297,7 +298,7 @@ def physics_torque(curves: Sequence[TransmissibilityCurve], law=None, level: flo
         reasons.append(f"hardening identified (b/m = {alpha_e.value:.3g} +- {alpha_e.sigma:.2g} m^-2 s^-2): "
                        "the law only softens")
     if not mask.any():
-        raise ValueError("physics torque: none of k/m, c/m, b/m, F_c/m could be used: " + "; ".join(notes))
+        raise UnusableDataError("physics torque: none of k/m, c/m, b/m, F_c/m could be used: " + "; ".join(notes))
     res = posterior.posterior(y, cov=R, mask=mask)
     stat = float(res.misfit[0])
     pval = float(posterior.misfit_pvalue(res.misfit, cov=R, mask=mask, n_sim=n_sim)[0])

@@ -49,6 +49,8 @@ from .baseline_figures import TARGETS, baseline_metrics, markdown_table, summary
 from .ood import DomainGuard
 from .predictive import PredictiveCalibration, TorqueDistribution
 from .torque_model import N_BINS, TorqueBinClassifier, choose_family, distribution_families
+from ..errors import InvalidArgumentError
+from .errors import DatasetError, TrainingError
 
 #: change detectors: "loss" (statistic: the predicted median preload loss, N m), "classifier" (the
 #: log-odds of a gradient-boosting classifier of changed / unchanged pairs) or "frequency" (the median
@@ -106,14 +108,14 @@ class BaselineModel:
                  families: Sequence[str] | None = None, n_splits: int = 5, random_state: int = 0,
                  columns: Sequence[str] | None = None, detector: str = "loss"):
         if split_view(view)[0] not in VIEWS and columns is None:
-            raise ValueError(f"unknown view {view!r}; known: {', '.join(VIEWS)}")
+            raise InvalidArgumentError(f"unknown view {view!r}; known: {', '.join(VIEWS)}")
         if not 0 < coverage < 1 or not 0 < false_alarm < 1:
-            raise ValueError(f"coverage {coverage!r} and false_alarm {false_alarm!r} must be in (0, 1)")
+            raise InvalidArgumentError(f"coverage {coverage!r} and false_alarm {false_alarm!r} must be in (0, 1)")
         self.view, self.coverage, self.false_alarm = view, coverage, false_alarm
         self.families, self.n_splits, self.random_state = families, n_splits, random_state
         self.columns = list(columns) if columns is not None else None
         if detector not in DETECTORS:
-            raise ValueError(f"unknown detector {detector!r}; known: {', '.join(DETECTORS)}")
+            raise InvalidArgumentError(f"unknown detector {detector!r}; known: {', '.join(DETECTORS)}")
         self.detector = detector
 
     def inputs(self, frame: pd.DataFrame) -> np.ndarray:
@@ -122,7 +124,7 @@ class BaselineModel:
             return view_matrix(frame, self.view)
         missing = [c for c in self.columns if c not in frame]
         if missing:
-            raise ValueError(f"the paired data lack column(s) {', '.join(missing[:4])}")
+            raise DatasetError(f"the paired data lack column(s) {', '.join(missing[:4])}")
         return frame[self.columns].to_numpy(dtype=float)
 
     @property
@@ -147,7 +149,7 @@ class BaselineModel:
         loss = f["preload_loss"].to_numpy(float)
         unchanged = f["unchanged"].to_numpy(int).astype(bool)
         if len(X) < 5 * self.n_splits or unchanged.sum() < 2 or (~unchanged).sum() < 2:
-            raise ValueError(f"{len(X)} complete pairs ({int(unchanged.sum())} unchanged): the baseline model needs "
+            raise TrainingError(f"{len(X)} complete pairs ({int(unchanged.sum())} unchanged): the baseline model needs "
                              f"at least {5 * self.n_splits} with both unchanged and changed clamps")
         folds = list(GroupKFold(n_splits=self.n_splits).split(X, tau, _groups(f)))
         torque_oof = self._fit_torque_now(X, tau, folds, log)
@@ -207,7 +209,7 @@ class BaselineModel:
         elif self.detector == "frequency":     # the median loss from the frequency changes alone
             cols = [self.input_names.index(c) for c in FREQUENCY_INPUTS if c in self.input_names]
             if not cols:
-                raise ValueError(f"detector 'frequency' needs some of {', '.join(FREQUENCY_INPUTS)} among the inputs")
+                raise DatasetError(f"detector 'frequency' needs some of {', '.join(FREQUENCY_INPUTS)} among the inputs")
             self.change_columns_ = cols
             stat = np.zeros(len(X))
             for tr, te in folds:

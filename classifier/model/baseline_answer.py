@@ -36,6 +36,7 @@ import numpy as np
 
 from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_index
 from .predictive import TORQUE_EDGES_NM, PredictiveCalibration, TorqueDistribution, ordinal_range
+from ..errors import InvalidArgumentError
 
 #: N m: a clamp is loosened when its torque now is below this (the tight class's lower edge)
 LOOSENED_BELOW_NM = SEVERITY_THRESHOLDS_NM[1]
@@ -128,7 +129,7 @@ def joint_answer(dist: TorqueDistribution, cal: PredictiveCalibration, installat
                              f"training pairs' installation law); the loss interval spans every installation "
                              f"torque in that range, so it is wider than with --installation-torque")
     else:
-        raise ValueError("joint_answer needs the installation torque or the training's installation law")
+        raise InvalidArgumentError("joint_answer needs the installation torque or the training's installation law")
     return out
 
 

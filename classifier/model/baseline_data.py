@@ -34,6 +34,8 @@ import pyarrow.parquet as pq
 from ..features import FEATURE_SETS
 from ..generate.pairs import PAIR_FEATURE_NAMES
 from .dataset import assembly_identity, file_metadata, read_parquet
+from ..errors import InvalidArgumentError
+from .errors import DatasetError
 
 #: the baseline session's own features the model sees beside the changes (its two-level curve set)
 BASELINE_SESSION_FEATURES: list[str] = next(fs for fs in FEATURE_SETS if fs.name == "two_level_curve").features
@@ -69,7 +71,7 @@ def view_columns(view: str) -> list[str]:
         return [f"b_feat_{n}" for n in BASELINE_SESSION_FEATURES]
     if view == "true_parameters":
         return [f"log_ratio_{p}" for p in PARAMS] + [f"a_log_{p}" for p in PARAMS]
-    raise ValueError(f"unknown view {view!r}; known: {', '.join(VIEWS)}")
+    raise InvalidArgumentError(f"unknown view {view!r}; known: {', '.join(VIEWS)}")
 
 
 def view_matrix(frame: pd.DataFrame, view: str) -> np.ndarray:
@@ -77,7 +79,7 @@ def view_matrix(frame: pd.DataFrame, view: str) -> np.ndarray:
     base, known = split_view(view)
     if known:
         if "torque_install" not in frame:
-            raise ValueError(f"view {view}: the installation torque (torque_install, N m) is needed")
+            raise DatasetError(f"view {view}: the installation torque (torque_install, N m) is needed")
         return np.column_stack([view_matrix(frame, base), np.log(frame["torque_install"].to_numpy(float))])
     if view == "true_parameters":
         cols = []
@@ -89,7 +91,7 @@ def view_matrix(frame: pd.DataFrame, view: str) -> np.ndarray:
     names = view_columns(view)
     missing = [n for n in names if n not in frame]
     if missing:
-        raise ValueError(f"the paired data lack column(s) {', '.join(missing[:4])}"
+        raise DatasetError(f"the paired data lack column(s) {', '.join(missing[:4])}"
                          f"{'...' if len(missing) > 4 else ''} (made by a [pairs] spec?)")
     return frame[names].to_numpy(dtype=float)
 
@@ -129,7 +131,7 @@ def is_paired_file(path: str | os.PathLike) -> bool:
 
 def _read_pair_file(p: Path) -> pd.DataFrame:
     if p.suffix.lower() == ".toml":
-        raise ValueError(f"{p}: a spec, not data: generate the pairs first (clamp generate --spec {p} --out "
+        raise DatasetError(f"{p}: a spec, not data: generate the pairs first (clamp generate --spec {p} --out "
                          f"pairs.parquet) and give the Parquet file")
     if not p.is_file():
         raise FileNotFoundError(f"no such data file: {p}")
@@ -137,7 +139,7 @@ def _read_pair_file(p: Path) -> pd.DataFrame:
     missing = [c for c in PAIR_LABEL_COLUMNS if c not in df.columns]
     if missing:
         single = "torque" in df.columns or "torque_nm" in df.columns
-        raise ValueError(f"{p}: not a paired dataset (no column {', '.join(missing)}): "
+        raise DatasetError(f"{p}: not a paired dataset (no column {', '.join(missing)}): "
                          + ("it holds single sessions, give it with --data; " if single else "")
                          + "paired data come from a spec with [pairs], e.g. datasets/specs/pairs.toml")
     return df
@@ -154,7 +156,7 @@ def load_pairs(paths: Sequence[str | os.PathLike] | str | os.PathLike) -> PairDa
     for p in map(Path, paths):
         df = _read_pair_file(p)
         if not df["status"].eq("ok").any():
-            raise ValueError(f"{p}: no pair with status 'ok' ({len(df)} rows)")
+            raise DatasetError(f"{p}: no pair with status 'ok' ({len(df)} rows)")
         meta = file_metadata(p)
         df["group"] = assembly_identity(meta, df["sample"], p.name)
         df["source_file"] = p.name

@@ -30,6 +30,7 @@ from scipy.stats import rankdata
 from ..severity import SEVERITIES, severity_index
 from ..physics.torque_posterior import TorquePosterior, observation
 from .dataset import SEVERITY_THRESHOLDS_NM
+from .errors import DatasetError
 
 __all__ = ["CEILING_KEYS", "DECISION_THRESHOLDS_NM", "ceiling_from_parameters", "ceiling_from_posterior",
            "balanced_accuracy", "frame_observation"]
@@ -87,7 +88,7 @@ def frame_observation(frame) -> np.ndarray:
 
     missing = [c for c in ("m", "k", "c", "b", "F_c") if c not in frame]
     if missing:
-        raise ValueError(f"ceiling: the frame lacks the drawn-parameter column(s) {', '.join(missing)} "
+        raise DatasetError(f"ceiling: the frame lacks the drawn-parameter column(s) {', '.join(missing)} "
                          "(the generator writes m, k, c, b, F_c)")
     return observation(*(np.asarray(frame[c], dtype=float) for c in ("m", "k", "c", "b", "F_c")))
 
@@ -95,12 +96,12 @@ def frame_observation(frame) -> np.ndarray:
 def _labels(frame, label: str, k_nominal) -> np.ndarray:
     tcol = "torque" if "torque" in frame else ("torque_nm" if "torque_nm" in frame else None)
     if tcol is None:
-        raise ValueError("ceiling: the frame has no torque column (torque or torque_nm, N m)")
+        raise DatasetError("ceiling: the frame has no torque column (torque or torque_nm, N m)")
     tau = np.asarray(frame[tcol], dtype=float)
     if label == "torque":
         return tau
     if "nut_factor" not in frame or k_nominal is None:
-        raise ValueError("ceiling: label 'preload' needs the frame's nut_factor column and a law with a nut factor")
+        raise DatasetError("ceiling: label 'preload' needs the frame's nut_factor column and a law with a nut factor")
     return tau * k_nominal / np.asarray(frame["nut_factor"], dtype=float)
 
 
@@ -171,7 +172,7 @@ def ceiling_from_parameters(frame, posterior=None, spec=None, law=None, label: s
     truth = _labels(frame, posterior.label, posterior.k_nominal)
     ok = np.isfinite(y).all(axis=1) & np.isfinite(truth)
     if not ok.any():
-        raise ValueError("ceiling: no row with finite, loggable parameters (b < 0, F_c > 0, k, c, m > 0)")
+        raise DatasetError("ceiling: no row with finite, loggable parameters (b < 0, F_c > 0, k, c, m > 0)")
     res = posterior.posterior(y[ok], misfit=False)
     out = ceiling_from_posterior(res, truth[ok], posterior.prior_class_probabilities(), posterior.prior_cdf,
                                  level, thresholds)

@@ -38,6 +38,7 @@ import pyarrow.parquet as pq
 from ..features import FEATURE_NAMES
 from ..resources import file_sha256
 from ..severity import SEVERITIES, SEVERITY_THRESHOLDS_NM, severity_of, severity_rank  # noqa: F401 (re-exported)
+from .errors import DatasetError
 
 LABEL_COLUMNS = ("torque_nm", "severity", "group", "sample_id", "status")
 METADATA_KEYS = ("spec_sha256", "spec", "seed", "package_version", "fmu_guid")
@@ -120,7 +121,7 @@ def read_parquet(path: Path) -> pd.DataFrame:
     try:
         return pq.read_table(path).to_pandas()
     except Exception as exc:  # pyarrow raises several types for a non-Parquet file
-        raise ValueError(f"{path}: not a readable Parquet file ({type(exc).__name__})") from None
+        raise DatasetError(f"{path}: not a readable Parquet file ({type(exc).__name__})") from None
 
 
 def load_dataset(paths: Sequence[str | os.PathLike] | str | os.PathLike) -> Dataset:
@@ -144,10 +145,10 @@ def load_dataset(paths: Sequence[str | os.PathLike] | str | os.PathLike) -> Data
         df = _canonical(read_parquet(p), p.name)
         missing = [c for c in ("torque_nm", "status") if c not in df.columns]
         if missing:
-            raise ValueError(f"{p}: missing column(s) {', '.join(missing)} (see classifier.model.dataset)")
+            raise DatasetError(f"{p}: missing column(s) {', '.join(missing)} (see classifier.model.dataset)")
         absent = [n for n in FEATURE_NAMES if n not in df.columns]
         if len(absent) == len(FEATURE_NAMES):
-            raise ValueError(f"{p}: none of the feature columns (classifier.features.FEATURE_NAMES) is present")
+            raise DatasetError(f"{p}: none of the feature columns (classifier.features.FEATURE_NAMES) is present")
         for n in absent:
             df[n] = np.nan
         meta = file_metadata(p)
@@ -160,13 +161,13 @@ def load_dataset(paths: Sequence[str | os.PathLike] | str | os.PathLike) -> Data
     dropped = status[status != "ok"].value_counts().to_dict()
     df = df[status == "ok"].reset_index(drop=True)
     if df.empty:
-        raise ValueError("no rows with status 'ok' in the data")
+        raise DatasetError("no rows with status 'ok' in the data")
     expected = severity_of(df["torque_nm"])
     if "severity" in df.columns:
         severity_rank(df["severity"])  # raises on unknown names
         bad = int((df["severity"].astype(str).to_numpy() != expected).sum())
         if bad:
-            raise ValueError(f"{bad} row(s) have a severity inconsistent with torque_nm and the thresholds "
+            raise DatasetError(f"{bad} row(s) have a severity inconsistent with torque_nm and the thresholds "
                              f"{SEVERITY_THRESHOLDS_NM} N m")
     else:
         df["severity"] = expected

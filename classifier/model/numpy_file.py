@@ -27,6 +27,7 @@ import zipfile
 import numpy as np
 
 from .. import limits
+from ..errors import ClampError
 from .domain_check import DomainCheck
 from .numpy_estimators import NotExportable, NumpyTorqueBins, export_bins
 from .predictive import PredictiveCalibration
@@ -35,6 +36,11 @@ from .trained import SetModel, TrainedModel
 META = "predict.json"
 ARRAYS = "predict.npz"
 LAYOUT = 1                  # version of the two members' layout
+
+
+class NumpyPartError(ClampError, ValueError):
+    """A model file's numpy part that is not one this package writes (a member not an array, another layout);
+    :mod:`classifier.model.persistence` reports it as the model file's error."""
 
 
 def export_set(i: int, s: SetModel) -> tuple[dict, dict]:
@@ -81,7 +87,7 @@ def read_arrays(npz_bytes: bytes) -> dict[str, np.ndarray]:
         limits.check_zip_directory(z, limits.MODEL_MEMBERS * 64)
         for name in z.namelist():
             if not name.endswith(".npy"):
-                raise ValueError(f"member {name!r} is not a .npy array")
+                raise NumpyPartError(f"member {name!r} is not a .npy array")
             raw = limits.read_zip_member(z, name, limits.MODEL_ARRAY_BYTES)
             out[name[:-4]] = np.load(io.BytesIO(raw), allow_pickle=False)
     return out
@@ -93,7 +99,7 @@ def read_parts(meta_bytes: bytes, npz_bytes: bytes) -> tuple[dict, dict[str, np.
     meta = json.loads(meta_bytes)
     if not isinstance(meta, dict) or meta.get("layout") != LAYOUT:
         got = meta.get("layout") if isinstance(meta, dict) else type(meta).__name__
-        raise ValueError(f"numpy part layout {got!r}, this package reads {LAYOUT}")
+        raise NumpyPartError(f"numpy part layout {got!r}, this package reads {LAYOUT}")
     return meta, read_arrays(npz_bytes)
 
 

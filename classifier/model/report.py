@@ -37,6 +37,7 @@ from .law_shift import markdown as shift_markdown, physical_vs_curves
 from .figures import (plot_calibration, plot_confusion, plot_features_vs_torque, plot_importance,  # noqa: F401
                       reliability, set_label)
 from .torque_model import TorqueBinClassifier
+from .errors import DatasetError
 
 
 def paper_predictions(model) -> list[dict]:
@@ -126,7 +127,7 @@ def _refuse_leaks(train_data: Dataset | None, tests: dict) -> None:
     for name, t in tests.items():
         shared = shared_assemblies(train_data, t)
         if shared:
-            raise ValueError(f"test set {name} shares {len(shared)} assemblies with the training data (e.g. "
+            raise DatasetError(f"test set {name} shares {len(shared)} assemblies with the training data (e.g. "
                              f"{shared[0]}): made with the same seed; generate it with another seed")
 
 

@@ -46,6 +46,8 @@ from .ood import DomainGuard
 from .predictive import PredictiveCalibration, TorqueDistribution
 from .torque_model import DEFAULT_FAMILIES, N_BINS, TorqueBinClassifier, choose_family, distribution_families
 from .trained import SetModel, TrainedModel
+from ..errors import InvalidArgumentError
+from .errors import TrainingError
 
 
 def _versions() -> dict[str, str]:
@@ -85,7 +87,7 @@ def _fit_set(name, features, data: Dataset, n_splits, coverage, families, guard_
         scores[fam] = float(np.mean(TorqueDistribution(oof[fam]).crps_log(torque)))
         log(f"  {name}: {fam}: ranked probability score {scores[fam]:.4f} ({time.perf_counter() - t0:.1f} s)")
     if not scores:
-        raise ValueError(f"{name}: every model family failed ({'; '.join(f'{k}: {v}' for k, v in failed.items())})")
+        raise TrainingError(f"{name}: every model family failed ({'; '.join(f'{k}: {v}' for k, v in failed.items())})")
     fam = choose_family(scores)
     counts = np.bincount(rank, minlength=len(SEVERITIES)).astype(float) + 1.0
     prior = counts / counts.sum()
@@ -150,22 +152,22 @@ def train(data_paths: Sequence[str] | str | None = None, *, data: Dataset | None
     log = log or (lambda s: None)
     if data is None:
         if data_paths is None:
-            raise ValueError("train needs data_paths or data")
+            raise InvalidArgumentError("train needs data_paths or data")
         data = load_dataset(data_paths)
     wanted = list(feature_sets) if feature_sets else [fs.name for fs in FEATURE_SETS]
     known = {fs.name: fs for fs in FEATURE_SETS + EXTRA_FEATURE_SETS}
     unknown = [w for w in wanted if w not in known]
     if unknown:
-        raise ValueError(f"unknown feature set(s) {', '.join(unknown)}; known: {', '.join(known)}")
+        raise InvalidArgumentError(f"unknown feature set(s) {', '.join(unknown)}; known: {', '.join(known)}")
     all_fams = distribution_families(random_state)
     names = list(families) if families else list(DEFAULT_FAMILIES)
     bad = [n for n in names if n not in all_fams]
     if bad:
-        raise ValueError(f"unknown model family(ies) {', '.join(bad)}; known: {', '.join(all_fams)}")
+        raise InvalidArgumentError(f"unknown model family(ies) {', '.join(bad)}; known: {', '.join(all_fams)}")
     if not 0 < coverage < 1:
-        raise ValueError("coverage must be in (0, 1)")
+        raise InvalidArgumentError("coverage must be in (0, 1)")
     if len(data.frame) < min_rows:
-        raise ValueError(f"{len(data.frame)} usable rows: training needs at least {min_rows} (and {n_splits} "
+        raise TrainingError(f"{len(data.frame)} usable rows: training needs at least {min_rows} (and {n_splits} "
                          f"assemblies); generate more samples")
     with threadpool_limits(limits=max(1, n_jobs)):  # no oversubscription in the many small fits
         return _train(data, wanted, {n: all_fams[n] for n in names}, n_splits, coverage, min_rows,
@@ -194,7 +196,7 @@ def _train(data, wanted, families, n_splits, coverage, min_rows, guard_params, r
         oofs[fs.name] = oof
         metrics[fs.name] = sm.cv
     if not set_models:
-        raise ValueError(f"no feature set could be trained ({'; '.join(f'{k}: {v}' for k, v in skipped.items())})")
+        raise TrainingError(f"no feature set could be trained ({'; '.join(f'{k}: {v}' for k, v in skipped.items())})")
     info = {
         "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "versions": _versions(),

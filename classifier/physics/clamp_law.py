@@ -40,6 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InvalidArgumentError
 from .clamp import ClampAtTorque, ClampParameters, V_EPS_DEFAULT
 
 __all__ = [
@@ -131,7 +132,7 @@ S_LOOSE = S_PAPER_5_MINUS_10 / (_lam_at(5.0) - _lam_at(10.0))
 def _check_torque(torque):
     tau = np.asarray(torque, dtype=float)
     if not np.all(np.isfinite(tau)) or np.any(tau <= 0.0):
-        raise ValueError(f"torque must be finite and > 0 N m, got {torque!r}")
+        raise InvalidArgumentError(f"torque must be finite and > 0 N m, got {torque!r}")
     return tau
 
 

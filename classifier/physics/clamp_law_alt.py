@@ -91,6 +91,7 @@ D_BOLT = 5.0e-3
 M_PIPE = 0.162
 #: m/s^2. Standard gravity, for the pipe's weight on the liner (not the rig's g).
 from ..units import G_STANDARD  # noqa: E402
+from ..errors import InvalidArgumentError
 #: N, 6.0e3. Preload scale of the liner contact's closure (chosen; u = exp(-P / P_CONTACT)).
 P_CONTACT = 6.0e3
 #: -, 1.0. Exponent of the contact closure (chosen: a plain exponential, no threshold).
@@ -158,7 +159,7 @@ def preload(torque, nut_factor=K_NUT, bolt_diameter=D_BOLT):
 def _check_torque(torque):
     tau = np.asarray(torque, dtype=float)
     if not np.all(np.isfinite(tau)) or np.any(tau <= 0.0):
-        raise ValueError(f"torque must be finite and > 0 N m, got {torque!r}")
+        raise InvalidArgumentError(f"torque must be finite and > 0 N m, got {torque!r}")
     return tau
 
 

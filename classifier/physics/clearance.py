@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from ..errors import InvalidArgumentError
 from scipy.optimize import brentq
 
 __all__ = [
@@ -114,7 +115,7 @@ def cubic_fit(k, gap, X) -> CubicFit:
     """
     X = float(X)
     if X <= 0:
-        raise ValueError("X must be positive")
+        raise InvalidArgumentError("X must be positive")
     d = 0.5 * gap
     m2, m4, m6, fx1, fx3 = _moments(k, d, X)
     det = m2 * m6 - m4 * m4
@@ -139,7 +140,7 @@ def fit_range_for(k, gap, k1=None, b=None, bracket=None) -> float:
     3.755
     """
     if (k1 is None) == (b is None):
-        raise ValueError("give exactly one of k1 and b")
+        raise InvalidArgumentError("give exactly one of k1 and b")
     d = 0.5 * gap
     lo, hi = bracket if bracket is not None else (1.05 * d, 1000.0 * d)
     if k1 is not None:

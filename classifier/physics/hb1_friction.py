@@ -37,6 +37,7 @@ import numpy as np
 from ..units import G_STANDARD
 from .clamp import ClampParameters
 from .describing import friction_gain
+from ..errors import InvalidArgumentError
 
 __all__ = ["EPS_HB1_MAX", "amplitude_roots", "follow_branch", "hb1_sweep", "hb1_transmissibility"]
 
@@ -67,7 +68,7 @@ def amplitude_roots(W, A, p: ClampParameters, n_grid: int = _N_GRID) -> np.ndarr
     ((1, 1), True)
     """
     if not p.c > 0 or p.F_c < 0:
-        raise ValueError(f"HB1 needs c > 0 and F_c >= 0 (c = {p.c}, F_c = {p.F_c})")
+        raise InvalidArgumentError(f"HB1 needs c > 0 and F_c >= 0 (c = {p.c}, F_c = {p.F_c})")
     W = np.atleast_1d(np.asarray(W, float))
     n = W.size
     w2 = p.k / p.m
@@ -151,7 +152,7 @@ def hb1_sweep(frequency, level_g, direction, p: ClampParameters, g_n: float = G_
     (T, a) : transmissibility (-) and relative displacement amplitude (m), arrays like ``frequency``.
     """
     if direction not in ("up", "down"):
-        raise ValueError(f"direction must be 'up' or 'down', not {direction!r}")
+        raise InvalidArgumentError(f"direction must be 'up' or 'down', not {direction!r}")
     f = np.asarray(frequency, float)
     A = float(level_g) * g_n
     order = np.argsort(f, kind="stable")

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import ClampError
 from . import clamp_law
 from .clamp import ClampAtTorque
 
@@ -89,6 +90,10 @@ def shipped_scale(name: str, torque):
     return to_scale(name, identified_parameters(clamp_law.clamp_parameters(np.asarray(torque, float)))[name])
 
 
+class RigLawError(ClampError, ValueError):
+    """A ``[rig_law]`` table (of a spec or a rig file) that is not a rig law; the message names the field."""
+
+
 @dataclass(frozen=True)
 class RigLaw:
     """The shipped law moved by ``departures`` (parameter -> values at :data:`KNOTS` in its fit scale) with the
@@ -107,18 +112,19 @@ class RigLaw:
 
     @classmethod
     def from_dict(cls, data: dict) -> "RigLaw":
-        """From :meth:`as_dict` (the ``[rig_law]`` table of a generator spec); raises ValueError naming a field."""
+        """From :meth:`as_dict` (the ``[rig_law]`` table of a generator spec); raises :class:`RigLawError` naming a
+        field."""
         if [float(x) for x in data.get("knots_nm", [])] != KNOTS.tolist():
-            raise ValueError(f"rig_law.knots_nm must be {KNOTS.tolist()}")
+            raise RigLawError(f"rig_law.knots_nm must be {KNOTS.tolist()}")
         dep, scales = {}, {}
         for p in PARAMETERS:
             v = np.asarray(data.get(p, ()), float)
             if v.shape != KNOTS.shape or not np.all(np.isfinite(v)):
-                raise ValueError(f"rig_law.{p} must be {len(KNOTS)} finite departures, got {data.get(p)!r}")
+                raise RigLawError(f"rig_law.{p} must be {len(KNOTS)} finite departures, got {data.get(p)!r}")
             dep[p] = v
             s = data.get("scatter", {}).get(p, 1.0)
             if isinstance(s, bool) or not isinstance(s, (int, float)) or not (0.0 <= float(s) <= 10.0):
-                raise ValueError(f"rig_law.scatter.{p} must be a number in 0-10, got {s!r}")
+                raise RigLawError(f"rig_law.scatter.{p} must be a number in 0-10, got {s!r}")
             scales[p] = float(s)
         return cls(dep, scales, str(data.get("name", "rig law")))
 

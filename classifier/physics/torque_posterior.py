@@ -52,6 +52,7 @@ from scipy.special import logsumexp
 
 from ..severity import SEVERITY_THRESHOLDS_NM
 from . import clamp_law
+from ..errors import InvalidArgumentError, UnusableDataError
 
 __all__ = ["OBSERVABLES", "LABELS", "TorquePosterior", "PosteriorResult", "observation", "severity_thresholds",
            "observation_from_modal"]
@@ -224,24 +225,24 @@ class TorquePosterior:
         self.law = law if law is not None else clamp_law
         lo, hi = (float(v) for v in torque_range)
         if not (0.0 < lo < hi and math.isfinite(hi)):
-            raise ValueError(f"torque_range must be 0 < low < high N m, got {torque_range!r}")
+            raise InvalidArgumentError(f"torque_range must be 0 < low < high N m, got {torque_range!r}")
         if prior not in ("log-uniform", "uniform"):
-            raise ValueError(f"prior must be 'log-uniform' or 'uniform', not {prior!r}")
+            raise InvalidArgumentError(f"prior must be 'log-uniform' or 'uniform', not {prior!r}")
         if label not in LABELS:
-            raise ValueError(f"label must be one of {', '.join(LABELS)}, not {label!r}")
+            raise InvalidArgumentError(f"label must be one of {', '.join(LABELS)}, not {label!r}")
         if not (math.isfinite(scatter_scale) and scatter_scale >= 0):
-            raise ValueError(f"scatter_scale must be >= 0, got {scatter_scale!r}")
+            raise InvalidArgumentError(f"scatter_scale must be >= 0, got {scatter_scale!r}")
         self.scales = {n: 1.0 for n in SCATTERED}
         for n, v in (scales or {}).items():
             if n not in self.scales or not (math.isfinite(float(v)) and float(v) >= 0):
-                raise ValueError(f"scales: {n!r}={v!r}: expected a key of {SCATTERED} and a factor >= 0")
+                raise InvalidArgumentError(f"scales: {n!r}={v!r}: expected a key of {SCATTERED} and a factor >= 0")
             self.scales[n] = float(v)
         self.sigmas = dict(sigmas or {})
         if nut_sigma is not None:
             self.sigmas["nut_factor"] = float(nut_sigma)
         for n, v in self.sigmas.items():
             if n not in self.scales or not (math.isfinite(float(v)) and float(v) >= 0):
-                raise ValueError(f"sigmas: {n!r}={v!r}: expected a key of {SCATTERED} and a sigma >= 0")
+                raise InvalidArgumentError(f"sigmas: {n!r}={v!r}: expected a key of {SCATTERED} and a sigma >= 0")
         self.torque_range, self.prior, self.scatter_scale, self.label = (lo, hi), prior, float(scatter_scale), label
         self.thresholds = severity_thresholds()
         self.k_nominal = _nominal_nut_factor(self.law)
@@ -252,9 +253,9 @@ class TorquePosterior:
             disc = {n: float(law_discrepancy.get(n, 0.0)) for n in OBSERVABLES}
             extra = set(law_discrepancy) - set(OBSERVABLES)
             if extra:
-                raise ValueError(f"law_discrepancy: unknown quantity {sorted(extra)[0]!r}; expected {OBSERVABLES}")
+                raise InvalidArgumentError(f"law_discrepancy: unknown quantity {sorted(extra)[0]!r}; expected {OBSERVABLES}")
         if not all(math.isfinite(v) and v >= 0 for v in disc.values()):
-            raise ValueError(f"law_discrepancy must be sigmas >= 0, got {law_discrepancy!r}")
+            raise InvalidArgumentError(f"law_discrepancy must be sigmas >= 0, got {law_discrepancy!r}")
         self.law_discrepancy = np.array([disc[n] for n in OBSERVABLES])
         self._null: dict = {}
         self._build_grid()
@@ -282,7 +283,7 @@ class TorquePosterior:
         vals = [np.asarray(p.k) / m, np.asarray(p.c) / m, -np.asarray(p.b) / m, np.asarray(p.F_c) / m]
         for name, v in zip(OBSERVABLES, vals):
             if not np.all(v > 0):
-                raise ValueError(f"law {getattr(self.law, '__name__', self.law)!r}: {name} gives non-positive "
+                raise InvalidArgumentError(f"law {getattr(self.law, '__name__', self.law)!r}: {name} gives non-positive "
                                  f"per-unit-mass values (b must be < 0, k, c, F_c > 0) on the torque grid")
         return np.log(np.stack(np.broadcast_arrays(*vals), axis=-1))
 
@@ -427,7 +428,7 @@ class TorquePosterior:
         m = np.isfinite(y) if mask is None else np.broadcast_to(np.asarray(mask, bool), y.shape) & np.isfinite(y)
         if not m.any(axis=1).all():
             bad = int(np.flatnonzero(~m.any(axis=1))[0])
-            raise ValueError(f"observation {bad}: no finite component among {OBSERVABLES}")
+            raise UnusableDataError(f"observation {bad}: no finite component among {OBSERVABLES}")
         per_row = cov is not None and np.asarray(cov).ndim == 3
         prob = np.empty((y.shape[0], self.edges_nm.size - 1))
         stat = np.empty(y.shape[0])
@@ -494,7 +495,7 @@ class TorquePosterior:
         """The model of a dataset spec (``classifier.generate.spec.Spec``, by torque): its prior, scatter
         and scale."""
         if spec.by != "torque" or spec.torque is None or spec.torque.distribution == "choice":
-            raise ValueError(f"{spec.path}: the torque posterior needs a spec drawn by torque from a uniform "
+            raise InvalidArgumentError(f"{spec.path}: the torque posterior needs a spec drawn by torque from a uniform "
                              f"or log-uniform prior")
         sig = {n: float(v) for n, v in spec.scatter.items() if n in SCATTERED and v != "law"}
         return cls(law=law, torque_range=(spec.torque.low, spec.torque.high), prior=spec.torque.distribution,

@@ -38,6 +38,7 @@ from .errors import RigDataError
 from .recording import Recording, make_recording
 from .textfile import NOT_A_TABLE, delimiter_of, parse_meta, parse_units, split_header
 from .units import to_si_factor
+from ..errors import InvalidArgumentError
 
 
 def _number(path, meta, key):
@@ -139,7 +140,7 @@ def write_csv(rec: Recording, path, *, units: str = "g", time_column: bool = Tru
     digits : significant digits of the values.
     """
     if units not in _SUFFIX:
-        raise ValueError("units must be 'g' or 'm/s^2'")
+        raise InvalidArgumentError("units must be 'g' or 'm/s^2'")
     k = 1.0 / to_si_factor(units, rec.g_n)
     cols = {}
     if time_column:

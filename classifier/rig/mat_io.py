@@ -35,6 +35,7 @@ from .errors import RigDataError
 from .recording import Recording, make_recording
 from .textfile import check_claim, check_size
 from .units import to_si_factor
+from ..errors import InvalidArgumentError
 
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 
@@ -231,7 +232,7 @@ def write_mat(rec: Recording, path, *, units: str = "g", version: str = "5") -> 
         savemat(path, {**v, "base": v["base"][:, None], "response": v["response"][:, None]}, do_compression=False)
         return
     if version != "7.3":
-        raise ValueError("version must be '5' or '7.3'")
+        raise InvalidArgumentError("version must be '5' or '7.3'")
     import h5py  # only for v7.3 files (HDF5); ~0.2 s at start-up otherwise
 
     with h5py.File(path, "w", userblock_size=512) as f:

@@ -25,6 +25,7 @@ from ..fmu_enums import Excitation
 from ..curves import peak_of
 from .recording import Recording
 from .units import G_N
+from ..errors import InvalidArgumentError
 
 
 def _pair(value) -> tuple[float, float]:
@@ -101,7 +102,7 @@ def synthesize_recording(clamp_params: Mapping[str, float], level_g: float, dire
     RuntimeError : the FMU run did not finish (status not ok).
     """
     if direction not in ("up", "down"):
-        raise ValueError("direction must be 'up' or 'down'")
+        raise InvalidArgumentError("direction must be 'up' or 'down'")
     f_start, f_stop = (f_low, f_high) if direction == "up" else (f_high, f_low)
     params = dict(clamp_params)
     params.update(excitation=Excitation.BASE_SWEEP, amp_g=float(level_g), f_start=float(f_start), f_stop=float(f_stop),
@@ -147,7 +148,7 @@ def synthesize_stepped_recording(clamp_params: Mapping[str, float], level_g: flo
     """
     freqs = np.asarray(frequencies, float)
     if freqs.ndim != 1 or freqs.size < 2 or not np.all(freqs > 0):
-        raise ValueError("frequencies must be two or more positive values (Hz)")
+        raise InvalidArgumentError("frequencies must be two or more positive values (Hz)")
     counts = np.array([max(1, int(round(max(2, np.ceil(dwell * f - 1e-9)) / f * sample_rate))) for f in freqs])
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     change = {int(i): float(f) for i, f in zip(starts[1:], freqs[1:])}

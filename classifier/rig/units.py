@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import re
 
+from ..errors import InvalidArgumentError
 from ..units import G_STANDARD as G_N  # noqa: E402 (m/s^2, one g of a rig level unless a file says otherwise)
 
 _LENGTH = {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "um": 1e-6, "µm": 1e-6, "in": 0.0254, "ft": 0.3048}
@@ -52,7 +53,7 @@ def to_si_factor(unit: str, g_n: float = G_N) -> float:
         return float(g_n)
     if u.endswith("/s^2") and u[:-4] in _LENGTH:
         return _LENGTH[u[:-4]]
-    raise ValueError(f"unit {unit!r} is not an acceleration unit this reader knows (g, m/s^2, mm/s^2, in/s^2, ...)")
+    raise InvalidArgumentError(f"unit {unit!r} is not an acceleration unit this reader knows (g, m/s^2, mm/s^2, in/s^2, ...)")
 
 
 def is_acceleration_unit(unit) -> bool:
