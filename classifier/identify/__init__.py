@@ -19,6 +19,7 @@ Example
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 from typing import Sequence
 
@@ -58,10 +59,22 @@ def identify_files(paths: Sequence[str | os.PathLike], **kwargs) -> tuple[Identi
     >>> ident, curves = identify_files(["sweep_1g.csv", "sweep_2g.csv"], mass=0.162)   # doctest: +SKIP
     """
     curves = load_curve_files(paths)
+    return identify(_checked(curves, kwargs.get("rate")), **kwargs), curves
+
+
+def _checked(curves: list, rate: float | None) -> list:
+    """The curves trimmed and checked as :func:`identify` checks them (``rate``, Hz/s, for a curve that states
+    none); :func:`identify` takes them as they are. check_curves only validates, so each ValueError it raises
+    is about the files' curves: it becomes :class:`classifier.errors.UnusableDataError`."""
+    given = []
+    for c in curves:
+        meta = dict(c.meta or {})
+        if rate is not None:
+            meta.setdefault("rate_hz_per_s", float(rate))
+        given.append(dataclasses.replace(c, meta=meta))
     try:
-        check_curves(curves)
+        return check_curves(given)
     except ClampError:
         raise
-    except ValueError as exc:   # check_curves only validates: each of its ValueErrors is about the files' curves
+    except ValueError as exc:
         raise UnusableDataError(str(exc)) from None
-    return identify(curves, **kwargs), curves
