@@ -33,11 +33,11 @@ _EXPORTS = {
     "SweepProtocol": "rig_protocol", "SteppedSineProtocol": "rig_protocol", "run_sweep": "rig_protocol",
     "run_stepped": "rig_protocol",
     "ClampPipe": "runner", "RunResult": "runner",
-    "FmuCallError": "session", "FmuSession": "session", "simulate": "session",
+    "FmuCallError": "session", "FmuFileError": "session", "FmuSession": "session", "simulate": "session",
 }
 
 __all__ = ["FmuBuildError", "build_fmus", "casing_fmu_path", "fmu_path", "fmu_identity", "source_dir", "ClampPipe",
-           "FmuCallError", "FmuSession", "RunResult", "simulate", "SweepProtocol", "SteppedSineProtocol",
+           "FmuCallError", "FmuFileError", "FmuSession", "RunResult", "simulate", "SweepProtocol", "SteppedSineProtocol",
            "run_sweep", "run_stepped"]
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
