@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from .errors import InvalidArgumentError, UnusableDataError
 
 from .protocol import Protocol, protocol_of, shown_by
 
@@ -47,9 +48,9 @@ class TransmissibilityCurve:
         self.frequency = np.asarray(self.frequency, dtype=float)
         self.transmissibility = np.asarray(self.transmissibility, dtype=float)
         if self.frequency.shape != self.transmissibility.shape or self.frequency.ndim != 1:
-            raise ValueError("frequency and transmissibility must be 1-D arrays of equal length")
+            raise InvalidArgumentError("frequency and transmissibility must be 1-D arrays of equal length")
         if self.direction not in ("up", "down"):
-            raise ValueError(f"direction must be 'up' or 'down', not {self.direction!r}")
+            raise InvalidArgumentError(f"direction must be 'up' or 'down', not {self.direction!r}")
         if self.meta is None:
             self.meta = {}
         if any(k in self.meta for k in OLD_PROTOCOL_KEYS):
@@ -93,7 +94,7 @@ def peak_of(frequency: np.ndarray, values: np.ndarray) -> tuple[float, float]:
     y = np.asarray(values, float)
     ok = np.isfinite(y)
     if ok.sum() < 3:
-        raise ValueError("a curve needs at least three finite points to locate its peak")
+        raise UnusableDataError("a curve needs at least three finite points to locate its peak")
     f, y = f[ok], y[ok]
     i = int(np.argmax(y))
     if i == 0 or i == len(y) - 1:

@@ -24,7 +24,7 @@ from xml.etree import ElementTree
 
 import fmpy
 
-from ..errors import ClampError
+from ..errors import ClampError, InvalidArgumentError
 from ..resources import fmu_cache, fmu_sources
 
 FMI_VERSIONS = (2, 3)
@@ -82,6 +82,29 @@ def fmi_headers() -> Path:
     return path
 
 
+def run_cmake(build_dir: str | os.PathLike, fmu_out: str | os.PathLike, definitions: dict[str, str] | None = None,
+              quiet: bool = True, what: str = "FMU build") -> None:
+    """Configure ``fmu_src/`` with CMake into ``build_dir`` and build it (2 jobs): the FMUs land in ``fmu_out``.
+
+    definitions : further cache entries, ``-DNAME=VALUE`` (e.g. ``{"CLAMP_DEFAULTS": "K=1.2e5"}``).
+    quiet : capture the compiler's output (it goes into the error) rather than show it.
+    what : the build's name in the error's first line.
+
+    Raises :class:`FmuBuildError`: first line ``<what> failed: <command> ...``, then the last 4,000
+    characters of the compiler's output.
+    """
+    cmake = cmake_executable()
+    configure = [cmake, "-S", str(source_dir()), "-B", str(build_dir), "-DCMAKE_BUILD_TYPE=Release",
+                 f"-DFMI_HEADERS_DIR={fmi_headers()}", f"-DCLAMP_FMU_OUT={fmu_out}"]
+    configure += [f"-D{name}={value}" for name, value in (definitions or {}).items()]
+    configure.append(f"-DPython3_EXECUTABLE={sys.executable}")
+    for command in (configure, [cmake, "--build", str(build_dir), "-j", "2"]):
+        proc = subprocess.run(command, capture_output=quiet, text=True)
+        if proc.returncode != 0:
+            detail = (proc.stdout or "") + (proc.stderr or "")
+            raise FmuBuildError(f"{what} failed: {' '.join(command[:3])} ...\n{detail[-4000:]}")
+
+
 def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None = None,
                quiet: bool = True, models: tuple[str, ...] = MODELS) -> dict[int, Path]:
     """Configure and build the FMUs with CMake; leave only the FMU files of ``models`` in ``out_dir``.
@@ -107,22 +130,14 @@ def build_fmus(out_dir: str | os.PathLike, build_dir: str | os.PathLike | None =
     """
     unknown = [m for m in models if m not in MODELS]
     if unknown:
-        raise ValueError(f"models: {', '.join(unknown)} not among {', '.join(MODELS)}")
+        raise InvalidArgumentError(f"models: {', '.join(unknown)} not among {', '.join(MODELS)}")
     models = ("ClampPipe",) + tuple(m for m in models if m != "ClampPipe")
     out = Path(out_dir).resolve()
     out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="clamp-fmu-build-") as tmp:
         build = Path(build_dir).resolve() if build_dir else Path(tmp) / "cmake"
         staging = Path(tmp) / "fmus"
-        cmake = cmake_executable()
-        configure = [cmake, "-S", str(source_dir()), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
-                     f"-DFMI_HEADERS_DIR={fmi_headers()}", f"-DCLAMP_FMU_OUT={staging}",
-                     f"-DPython3_EXECUTABLE={sys.executable}"]
-        for command in (configure, [cmake, "--build", str(build), "-j", "2"]):
-            proc = subprocess.run(command, capture_output=quiet, text=True)
-            if proc.returncode != 0:
-                detail = (proc.stdout or "") + (proc.stderr or "")
-                raise FmuBuildError(f"FMU build failed: {' '.join(command[:3])} ...\n{detail[-4000:]}")
+        run_cmake(build, staging, quiet=quiet)
         missing = [f"{m}-fmi{v}.fmu" for m in MODELS for v in FMI_VERSIONS
                    if not (staging / f"{m}-fmi{v}.fmu").is_file()]
         if missing:
@@ -151,9 +166,9 @@ def fmu_path(fmi_version: int = 2, model: str = "ClampPipe") -> Path:
     Safe to call from several processes at once: a file lock serialises the check and the build.
     """
     if fmi_version not in FMI_VERSIONS:
-        raise ValueError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
+        raise InvalidArgumentError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
     if model not in MODELS:
-        raise ValueError(f"model must be one of {', '.join(MODELS)}, not {model!r}")
+        raise InvalidArgumentError(f"model must be one of {', '.join(MODELS)}, not {model!r}")
     cache = _cache_dir()
     cache.mkdir(parents=True, exist_ok=True)
     stamp = cache / "sources.sha256"

@@ -4,10 +4,11 @@
 
 From curves at two or more base levels: f_n, zeta, b (alpha = b/m), F_c with standard errors and goodness of
 fit (:func:`identify`: HB1 fit, refined on FMU sweeps), the best-fitting torque of the calibrated clamp law
-(:func:`fit_torque`), and a ClampPipe FMU whose defaults are the identified clamp (:func:`export_fmu`).
+(:func:`fit_torque`), and a ClampPipe FMU whose defaults are the identified clamp (:func:`export_fmu`; the
+build is :mod:`classifier.fmu.defaults_build`'s).
 
 Modules: :mod:`.identification` (the fit: HB1 least squares refined on FMU sweeps), :mod:`.fmu_sweep` (the
-data's sweeps through the FMU), :mod:`.torque`, :mod:`.export` + :mod:`.rebuild` (calibrated FMU),
+data's sweeps through the FMU), :mod:`.torque`, :mod:`.export` (calibrated FMU),
 :mod:`.plot`; curve tables and recordings are read by :mod:`classifier.rig`; ``clamp identify`` is :mod:`classifier.cli.identify`.
 
 Example
@@ -18,13 +19,15 @@ Example
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 from typing import Sequence
 
+from ..errors import ClampError, UnusableDataError
 from ..physics.hb1_friction import hb1_sweep
 from ..rig import RigDataError, load_curves
 from .export import export_fmu, read_identification
-from .identification import Estimate, Identification, identify
+from .identification import Estimate, Identification, check_curves, identify
 from .torque import TorqueFit, fit_torque, law_model, severity
 
 __all__ = ["Estimate", "Identification", "TorqueFit", "export_fmu", "fit_torque", "hb1_sweep", "identify",
@@ -49,7 +52,29 @@ def load_curve_files(paths: Sequence[str | os.PathLike]) -> list:
 def identify_files(paths: Sequence[str | os.PathLike], **kwargs) -> tuple[Identification, list]:
     """:func:`identify` on the curves of files (curve tables or rig recordings); returns (result, curves).
 
+    Curves that cannot be identified (one level only, too few points, a level that is not a positive number
+    of g) raise :class:`classifier.errors.UnusableDataError` naming the value; an unreadable file raises
+    :class:`classifier.rig.RigDataError`.
+
     >>> ident, curves = identify_files(["sweep_1g.csv", "sweep_2g.csv"], mass=0.162)   # doctest: +SKIP
     """
     curves = load_curve_files(paths)
-    return identify(curves, **kwargs), curves
+    return identify(_checked(curves, kwargs.get("rate")), **kwargs), curves
+
+
+def _checked(curves: list, rate: float | None) -> list:
+    """The curves trimmed and checked as :func:`identify` checks them (``rate``, Hz/s, for a curve that states
+    none); :func:`identify` takes them as they are. check_curves only validates, so each ValueError it raises
+    is about the files' curves: it becomes :class:`classifier.errors.UnusableDataError`."""
+    given = []
+    for c in curves:
+        meta = dict(c.meta or {})
+        if rate is not None:
+            meta.setdefault("rate_hz_per_s", float(rate))
+        given.append(dataclasses.replace(c, meta=meta))
+    try:
+        return check_curves(given)
+    except ClampError:
+        raise
+    except ValueError as exc:
+        raise UnusableDataError(str(exc)) from None

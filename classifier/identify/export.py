@@ -11,8 +11,9 @@ What changes against the package's FMU:
   name="clamp-identify"`` (FMI 2) or ``Annotations/Annotation type="clamp-identify"`` (FMI 3).
 
 The ClampPipe binary initialises its parameters from compiled-in defaults, not from the XML. So by default
-(``rebuild=True``) the binary is recompiled from a copy of ``fmu_src/`` with those defaults set to the same
-values (:mod:`.rebuild`, ~2 s): XML start values and the binary's initial values then agree, as FMI requires,
+(``rebuild=True``) the binary is recompiled from ``fmu_src/`` with those defaults set to the same values
+(:func:`classifier.fmu.defaults_build.build_with_start_values`, ~2 s; the sources are not copied, CMake gets
+the values): XML start values and the binary's initial values then agree, as FMI requires,
 and the instantiation token is the new build's own (binary and XML agree on it). With ``rebuild=False`` the
 package's binary and token are kept and only the XML changes: the start values are then *declared* only,
 and an importer must apply them (``fmpy.simulate_fmu(path, apply_default_start_values=True)``).
@@ -35,10 +36,12 @@ from importlib import metadata
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
-from ..fmu_enums import Excitation, Spring
+from ..fmu_enums import SELECTORS, Excitation, Spring
 from ..fmu import fmu_path
 from .identification import PARAMETERS, Identification
-from .rebuild import CONFIG_DEFAULTS, build_with_defaults
+from ..fmu.defaults_build import build_with_start_values
+from ..errors import InvalidArgumentError
+from ..fmu.session import FmuFileError
 
 __all__ = ["export_fmu", "read_identification", "TOOL_NAME"]
 
@@ -110,7 +113,7 @@ def _set_starts(root: ET.Element, fmi_version: int, starts: dict):
         found.add(name)
     missing = set(starts) - found
     if missing:
-        raise ValueError(f"the FMU has no variable(s) {sorted(missing)}")
+        raise FmuFileError(f"the FMU has no variable(s) {sorted(missing)}")
 
 
 def _insert_record(root: ET.Element, fmi_version: int, rec: ET.Element):
@@ -145,7 +148,7 @@ def export_fmu(ident: Identification, out: str | os.PathLike, fmi_version: int =
     rebuild : compile the binary with the identified values as its defaults (see module doc).
     """
     if fmi_version not in (2, 3):
-        raise ValueError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
+        raise InvalidArgumentError(f"fmi_version must be 2 or 3, not {fmi_version!r}")
     out = Path(out)
     if not out.parent.is_dir():
         raise FileNotFoundError(f"folder {out.parent} does not exist")
@@ -153,9 +156,9 @@ def export_fmu(ident: Identification, out: str | os.PathLike, fmi_version: int =
     starts = _start_values(ident, ref)
     with tempfile.TemporaryDirectory(prefix="clamp-identify-") as work:
         if rebuild:
-            defaults = {CONFIG_DEFAULTS[k]: float(v) for k, v in starts.items() if k not in ("spring", "excitation")}
-            defaults.update(SPRING="SPRING_CUBIC", EXCITATION="EXCITATION_BASE_SWEEP")
-            source = build_with_defaults(defaults, fmi_version, work)
+            values = {k: float(v) for k, v in starts.items() if k not in SELECTORS}
+            values.update(spring=Spring.CUBIC, excitation=Excitation.BASE_SWEEP)
+            source = build_with_start_values(values, fmi_version, work)
         elif source is None:
             source = fmu_path(fmi_version)
         _write(ident, out, fmi_version, data_files, source, ref, starts)
@@ -167,7 +170,7 @@ def _write(ident, out: Path, fmi_version, data_files, source, ref, starts):
         xml = zin.read("modelDescription.xml")
         root = ET.fromstring(xml, parser=ET.XMLParser(target=ET.TreeBuilder(insert_comments=True)))
         if root.get("fmiVersion", "").split(".")[0] != str(fmi_version):
-            raise ValueError(f"{source} is FMI {root.get('fmiVersion')}, not {fmi_version}")
+            raise FmuFileError(f"{source} is FMI {root.get('fmiVersion')}, not {fmi_version}")
         _set_starts(root, fmi_version, starts)
         de = root.find("DefaultExperiment")
         if de is None:
@@ -208,7 +211,7 @@ def read_identification(path: str | os.PathLike) -> dict:
     if rec is None:
         rec = root.find(f"Annotations/Annotation[@type='{TOOL_NAME}']/Identification")
     if rec is None:
-        raise ValueError(f"{path} has no {TOOL_NAME} record")
+        raise FmuFileError(f"{path} has no {TOOL_NAME} record")
     out = {p.get("name"): (float(p.get("value")), float(p.get("sigma"))) for p in rec.findall("Parameter")}
     out.update(date=rec.get("date"), method=rec.get("method"), linear=rec.get("linear") == "true")
     return out
