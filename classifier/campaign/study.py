@@ -192,7 +192,7 @@ def baseline_rates(model, frame) -> dict:
     """False alarms (unchanged pairs flagged) and detection of losses over 30 % and over 0 of ``model`` on the
     paired rows ``frame``, each with its count and its 90 % Clopper-Pearson interval."""
     f = frame[frame["status"].eq("ok")].reset_index(drop=True)
-    answer = model.predict(f)
+    answer = model.answer(f)
     keep = np.asarray(answer["complete"], bool)
     flag = np.asarray(answer["change"], bool)[keep]
     g = f[keep]
