@@ -84,15 +84,16 @@ def test_the_model_errors_name_what_is_wrong():
 #: plain ``raise ValueError / RuntimeError`` left outside cli/, by file: internal invariants (a state the
 #: package's own code should not reach: a chunk the pool returned out of order, an FMU run of the package's
 #: own calibration or study that failed, an array of the wrong shape from the package's own code), and the
-#: files other work of issue 24 rewrites (protocol.py, identification.py, rig_protocol.py, the studies,
-#: campaign/). May only shrink.
+#: few listed below with their reasons. May only shrink.
 PLAIN_RAISES = {
     "calibration/alt_law.py": 1, "cosim/container.py": 2, "cosim/reference.py": 1, "cosim/studies.py": 3,
     "demo/training.py": 1, "generate/storage.py": 3, "model/predictive.py": 1, "physics/torque_posterior.py": 1,
     "rig/synthesize.py": 1,
-    # rewritten elsewhere in issue 24 (items 1 and 2) or by issue 21: their raises are classified there
-    "protocol.py": 9, "identify/identification.py": 6, "fmu/rig_protocol.py": 2, "model/protocol_study.py": 2,
-    "model/protocol_study_data.py": 1, "campaign/random_effects.py": 1, "campaign/synthetic.py": 1,
+    # the random-effects fit's own inputs (its callers pass finite values), the paired spec's text (the shipped
+    # pairs.toml has every sigma), scikit-learn's convention for X of the wrong width (check_estimator asks for
+    # a ValueError), a study's own candidate names and sizes (a study's command line, not a user's input)
+    "campaign/random_effects.py": 1, "campaign/rig_model.py": 1, "model/torque_model.py": 1,
+    "studies/protocol_study.py": 2, "studies/protocol_study_data.py": 1,
 }
 
 

@@ -31,6 +31,7 @@ from ..resources import data_file
 from ..rig.csv_io import write_csv
 from ..rig.synthesize import synthesize_recording
 from ..rig.tdms_io import write_tdms
+from ..errors import InvalidArgumentError
 
 __all__ = ["world_spec", "identified_of", "write_campaign", "campaign_clamps", "drifted", "DRIFT_KEYS"]
 
@@ -115,7 +116,7 @@ def campaign_clamps(size: str = "small") -> list[tuple[str, float, list[str]]]:
     if size == "day":
         return [(f"t{t:g}-{j}", t, ["s1", "s2"] if t in REPEATED_NM else ["s1"])
                 for t in (1.0, 2.0, 4.0, 6.0, 9.0, 12.0) for j in range(4)]
-    raise ValueError(f"size must be 'small' or 'day', not {size!r}")
+    raise InvalidArgumentError(f"size must be 'small' or 'day', not {size!r}")
 
 
 def main(argv=None) -> int:

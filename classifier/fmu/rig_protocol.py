@@ -27,6 +27,7 @@ from ..fmu_enums import Excitation
 from ..protocol import Protocol
 from .runner import ClampPipe
 from .session import FmuCallError
+from ..errors import InvalidArgumentError
 
 
 def run_sweep(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, direction: str = "up",
@@ -41,7 +42,7 @@ def run_sweep(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, direct
         points) and ``tolerance`` (the FMU integrator's relative tolerance).
     """
     if direction not in ("up", "down"):
-        raise ValueError(f"direction must be 'up' or 'down', not {direction!r}")
+        raise InvalidArgumentError(f"direction must be 'up' or 'down', not {direction!r}")
     f0, f1 = protocol.start_stop(direction)
     rate = protocol.rate_hz_per_s
     duration = abs(f1 - f0) / rate
@@ -76,7 +77,7 @@ def run_stepped(fmu: ClampPipe, clamp: Mapping[str, float], level_g: float, dire
         base acceleration is continuous, zero, at every change of frequency), ``g_n``, ``tolerance``.
     """
     if direction not in ("up", "down"):
-        raise ValueError(f"direction must be 'up' or 'down', not {direction!r}")
+        raise InvalidArgumentError(f"direction must be 'up' or 'down', not {direction!r}")
     freqs = protocol.stepped_frequencies(direction)
     params = dict(clamp)
     params.update(excitation=Excitation.BASE_SWEEP, amp_g=level_g, f_start=float(freqs[0]), f_stop=float(freqs[0]),

@@ -19,15 +19,13 @@ Example
 """
 from __future__ import annotations
 
-import dataclasses
 import os
 from typing import Sequence
 
-from ..errors import ClampError, UnusableDataError
 from ..physics.hb1_friction import hb1_sweep
 from ..rig import RigDataError, load_curves
 from .export import export_fmu, read_identification
-from .identification import Estimate, Identification, check_curves, identify
+from .identification import Estimate, Identification, identify
 from .torque import TorqueFit, fit_torque, law_model, severity
 
 __all__ = ["Estimate", "Identification", "TorqueFit", "export_fmu", "fit_torque", "hb1_sweep", "identify",
@@ -59,22 +57,4 @@ def identify_files(paths: Sequence[str | os.PathLike], **kwargs) -> tuple[Identi
     >>> ident, curves = identify_files(["sweep_1g.csv", "sweep_2g.csv"], mass=0.162)   # doctest: +SKIP
     """
     curves = load_curve_files(paths)
-    return identify(_checked(curves, kwargs.get("rate")), **kwargs), curves
-
-
-def _checked(curves: list, rate: float | None) -> list:
-    """The curves trimmed and checked as :func:`identify` checks them (``rate``, Hz/s, for a curve that states
-    none); :func:`identify` takes them as they are. check_curves only validates, so each ValueError it raises
-    is about the files' curves: it becomes :class:`classifier.errors.UnusableDataError`."""
-    given = []
-    for c in curves:
-        meta = dict(c.meta or {})
-        if rate is not None:
-            meta.setdefault("rate_hz_per_s", float(rate))
-        given.append(dataclasses.replace(c, meta=meta))
-    try:
-        return check_curves(given)
-    except ClampError:
-        raise
-    except ValueError as exc:
-        raise UnusableDataError(str(exc)) from None
+    return identify(curves, **kwargs), curves

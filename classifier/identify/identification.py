@@ -41,6 +41,7 @@ from ..physics.clamp_law import M_PIPE as M_DEFAULT
 from ..physics.hb1_friction import EPS_HB1_MAX, hb1_sweep
 from ..physics.validity import nonlinearity_eps
 from ..units import G_STANDARD as G_N
+from ..errors import InvalidArgumentError, UnusableDataError
 
 __all__ = ["PARAMETERS", "UNITS", "Estimate", "FitStage", "Identification", "check_curves", "completed", "initial_guess",
            "fit_hb1", "refine_fmu", "identify", "model_of", "relative_residuals"]
@@ -168,7 +169,7 @@ def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2, r
             out.append(c if p is c.protocol else replace(c, protocol=p))
             continue
         if not (np.isfinite(c.level_g) and c.level_g > 0):
-            raise ValueError(f"{name}: level_g must be a positive number of g, got {c.level_g!r}")
+            raise UnusableDataError(f"{name}: level_g must be a positive number of g, got {c.level_g!r}")
         ok = np.isfinite(c.frequency) & np.isfinite(c.transmissibility) & (c.transmissibility > 0) & (c.frequency > 0)
         f, T = c.frequency[ok], c.transmissibility[ok]
         meta = dict(c.meta or {})
@@ -186,13 +187,13 @@ def check_curves(curves: Sequence[TransmissibilityCurve], min_levels: int = 2, r
             keep = np.abs(f - start) > SETTLE_S * p.rate_hz_per_s
             f, T = f[keep], T[keep]
         if f.size < 8:
-            raise ValueError(f"{name}: needs at least 8 finite positive points after the first {SETTLE_S} s "
+            raise UnusableDataError(f"{name}: needs at least 8 finite positive points after the first {SETTLE_S} s "
                              f"of the sweep, has {int(f.size)}")
         meta["trimmed"] = True
         out.append(TransmissibilityCurve(f, T, float(c.level_g), c.direction, c.source, meta, p))
     levels = sorted({round(c.level_g, 9) for c in out})
     if len(levels) < min_levels:
-        raise ValueError(f"identification needs curves at two or more base levels, got {levels} g")
+        raise UnusableDataError(f"identification needs curves at two or more base levels, got {levels} g")
     return out
 
 
@@ -497,11 +498,11 @@ def identify(curves: Sequence[TransmissibilityCurve], mass: float = M_DEFAULT, v
     Identification
     """
     if method not in ("fmu", "hb1"):
-        raise ValueError(f"method must be 'fmu' or 'hb1', not {method!r}")
+        raise InvalidArgumentError(f"method must be 'fmu' or 'hb1', not {method!r}")
     if not (np.isfinite(mass) and mass > 0):
-        raise ValueError(f"mass must be a positive number of kg, got {mass!r}")
+        raise InvalidArgumentError(f"mass must be a positive number of kg, got {mass!r}")
     if not (np.isfinite(v_eps) and v_eps > 0):
-        raise ValueError(f"v_eps must be a positive velocity in m/s, got {v_eps!r}")
+        raise InvalidArgumentError(f"v_eps must be a positive velocity in m/s, got {v_eps!r}")
     gn = G_N if g_n is None else float(g_n)
     curves = check_curves(curves, rate=rate, g_n=g_n)
     hb1 = fit_hb1(curves, mass, v_eps, gn, points=HB1_START_POINTS if method == "fmu" else None)
