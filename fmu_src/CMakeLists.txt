@@ -3,7 +3,8 @@
 #   ClampPipe/     the clamp-pipe model (the product)
 #   EngineCasing/  the engine-casing vibration source that drives ClampPipe's a_base_in in
 #                  co-simulations
-# Both share the FMI layers, the instance and state-frame code and the packing in common/ (add_fmu).
+# Both share the FMI layers, the life cycle, the FMU states (frame and field table), the logging and
+# the packing in common/ (add_fmu).
 #
 #   cmake -S fmu_src -B build/fmu -DFMI_HEADERS_DIR=<fmpy>/c-code -DCLAMP_FMU_OUT=build/fmus
 #   cmake --build build/fmu

@@ -124,7 +124,7 @@ typedef enum {
 #define DEFAULT_V_EPS      1.0e-3      /* m/s, regularisation velocity of the friction */
 #endif
 
-/* The calibrated clamp law (spring = 3); constants fitted in classifier/physics/clamp_law_fit.py,
+/* The calibrated clamp law (spring = 3); constants fitted in classifier/calibration/default_law.py,
    documented one by one in classifier/physics/clamp_law.py and docs/clamp-law.md. */
 #define LAW_K_NUT        0.20          /* -      nut factor of T = K D P (literature) */
 #define LAW_D_BOLT       5.0e-3        /* m      clamp bolt diameter (M5, assumed) */

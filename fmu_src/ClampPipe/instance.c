@@ -1,56 +1,34 @@
-/* ClampPipe: version-independent instance operations (common/model_interface.h). */
+/* ClampPipe: the model's part of the instance (common/model_interface.h): the life-cycle hooks, the
+   events (drive periods, clearance kinks, escape) and the continuous states. */
 #include <math.h>
 #include "instance.h"
-#include "fmu_instance.h"
 #include "integrator.h"
 
-/* The memory functions serve the FMU states only (canNotUseMemoryManagementFunctions = "true":
-   the FMI 2 layer hands calloc and free). */
-void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env)
-{
-    M->core.alloc = alloc;
-    M->core.dealloc = dealloc;
-    M->core.mem_env = mem_env;
-    model_defaults(M);
-}
-
-void instance_release(Model *M)
+/* The model's part of the life cycle (common/fmu_life_cycle.c runs it). The memory functions serve
+   the FMU states only (canNotUseMemoryManagementFunctions = "true": the FMI 2 layer hands calloc
+   and free), so there is nothing to release. */
+void model_release(Model *M)
 {
     (void)M;
 }
 
-void instance_enter_initialization(Model *M, double start_time, int tolerance_defined, double tolerance)
+void model_enter_initialization(Model *M, int tolerance_defined, double tolerance)
 {
-    model_reset_states(M, start_time);
+    model_reset_states(M, M->core.start_time);
     if (tolerance_defined && tolerance > 0.0 && isfinite(tolerance))
         M->rel_tol = fmin(fmax(tolerance, 1e-13), 1e-2);
-    M->core.phase = PHASE_INITIALIZATION;
 }
 
-Status instance_exit_initialization(Model *M, LifePhase next_phase)
+Status model_exit_initialization(Model *M)
 {
-    Status s;
-    M->core.phase = next_phase;
-    s = model_prepare(M);
+    Status s = model_prepare(M);
     M->mode = model_mode_for(M, M->s[S_X], M->s[S_V]);
     return s;
 }
 
-Status instance_do_step(Model *M, double current_time, double step, double *last_time)
+Status model_do_step(Model *M, double current_time, double step)
 {
-    Status s;
-    *last_time = M->core.time;
-    if (M->core.phase == PHASE_STEP && M->escaped) {
-        model_log(M, STATUS_ERROR, LOG_ERROR,
-                  "doStep: the simulation ended at t = %.9g s when the response escaped; reset the FMU",
-                  M->core.time);
-        return STATUS_ERROR;
-    }
-    if (fmu_check_step(M, current_time, step) != STATUS_OK) return STATUS_ERROR;
-    s = integrator_advance(M, current_time + step);
-    if (s == STATUS_OK) M->core.time = current_time + step;   /* exact communication point */
-    *last_time = M->core.time;
-    return s;
+    return integrator_advance(M, current_time + step);
 }
 
 /* Nonzero when the drive-period boundary t_ev is due at time t (to 1e-12 relative). */
@@ -144,41 +122,4 @@ Status instance_completed_step(Model *M, int *enter_event, int *terminate)
 int instance_terminated(const Model *M)
 {
     return M->escaped;
-}
-
-Status instance_directional(Model *M, const unsigned *unknowns, size_t n_unknowns,
-                            const unsigned *knowns, size_t n_knowns,
-                            const double *seed, double *out)
-{
-    size_t i, j;
-    double p;
-    for (i = 0; i < n_unknowns; i++) {
-        out[i] = 0.0;
-        for (j = 0; j < n_knowns; j++) {
-            if (model_partial(M, unknowns[i], knowns[j], &p) != STATUS_OK) return STATUS_ERROR;
-            out[i] += p * seed[j];
-        }
-    }
-    return STATUS_OK;
-}
-
-Status instance_adjoint(Model *M, const unsigned *unknowns, size_t n_unknowns,
-                        const unsigned *knowns, size_t n_knowns,
-                        const double *seed, double *out)
-{
-    size_t i, j;
-    double p;
-    for (j = 0; j < n_knowns; j++) {
-        out[j] = 0.0;
-        for (i = 0; i < n_unknowns; i++) {
-            if (model_partial(M, unknowns[i], knowns[j], &p) != STATUS_OK) return STATUS_ERROR;
-            out[j] += p * seed[i];
-        }
-    }
-    return STATUS_OK;
-}
-
-void model_reset(Model *M)
-{
-    model_defaults(M);
 }

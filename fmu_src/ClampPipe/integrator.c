@@ -258,89 +258,137 @@ static double step_factor(double err)
     return f < 0.2 ? 0.2 : (f > 10.0 ? 10.0 : f);
 }
 
+/* What one integrator_advance keeps besides the stages: the caps' period and counts, and the next
+   time event. */
+typedef struct {
+    double w;           /* rad/s: the fastest of drive and natural angular frequency */
+    double t_count;     /* s: the caps count steps and kinks from one such period's start to here */
+    double t_event;     /* s: the next drive-period boundary (anew after each latch, the only thing that moves it) */
+    long steps, kinks;
+} Run;
+
+/* The outcome of one attempted step. */
+enum { STEP_TAKEN, STEP_RETRY, STEP_FAILED };
+
+static void run_start(const Model *M, Run *R)
+{
+    double w = sqrt(M->clamp.k / M->m);
+    if (model_has_drive(M)) w = fmax(w, TWO_PI * model_drive_frequency(M, M->core.time));
+    if (!(w > 0.0)) w = 1.0;
+    R->w = w;
+    R->t_count = M->core.time + TWO_PI / w;
+    R->t_event = model_next_time_event(M);
+    R->steps = R->kinks = 0;
+}
+
+/* At a drive-period boundary: latch the period's fundamental, find the next boundary. */
+static void latch(Model *M, Run *R)
+{
+    model_latch_period(M);
+    R->t_event = model_next_time_event(M);
+}
+
+/* Count a step from t against the cap of its period: Error with a message beyond it. */
+static Status count_step(Model *M, Run *R, double t)
+{
+    if (t > R->t_count) { R->steps = R->kinks = 0; R->t_count = t + TWO_PI / R->w; }
+    if (++R->steps <= MAX_STEPS_PER_PERIOD) return STATUS_OK;
+    model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: more than %ld steps in one period (%.3g s) at t = %.9g s",
+              MAX_STEPS_PER_PERIOD, TWO_PI / R->w, t);
+    return STATUS_ERROR;
+}
+
+/* An accepted step from t over h that crossed no kink: its end (t_stop when clipped to it), its
+   last stage as the next one's first, the next step's size and, on a boundary, the latch. */
+static void take_step(Model *M, Run *R, Stage *S, double t, double h, double t_stop, int clipped, double err,
+                      double *h_prop)
+{
+    accept(M, clipped ? t_stop : t + h, S);
+    memcpy(S->k[0], S->k[DOP_STAGES], sizeof(S->k[0]));   /* first same as last */
+    memcpy(S->q[0], S->q[DOP_STAGES], sizeof(S->q[0]));
+    if (!clipped) *h_prop = h * step_factor(err);
+    if (clipped && t_stop == R->t_event) latch(M, R);
+}
+
+/* An accepted step from t over h that ran into kink `which` (level, sg: crossed_kink): go only as
+   far as the kink, then switch the piece. Error with a message beyond the kinks' cap. */
+static Status take_kink(Model *M, Run *R, Stage *S, double t, double h, int which, double level, double sg)
+{
+    double h_ev, x_end = S->y1[Y_X];
+    land_on_kink(M, t, M->s + S_QXC, h, level, sg, S, &h_ev);
+    if (t + h_ev > t) {
+        accept(M, t + h_ev, S);
+        M->mode = mode_after_kink(M, which, 1e-6 * h);
+    } else {
+        M->mode = mode_at(M, x_end);    /* it leaves the piece at once: where the step ended */
+    }
+    model_log(M, STATUS_OK, LOG_EVENTS, "clearance kink at t = %.12g s, x = %.9g m, mode %d",
+              M->core.time, M->s[S_X], M->mode);
+    if (++R->kinks > MAX_KINKS_PER_PERIOD) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: more than %d clearance kinks in one period "
+                  "(%.3g s) at t = %.9g s (x = %.6g m, v = %.6g m/s): the contact chatters",
+                  MAX_KINKS_PER_PERIOD, TWO_PI / R->w, M->core.time, M->s[S_X], M->s[S_V]);
+        return STATUS_ERROR;
+    }
+    start_rhs(M, S);
+    return STATUS_OK;
+}
+
+/* One step from M->core.time toward t_stop (beyond tiny), proposed *h_prop: taken (up to t_stop or
+   a kink), to be retried (rejected, *h_prop smaller, or the piece no longer matched the state), or
+   failed (Error with a message; M->h_next kept where a later call may go on). */
+static int attempt_step(Model *M, Run *R, Stage *S, double t_stop, double tiny, double *h_prop)
+{
+    double t = M->core.time, h, err, level, sg;
+    int clipped = t + *h_prop >= t_stop - tiny, which;
+    h = clipped ? t_stop - t : *h_prop;
+    if (h <= tiny) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: step size %.3g s underflows at t = %.9g s", h, t);
+        return STEP_FAILED;
+    }
+    if (count_step(M, R, t) != STATUS_OK) { M->h_next = *h_prop; return STEP_FAILED; }
+    start_vector(M, S->y0);
+    err = trial_step(M, t, M->s + S_QXC, h, S);
+    if (!isfinite(err)) err = 1e10;
+    if (err > 1.0) {                        /* reject and retry smaller */
+        *h_prop = h * step_factor(err);         /* < 0.9 for err > 1 */
+        return STEP_RETRY;
+    }
+    which = crossed_kink(M, S->y1[Y_X], &level, &sg);
+    if (which < 0) {
+        take_step(M, R, S, t, h, t_stop, clipped, err, h_prop);
+        return STEP_TAKEN;
+    }
+    if (sg * (S->y0[Y_X] - level) < -1e-10 * fabs(level)) {
+        M->mode = mode_at(M, S->y0[Y_X]);    /* the piece no longer matches the state: retry */
+        start_rhs(M, S);
+        return STEP_RETRY;
+    }
+    if (take_kink(M, R, S, t, h, which, level, sg) != STATUS_OK) { M->h_next = *h_prop; return STEP_FAILED; }
+    return STEP_TAKEN;
+}
+
 Status integrator_advance(Model *M, double t_end)
 {
     Stage S;
-    double h, h_prop, t, t_stop, t_event, err, w, tiny, level, sg, t_count;
-    long steps = 0, kinks = 0;
-    int clipped, which;
+    Run R;
+    double h_prop;
     Status status;
-
-    w = sqrt(M->clamp.k / M->m);
-    if (model_has_drive(M)) w = fmax(w, TWO_PI * model_drive_frequency(M, M->core.time));
-    if (!(w > 0.0)) w = 1.0;
-    h_prop = M->h_next > 0.0 ? M->h_next : 0.05 / w;
-    t_count = M->core.time + TWO_PI / w;            /* the caps count from here to here */
+    run_start(M, &R);
+    h_prop = M->h_next > 0.0 ? M->h_next : 0.05 / R.w;
     start_rhs(M, &S);
-    t_event = model_next_time_event(M);        /* anew after each latch, the only thing that moves it */
-
     while (M->core.time < t_end) {
-        t = M->core.time;
-        tiny = 1e-13 * max2(1.0, fabs(t));
-        t_stop = t_event < t_end ? t_event : t_end;
+        double t = M->core.time, tiny = 1e-13 * max2(1.0, fabs(t));
+        double t_stop = R.t_event < t_end ? R.t_event : t_end;
+        int outcome;
         if (t_stop - t <= tiny) {              /* reached up to rounding */
-            if (t_stop == t_event) {
-                model_latch_period(M);
-                t_event = model_next_time_event(M);
-            }
+            if (t_stop == R.t_event) latch(M, &R);
             if (t_stop == t_end) { M->core.time = t_end; break; }
             continue;
         }
-        clipped = t + h_prop >= t_stop - tiny;
-        h = clipped ? t_stop - t : h_prop;
-        if (h <= tiny) {
-            model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: step size %.3g s underflows at t = %.9g s", h, t);
-            return STATUS_ERROR;
-        }
-        if (t > t_count) { steps = kinks = 0; t_count = t + TWO_PI / w; }
-        if (++steps > MAX_STEPS_PER_PERIOD) {
-            model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: more than %ld steps in one period (%.3g s) at t = %.9g s",
-                      MAX_STEPS_PER_PERIOD, TWO_PI / w, t);
-            M->h_next = h_prop;
-            return STATUS_ERROR;
-        }
-        start_vector(M, S.y0);
-        err = trial_step(M, t, M->s + S_QXC, h, &S);
-        if (!isfinite(err)) err = 1e10;
-        if (err > 1.0) {                        /* reject and retry smaller */
-            h_prop = h * step_factor(err);          /* < 0.9 for err > 1 */
-            continue;
-        }
-        which = crossed_kink(M, S.y1[Y_X], &level, &sg);
-        if (which >= 0 && sg * (S.y0[Y_X] - level) < -1e-10 * fabs(level)) {
-            M->mode = mode_at(M, S.y0[Y_X]);    /* the piece no longer matches the state: retry */
-            start_rhs(M, &S);
-            continue;
-        }
-        if (which >= 0) {                       /* go only as far as the kink, then switch the piece */
-            double h_ev, x_end = S.y1[Y_X];
-            land_on_kink(M, t, M->s + S_QXC, h, level, sg, &S, &h_ev);
-            if (t + h_ev > t) {
-                accept(M, t + h_ev, &S);
-                M->mode = mode_after_kink(M, which, 1e-6 * h);
-            } else {
-                M->mode = mode_at(M, x_end);    /* it leaves the piece at once: where the step ended */
-            }
-            model_log(M, STATUS_OK, LOG_EVENTS, "clearance kink at t = %.12g s, x = %.9g m, mode %d",
-                      M->core.time, M->s[S_X], M->mode);
-            if (++kinks > MAX_KINKS_PER_PERIOD) {
-                model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: more than %d clearance kinks in one period "
-                          "(%.3g s) at t = %.9g s (x = %.6g m, v = %.6g m/s): the contact chatters",
-                          MAX_KINKS_PER_PERIOD, TWO_PI / w, M->core.time, M->s[S_X], M->s[S_V]);
-                M->h_next = h_prop;
-                return STATUS_ERROR;
-            }
-            start_rhs(M, &S);
-        } else {
-            accept(M, clipped ? t_stop : t + h, &S);
-            memcpy(S.k[0], S.k[DOP_STAGES], sizeof(S.k[0]));   /* first same as last */
-            memcpy(S.q[0], S.q[DOP_STAGES], sizeof(S.q[0]));
-            if (!clipped) h_prop = h * step_factor(err);
-            if (clipped && t_stop == t_event) {
-                model_latch_period(M);
-                t_event = model_next_time_event(M);
-            }
-        }
+        outcome = attempt_step(M, &R, &S, t_stop, tiny, &h_prop);
+        if (outcome == STEP_FAILED) return STATUS_ERROR;
+        if (outcome == STEP_RETRY) continue;
         status = model_check_escape(M, 1.0);
         if (status != STATUS_OK) { M->h_next = h_prop; return status; }
     }

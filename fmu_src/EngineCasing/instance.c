@@ -1,41 +1,21 @@
-/* EngineCasing: version-independent instance operations (common/model_interface.h). */
+/* EngineCasing: the model's part of the instance (common/model_interface.h): the life-cycle hooks;
+   no states, no events. */
 #include "instance.h"
-#include "fmu_instance.h"
 
-/* The multisine table and the FMU states come from alloc/dealloc (the importer's under FMI 2). */
-void instance_init(Model *M, AllocFn alloc, FreeFn dealloc, void *mem_env)
-{
-    model_defaults(M);
-    M->core.alloc = alloc;
-    M->core.dealloc = dealloc;
-    M->core.mem_env = mem_env;
-}
-
-void instance_release(Model *M)
-{
-    model_release(M);
-}
-
-/* The outputs are a function of time: the tolerance is not used. */
-void instance_enter_initialization(Model *M, double start_time, int tolerance_defined, double tolerance)
+/* The model's part of the life cycle (common/fmu_life_cycle.c runs it); the multisine table and the
+   FMU states come from M->core's memory functions (the importer's under FMI 2), model_release frees
+   the table. The outputs are a function of time: the tolerance is not used. */
+void model_enter_initialization(Model *M, int tolerance_defined, double tolerance)
 {
     (void)tolerance_defined; (void)tolerance;
-    M->core.start_time = start_time;
-    M->core.time = start_time;
     M->cache_ok = 0;
-    M->core.phase = PHASE_INITIALIZATION;
-    model_log(M, STATUS_OK, LOG_CALLS, "enterInitializationMode: start time %.17g s", start_time);
+    model_log(M, STATUS_OK, LOG_CALLS, "enterInitializationMode: start time %.17g s", M->core.start_time);
 }
 
-Status instance_exit_initialization(Model *M, LifePhase next_phase)
+Status model_exit_initialization(Model *M)
 {
     const Parameters *p = &M->p;
-    if (model_prepare(M) != STATUS_OK) {
-        M->core.phase = PHASE_ERROR;
-        model_log(M, STATUS_ERROR, LOG_ERROR, "exitInitializationMode: the parameters are inconsistent (see above)");
-        return STATUS_ERROR;
-    }
-    M->core.phase = next_phase;
+    if (model_prepare(M) != STATUS_OK) return STATUS_ERROR;
     model_log(M, STATUS_OK, LOG_EVENTS,
               "shaft: %.9g Hz until %.9g s, %s at %.9g Hz/s to %.9g Hz, reached at %.9g s; "
               "noise: %d components in [%.9g, %.9g] Hz, rms %.9g m/s2, seed %d",
@@ -45,12 +25,9 @@ Status instance_exit_initialization(Model *M, LifePhase next_phase)
     return STATUS_OK;
 }
 
-Status instance_do_step(Model *M, double current_time, double step, double *last_time)
+/* The outputs are a function of time: the shared code sets the time. */
+Status model_do_step(Model *M, double current_time, double step)
 {
-    *last_time = M->core.time;
-    if (fmu_check_step(M, current_time, step) != STATUS_OK) return STATUS_ERROR;
-    M->core.time = current_time + step;   /* exact: the outputs are a function of time */
-    *last_time = M->core.time;
     model_log(M, STATUS_OK, LOG_CALLS, "doStep: %.17g s + %.17g s", current_time, step);
     return STATUS_OK;
 }
@@ -77,10 +54,4 @@ int instance_terminated(const Model *M)
 {
     (void)M;
     return 0;
-}
-
-void model_reset(Model *M)
-{
-    model_defaults(M);
-    model_log(M, STATUS_OK, LOG_CALLS, "reset: back to the default parameters");
 }

@@ -1,51 +1,42 @@
-/* EngineCasing: serialized FMU state (fields in state_codec.h, frame in common/state_frame.h). */
+/* EngineCasing: serialized FMU state (fields in state_codec.h, frame in common/state_frame.h, the table's
+   walkers in common/state_fields.h). */
 #include <math.h>
 #include <string.h>
 #include "state_codec.h"
+#include "state_fields.h"
 #include "state_frame.h"
 
-/* common/fmu_state.c: 1 when the handle is a live state of this binary (compared, never dereferenced). */
-int fmu_state_is_registered(const void *state);
+/* Every field, in serialized order: its type and where it lies in a Snapshot. */
+#define PARAMETER(type, member) {type, offsetof(Snapshot, p) + offsetof(Parameters, member)}
+static const StateField FIELDS[] = {
+    PARAMETER(FIELD_F64, f_shaft_start), PARAMETER(FIELD_F64, f_shaft_stop), PARAMETER(FIELD_F64, run_up_rate),
+    PARAMETER(FIELD_F64, run_up_start), PARAMETER(FIELD_F64, amp_1x), PARAMETER(FIELD_F64, amp_2x),
+    PARAMETER(FIELD_F64, f_ref), PARAMETER(FIELD_F64, amplitude_exponent), PARAMETER(FIELD_F64, phase_2x),
+    PARAMETER(FIELD_F64, noise_rms), PARAMETER(FIELD_F64, noise_f_low), PARAMETER(FIELD_F64, noise_f_high),
+    {FIELD_F64, offsetof(Snapshot, time)}, {FIELD_F64, offsetof(Snapshot, start_time)},
+    PARAMETER(FIELD_INT, noise_components), PARAMETER(FIELD_INT, seed), {FIELD_INT, offsetof(Snapshot, phase)},
+};
+#define N_FIELDS (sizeof(FIELDS) / sizeof(FIELDS[0]))
 
-#define N_DOUBLES 14
-#define N_INTS 3
-
-static const StateFormat FORMAT = {"ECST", STATE_FORMAT_VERSION, 8 * N_DOUBLES + 4 * N_INTS};
+static StateFormat format(void)
+{
+    StateFormat f = {"ECST", STATE_FORMAT_VERSION, 0};
+    f.fields = state_fields_bytes(FIELDS, N_FIELDS);
+    return f;
+}
 
 size_t state_size(void)
 {
-    return state_frame_size(&FORMAT);
+    StateFormat f = format();
+    return state_frame_size(&f);
 }
 
-/* The fields, in serialized order. */
-static void field_pointers(Snapshot *S, double *d[N_DOUBLES], int *n[N_INTS])
-{
-    Parameters *p = &S->p;
-    int i = 0;
-    d[i++] = &p->f_shaft_start; d[i++] = &p->f_shaft_stop; d[i++] = &p->run_up_rate; d[i++] = &p->run_up_start;
-    d[i++] = &p->amp_1x; d[i++] = &p->amp_2x; d[i++] = &p->f_ref; d[i++] = &p->amplitude_exponent;
-    d[i++] = &p->phase_2x; d[i++] = &p->noise_rms; d[i++] = &p->noise_f_low; d[i++] = &p->noise_f_high;
-    d[i++] = &S->time; d[i++] = &S->start_time;
-    n[0] = &p->noise_components; n[1] = &p->seed; n[2] = &S->phase;
-}
-
+/* state is one of this instance's (fmu_serialize has asked the registry). */
 void state_encode(const void *state, const char *token, unsigned char *buf)
 {
-    Snapshot copy;
-    double *d[N_DOUBLES];
-    int *n[N_INTS];
-    unsigned char *p;
-    int i;
-    if (!fmu_state_is_registered(state)) {     /* a handle this FMU did not make: never read it; the zeros */
-        memset(buf, 0, state_size());          /* written are no state, which deserializeFMUState refuses */
-        return;
-    }
-    copy = *(const Snapshot *)state;
-    p = state_frame_open(&FORMAT, token, buf);
-    field_pointers(&copy, d, n);
-    for (i = 0; i < N_DOUBLES; i++, p += 8) state_put_f64(p, *d[i]);
-    for (i = 0; i < N_INTS; i++, p += 4) state_put_u32(p, (uint32_t)*n[i]);
-    state_frame_seal(&FORMAT, buf);
+    StateFormat f = format();
+    state_fields_put(FIELDS, N_FIELDS, state, state_frame_open(&f, token, buf));
+    state_frame_seal(&f, buf);
 }
 
 size_t state_snapshot_size(void)
@@ -81,16 +72,12 @@ Status state_apply(Model *M, const void *snapshot)
 
 Status state_decode(const Model *M, const char *token, const unsigned char *buf, size_t size, void *snapshot)
 {
-    double *d[N_DOUBLES];
-    int *n[N_INTS];
-    const unsigned char *p = state_frame_check(M, &FORMAT, token, buf, size);
+    StateFormat f = format();
+    const unsigned char *p = state_frame_check(M, &f, token, buf, size);
     Snapshot copy;
-    int i;
     if (!p) return STATUS_ERROR;
     memset(&copy, 0, sizeof(copy));
-    field_pointers(&copy, d, n);
-    for (i = 0; i < N_DOUBLES; i++, p += 8) *d[i] = state_get_f64(p);
-    for (i = 0; i < N_INTS; i++, p += 4) *n[i] = (int)state_get_u32(p);
+    state_fields_get(FIELDS, N_FIELDS, p, &copy);
     if (!isfinite(copy.time) || !isfinite(copy.start_time) || model_check(M, &copy.p) != STATUS_OK ||
         copy.phase < PHASE_INSTANTIATED || copy.phase > PHASE_TERMINATED) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "state: the decoded values are inconsistent");

@@ -1,8 +1,9 @@
 /*
  * The FMI 2.0 layer (Model Exchange and Co-Simulation), one for every model: compiled once per
  * model, on the model's config.h, model.h and instance.h (model_interface.h).
- * It checks the calling sequence and translates types and status codes; the logic is in the
- * model's instance.c and in fmu_instance.c. Memory: FMI2_USES_MEMORY_CALLBACKS (config.h).
+ * It checks the calling sequence and translates types and status codes; the logic is in
+ * fmu_life_cycle.c, fmu_state.c and fmu_instance.c, and in the model's instance.c.
+ * Memory: FMI2_USES_MEMORY_CALLBACKS (config.h).
  */
 #include <stdlib.h>
 #include <string.h>

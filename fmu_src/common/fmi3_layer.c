@@ -1,8 +1,8 @@
 /*
  * The FMI 3.0 layer (Model Exchange and Co-Simulation), one for every model: compiled once per
  * model, on the model's config.h, model.h and instance.h (model_interface.h).
- * It checks the calling sequence and translates types and status codes; the logic is in the
- * model's instance.c and in fmu_instance.c. Variables: Float64, and the model's integers as
+ * It checks the calling sequence and translates types and status codes; the logic is in
+ * fmu_life_cycle.c, fmu_state.c and fmu_instance.c, and in the model's instance.c. Variables: Float64, and the model's integers as
  * Int64 or Int32 (FMI3_INTEGER_BITS in config.h).
  * The functions are exported without a prefix (FMI3_FUNCTION_PREFIX is not defined), as a
  * binary FMU needs; a source build may define FMI3_FUNCTION_PREFIX or

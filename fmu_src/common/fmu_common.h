@@ -30,7 +30,7 @@ typedef void (*LogSink)(void *env, int status, const char *category, const char 
 typedef void *(*AllocFn)(void *env, size_t n, size_t size);
 typedef void (*FreeFn)(void *env, void *p);
 
-/* What the shared code (FMI layers, fmu_instance.c, fmu_log) reads and writes of every model's
+/* What the shared code (FMI layers, fmu_life_cycle.c, fmu_instance.c, fmu_log.c) reads and writes of every model's
    instance: each model's struct Model has it as its member core, so the compiler checks every use. */
 typedef struct {
     LifePhase phase;

@@ -1,10 +1,6 @@
 /* The instance steps every model takes the same way (see fmu_instance.h). */
 #include <math.h>
-#include <stdarg.h>
 #include "fmu_instance.h"
-#include "token.h"
-
-int fmu_state_is_known(const Model *M, const void *state);   /* fmu_state.c: the instance's state registry */
 
 void fmu_attach(Model *M, const char *name, LogSink sink, void *env, int logging_on)
 {
@@ -130,22 +126,6 @@ void fmu_nominals(double *x, size_t n)
 #endif
 }
 
-Status fmu_serialize(Model *M, const void *state, unsigned char *bytes, size_t size)
-{
-    if (!state || !bytes || size < state_size()) {
-        model_log(M, STATUS_ERROR, LOG_ERROR, "serializeFMUState: NULL state or a buffer of %lu bytes (%lu needed)",
-                  (unsigned long)size, (unsigned long)state_size());
-        return STATUS_ERROR;
-    }
-    if (!fmu_state_is_known(M, state)) {     /* a handle this instance did not make: never read it */
-        model_log(M, STATUS_ERROR, LOG_ERROR, "serializeFMUState: %p is not a state of this instance (never returned "
-                  "by its getFMUState or deserializeFMUState, or freed since): refused", (void *)state);
-        return STATUS_ERROR;
-    }
-    state_encode(state, INSTANTIATION_TOKEN, bytes);
-    return STATUS_OK;
-}
-
 /* A model without continuous states or event indicators has nothing to get or set: the layers
    have checked that n is 0. */
 #if N_STATES == 0
@@ -168,14 +148,4 @@ Status fmu_check_value(const Model *M, const char *name, double value, double mi
         return STATUS_ERROR;
     }
     return STATUS_OK;
-}
-
-/* model_log (model_interface.h) for every model: the Model's sink and mask, common/fmu_log.c's
-   categories and formatting. */
-void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...)
-{
-    va_list args;
-    va_start(args, fmt);
-    fmu_vlog(M->core.log_sink, M->core.log_env, M->core.log_mask, status, category, fmt, args);
-    va_end(args);
 }

@@ -1,6 +1,7 @@
 /*
- * The instance steps every model takes the same way, for the FMI layers and the models'
- * instance.c (fmu_instance.c; compiled per model, on the model's Model, see model_interface.h).
+ * The instance steps every model takes the same way, for the FMI layers and the shared life cycle
+ * (fmu_instance.c; compiled per model, on the model's Model, see model_interface.h): the checks of
+ * the calling sequence and of the arguments, the logging categories and the nominals.
  */
 #ifndef FMU_INSTANCE_H
 #define FMU_INSTANCE_H
@@ -60,7 +61,8 @@ void fmu_adopt_phase(Model *M, int co_simulation);
 /* Nominals of the continuous states (STATE_NOMINALS of config.h, else 1). */
 void fmu_nominals(double *x, size_t n);
 
-/* serializeFMUState: state_encode into bytes, after checking the arguments. */
+/* serializeFMUState (fmu_state.c, beside the registry it asks): state_encode into bytes, after
+   checking the arguments and that state is one of M's. */
 Status fmu_serialize(Model *M, const void *state, unsigned char *bytes, size_t size);
 
 #endif

@@ -1,5 +1,5 @@
-/* FMU states, reset and the memory of both, the same for every model: the model says what a
-   snapshot holds (state_codec.c: state_capture, state_apply, state_decode, state_encode).
+/* FMU states and their memory, the same for every model: the model says what a snapshot holds
+   (state_codec.c: state_capture, state_apply, state_decode, state_encode).
 
    A state handle comes back from the importer as an opaque pointer, and the importer may hand back
    anything: a state of another instance or another FMU, a freed state, the address of its own handle
@@ -76,24 +76,13 @@ static void registry_remove(const void *state)
 }
 
 /* 1 when state was allocated by instance M and not freed since (the pointer is only compared). */
-int fmu_state_is_known(const Model *M, const void *state)
+static int state_is_known(const Model *M, const void *state)
 {
     size_t i;
     int known;
     registry_lock();
     i = registry_find(state);
     known = i < n_registered && registry[i].owner == (const void *)M;
-    registry_unlock();
-    return known;
-}
-
-/* 1 when state was allocated by any instance of this binary and not freed since (serializeFMUState's
-   encoder, which is not given the instance, asks this before it reads the snapshot). */
-int fmu_state_is_registered(const void *state)
-{
-    int known;
-    registry_lock();
-    known = registry_find(state) < n_registered;
     registry_unlock();
     return known;
 }
@@ -105,7 +94,7 @@ static Status check_known(Model *M, const void *state, const char *fn)
         model_log(M, STATUS_ERROR, LOG_ERROR, "%s: the state is NULL", fn);
         return STATUS_ERROR;
     }
-    if (!fmu_state_is_known(M, state)) {
+    if (!state_is_known(M, state)) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "%s: %p is not a state of this instance (never returned by its "
                   "getFMUState or deserializeFMUState, or freed since): refused, left untouched", fn, state);
         return STATUS_ERROR;
@@ -180,10 +169,18 @@ Status instance_deserialize(Model *M, const unsigned char *bytes, size_t size, v
     return STATUS_OK;
 }
 
-void instance_reset(Model *M)
+Status fmu_serialize(Model *M, const void *state, unsigned char *bytes, size_t size)
 {
-    FmuCore keep = M->core;
-    model_reset(M);
-    fmu_core_keep_host(&M->core, &keep);
-    M->core.phase = PHASE_INSTANTIATED;
+    if (!state || !bytes || size < state_size()) {
+        model_log(M, STATUS_ERROR, LOG_ERROR, "serializeFMUState: NULL state or a buffer of %lu bytes (%lu needed)",
+                  (unsigned long)size, (unsigned long)state_size());
+        return STATUS_ERROR;
+    }
+    if (!state_is_known(M, state)) {     /* a handle this instance did not make: never read it */
+        model_log(M, STATUS_ERROR, LOG_ERROR, "serializeFMUState: %p is not a state of this instance (never returned "
+                  "by its getFMUState or deserializeFMUState, or freed since): refused", (void *)state);
+        return STATUS_ERROR;
+    }
+    state_encode(state, INSTANTIATION_TOKEN, bytes);
+    return STATUS_OK;
 }

@@ -4,7 +4,7 @@
  * that first version, which every glibc keeps. Only where FMU_GLIBC_COMPAT is defined (the CMake
  * build, which links libm): a source build without it (fmpy's, which may not link libm) gets the
  * default versions of the build machine. Other C libraries and platforms: nothing changes.
- * tests/importer/test_glibc.py checks the versions the built binaries require.
+ * tests/importer/test_binaries.py checks the versions the built binaries require.
  */
 #ifndef FMU_GLIBC_COMPAT_H
 #define FMU_GLIBC_COMPAT_H

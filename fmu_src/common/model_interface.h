@@ -1,15 +1,18 @@
 /*
- * The interface every model implements for the shared code in common/: one FMI layer per FMI
- * version (fmi2_layer.c, fmi3_layer.c) and the steps all models take alike (fmu_instance.c),
- * in the layout of the Modelica Reference-FMUs. Each common source is compiled once per model
+ * The interface between every model and the shared code in common/: one FMI layer per FMI
+ * version (fmi2_layer.c, fmi3_layer.c), the life cycle (fmu_life_cycle.c), the FMU states
+ * (fmu_state.c), the steps all models take alike (fmu_instance.c) and the logging (fmu_log.c),
+ * in the layout of the Modelica Reference-FMUs: the shared layer runs the life cycle and asks the
+ * model for its part (the "from the model" hooks below). Each common source is compiled once per model
  * with the model's folder first on the include path, so "config.h", "model.h", "instance.h" and
  * "token.h" are that model's own (in an FMU's sources/ folder all files lie side by side).
  *
  * A model's folder holds
  *   config.h        the model identifier, value references, defaults and the capabilities below
  *   model.h/.c      the struct Model and the equations; model.h includes fmu_common.h
- *   instance.h/.c   the instance_* functions below; instance.h includes this header
- *   state_codec.c   state_size, state_encode and the model's decoder, inside state_frame.h's frame
+ *   instance.h/.c   the model's part of the life cycle (the hooks below), its events and its
+ *                   continuous states; instance.h includes this header
+ *   state_codec.c   the table of its serialized fields (state_fields.h) and its decoder
  *   modelDescription_fmi2.xml.in, modelDescription_fmi3.xml.in, CMakeLists.txt (add_fmu)
  *
  * Capabilities (config.h), each matching the modelDescription templates:
@@ -50,7 +53,7 @@ Status model_set_bool(Model *M, unsigned vr, int value);
 #endif
 
 /* A printf-like message in a category (LOG_*), through M->core.log_sink if the category is in
-   M->core.log_mask (fmu_vlog does the work). */
+   M->core.log_mask (common/fmu_log.c, for every model). */
 void model_log(const Model *M, Status status, unsigned category, const char *fmt, ...);
 
 /* ---- from state_codec.c: what an FMU state (a snapshot) holds; fmu_state.c does the rest ---- */
@@ -72,12 +75,36 @@ void state_encode(const void *snapshot, const char *token, unsigned char *buf);
 /* Read size bytes from state_encode into a snapshot; Error with a message if they are not one. */
 Status state_decode(const Model *M, const char *token, const unsigned char *bytes, size_t size, void *snapshot);
 
-/* ---- from the model ---- */
+/* ---- from the model: its part of the life cycle (common/fmu_life_cycle.c calls them) ---- */
 
-/* Back to the default values (what reset needs; fmu_state.c keeps logging and memory). */
-void model_reset(Model *M);
+/* The default values (start values) of every variable: at instantiation and at reset (the shared
+   code keeps logging and memory). */
+void model_defaults(Model *M);
 
-/* ---- from instance.c: life cycle ---- */
+/* Free what the model allocated (before the instance is freed). */
+void model_release(Model *M);
+
+/* Entering initialization, M->core.time and start_time already at the start time: the model's
+   states to their start; the importer's relative tolerance, to be used when tolerance_defined. */
+void model_enter_initialization(Model *M, int tolerance_defined, double tolerance);
+
+/* Leaving initialization (M->core.phase already the next one): check and prepare the parameters;
+   Error with a message when they are inconsistent (the instance then goes to the error phase). */
+Status model_exit_initialization(Model *M);
+
+/* Co-Simulation: advance from current_time (== M->core.time) by step (> 0, checked); on OK the
+   shared code puts M->core.time on the exact communication point, else M->core.time is the last
+   time reached. */
+Status model_do_step(Model *M, double current_time, double step);
+
+#if PROVIDES_DIRECTIONAL_DERIVATIVE || PROVIDES_ADJOINT_DERIVATIVE
+/* Partial derivative of a real unknown with respect to a known, at the current point; Error with
+   a message for a pair the model does not provide (instance_directional and instance_adjoint of
+   fmu_derivatives.c are sums of these). */
+Status model_partial(Model *M, unsigned unknown, unsigned known, double *value);
+#endif
+
+/* ---- common/fmu_life_cycle.c: life cycle ---- */
 
 /* Once, right after the instance is allocated (zeroed): the default values; alloc/dealloc/env are
    the memory functions for FMU states and the model's own allocations (kept in M->core). */
@@ -94,19 +121,20 @@ void instance_enter_initialization(Model *M, double start_time, int tolerance_de
    Exchange): check and prepare the parameters. Sets M->core.phase (PHASE_ERROR if the model says so). */
 Status instance_exit_initialization(Model *M, LifePhase next_phase);
 
-/* Back to the instantiated phase with default values; logging and memory are kept (fmu_state.c). */
+/* Back to the instantiated phase with default values; logging and memory are kept. */
 void instance_reset(Model *M);
+
+/* Co-Simulation: one step from current_time over step; *last_time receives the last time reached
+   (also on an error). fmu_check_step does the checks every model makes; Error once the model has
+   ended the simulation. */
+Status instance_do_step(Model *M, double current_time, double step, double *last_time);
+
+/* ---- from instance.c: the model's events and continuous states ---- */
 
 /* Nonzero once the model has ended the simulation (terminateSimulation, fmi2Terminated). */
 int instance_terminated(const Model *M);
 
-/* ---- Co-Simulation ---- */
-
-/* One step from current_time over step; *last_time receives the last time reached (also on an
-   error). fmu_check_step does the checks every model makes. */
-Status instance_do_step(Model *M, double current_time, double step, double *last_time);
-
-/* ---- Model Exchange ---- */
+/* Model Exchange */
 
 /* Event mode: handle the events due at M->core.time; *states_changed when the continuous states
    were changed or the right-hand side changed its form (a solver must restart), *next_defined and
@@ -126,7 +154,8 @@ Status instance_set_states(Model *M, const double *x, size_t n);      /* Error o
 Status instance_get_derivatives(Model *M, double *dx, size_t n);
 Status instance_get_event_indicators(Model *M, double *z, size_t n);
 
-/* ---- derivatives (only when PROVIDES_DIRECTIONAL_DERIVATIVE / PROVIDES_ADJOINT_DERIVATIVE) ---- */
+/* ---- common/fmu_derivatives.c (only when PROVIDES_DIRECTIONAL_DERIVATIVE /
+   PROVIDES_ADJOINT_DERIVATIVE), from model_partial ---- */
 
 /* out = J seed (n_unknowns values) and out = J^T seed (n_knowns values), J the partial derivatives
    of the unknowns with respect to the knowns at the current point. */

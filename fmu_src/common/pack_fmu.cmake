@@ -19,8 +19,9 @@
 # The instantiation token is a hash of the model's and the shared sources and headers.
 
 set(FMU_COMMON_DIR "${CMAKE_CURRENT_LIST_DIR}")
-set(FMU_COMMON_SOURCES fmu_instance.c fmu_log.c state_frame.c fmu_state.c)
-set(FMU_COMMON_HEADERS fmu_common.h fmu_instance.h model_interface.h state_frame.h glibc_compat.h)
+set(FMU_COMMON_SOURCES fmu_life_cycle.c fmu_instance.c fmu_derivatives.c fmu_state.c state_frame.c state_fields.c
+                       fmu_log.c)
+set(FMU_COMMON_HEADERS fmu_common.h fmu_instance.h model_interface.h state_frame.h state_fields.h glibc_compat.h)
 
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set(FMU_PLATFORM2 "linux64")
