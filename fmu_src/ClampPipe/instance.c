@@ -26,9 +26,14 @@ Status model_exit_initialization(Model *M)
     return s;
 }
 
+/* The integrator's counts go to logCalls: what a step cost, for whoever tunes a tolerance. */
 Status model_do_step(Model *M, double current_time, double step)
 {
-    return integrator_advance(M, current_time + step);
+    IntegratorCounts n;
+    Status s = integrator_advance(M, current_time + step, &n);
+    model_log(M, STATUS_OK, LOG_CALLS, "doStep: %.17g s + %.17g s: %ld steps, %ld rejected, %ld clearance kinks",
+              current_time, step, n.steps, n.rejected, n.kinks);
+    return s;
 }
 
 /* Nonzero when the drive-period boundary t_ev is due at time t (to 1e-12 relative). */

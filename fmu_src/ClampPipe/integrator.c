@@ -264,13 +264,14 @@ typedef struct {
     double w;           /* rad/s: the fastest of drive and natural angular frequency */
     double t_count;     /* s: the caps count steps and kinks from one such period's start to here */
     double t_event;     /* s: the next drive-period boundary (anew after each latch, the only thing that moves it) */
-    long steps, kinks;
+    long steps, kinks;  /* in the caps' current period (steps: every trial) */
+    IntegratorCounts *total;
 } Run;
 
 /* The outcome of one attempted step. */
 enum { STEP_TAKEN, STEP_RETRY, STEP_FAILED };
 
-static void run_start(const Model *M, Run *R)
+static void run_start(const Model *M, Run *R, IntegratorCounts *total)
 {
     double w = sqrt(M->clamp.k / M->m);
     if (model_has_drive(M)) w = fmax(w, TWO_PI * model_drive_frequency(M, M->core.time));
@@ -279,6 +280,8 @@ static void run_start(const Model *M, Run *R)
     R->t_count = M->core.time + TWO_PI / w;
     R->t_event = model_next_time_event(M);
     R->steps = R->kinks = 0;
+    R->total = total;
+    total->steps = total->rejected = total->kinks = 0;
 }
 
 /* At a drive-period boundary: latch the period's fundamental, find the next boundary. */
@@ -324,6 +327,7 @@ static Status take_kink(Model *M, Run *R, Stage *S, double t, double h, int whic
     }
     model_log(M, STATUS_OK, LOG_EVENTS, "clearance kink at t = %.12g s, x = %.9g m, mode %d",
               M->core.time, M->s[S_X], M->mode);
+    R->total->kinks++;
     if (++R->kinks > MAX_KINKS_PER_PERIOD) {
         model_log(M, STATUS_ERROR, LOG_ERROR, "integrator: more than %d clearance kinks in one period "
                   "(%.3g s) at t = %.9g s (x = %.6g m, v = %.6g m/s): the contact chatters",
@@ -352,6 +356,7 @@ static int attempt_step(Model *M, Run *R, Stage *S, double t_stop, double tiny, 
     if (!isfinite(err)) err = 1e10;
     if (err > 1.0) {                        /* reject and retry smaller */
         *h_prop = h * step_factor(err);         /* < 0.9 for err > 1 */
+        R->total->rejected++;
         return STEP_RETRY;
     }
     which = crossed_kink(M, S->y1[Y_X], &level, &sg);
@@ -368,13 +373,13 @@ static int attempt_step(Model *M, Run *R, Stage *S, double t_stop, double tiny, 
     return STEP_TAKEN;
 }
 
-Status integrator_advance(Model *M, double t_end)
+Status integrator_advance(Model *M, double t_end, IntegratorCounts *counts)
 {
     Stage S;
     Run R;
     double h_prop;
     Status status;
-    run_start(M, &R);
+    run_start(M, &R, counts);
     h_prop = M->h_next > 0.0 ? M->h_next : 0.05 / R.w;
     start_rhs(M, &S);
     while (M->core.time < t_end) {
@@ -389,6 +394,7 @@ Status integrator_advance(Model *M, double t_end)
         outcome = attempt_step(M, &R, &S, t_stop, tiny, &h_prop);
         if (outcome == STEP_FAILED) return STATUS_ERROR;
         if (outcome == STEP_RETRY) continue;
+        counts->steps++;
         status = model_check_escape(M, 1.0);
         if (status != STATUS_OK) { M->h_next = h_prop; return status; }
     }

@@ -11,8 +11,14 @@
 
 #include "model.h"
 
-/* Advance M from M->core.time to t_end. Returns OK, DISCARD (escape: M->core.time is the last
-   successful time) or ERROR (with a log message). */
-Status integrator_advance(Model *M, double t_end);
+/* What one integrator_advance did: accepted steps (those that end on a kink among them), trial
+   steps rejected by the error control, and clearance kinks landed on. */
+typedef struct {
+    long steps, rejected, kinks;
+} IntegratorCounts;
+
+/* Advance M from M->core.time to t_end; *counts receives what it took. Returns OK, DISCARD
+   (escape: M->core.time is the last successful time) or ERROR (with a log message). */
+Status integrator_advance(Model *M, double t_end, IntegratorCounts *counts);
 
 #endif
