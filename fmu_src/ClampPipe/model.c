@@ -274,15 +274,29 @@ void model_event_indicators(const Model *M, const double *s, double *z)
     z[2] = M->clamp.x_escape > 0.0 ? M->clamp.x_escape - fabs(s[S_X]) : 1.0;
 }
 
+/* The relative acceleration v' at rest (v = 0) at x, at M's time and with M's other states. */
+static double rest_acceleration(const Model *M, double x)
+{
+    double s[N_STATES], ds[N_STATES];
+    memcpy(s, M->s, sizeof(s));
+    s[S_X] = x;
+    s[S_V] = 0.0;
+    model_derivatives(M, M->core.time, s, 0, ds);
+    return ds[S_V];
+}
+
 int model_mode_for(const Model *M, double x, double v)
 {
-    double d = 0.5 * M->clamp.gap, tie = 1e-12 * (d > 0.0 ? d : 1.0);
+    double d = 0.5 * M->clamp.gap, tie = 1e-12 * (d > 0.0 ? d : 1.0), out;
     if (M->spring != SPRING_CLEARANCE) return 0;
     if (x > d + tie) return 1;
     if (x < -d - tie) return -1;
-    if (fabs(x - d) <= tie) return v > 0.0 ? 1 : 0;   /* on a kink: the side it moves to */
-    if (fabs(x + d) <= tie) return v < 0.0 ? -1 : 0;
-    return 0;
+    if (fabs(x - d) > tie && fabs(x + d) > tie) return 0;
+    /* on a kink: the side it moves to; at rest, the side its acceleration takes it to (the spring
+       force is zero there on both pieces, so the acceleration does not depend on the piece) */
+    out = v != 0.0 ? v : rest_acceleration(M, x);
+    if (fabs(x - d) <= tie) return out > 0.0 ? 1 : 0;
+    return out < 0.0 ? -1 : 0;
 }
 
 /* ---------------------------------------------------------------------------------------
