@@ -35,8 +35,8 @@ MUTANTS: list[tuple[str, str, str, str, str]] = [
     ("model.c", "    M->period += 1;", "    M->period += 2;", "off-by-one", "every other period skipped"),
     ("model.c", "C->x_escape = (C->b < 0.0 && C->k > 0.0)", "C->x_escape = (C->b > 0.0 && C->k > 0.0)",
      "comparison", "the escape amplitude of a softening spring"),
-    ("model.c", "if (fabs(x - d) <= tie) return v > 0.0 ? 1 : 0;", "if (fabs(x - d) <= tie) return v >= 0.0 ? 1 : 0;",
-     "comparison", "a clearance kink at rest taken as contact"),
+    ("model.c", "out = v != 0.0 ? v : rest_acceleration(M, x);", "out = v;", "variable",
+     "a clearance kink at rest decided by the velocity alone (always the gap's piece)"),
     ("integrator.c", "return (a > b || b != b) ? a : b;", "return (a < b || b != b) ? a : b;", "comparison",
      "the error scale's max is a min"),
     ("integrator.c", "k[Y_C] = -w * z[Y_S];", "k[Y_C] = w * z[Y_S];", "sign", "the drive pair's rotation"),
@@ -46,6 +46,10 @@ MUTANTS: list[tuple[str, str, str, str, str]] = [
      "the Hermite interpolant's end slope (event location at the kinks)"),
     ("integrator.c", "if (M->spring != SPRING_CLEARANCE || d <= 0.0) return -1;",
      "if (M->spring != SPRING_CLEARANCE || d < 0.0) return -1;", "comparison", "a zero gap's kinks"),
+    ("model.c", "return out < 0.0 ? -1 : 0;", "return out > 0.0 ? -1 : 0;", "comparison",
+     "the piece entered from the lower kink inverted"),
+    ("integrator.c", "if (!clipped) *h_prop = h * step_factor(err);", "*h_prop = h * step_factor(err);", "variable",
+     "the step after a period boundary sized from the clipped step"),
 ]
 
 

@@ -27,9 +27,11 @@ MODULES: dict[str, list[str]] = {
     "classifier/model/persistence.py": ["tests/model/test_persistence.py"],
 }
 
-#: the FMU tests run against each C mutant (tests/fmu: closed forms, steady states, the sweep's hold)
+#: the FMU tests run against each C mutant (tests/fmu: closed forms, steady states, the sweep's hold, a pipe at
+#: rest on a clearance kink, the step-size control against scipy's DOP853)
 C_TESTS: list[str] = ["tests/fmu/test_sweep_hold.py", "tests/fmu/test_steady_state.py",
-                      "tests/fmu/test_bad_input.py", "tests/fmu/test_derivatives.py", "tests/fmu/test_accuracy.py"]
+                      "tests/fmu/test_bad_input.py", "tests/fmu/test_derivatives.py", "tests/fmu/test_accuracy.py",
+                      "tests/fmu/test_kink_at_rest.py", "tests/fmu/test_step_control.py"]
 
 #: mutant name -> why it is equivalent (re-check after the module changes: mutmut numbers its mutants per
 #: function, so an edit can renumber them)
