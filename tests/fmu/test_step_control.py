@@ -11,7 +11,9 @@ spent for nothing). The FMU's doStep reports its counts under logCalls.
 
 The case: the linear oscillator under the paper's harmonic force (136 Hz), started on its steady
 state (closed form), so that the largest |x| so far is the amplitude from the first period on; one
-doStep of 0.3 s (41 drive periods).
+doStep of 0.3 s (41 drive periods). And the same with a communication point 1 ns after every period
+boundary: each such point costs one short step more, not a climb back from the short step to the
+step size the error allows (a factor of at most 10 a step).
 """
 import re
 
@@ -19,6 +21,8 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 from scipy.integrate import DOP853
+
+from classifier.fmu.session import FmuSession
 
 M, K, C, F0, F_EXC, T_END = 0.162, 1.129e5, 9.996, 6.378, 136.0, 0.3
 W = 2 * np.pi * F_EXC
@@ -42,18 +46,33 @@ def scipy_counts(tol):
     return steps, trials - steps
 
 
+START = dict(spring=1, k=K, b=0.0, excitation=3, F0=F0, f_exc=F_EXC, m=M, c=C, x=A_COS, v=W * B_SIN)
+COUNTS = re.compile(r"(\d+) steps, (\d+) rejected, (\d+) clearance kinks")
+
+
 def fmu_counts(path, tol):
+    """Steps, rejected steps and kinks of one doStep over the whole run (the FMU's logCalls message)."""
     counts = np.zeros(3, int)
 
     def logger(*args):
-        found = re.search(rb"(\d+) steps, (\d+) rejected, (\d+) clearance kinks", args[-1])
+        found = COUNTS.search(args[-1].decode())
         if found:
             counts[:] += [int(g) for g in found.groups()]
 
-    start = dict(spring=1, k=K, b=0.0, excitation=3, F0=F0, f_exc=F_EXC, m=M, c=C, x=A_COS, v=W * B_SIN)
-    simulate_fmu(path, fmi_type="CoSimulation", start_values=start, stop_time=T_END, output_interval=T_END,
+    simulate_fmu(path, fmi_type="CoSimulation", start_values=START, stop_time=T_END, output_interval=T_END,
                  output=["x"], relative_tolerance=tol, debug_logging=True, logger=logger)
     return counts
+
+
+def fmu_counts_past_boundaries(path, tol, lag=1e-9):
+    """The same, with a communication point lag (s) after every drive-period boundary."""
+    times = np.concatenate([[0.0], np.arange(1, BOUNDARIES + 1) / F_EXC + lag, [T_END]])
+    with FmuSession(path, "steps", logging=True) as fmu:
+        fmu.initialize(START, tolerance=tol)
+        for t0, t1 in zip(times[:-1], times[1:]):
+            fmu.do_step(t0, t1 - t0)
+        found = [COUNTS.search(text) for _, _, text in fmu.messages]
+    return np.sum([[int(g) for g in f.groups()] for f in found if f], axis=0)
 
 
 @pytest.mark.parametrize("tol", [1e-6, 1e-9])
@@ -74,3 +93,13 @@ def test_the_start_is_the_steady_state():
     v = W * (-A_COS * np.sin(W * t) + B_SIN * np.cos(W * t))
     a = -W ** 2 * x
     np.testing.assert_allclose(M * a + C * v + K * x, F0 * np.cos(W * t), atol=1e-12 * F0)
+
+
+@pytest.mark.parametrize("tol", [1e-6, 1e-9])
+def test_a_communication_point_just_past_a_boundary_costs_one_short_step(any_fmu, tol):
+    _, path = any_fmu
+    steps, rejected, _ = fmu_counts_past_boundaries(path, tol)
+    ref_steps, ref_rejected = scipy_counts(tol)
+    assert ref_steps <= steps <= ref_steps + 2 * BOUNDARIES + 0.02 * ref_steps, \
+        f"tol {tol:g}: {steps} steps, scipy's DOP853 {ref_steps} (+ at most {2 * BOUNDARIES} period ends and points)"
+    assert rejected <= ref_rejected + 2
