@@ -5,7 +5,6 @@ against that build. A mutant is killed when a test fails (or the build does)."""
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 import time
