@@ -31,7 +31,7 @@ Status model_do_step(Model *M, double current_time, double step)
 {
     IntegratorCounts n;
     Status s = integrator_advance(M, current_time + step, &n);
-    model_log(M, STATUS_OK, LOG_CALLS, "doStep: %.17g s + %.17g s: %ld steps, %ld rejected, %ld clearance kinks",
+    model_log(M, STATUS_OK, LOG_CALLS, "doStep: %.17g s + %.17g s: %ld steps, %ld rejected, %ld kinks",
               current_time, step, n.steps, n.rejected, n.kinks);
     return s;
 }

@@ -47,7 +47,7 @@ def scipy_counts(tol):
 
 
 START = dict(spring=1, k=K, b=0.0, excitation=3, F0=F0, f_exc=F_EXC, m=M, c=C, x=A_COS, v=W * B_SIN)
-COUNTS = re.compile(r"(\d+) steps, (\d+) rejected, (\d+) clearance kinks")
+COUNTS = re.compile(r"doStep: .*: (\d+) steps, (\d+) rejected, (\d+) kinks")
 
 
 def fmu_counts(path, tol):
