@@ -4,9 +4,10 @@ them measured again (8 repeat pairs), 32 clamp sessions, written as TDMS and CSV
 
 Prints the time of each stage and its ratio to the baseline measured in the same process: one clamp session
 identified alone (the unit of the campaign's work). Target (issue 21): the whole campaign, identification and
-fits (and with --train the rig's dataset and model), in <= 10 min on 2 cores.
+fits (and with --train the rig's datasets and models: the cross-conformal folds, the single-session model, the
+paired world and the baseline model), in <= 10 min on 2 cores.
 
-    python benchmarks/bench_calibrate.py [--workers 2] [--train --samples 3000] [--keep DIR]
+    python benchmarks/bench_calibrate.py [--workers 2] [--train --samples 3000 --pairs 2500 --folds 4] [--keep DIR]
 """
 from __future__ import annotations
 
@@ -29,6 +30,8 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=len(os.sched_getaffinity(0)))
     ap.add_argument("--train", action="store_true")
     ap.add_argument("--samples", type=int, default=3000)
+    ap.add_argument("--pairs", type=int, default=2500)
+    ap.add_argument("--folds", type=int, default=4)
     ap.add_argument("--keep", metavar="DIR", help="write the campaign here and keep it (reused when there)")
     args = ap.parse_args()
     folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="bench-calibrate-"))
@@ -48,7 +51,8 @@ def main() -> None:
     cal = calibrate_rows(rows, campaign)
     t_fit = time.perf_counter() - t0
     t0 = time.perf_counter()
-    train = {"samples": args.samples, "workers": args.workers} if args.train else None
+    train = ({"samples": args.samples, "pairs": args.pairs, "folds": args.folds, "workers": args.workers}
+             if args.train else None)
     out = write_bundle(cal, folder / "rig", overwrite=True, train=train)
     t_bundle = time.perf_counter() - t0
     total = t_ident + t_fit + t_bundle
@@ -56,7 +60,7 @@ def main() -> None:
           f"{cal.repeatability['n_clamps']} repeat pairs), written in {t_write:.0f} s (not counted)")
     print(f"{'baseline: one clamp session identified alone':45s} {unit:7.1f} s   1.00")
     for name, t in (("identification, all sessions", t_ident), ("fits (law, scatter, repeatability)", t_fit),
-                    ("bundle" + (" with dataset and model" if args.train else ""), t_bundle),
+                    ("bundle" + (" with datasets and models" if args.train else ""), t_bundle),
                     ("calibrate in all", total)):
         print(f"{name:45s} {t:7.1f} s  {t / unit:5.1f}")
     print(f"target <= 600 s on 2 cores: {'met' if total <= 600 else 'NOT met'} ({total:.0f} s, {args.workers} workers)")
