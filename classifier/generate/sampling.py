@@ -142,7 +142,7 @@ def assembly_from_draws(spec: Spec, index: int, torque: float, z: dict, *, clear
     def scatter(name, value):
         return float(value) * math.exp(sigma(name) * z[name])
 
-    k_nom = nominal_nut_factor(spec)
+    k_nom = float(law.K_NUT)             # the law already in hand: its nominal nut factor
     if clearance_given is None:
         nut = scatter("nut_factor", k_nom) if nut_factor is None else float(nut_factor)
         p = law.clamp_parameters(torque, nut_factor=nut)
