@@ -101,8 +101,8 @@ def _train(spec_text: str, out: Path, train: dict, log, cal: RigCalibration) -> 
            "bundle": str(out)}
     name = out.name if c is None else c.name
     samples = int(train.get("samples", 3000))
-    scores, cross = cross_conformal_scores(cal, name=f"rig {name}", folds=int(train.get("folds", 4)),
-                                           samples=int(train.get("fold_samples", max(300, samples // 3))),
+    scores, cross = cross_conformal_scores(cal, name=f"rig {name}", folds=int(train.get("folds", 6)),
+                                           samples=int(train.get("fold_samples", max(300, samples // 4))),
                                            seed=int(train.get("seed", 20261218)) + 10, work=work / "folds",
                                            workers=train.get("workers"), scheduler=train.get("scheduler"), log=log)
     summary = train_rig_model(spec, work / "train.parquet", work / "model.clamp-model", rows=cal.rows, rig=rig,

@@ -1,22 +1,28 @@
 """Cross-conformal scores of a campaign's labelled clamps, each scored by a model whose world was fitted without it.
 
-The campaign's clamps are split into ``folds`` (stratified by torque: the j-th clamp of every torque goes to fold
-j mod folds). For each fold the calibration is fitted again on the other clamps (:func:`.calibrate.calibrate_rows`:
+The campaign's clamps are split into ``folds`` by TORQUE (every clamp of a torque in the same fold; the sorted
+torques dealt out in turn), so that a fold's clamps sit at a torque its law fit never saw. Leaving out single
+clamps is not enough: the other clamps at the same torque pin the law there, so the left-out clamps look more
+typical than new clamps at the torques in between (measured on the rig study: the interval level fell from 0.85 to
+0.50 and the intervals covered 0.69 of the rig's new clamps at a stated 0.90). Left out by torque, the scores are
+those of clamps between measured torques or farther: at worst conservative.
+For each fold the calibration is fitted again on the other clamps (:func:`.calibrate.calibrate_rows`:
 law, scatter), that world's dataset generated through the FMU (``samples`` clamps, local or Dask, resumable in
 ``work``) and the rig's model family trained on it; the fold's clamps are then scored by that model
 (:class:`.recalibrate.CampaignScores`). Pooled, the scores are those of clamps new to the law that scored them,
 which :func:`.recalibrate.recalibrate_model` turns into the final model's levels.
 
-A campaign with fewer than :data:`MIN_CLAMPS` labelled clamps, or fewer than 2 folds, gets none (the levels then
-can only widen, and the bundle says why).
+A campaign with fewer than :data:`MIN_CLAMPS` labelled clamps, fewer than 2 torques or fewer than 2 folds gets
+none (the levels then can only widen, and the bundle says why).
 
 Example
 -------
->>> [sorted(f) for f in stratified_folds([("a", 1.0), ("b", 1.0), ("c", 5.0), ("d", 5.0), ("e", 9.0)], 2)]
-[['a', 'c', 'e'], ['b', 'd']]
+>>> [sorted(f) for f in torque_folds([("a", 1.0), ("b", 1.0), ("c", 5.0), ("d", 5.0), ("e", 9.0)], 2)]
+[['a', 'b', 'e'], ['c', 'd']]
 """
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 from typing import Callable
 
@@ -27,21 +33,22 @@ from .recalibrate import CampaignScores
 from .rig_model import RIG_FAMILIES, rig_spec_text
 from .scatter import first_sessions
 
-__all__ = ["stratified_folds", "cross_conformal_scores", "MIN_CLAMPS"]
+__all__ = ["torque_folds", "cross_conformal_scores", "MIN_CLAMPS"]
 
 #: labelled clamps below which no cross-conformal calibration is made (a 90 % level needs 9)
 MIN_CLAMPS = 9
 
 
-def stratified_folds(clamps: list[tuple[str, float]], folds: int) -> list[set[str]]:
-    """The clamp ids (id, torque) in ``folds`` folds, the j-th clamp of each torque in fold j mod folds."""
-    out: list[set[str]] = [set() for _ in range(folds)]
-    seen: dict[float, int] = {}
+def torque_folds(clamps: list[tuple[str, float]], folds: int) -> list[set[str]]:
+    """The clamp ids (id, torque) in at most ``folds`` folds by torque: the sorted distinct torques dealt out in
+    turn (torque j to fold j mod folds), every clamp with its torque."""
+    torques = sorted({round(float(t), 6) for _, t in clamps})
+    k = max(1, min(folds, len(torques)))
+    fold_of = {t: j % k for j, t in enumerate(torques)}
+    out: list[set[str]] = [set() for _ in range(k)]
     for cid, t in clamps:
-        j = seen.get(t, 0)
-        seen[t] = j + 1
-        out[j % folds].add(cid)
-    return [f for f in out if f]
+        out[fold_of[round(float(t), 6)]].add(cid)
+    return out
 
 
 def _fold_model(cal, name: str, j: int, samples: int, seed: int, work: Path, workers, scheduler, log):
@@ -54,6 +61,7 @@ def _fold_model(cal, name: str, j: int, samples: int, seed: int, work: Path, wor
     if spec.exists() and spec.read_text(encoding="utf-8") != text:       # another campaign's fold: anew
         for p in (spec, data):
             p.unlink(missing_ok=True)
+        shutil.rmtree(parts_dir(data), ignore_errors=True)
     spec.write_text(text, encoding="utf-8")
     resume = parts_dir(data).exists() or data.exists()
     generate(spec, data, workers=workers, scheduler=scheduler, resume=resume, progress=False,
@@ -68,11 +76,12 @@ def cross_conformal_scores(cal, *, name: str, folds: int, samples: int, seed: in
     what was done (folds with their clamps, or why nothing was)."""
     log = log or (lambda s: None)
     labelled = first_sessions(cal.rows)
-    if len(labelled) < MIN_CLAMPS or folds < 2:
-        return None, {"folds": 0, "note": f"{len(labelled)} labelled clamps and {folds} folds: no cross-conformal "
-                                          f"calibration (it needs {MIN_CLAMPS} clamps and 2 folds); the campaign can "
-                                          "only widen the simulated levels"}
-    parts = stratified_folds([(r.clamp, r.torque_nm) for r in labelled], folds)
+    n_torques = len({round(float(r.torque_nm), 6) for r in labelled})
+    if len(labelled) < MIN_CLAMPS or folds < 2 or n_torques < 2:
+        return None, {"folds": 0, "note": f"{len(labelled)} labelled clamps at {n_torques} torques and {folds} folds: "
+                                          f"no cross-conformal calibration (it needs {MIN_CLAMPS} clamps, 2 torques "
+                                          "and 2 folds); the campaign can only widen the simulated levels"}
+    parts = torque_folds([(r.clamp, r.torque_nm) for r in labelled], folds)
     work.mkdir(parents=True, exist_ok=True)
     pooled: dict[str, CampaignScores] = {}
     for j, ids in enumerate(parts):

@@ -24,10 +24,12 @@ True
 """
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 from typing import Callable
 
 from ..generate.run import generate
+from ..generate.spec import parse_spec
 from ..generate.storage import parts_dir
 from ..physics.rig_law import RigLaw
 from .false_alarm import check_threshold
@@ -49,14 +51,14 @@ def rig_pairs_spec_text(cal, *, name: str, samples: int, seed: int) -> tuple[str
     return rig_spec_text(law, name=f"{name} pairs", samples=samples, seed=seed, pairs=drift), drift, notes
 
 
-def measured_unchanged(cal, model) -> tuple[list[dict], list[str]]:
+def measured_unchanged(cal, model, install_range_nm: tuple[float, float]) -> tuple[list[dict], list[str]]:
     """The campaign's re-measured clamps as unchanged pairs answered by ``model``: per pair the clamp, the
-    sessions and the change statistic; and why a pair was left out."""
+    sessions and the change statistic; and why a pair was left out (a torque outside ``install_range_nm``, the
+    paired world's installation torques, N m)."""
     from ..errors import ClampError
     from ..predict_baseline import predict_with_baseline
 
-    law = getattr(model, "install_range_", None)
-    lo, hi = (7.5, 12.0) if law is None else (float(law[0]), float(law[1]))
+    lo, hi = install_range_nm
     by_clamp: dict = {}
     for r in cal.rows:
         by_clamp.setdefault(r.clamp, []).append(r)
@@ -99,6 +101,9 @@ def train_rig_baseline(cal, spec_text: str, work: Path, model_path: Path, *, rig
 
     log = log or (lambda s: None)
     spec, data = work / "pairs_spec.toml", work / "pairs.parquet"
+    if spec.exists() and spec.read_text(encoding="utf-8") != spec_text:   # another campaign's pairs: anew
+        data.unlink(missing_ok=True)
+        shutil.rmtree(parts_dir(data), ignore_errors=True)
     spec.write_text(spec_text, encoding="utf-8")
     resume = parts_dir(data).exists() or data.exists()
     summary = generate(spec, data, workers=workers, scheduler=scheduler, resume=resume, progress=False,
@@ -109,7 +114,8 @@ def train_rig_baseline(cal, spec_text: str, work: Path, model_path: Path, *, rig
         with threadpool_limits(1):
             models[d] = train_baseline(pairs, detector=d, log=log)
     detector, model = _choose(models)
-    measured, skipped = measured_unchanged(cal, model)
+    torque = parse_spec(spec_text, str(spec)).torque
+    measured, skipped = measured_unchanged(cal, model, (float(torque.low), float(torque.high)))
     check = check_threshold([p["change_statistic"] for p in measured], model.change_threshold_, model.false_alarm)
     model.change_threshold_ = float(check["threshold"])
     compared = {d: ((m.cv_ or {}).get("detection_rate_by_loss") or {}).get(DETECT_LOSS) for d, m in models.items()}

@@ -9,7 +9,9 @@ Per session, in the identified parameters' fit scales (:data:`classifier.physics
 * ``log zeta`` = log c - 0.5 log k + const: the damping's sigma is what remains of the repeatability of log zeta
   once the stiffness part is taken out;
 * ``alpha`` = b / m and ``F_c``: absolute repeatabilities, made relative by the median value of the re-measured
-  clamps (the drift of b and F_c is lognormal in the generator).
+  clamps (the drift of b and F_c is lognormal in the generator); where the spread is not below that median (the
+  friction of seated clamps sits at the identification's floor, 0 to 0.1 N between sessions of one clamp), the
+  drift cannot be measured there and the default world's is kept, with a note.
 
 Each sigma is the upper end of its repeatability interval (the campaign's few pairs can understate the drift, and
 a world too repeatable flags unchanged clamps of the rig: the confidently wrong answer), capped at the spec's
@@ -30,7 +32,7 @@ import math
 import numpy as np
 
 from ..generate.spec import PAIR_DEFAULTS
-from .identified import IdentifiedSession
+from .identified import SCALES, IdentifiedSession
 
 __all__ = ["pair_drift", "DEFAULT_DRIFT", "MAX_SIGMA"]
 
@@ -72,10 +74,17 @@ def pair_drift(repeatability: dict, rows: list[IdentifiedSession]) -> tuple[dict
         drift["stiffness_sigma"] = 2.0 * fn
     if zeta is not None:
         drift["damping_sigma"] = math.sqrt(max(zeta ** 2 - (fn or 0.0) ** 2, 0.0))
-    for name, key in (("alpha", "cubic_sigma"), ("F_c", "friction_sigma")):
+    for name, key, what in (("alpha", "cubic_sigma", "softening"), ("F_c", "friction_sigma", "friction")):
         up, scale = _upper(par.get(name)), _median_abs(again, name)
-        if up is not None and scale > 0:
-            drift[key] = up / scale
+        if up is None:
+            continue
+        if not scale > up:
+            notes.append(f"the {what} drift cannot be measured on these clamps: its session spread ({up:.3g} in "
+                         f"{SCALES[name][0]}'s unit) is not below their median value ({scale:.3g}; a parameter near "
+                         f"the identification's floor, e.g. the friction of seated clamps); the default world's "
+                         f"{DEFAULT_DRIFT[key]:g} is kept")
+            continue
+        drift[key] = up / scale
     for key, v in drift.items():
         if v > MAX_SIGMA:
             notes.append(f"the measured {key.split('_')[0]} drift ({v:.2f}) exceeds the generator's {MAX_SIGMA}: "

@@ -172,7 +172,8 @@ def run(work: Path, samples: int, test: int, workers: int, log=print, rig_name: 
            "truth_drift": truth_drift, "rig": rig_name}
     simulated, recalibrated = _rig_models(rig / "model.clamp-model", manifest)
     out["recalibration"] = recalibrated.info["rig_calibration"]["recalibration"]
-    oracle = _oracle(work, truth, prefix, samples, workers, log)
+    # the default world's oracle is the shipped model itself (trained on that world)
+    oracle = load_model(installed_model()) if rig_name == "default" else _oracle(work, truth, prefix, samples, workers, log)
     frames = {}
     for name, model in (("shipped model", load_model(installed_model())), ("rig model", simulated),
                         ("rig model, recalibrated", recalibrated), ("oracle", oracle)):

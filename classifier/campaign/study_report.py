@@ -29,7 +29,7 @@ def _rate(r: dict) -> str:
 
 def _single(r: dict) -> list[str]:
     lines = ["| figure (new clamps of the rig) | shipped model | rig model (levels of its simulated world) | "
-             "rig model (levels widened by the campaign) | oracle: the same model trained on the rig's TRUE world | "
+             "rig model (levels set again on the campaign) | oracle: the same model trained on the rig's TRUE world | "
              "ceiling: Bayes on the true parameters |", "|---|---|---|---|---|---|"]
     for label, key in _ROWS:
         lines.append(f"| {label} | {_fmt(r['shipped model'][key])} | {_fmt(r['rig model'][key])} | "
@@ -138,7 +138,9 @@ def report(r: dict) -> str:
               f"{_fmt(rc.get('old', {}).get('interval_level'))} -> {_fmt(rc.get('new', {}).get('interval_level'))} "
               f"({rc.get('interval_clamps')} clamps inside the law's range), set levels {rc.get('set_coverage')} "
               f"({', '.join(rc.get('thin_classes', [])) or 'no class'} too thin for a level of its own at 24 clamps); "
-              "the campaign can only widen a level (`campaign/recalibrate.py`).", "",
+              f"method: {r['recalibration'].get('method', 'widen only')}; for one campaign of this size the "
+              f"coverage lies in {rc.get('spread', ['-', '-'])[0]}-{rc.get('spread', ['-', '-'])[1]} (90 % of campaigns).",
+              "",
               "Scatter the campaign found (multiple of the default world's; the rig's truth: 0.33): " +
               ", ".join(f"{p} {_fmt(s, 2)} ({_fmt(ci[0], 2)}-{_fmt(ci[1], 2)})" if ci else f"{p} n/a"
                         for p, (s, ci) in r["scatter"].items()) + ".", ""]

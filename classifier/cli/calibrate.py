@@ -41,9 +41,10 @@ def add_parser(subparsers):
     p.add_argument("--samples", type=int, default=3000, metavar="N", help="samples of the rig's dataset (default 3000)")
     p.add_argument("--pairs", type=int, default=2500, metavar="P",
                    help="pairs of the rig's paired dataset for its baseline model (default 2500)")
-    p.add_argument("--folds", type=int, default=4, metavar="K",
-                   help="cross-conformal folds: each leaves its clamps out of the law fit, generates that world and "
-                        "trains a model to score them (default 4; 0: none, the campaign only widens the levels)")
+    p.add_argument("--folds", type=int, default=6, metavar="K",
+                   help="cross-conformal folds by torque: each leaves its torques' clamps out of the law fit, "
+                        "generates that world and trains a model to score them (default 6; 0: none, the campaign "
+                        "only widens the levels)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="generate on a Dask cluster (e.g. tcp://host:8786)")
     p.add_argument("--json", action="store_true", help="print the bundle's rig.json instead of the summary")
     p.set_defaults(func=cmd_calibrate, _parser=p)

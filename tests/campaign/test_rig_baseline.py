@@ -75,9 +75,12 @@ def test_the_repeatability_becomes_the_paired_worlds_drift_by_the_parameters_def
     assert math.isclose(drift["cubic_sigma"], 0.2 / 4.0)                 # median |alpha| of a, b: 4e10
     assert math.isclose(drift["friction_sigma"], 0.01 / 0.2)             # median F_c of a, b: 0.2 N
     assert drift["gain_sigma"] == DEFAULT_DRIFT["gain_sigma"] and notes == []
-    rep["parameters"]["F_c"] = _rep("F_c", 0.2)                          # 100 % of the friction: capped
+    rep["parameters"]["F_c"] = _rep("F_c", 0.2)                # a spread as large as the friction: not measurable
+    floor, notes = pair_drift(rep, rows)
+    assert floor["friction_sigma"] == DEFAULT_DRIFT["friction_sigma"] and "friction drift cannot be measured" in notes[0]
+    rep["parameters"]["zeta"] = _rep("zeta", 0.9)                       # a damping drift beyond the generator's
     capped, notes = pair_drift(rep, rows)
-    assert capped["friction_sigma"] == MAX_SIGMA and "exceeds the generator's" in notes[0]
+    assert capped["damping_sigma"] == MAX_SIGMA and any("exceeds the generator's" in n for n in notes)
 
 
 def test_a_measured_drift_is_recovered_by_the_repeat_sessions():
@@ -122,9 +125,10 @@ def test_a_session_of_a_drifting_clamp_is_its_assembly_times_lognormal_factors()
 
 
 def test_cross_conformal_scores_each_clamp_by_a_world_fitted_without_it():
-    """Four folds stratified by torque; each fold's model comes from a calibration that never saw the fold's
-    clamps; the pooled scores are those of every labelled clamp once, and they set the levels (closed form:
-    24 clamps, 20 inside the range at 90 % -> the ceil(21 x 0.9) = 19th smallest torque score)."""
+    """Folds by torque (6 torques in 3 folds: two torques each, every clamp with its torque); each fold's model
+    comes from a calibration that never saw the fold's torques; the pooled scores are those of every labelled
+    clamp once, and they set the levels (closed form: 24 clamps, 20 inside the range at 90 % -> the
+    ceil(21 x 0.9) = 19th smallest torque score)."""
     from classifier.campaign.calibrate import calibrate_rows
     from classifier.campaign.cross_conformal import cross_conformal_scores
     from classifier.campaign.recalibrate import recalibrate_model
@@ -148,12 +152,14 @@ def test_cross_conformal_scores_each_clamp_by_a_world_fitted_without_it():
                                       None, "fixed", np.ones(3) / 3, {})], coverage=0.9)
 
     cal = calibrate_rows(rows)
-    scores, done = cross_conformal_scores(cal, name="t", folds=4, samples=10, seed=1, work=Path("/nonexistent"),
+    scores, done = cross_conformal_scores(cal, name="t", folds=3, samples=10, seed=1, work=Path("/nonexistent"),
                                           fold_model=fold_model)
-    assert done["folds"] == 4 and all(len(f) == 6 for f in done["clamps"])
-    for fold, saw in zip(done["clamps"], seen):
-        assert not set(fold) & saw and len(saw) == 18            # the fold's clamps were not in its fit
-        assert sorted(float(c.split("-")[0][1:]) for c in fold) == [1.0, 2.0, 4.0, 6.0, 9.0, 12.0]
+    assert done["folds"] == 3 and all(len(f) == 8 for f in done["clamps"])
+    fold_torques = [sorted({float(c.split("-")[0][1:]) for c in fold}) for fold in done["clamps"]]
+    assert fold_torques == [[1.0, 6.0], [2.0, 9.0], [4.0, 12.0]]
+    for fold, saw, torques in zip(done["clamps"], seen, fold_torques):
+        assert not set(fold) & saw and len(saw) == 16            # the fold's clamps were not in its fit
+        assert not {r.torque_nm for r in rows if r.clamp in saw} & set(torques)     # nor any clamp of its torques
     sc = scores["f"]
     assert len(sc.torque) == 24 and sorted(sc.torque) == sorted(r.torque_nm for r in rows)
     final = TrainedModel([SetModel("f", ["x"], Shifted(), PredictiveCalibration.from_levels(0.9, 0.99, [0.99] * 3),
