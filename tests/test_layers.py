@@ -26,11 +26,12 @@ ALLOWED = {
     "predict": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol", "default_model"},
     "training_report": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol"},
     "studies": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol"},
-    "campaign": {"physics", "features", "fmu", "rig", "generate", "identify", "model"},
+    "campaign": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol", "default_model",
+                 "predict", "predict_baseline"},
     "predict_baseline": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol",
                          "default_model", "predict"},
     "demo": {"physics", "features", "fmu", "rig", "generate", "identify", "model", "protocol", "default_model",
-             "predict", "predict_baseline"},
+             "predict", "predict_baseline", "training_report"},
 }
 #: (file, imported part) pairs that break the rule today (issue 15 lists them); fix one, delete its line.
 KNOWN_DEBT: set[tuple[str, str]] = set()
