@@ -270,6 +270,8 @@ def load_model(path: str | os.PathLike) -> TrainedModel:
     except Exception as exc:
         raise ModelFileError(f"{path}: payload could not be loaded ({type(exc).__name__}: "
                              f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
+    if not isinstance(payload, dict):
+        raise ModelFileError(f"{path}: payload.skops: not a model payload ({type(payload).__name__})")
     if payload.get("format_version") != manifest["format_version"]:
         raise ModelFileError(f"{path}: manifest and payload disagree on the format version")
     try:
