@@ -19,8 +19,9 @@ from pathlib import Path
 PYTHON = sys.executable
 MUTMUT = str(Path(sys.executable).with_name("mutmut"))
 #: pytest options of every run: no cache, no gremlins plugin, doctests only where a module is named
-PYTEST_ARGS = ["-p", "no:cacheprovider", "-p", "no:gremlins", "-o", "addopts=", "--doctest-modules", "-x", "-q"]
-COPY = ["classifier", "tests", "datasets", "fmu_src", "pyproject.toml", "setup.py"]
+PYTEST_ARGS = ["-p", "no:cacheprovider", "-p", "no:gremlins", "-p", "benchmarks.mutation.fast_first", "-o", "addopts=",
+               "--doctest-modules", "-x", "-q"]
+COPY = ["classifier", "tests", "datasets", "fmu_src", "pyproject.toml", "setup.py", "benchmarks/mutation/fast_first.py"]
 
 
 def scratch_copy(root: Path, dest: Path) -> Path:
@@ -31,6 +32,7 @@ def scratch_copy(root: Path, dest: Path) -> Path:
         if src.is_dir():
             shutil.copytree(src, dest / name, ignore=ignore)
         elif src.exists():
+            (dest / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, dest / name)
     return dest
 
@@ -40,7 +42,7 @@ def _mutmut_config(module: str, tests: list[str]) -> str:
     q = lambda xs: "[" + ", ".join(json.dumps(x) for x in xs) + "]"       # noqa: E731
     return (f"\n[tool.mutmut]\nsource_paths = [\"classifier\"]\nonly_mutate = {q([module])}\n"
             f"pytest_add_cli_args_test_selection = {q(tests)}\n"
-            f"pytest_add_cli_args = {q(PYTEST_ARGS)}\nalso_copy = [\"datasets\", \"fmu_src\"]\n")
+            f"pytest_add_cli_args = {q(PYTEST_ARGS)}\nalso_copy = [\"datasets\", \"fmu_src\", \"benchmarks\"]\n")
 
 
 def run_mutmut(work: Path, module: str, tests: list[str], env: dict, max_children: int) -> dict:
