@@ -321,3 +321,133 @@ def test_check_array_and_level_directly():
 def test_limits_as_documented():
     assert fv.MAX_MAGNITUDE == 1e12 and fv.MIN_SCALE == 1e-12
     assert fv.GUARD_VECTORS == ("low", "high", "scale", "center", "mean_z")
+
+
+# --- a baseline model's state (check_baseline) on a stand-in with a real guard and torque estimator ----------
+
+class Width:
+    def __init__(self, n):
+        self.n_features_in_ = n
+
+
+class Cal:
+    coverage, interval_level_, set_levels_ = 0.9, 0.9, [0.1, 0.5, 0.8]
+
+
+def baseline_state():
+    from types import SimpleNamespace
+
+    from classifier.model.ood import DomainGuard
+    from classifier.model.torque_model import TorqueBinClassifier
+
+    X = np.random.default_rng(0).normal(size=(60, 2))
+    return SimpleNamespace(
+        input_names=["a", "b"], coverage=0.9, false_alarm=0.02, calibration_=Cal(),
+        distribution_=TorqueBinClassifier(None).fit(X, np.full(60, 5.0)),           # one bin: "constant"
+        class_prior_=np.array([0.2, 0.3, 0.5]), guard_=DomainGuard().fit(X, ["a", "b"]),
+        loss_models_=[Width(2), Width(2), Width(2)], change_model_=None, change_columns_=None,
+        change_threshold_=0.4, loss_widen_nm_=0.1, prior_loosened_=0.3)
+
+
+BASE_MANIFEST = {"inputs": ["a", "b"]}
+P = "payload.skops"
+
+
+def _b(**changes):
+    def change(m):
+        for k, v in changes.items():
+            setattr(m, k, v)
+    return change
+
+
+@pytest.mark.parametrize("change, manifest, message", [
+    (None, {}, "manifest.json inputs: missing or not a list of names"),
+    (None, {"inputs": []}, "manifest.json inputs: missing or not a list of names"),
+    (None, {"inputs": "ab"}, "manifest.json inputs: missing or not a list of names"),
+    (None, {"inputs": ["a", 2]}, "manifest.json inputs: missing or not a list of names"),
+    (None, {"inputs": ["b", "a"]}, f"{P} inputs: not the manifest's inputs"),
+    (_b(input_names=None), None, f"{P} view/columns: not a baseline model's (TypeError)"),
+    (_b(coverage=1.0), None, f"{P} coverage: 1.0 is outside (0, 1)"),
+    (_b(false_alarm=0.0), None, f"{P} false_alarm: 0.0 is outside (0, 1)"),
+    (_b(false_alarm=None), None, f"{P} false_alarm: None is not a number"),
+    (_b(calibration_=None), None, f"{P} calibration_.coverage: None is not a number"),
+    (_b(guard_=None), None, f"{P} guard_: not a domain guard (AttributeError)"),
+    (_b(distribution_=None), None, f"{P} distribution_: not a torque-bin model (AttributeError)"),
+    (_b(class_prior_=np.array([0.5, 0.5])), None, f"{P} class_prior_: shape (2,), expected (3,)"),
+    (_b(class_prior_=None), None, f"{P} class_prior_: dtype object, expected float"),
+    (_b(loss_models_=[Width(2)] * 2), None, f"{P} loss_models_: expected 3 quantile models"),
+    (_b(loss_models_=(Width(2),) * 3), None, f"{P} loss_models_: expected 3 quantile models"),
+    (_b(loss_models_=[Width(2), Width(3), Width(2)]), None,
+     f"{P} loss_models_[1]: takes 3 inputs, the manifest lists 2"),
+    (_b(loss_models_=[Width(2), Width(2), object()]), None,
+     f"{P} loss_models_[2]: takes None inputs, the manifest lists 2"),
+    (_b(change_model_=Width(3)), None, f"{P} change_model_: takes 3 inputs, the manifest lists 2"),
+    (_b(change_model_=Width(2), change_columns_=[1]), None, f"{P} change_model_: takes 2 inputs, the manifest lists 1"),
+    (_b(change_model_=Width(1), change_columns_=[2]), None,
+     f"{P} change_columns_: [2] is not a list of distinct input indices below 2"),
+    (_b(change_model_=Width(1), change_columns_=[-1]), None,
+     f"{P} change_columns_: [-1] is not a list of distinct input indices below 2"),
+    (_b(change_model_=Width(2), change_columns_=[1, 1]), None,
+     f"{P} change_columns_: [1, 1] is not a list of distinct input indices below 2"),
+    (_b(change_model_=Width(0), change_columns_=[]), None,
+     f"{P} change_columns_: [] is not a list of distinct input indices below 2"),
+    (_b(change_model_=Width(1), change_columns_=["0"]), None,
+     f"{P} change_columns_: ['0'] is not a list of distinct input indices below 2"),
+    (_b(change_model_=Width(1), change_columns_="0"), None,
+     f"{P} change_columns_: '0' is not a list of distinct input indices below 2"),
+    (_b(change_threshold_=float("nan")), None, f"{P} change_threshold_: nan is not a number"),
+    (_b(loss_widen_nm_=True), None, f"{P} loss_widen_nm_: True is not a number"),
+    (_b(prior_loosened_="0.3"), None, f"{P} prior_loosened_: '0.3' is not a number"),
+    (_b(prior_loosened_=None), None, f"{P} prior_loosened_: None is not a number"),
+])
+def test_baseline_state_refusals(change, manifest, message):
+    m = baseline_state()
+    if change:
+        change(m)
+    with pytest.raises(Invalid) as err:
+        fv.check_baseline(BASE_MANIFEST if manifest is None else manifest, m)
+    assert str(err.value) == message
+
+
+def test_baseline_state_accepted():
+    m = baseline_state()
+    fv.check_baseline(BASE_MANIFEST, m)
+    for change in (_b(change_model_=Width(1), change_columns_=[1]), _b(change_model_=Width(2), change_columns_=(0, 1)),
+                   _b(change_model_=Width(1), change_columns_=[np.int64(0)]), _b(change_model_=Width(2)),
+                   _b(change_threshold_=np.inf), _b(loss_widen_nm_=np.float64(0.2)), _b(prior_loosened_=0),
+                   _b(calibration_=type("C", (), {"coverage": 0.5, "interval_level_": 0.9, "set_levels_": None})),):
+        m = baseline_state()
+        change(m)
+        if getattr(m.calibration_, "set_levels_", 1) is None:
+            with pytest.raises(Invalid, match="set_levels: expected 3 levels, found \\[\\]"):
+                fv.check_baseline(BASE_MANIFEST, m)
+            continue
+        fv.check_baseline(BASE_MANIFEST, m)
+    m = baseline_state()
+    m.coverage = 2.0
+    with pytest.raises(Invalid) as err:
+        fv.check_baseline(BASE_MANIFEST, m, part="B.skops")
+    assert str(err.value) == "B.skops coverage: 2.0 is outside (0, 1)"
+
+
+def test_baseline_state_with_a_real_torque_estimator():
+    from classifier.model.torque_model import TorqueBinClassifier, distribution_families
+
+    rng = np.random.default_rng(1)
+    t = np.exp(rng.uniform(np.log(0.5), np.log(12), 120))
+    X = np.column_stack([np.log(t), rng.normal(size=120)])
+    m = baseline_state()
+    m.distribution_ = TorqueBinClassifier(distribution_families()["logistic"]).fit(X, t)
+    fv.check_baseline(BASE_MANIFEST, m)
+    m.distribution_ = TorqueBinClassifier(distribution_families()["logistic"]).fit(X[:, :1], t)
+    with pytest.raises(Invalid) as err:
+        fv.check_baseline(BASE_MANIFEST, m)
+    assert str(err.value) == f"{P} distribution_.mean: shape (1,), expected (2,)"
+    m.distribution_ = TorqueBinClassifier(None)
+    m.distribution_.smoothing, m.distribution_.bins_, m.distribution_.bin_prior_ = 0.01, [3], np.full(14, 1 / 14)
+    m.distribution_.estimator_ = Width(2)                       # no numpy path (a tree model): its width checked
+    fv.check_baseline(BASE_MANIFEST, m)
+    m.distribution_.estimator_ = Width(5)
+    with pytest.raises(Invalid) as err:
+        fv.check_baseline(BASE_MANIFEST, m)
+    assert str(err.value) == f"{P} distribution_: takes 5 inputs, the manifest lists 2"
