@@ -451,3 +451,58 @@ def test_baseline_state_with_a_real_torque_estimator():
     with pytest.raises(Invalid) as err:
         fv.check_baseline(BASE_MANIFEST, m)
     assert str(err.value) == f"{P} distribution_: takes 5 inputs, the manifest lists 2"
+
+
+# --- the skops payload's fitted sets (check_set_models) ------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def fitted_sets(synthetic_model, tmp_path_factory):
+    from classifier.model.persistence import read_manifest, save_model
+
+    path = save_model(synthetic_model, tmp_path_factory.mktemp("sets") / "m.clamp-model")
+    return read_manifest(path), synthetic_model.set_models
+
+
+def test_fitted_sets_against_the_manifest(fitted_sets):
+    man, sets = fitted_sets
+    assert fv.check_set_models(man, sets) is None
+    with pytest.raises(Invalid) as err:
+        fv.check_set_models(man, sets[:1])
+    assert str(err.value) == "payload.skops: 1 feature sets, the manifest has 2"
+    with pytest.raises(Invalid) as err:
+        fv.check_set_models(man, sets * 2, part="P")
+    assert str(err.value) == "P: 4 feature sets, the manifest has 2"
+
+
+def test_a_fitted_set_with_wrong_arrays_names_the_set(fitted_sets):
+    man, sets = fitted_sets
+    s = copy.copy(sets[0])
+    s.class_prior = np.array([0.5, 0.5])
+    with pytest.raises(Invalid) as err:
+        fv.check_set_models(man, [s, sets[1]])
+    assert str(err.value) == "payload.skops set two_level_hysteresis: s0.class_prior: shape (2,), expected (3,)"
+    s.class_prior = sets[0].class_prior
+    s.calibration = None
+    with pytest.raises(Invalid) as err:
+        fv.check_set_models(man, [s, sets[1]], part="P")
+    assert str(err.value) == ("P set two_level_hysteresis: not a fitted feature set (AttributeError: 'NoneType' "
+                              "object has no attribute 'coverage')")
+
+
+def test_a_set_without_numpy_path_has_its_input_width_checked(fitted_sets):
+    from classifier.model.torque_model import TorqueBinClassifier
+
+    man, sets = fitted_sets
+    p = len(sets[1].features)
+    for width, ok in ((p, True), (p + 1, False), (None, True)):
+        s = copy.copy(sets[1])
+        d = TorqueBinClassifier(None)
+        d.smoothing, d.bins_, d.bin_prior_ = 0.01, np.array([2, 3]), np.full(14, 1 / 14)
+        d.estimator_ = Width(width) if width is not None else type("NoWidth", (), {})()
+        s.distribution = d
+        if ok:
+            fv.check_set_models(man, [sets[0], s])
+            continue
+        with pytest.raises(Invalid) as err:
+            fv.check_set_models(man, [sets[0], s])
+        assert str(err.value) == f"payload.skops set one_level_peak: the estimator takes {p + 1} features, the set has {p}"
