@@ -33,12 +33,9 @@ MODULES: dict[str, list[str]] = {
                                     "classifier/rig/sweep_law.py"],
     "classifier/rig/units.py": ["tests/rig/test_units_table.py", "tests/rig/test_bad_input.py",
                                 "classifier/rig/units.py"],
-    "classifier/model/persistence.py": ["tests/model/test_persistence.py", "tests/model/test_persistence_refusals.py",
-                                        "tests/model/test_persistence_numpy.py",
-                                        "tests/hostile/test_model_validation.py"],
+    "classifier/model/persistence.py": ["tests/model/test_persistence.py", "tests/model/test_persistence_refusals.py"],
     "classifier/model/file_validation.py": ["tests/model/test_file_validation.py",
                                             "tests/hostile/test_model_validation.py",
-                                            "tests/model/test_persistence_numpy.py",
                                             "classifier/model/file_validation.py"],
 }
 
