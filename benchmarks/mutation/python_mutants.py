@@ -141,10 +141,21 @@ def run_module(root: Path, work: Path, module: str, tests: list[str], max_childr
     """Both passes on one module; seconds of each."""
     env = {**os.environ, "PYTHONPATH": str(work), "CLAMP_FMU_DIR": str(root / "build" / "fmus"),
            "MPLBACKEND": "Agg"}
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), children_cpu()
     mm = run_mutmut(work, module, tests, {**env, "PYTHONPATH": "."}, max_children)   # mutmut runs in mutants/
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), children_cpu()
     const = run_constants(work, module, tests, env)
-    t2 = time.perf_counter()
+    t2, c2 = time.perf_counter(), children_cpu()
     return {"module": module, "tests": tests, "mutmut": mm, "constants": const,
-            "seconds": {"mutmut": round(t1 - t0, 1), "constants": round(t2 - t1, 1)}}
+            "seconds": {"mutmut": round(t1 - t0, 1), "constants": round(t2 - t1, 1)},
+            "cpu_seconds": {"mutmut": round(c1 - c0, 1), "constants": round(c2 - c1, 1)},
+            "load_average": round(os.getloadavg()[0], 1)}
+
+
+def children_cpu() -> float:
+    """CPU seconds (user + system) of every finished child process and its descendants so far: unlike wall
+    time, it hardly depends on how many other jobs share the machine."""
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime

@@ -44,13 +44,15 @@ def _section(title: str, res: dict, equivalent: dict, import_time: dict) -> list
 
 def markdown(results: dict, equivalent: dict, header: list[str], import_time: dict | None = None) -> str:
     """The whole report: a summary table, then one section per module (and one for the C model)."""
-    rows = ["| module | mutants | equivalent | killed | survived | score | seconds |", "|---|---|---|---|---|---|---|"]
+    rows = ["| module | mutants | equivalent | killed | survived | score | wall s | CPU s |",
+            "|---|---|---|---|---|---|---|---|"]
     sections = []
     for name, res in sorted(results.items()):
         status = {**res["mutmut"]["status"], **res["constants"]["status"]} if "mutmut" in res else res["status"]
         s = score(status, equivalent, import_time)
         secs = sum(res["seconds"].values()) if isinstance(res.get("seconds"), dict) else 0.0
+        cpu = sum(res["cpu_seconds"].values()) if isinstance(res.get("cpu_seconds"), dict) else None
         rows.append(f"| `{name}` | {s['total']} | {s['equivalent']} | {s['killed']} | {len(s['survived'])} | "
-                    f"{100 * s['score']:.1f} % | {secs:.0f} |")
+                    f"{100 * s['score']:.1f} % | {secs:.0f} | {'-' if cpu is None else f'{cpu:.0f}'} |")
         sections += _section(f"`{name}`", res, equivalent, import_time or {})
     return "\n".join(header + ["", "## Scores", ""] + rows + ["", "## Per module", ""] + sections) + "\n"
