@@ -46,10 +46,14 @@ C_TESTS: list[str] = ["tests/fmu/test_sweep_hold.py", "tests/fmu/test_steady_sta
 #: mutant name -> why it is equivalent (re-check after the module changes: mutmut numbers its mutants per
 #: function, so an edit can renumber them)
 EQUIVALENT: dict[str, str] = {
-    "classifier.severity.x_severity_of__mutmut_17":
+    "classifier.severity.x_severity_of__mutmut_2":
         "np.asarray(SEVERITIES, dtype=None): the same names as numpy str_ instead of Python str objects",
-    "classifier.severity.x_severity_of__mutmut_19":
-        "np.asarray(SEVERITIES) without dtype: as _17",
+    "classifier.severity.x_severity_of__mutmut_4":
+        "np.asarray(SEVERITIES) without dtype: as _2",
+    "classifier.model.torque_model.x_distribution_families__mutmut_11":
+        "LogisticRegression without C=1.0: 1.0 is scikit-learn's default",
+    "classifier.model.torque_model.xǁTorqueBinClassifierǁfit__mutmut_12":
+        ".astype(None): numpy reads dtype None as float64, the same as float",
     **{f"classifier.features.x_zeta_from_peak__mutmut_{i}": "the damping-above-2 branch is dead code: the closed "
        "form's peak at damping 2 is 1.047 < 1.05, so every t that passes the first check exceeds it; moving hi "
        "to 3 or the branch's comparison or its NaN changes nothing" for i in (13, 16, 18, 19, 20)},
