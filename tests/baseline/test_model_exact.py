@@ -232,7 +232,6 @@ def test_predict_with_missing_inputs():
 
 # --- a tiny fit --------------------------------------------------------------------------------------------
 
-@pytest.fixture(scope="module")
 def tiny():
     f = pairs(130, 1)
     bad = pairs(2, 9).assign(sample=[130, 131])
@@ -245,7 +244,17 @@ def tiny():
     return m, f, lines
 
 
-def test_fit_counts_and_ranges(tiny):
+def test_a_tiny_fit():
+    """One fit of 130 pairs (plus 2 dropped), checked whole: one test, so that every check runs against each
+    mutant of the fit (mutmut credits a shared fixture only to the first test that uses it)."""
+    fit = tiny()
+    _fit_counts_and_ranges(fit)
+    _fit_torque_model(fit)
+    _fit_loss_interval_and_change_threshold_by_rank(fit)
+    _fit_cv_record_and_log(fit)
+
+
+def _fit_counts_and_ranges(tiny):
     m, f, _ = tiny
     assert (m.dropped_, m.n_, m.n_unchanged_) == (2, 130, int(f["unchanged"].sum()))
     assert m.install_range_ == (f["torque_install"].min(), f["torque_install"].max())
@@ -257,7 +266,7 @@ def test_fit_counts_and_ranges(tiny):
     assert m.guard_.feature_names_ == COLS and m.guard_.center_.shape == (2,)
 
 
-def test_fit_torque_model(tiny):
+def _fit_torque_model(tiny):
     m, f, _ = tiny
     assert m.family_ == "logistic" and list(m.family_scores_) == ["logistic"]
     assert isinstance(m.distribution_, TorqueBinClassifier)
@@ -270,7 +279,7 @@ def test_fit_torque_model(tiny):
     assert m.family_scores_["logistic"] == pytest.approx(want, rel=1e-12)
 
 
-def test_fit_loss_interval_and_change_threshold_by_rank(tiny):
+def _fit_loss_interval_and_change_threshold_by_rank(tiny):
     m, f, _ = tiny
     loss = f["preload_loss"].to_numpy()
     q = m.oof_["loss"]
@@ -288,7 +297,7 @@ def test_fit_loss_interval_and_change_threshold_by_rank(tiny):
     assert math.isfinite(m.change_threshold_)
 
 
-def test_fit_cv_record_and_log(tiny):
+def _fit_cv_record_and_log(tiny):
     m, _, lines = tiny
     assert m.cv_["false_alarm_rate"] == pytest.approx(
         float(np.mean(m.oof_change_[m.oof_change_ > -np.inf][tiny[1]["unchanged"].to_numpy().astype(bool)]

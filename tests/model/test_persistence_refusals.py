@@ -308,8 +308,11 @@ def test_a_payload_set_that_is_not_a_fitted_set(tmp_path, parts):
 
 # --- what a good file carries ------------------------------------------------------------------------------
 
-def test_saved_manifest_as_documented(synthetic_model, saved):
+def test_saved_manifest_as_documented(synthetic_model, tmp_path):
+    """Saved here, not read from the module's fixture: mutmut credits a fixture's calls to the first test only."""
     import hashlib
+
+    saved = save_model(synthetic_model, tmp_path / "m.clamp-model")
 
     with zipfile.ZipFile(saved) as z:
         assert sorted(z.namelist()) == ["manifest.json", "payload.skops", "predict.json", "predict.npz"]
