@@ -128,3 +128,12 @@ IMPORT_TIME: dict[str, str] = {
     "classifier.features.x__per_level": "builds FEATURES (names, units, descriptions); every "
                                    "feature test reads features by these names, units and descriptions are not tested",
 }
+
+_S = "classifier.model.persistence."
+EQUIVALENT.update({
+    _S + "x__read_numpy_part__mutmut_11": 'the arrays\' part name dropped: check_numpy_part\'s default is the same '
+        '"predict.npz"',
+    _S + "x__untrusted_names__mutmut_12": 'getattr(exc, "args", None): every exception has args, the default is '
+        "never used",
+    _S + "x__untrusted_names__mutmut_15": "getattr(exc, \"args\") without default: as _12",
+})

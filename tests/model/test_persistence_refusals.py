@@ -223,6 +223,10 @@ class Intruder:
     """A type no model file may contain."""
 
 
+class Stowaway:
+    """Another."""
+
+
 def test_untrusted_type_named(tmp_path, parts):
     def inject(obj):
         obj["set_models"][0]["guard"] = Intruder()
@@ -367,10 +371,12 @@ def test_save_refuses_an_untrusted_type_and_writes_nothing(synthetic_model, tmp_
     m = copy.copy(synthetic_model)
     m.set_models = [copy.copy(s) for s in synthetic_model.set_models]
     m.set_models[0].guard = Intruder()
+    m.set_models[1].guard = Stowaway()
     out = tmp_path / "u.clamp-model"
     with pytest.raises(ModelFileError) as err:
         save_model(m, out)
-    assert str(err.value) == f"the model contains types not on TRUSTED_TYPES: {__name__}.Intruder"
+    assert str(err.value) == (f"the model contains types not on TRUSTED_TYPES: {__name__}.Intruder, "
+                              f"{__name__}.Stowaway")
     assert list(tmp_path.iterdir()) == []
 
 
@@ -444,6 +450,23 @@ def test_numpy_part_invalid_names_the_part(tmp_path, parts):
     meta["coverage"] = 1.5
     p = mf.write(tmp_path / "v.clamp-model", {**parts, "predict.json": json.dumps(meta).encode()})
     assert _refusal(load_predictor, p) == f"{p}: predict.json coverage: 1.5 is outside (0, 1)"
+    arrays = mf.arrays(parts["predict.npz"])
+    arrays["s0.low"] = arrays["s0.low"][:2]
+    p = mf.write(tmp_path / "a.clamp-model", {**parts, "predict.npz": mf.npz_bytes(arrays)})
+    n = len(json.loads(parts["predict.json"])["sets"][0]["features"])
+    assert _refusal(load_predictor, p) == f"{p}: predict.npz s0.low: shape (2,), expected ({n},)"
+
+
+def test_a_long_numpy_part_error_is_cut_at_160_characters(tmp_path, parts):
+    import io
+
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w") as z:
+        z.writestr("n" * 300 + ".txt", b"x")
+    p = mf.write(tmp_path / "n.clamp-model", {**parts, "predict.npz": buf.getvalue()})
+    head = f"{p}: the numpy part could not be read (ValueError: "
+    full = "member '" + "n" * 300 + ".txt' is not a .npy array"
+    assert _refusal(load_predictor, p) == head + full[:160] + ")"
 
 
 def test_numpy_path_when_every_set_has_one(saved):
@@ -456,6 +479,9 @@ def test_the_maintenance_command_adds_the_numpy_part(tmp_path, parts, capsys):
     old = {k: v for k, v in parts.items() if k not in ("predict.json", "predict.npz")}
     p = mf.write(tmp_path / "old.clamp-model", _manifest(old, lambda m: m.pop("numpy_sha256")))
     assert load_predictor(p).prediction_path.startswith("skops")
+    with pytest.raises(SystemExit):
+        persistence.main(["--help"])
+    assert "rewrite model files with their numpy part (load" in " ".join(capsys.readouterr().out.split())
     assert persistence.main([str(p)]) == 0
     assert capsys.readouterr().out == f"{p}: numpy part written\n"
     assert load_predictor(p).prediction_path == "numpy"
