@@ -64,6 +64,19 @@ def run_mutmut(work: Path, module: str, tests: list[str], env: dict, max_childre
     return {"status": status, "diffs": _diffs(work, module, names, env)}
 
 
+def partial_mutmut(work: Path, module: str) -> dict:
+    """The mutmut results so far of a run still going (or stopped) in the scratch copy ``work``: the mutants
+    tested, their diffs; ``not_run`` counts the others (left out of the score)."""
+    from mutmut.stats import status_by_exit_code
+
+    codes = json.loads((work / "mutants" / (module + ".meta")).read_text())["exit_code_by_key"]
+    status = {k: status_by_exit_code[v] for k, v in codes.items() if v is not None}
+    names = [n for n, st in status.items() if st not in ("killed", "caught by type check", "timeout")]
+    env = {**os.environ, "PYTHONPATH": "."}
+    return {"status": status, "diffs": _diffs(work, module, names, env),
+            "not_run": sum(v is None for v in codes.values())}
+
+
 _DIFFS = """import json, sys
 from mutmut.mutation.diff_apply import get_diff_for_mutant
 out = {}

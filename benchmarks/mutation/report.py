@@ -27,6 +27,10 @@ def _section(title: str, res: dict, equivalent: dict, import_time: dict) -> list
     s = score(status, equivalent, import_time)
     out = [f"### {title}", "", f"{s['killed']} of {s['total'] - s['equivalent']} non-equivalent mutants killed "
            f"(**{100 * s['score']:.1f} %**); {s['equivalent']} equivalent.", ""]
+    not_run = res.get("mutmut", {}).get("not_run")
+    if not_run:
+        out += [f"A partial run: {not_run} mutants were not run when it was stopped (the slowest by mutmut's "
+                "estimate; the score is over those run), and no constants pass.", ""]
     if s["import"]:
         funcs = sorted({k.rsplit("__mutmut_", 1)[0] for k in s["import"]})
         out += [f"Left out, import-time code ({len(s['import'])} mutants): "
@@ -53,6 +57,6 @@ def markdown(results: dict, equivalent: dict, header: list[str], import_time: di
         secs = sum(res["seconds"].values()) if isinstance(res.get("seconds"), dict) else 0.0
         cpu = sum(res["cpu_seconds"].values()) if isinstance(res.get("cpu_seconds"), dict) else None
         rows.append(f"| `{name}` | {s['total']} | {s['equivalent']} | {s['killed']} | {len(s['survived'])} | "
-                    f"{100 * s['score']:.1f} % | {secs:.0f} | {'-' if cpu is None else f'{cpu:.0f}'} |")
+                    f"{100 * s['score']:.1f} %{' (partial)' if res.get('partial') else ''} | {secs:.0f} | {'-' if cpu is None else f'{cpu:.0f}'} |")
         sections += _section(f"`{name}`", res, equivalent, import_time or {})
     return "\n".join(header + ["", "## Scores", ""] + rows + ["", "## Per module", ""] + sections) + "\n"

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from .c_mutants import run_c
 from .modules import C_TESTS, EQUIVALENT, IMPORT_TIME, MODULES
-from .python_mutants import run_module, scratch_copy
+from .python_mutants import partial_mutmut, run_module, scratch_copy
 from .report import markdown, score
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -40,10 +40,18 @@ def main(argv=None) -> int:
     ap.add_argument("--merge", type=Path, action="append", default=[],
                     help="results of another run to fold in (runs in parallel keep separate result files)")
     ap.add_argument("--report-only", action="store_true", help="write the report from the results, run nothing")
+    ap.add_argument("--partial", nargs=2, metavar=("SCRATCH", "MODULE"), help="fold in the mutmut results so far "
+                    "of a run of MODULE still going (or stopped) in the scratch copy SCRATCH (no constants pass)")
     a = ap.parse_args(argv)
     results = json.loads(a.results.read_text()) if a.results.is_file() else {}
     for other in a.merge:
         results.update(json.loads(other.read_text()))
+    if a.partial:
+        work, m = Path(a.partial[0]), a.partial[1]
+        results[m] = {"module": m, "tests": MODULES[m], "mutmut": partial_mutmut(work, m),
+                      "constants": {"status": {}, "diffs": {}}, "seconds": {}, "partial": True}
+        _save(a, results)
+        return 0
     if a.report_only:
         _save(a, results)
         return 0
