@@ -136,4 +136,8 @@ EQUIVALENT.update({
     _S + "x__untrusted_names__mutmut_12": 'getattr(exc, "args", None): every exception has args, the default is '
         "never used",
     _S + "x__untrusted_names__mutmut_15": "getattr(exc, \"args\") without default: as _12",
+    **{_S + f"x_save_model__mutmut_{i}": "the temporary file's name: any name beside the target behaves the same "
+       "(renamed into place, or removed on failure)" for i in (63, 64)},
+    **{_S + f"x_save_model__mutmut_{i}": "the manifest's layout in the file (indentation, key order): the same "
+       "JSON to every reader" for i in (78, 79, 81, 82, 83, 84)},
 })

@@ -506,3 +506,30 @@ def test_a_set_without_numpy_path_has_its_input_width_checked(fitted_sets):
         with pytest.raises(Invalid) as err:
             fv.check_set_models(man, [sets[0], s])
         assert str(err.value) == f"payload.skops set one_level_peak: the estimator takes {p + 1} features, the set has {p}"
+
+
+def test_a_fitted_set_with_wrong_levels_names_the_set_and_the_field(fitted_sets):
+    from classifier.model.predictive import PredictiveCalibration
+
+    man, sets = fitted_sets
+    s = copy.copy(sets[0])
+    s.calibration = PredictiveCalibration.from_levels(0.9, 0.9, [1.5, 0.5, 0.8])
+    with pytest.raises(Invalid) as err:
+        fv.check_set_models(man, [s, sets[1]])
+    assert str(err.value) == ("payload.skops set two_level_hysteresis: sets[0].calibration.set_levels[0]: 1.5 is "
+                              "outside [0, 1]")
+
+
+def test_a_long_error_of_a_fitted_set_is_cut_at_120_characters(fitted_sets):
+    class Broken:
+        @property
+        def coverage(self):
+            raise RuntimeError("word " * 60)
+
+    man, sets = fitted_sets
+    s = copy.copy(sets[0])
+    s.calibration = Broken()
+    with pytest.raises(Invalid) as err:
+        fv.check_set_models(man, [s, sets[1]])
+    assert str(err.value) == ("payload.skops set two_level_hysteresis: not a fitted feature set (RuntimeError: "
+                              + ("word " * 60).strip()[:120] + ")")

@@ -399,6 +399,17 @@ def test_a_failed_write_leaves_the_old_file_and_no_part(synthetic_model, saved, 
     assert sorted(x.name for x in tmp_path.iterdir()) == ["m.clamp-model"]
 
 
+def test_a_write_that_fails_before_the_file_exists_keeps_its_error(synthetic_model, tmp_path, monkeypatch):
+    """The clean-up of a write that never created its temporary file must not hide the write's own error."""
+    def refuse(*a, **k):
+        raise OSError("no space for the zip")
+
+    monkeypatch.setattr(zipfile, "ZipFile", refuse)
+    with pytest.raises(OSError) as err:
+        save_model(synthetic_model, tmp_path / "m.clamp-model")
+    assert str(err.value) == "no space for the zip" and list(tmp_path.iterdir()) == []
+
+
 # --- the numpy part ----------------------------------------------------------------------------------------
 
 def test_numpy_members_listed_but_absent_or_damaged(tmp_path, parts):
