@@ -77,6 +77,22 @@ def partial_mutmut(work: Path, module: str) -> dict:
             "not_run": sum(v is None for v in codes.values())}
 
 
+def recheck(root: Path, work: Path, module: str, tests: list[str], names: list[str]) -> dict[str, str]:
+    """Mutants of a stopped run (scratch copy ``work``) run again, one pytest each, against the checkout's
+    current tests (copied over the run's): {name: "killed" or "survived"} (mutmut's trampoline switches the
+    mutant on from ``MUTANT_UNDER_TEST``)."""
+    dest = work / "mutants" / "tests"
+    shutil.rmtree(dest, ignore_errors=True)
+    shutil.copytree(root / "tests", dest, ignore=shutil.ignore_patterns("__pycache__"))
+    env = {**os.environ, "PYTHONPATH": ".", "MPLBACKEND": "Agg", "CLAMP_FMU_DIR": str(root / "build" / "fmus")}
+    out = {}
+    for n in names:
+        r = subprocess.run(["nice", "-n", "15", PYTHON, "-m", "pytest", *PYTEST_ARGS, *tests], cwd=work / "mutants",
+                           env={**env, "MUTANT_UNDER_TEST": n}, capture_output=True, text=True, timeout=900)
+        out[n] = "killed" if r.returncode == 1 else "survived" if r.returncode == 0 else f"exit {r.returncode}"
+    return out
+
+
 _DIFFS = """import json, sys
 from mutmut.mutation.diff_apply import get_diff_for_mutant
 out = {}

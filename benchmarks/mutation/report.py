@@ -27,6 +27,11 @@ def _section(title: str, res: dict, equivalent: dict, import_time: dict) -> list
     s = score(status, equivalent, import_time)
     out = [f"### {title}", "", f"{s['killed']} of {s['total'] - s['equivalent']} non-equivalent mutants killed "
            f"(**{100 * s['score']:.1f} %**); {s['equivalent']} equivalent.", ""]
+    again = res.get("mutmut", {}).get("rechecked", {})
+    if again:
+        killed = sorted(k.rsplit(".", 1)[-1] for k, v in again.items() if v in KILLED)
+        out += [f"{len(again)} survivors of the run were run again against tests added after it "
+                f"(`--recheck`): {len(killed)} killed ({', '.join(killed) or 'none'}).", ""]
     not_run = res.get("mutmut", {}).get("not_run")
     if not_run:
         out += [f"A partial run: {not_run} mutants were not run when it was stopped (the slowest by mutmut's "

@@ -20,8 +20,8 @@ from pathlib import Path
 
 from .c_mutants import run_c
 from .modules import C_TESTS, EQUIVALENT, IMPORT_TIME, MODULES
-from .python_mutants import partial_mutmut, run_module, scratch_copy
-from .report import markdown, score
+from .python_mutants import partial_mutmut, recheck, run_module, scratch_copy
+from .report import KILLED, markdown, score
 
 ROOT = Path(__file__).resolve().parents[2]
 C_KEY = "fmu_src/ClampPipe (model.c, integrator.c)"
@@ -42,10 +42,21 @@ def main(argv=None) -> int:
     ap.add_argument("--report-only", action="store_true", help="write the report from the results, run nothing")
     ap.add_argument("--partial", nargs=2, metavar=("SCRATCH", "MODULE"), help="fold in the mutmut results so far "
                     "of a run of MODULE still going (or stopped) in the scratch copy SCRATCH (no constants pass)")
+    ap.add_argument("--recheck", nargs=2, metavar=("SCRATCH", "MODULE"), help="run the survivors of MODULE's "
+                    "results again against the checkout's current tests, in the (stopped) run's scratch copy")
     a = ap.parse_args(argv)
     results = json.loads(a.results.read_text()) if a.results.is_file() else {}
     for other in a.merge:
         results.update(json.loads(other.read_text()))
+    if a.recheck:
+        work, m = Path(a.recheck[0]), a.recheck[1]
+        mm = results[m]["mutmut"]
+        names = [k for k, v in mm["status"].items() if v not in KILLED and k not in EQUIVALENT]
+        again = recheck(ROOT, work, m, MODULES[m], names)
+        mm["status"].update(again)
+        mm["rechecked"] = {**mm.get("rechecked", {}), **again}
+        _save(a, results)
+        return 0
     if a.partial:
         work, m = Path(a.partial[0]), a.partial[1]
         results[m] = {"module": m, "tests": MODULES[m], "mutmut": partial_mutmut(work, m),
