@@ -141,3 +141,12 @@ EQUIVALENT.update({
     **{_S + f"x_save_model__mutmut_{i}": "the manifest's layout in the file (indentation, key order): the same "
        "JSON to every reader" for i in (78, 79, 81, 82, 83, 84)},
 })
+
+_V = "classifier.model.file_validation."
+EQUIVALENT.update({
+    **{_V + f"x_check_set_models__mutmut_{i}": 'entry.get("estimator") misread as None: the input-width check then '
+       "runs on sets with a numpy path too, where it repeats what their arrays' shapes checked (a pipeline's "
+       "n_features_in_ is its scaler's, whose mean has the set's length)" for i in (39, 40, 41)},
+    _V + "x_check_set_models__mutmut_54": 'getattr(s.distribution, "estimator_") without default: a distribution '
+        "without estimator_ failed export_set already (not a fitted feature set)",
+})

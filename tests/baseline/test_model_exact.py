@@ -91,7 +91,9 @@ def test_module_attributes_of_the_model_file():
     from classifier.model import baseline_file
 
     assert bm.load_baseline_model is baseline_file.load_baseline_model
+    assert bm.save_baseline_model is baseline_file.save_baseline_model
     assert bm.BASELINE_FORMAT == baseline_file.BASELINE_FORMAT
+    assert bm.BASELINE_FORMAT_VERSION == baseline_file.BASELINE_FORMAT_VERSION
     with pytest.raises(AttributeError) as err:
         bm.no_such_thing
     assert str(err.value) == "module 'classifier.model.baseline' has no attribute 'no_such_thing'"
