@@ -10,7 +10,7 @@ MODULES: dict[str, list[str]] = {
     "classifier/severity.py": ["tests/test_severity.py", "tests/protocol/test_study_threshold.py",
                                "classifier/severity.py"],
     "classifier/features.py": ["tests/features/test_features.py", "tests/features/test_numerics.py",
-                               "tests/features/test_feature_pieces.py"],
+                               "tests/features/test_feature_pieces.py", "tests/features/test_feature_refusals.py"],
     "classifier/model/predictive.py": ["tests/model/test_conformal_ranks.py", "tests/model/test_predictive_exact.py",
                                        *(f"tests/model/test_model.py::{t}" for t in (
                                            "test_torque_distribution_closed_forms",

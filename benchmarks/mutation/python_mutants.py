@@ -85,12 +85,15 @@ def recheck(root: Path, work: Path, module: str, tests: list[str], names: list[s
     shutil.rmtree(dest, ignore_errors=True)
     shutil.copytree(root / "tests", dest, ignore=shutil.ignore_patterns("__pycache__"))
     env = {**os.environ, "PYTHONPATH": ".", "MPLBACKEND": "Agg", "CLAMP_FMU_DIR": str(root / "build" / "fmus")}
-    out = {}
-    for n in names:
+    from concurrent.futures import ThreadPoolExecutor
+
+    def one(n: str) -> str:
         r = subprocess.run(["nice", "-n", "15", PYTHON, "-m", "pytest", *PYTEST_ARGS, *tests], cwd=work / "mutants",
                            env={**env, "MUTANT_UNDER_TEST": n}, capture_output=True, text=True, timeout=900)
-        out[n] = "killed" if r.returncode == 1 else "survived" if r.returncode == 0 else f"exit {r.returncode}"
-    return out
+        return "killed" if r.returncode == 1 else "survived" if r.returncode == 0 else f"exit {r.returncode}"
+
+    with ThreadPoolExecutor(max_workers=2) as pool:         # 2 cores
+        return dict(zip(names, pool.map(one, names)))
 
 
 _DIFFS = """import json, sys
