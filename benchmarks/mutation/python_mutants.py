@@ -21,6 +21,10 @@ MUTMUT = str(Path(sys.executable).with_name("mutmut"))
 #: pytest options of every run: no cache, no gremlins plugin, doctests only where a module is named
 PYTEST_ARGS = ["-p", "no:cacheprovider", "-p", "no:gremlins", "-p", "benchmarks.mutation.fast_first", "-o", "addopts=",
                "--doctest-modules", "-x", "-q"]
+#: one thread for OpenMP and BLAS: mutmut forks a process that has run scikit-learn's gradient boosting, and
+#: OpenMP's thread pool does not survive a fork (the child waits for threads it does not have: a hang that
+#: mutmut, whose limit is CPU time, never ends, or a spin that it ends as a "timeout" counted as killed)
+ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 COPY = ["classifier", "tests", "datasets", "fmu_src", "pyproject.toml", "setup.py", "benchmarks/mutation/fast_first.py"]
 
 
@@ -84,7 +88,8 @@ def recheck(root: Path, work: Path, module: str, tests: list[str], names: list[s
     dest = work / "mutants" / "tests"
     shutil.rmtree(dest, ignore_errors=True)
     shutil.copytree(root / "tests", dest, ignore=shutil.ignore_patterns("__pycache__"))
-    env = {**os.environ, "PYTHONPATH": ".", "MPLBACKEND": "Agg", "CLAMP_FMU_DIR": str(root / "build" / "fmus")}
+    env = {**os.environ, "PYTHONPATH": ".", "MPLBACKEND": "Agg", "CLAMP_FMU_DIR": str(root / "build" / "fmus"),
+           **ONE_THREAD}
     from concurrent.futures import ThreadPoolExecutor
 
     def one(n: str) -> str:
@@ -172,7 +177,7 @@ def run_constants(work: Path, module: str, tests: list[str], env: dict) -> dict:
 def run_module(root: Path, work: Path, module: str, tests: list[str], max_children: int = 2) -> dict:
     """Both passes on one module; seconds of each."""
     env = {**os.environ, "PYTHONPATH": str(work), "CLAMP_FMU_DIR": str(root / "build" / "fmus"),
-           "MPLBACKEND": "Agg"}
+           "MPLBACKEND": "Agg", **ONE_THREAD}
     t0, c0 = time.perf_counter(), children_cpu()
     mm = run_mutmut(work, module, tests, {**env, "PYTHONPATH": "."}, max_children)   # mutmut runs in mutants/
     t1, c1 = time.perf_counter(), children_cpu()
