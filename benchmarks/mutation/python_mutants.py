@@ -81,24 +81,22 @@ def partial_mutmut(work: Path, module: str) -> dict:
             "not_run": sum(v is None for v in codes.values())}
 
 
-def recheck(root: Path, work: Path, module: str, tests: list[str], names: list[str]) -> dict[str, str]:
-    """Mutants of a stopped run (scratch copy ``work``) run again, one pytest each, against the checkout's
-    current tests (copied over the run's): {name: "killed" or "survived"} (mutmut's trampoline switches the
-    mutant on from ``MUTANT_UNDER_TEST``)."""
-    dest = work / "mutants" / "tests"
-    shutil.rmtree(dest, ignore_errors=True)
-    shutil.copytree(root / "tests", dest, ignore=shutil.ignore_patterns("__pycache__"))
+def recheck(root: Path, work: Path, module: str, tests: list[str], names: list[str], max_children: int = 2
+            ) -> dict[str, str]:
+    """Named mutants run again against the checkout's current tests: mutmut in a fresh scratch copy ``work``
+    (it makes every mutant and its stats run, then tests only these). {name: status}."""
+    from mutmut.stats import status_by_exit_code
+
+    scratch_copy(root, work)
+    pyproject = work / "pyproject.toml"
+    text = re.sub(r"\n\[tool\.mutmut\]\n(?:(?!\[).*(?:\n|$))*", "\n", pyproject.read_text())
+    pyproject.write_text(text + _mutmut_config(module, tests))
     env = {**os.environ, "PYTHONPATH": ".", "MPLBACKEND": "Agg", "CLAMP_FMU_DIR": str(root / "build" / "fmus"),
            **ONE_THREAD}
-    from concurrent.futures import ThreadPoolExecutor
-
-    def one(n: str) -> str:
-        r = subprocess.run(["nice", "-n", "15", PYTHON, "-m", "pytest", *PYTEST_ARGS, *tests], cwd=work / "mutants",
-                           env={**env, "MUTANT_UNDER_TEST": n}, capture_output=True, text=True, timeout=900)
-        return "killed" if r.returncode == 1 else "survived" if r.returncode == 0 else f"exit {r.returncode}"
-
-    with ThreadPoolExecutor(max_workers=2) as pool:         # 2 cores
-        return dict(zip(names, pool.map(one, names)))
+    subprocess.run(["nice", "-n", "15", MUTMUT, "run", "--max-children", str(max_children), *names], cwd=work,
+                   env=env, capture_output=True, text=True)
+    codes = json.loads((work / "mutants" / (module + ".meta")).read_text())["exit_code_by_key"]
+    return {n: status_by_exit_code[codes[n]] for n in names if codes.get(n) is not None}
 
 
 _DIFFS = """import json, sys

@@ -42,20 +42,20 @@ def main(argv=None) -> int:
     ap.add_argument("--report-only", action="store_true", help="write the report from the results, run nothing")
     ap.add_argument("--partial", nargs=2, metavar=("SCRATCH", "MODULE"), help="fold in the mutmut results so far "
                     "of a run of MODULE still going (or stopped) in the scratch copy SCRATCH (no constants pass)")
-    ap.add_argument("--recheck", nargs="+", metavar="SCRATCH MODULE [PART]", help="run the survivors of MODULE's "
-                    "results (those whose name holds a PART, if given) again against the checkout's current tests, "
-                    "in the (stopped) run's scratch copy SCRATCH")
+    ap.add_argument("--recheck", nargs="+", metavar="MODULE [PART]", help="run the survivors of MODULE's results "
+                    "(those whose name holds a PART, if given) again against the checkout's current tests")
     a = ap.parse_args(argv)
     results = json.loads(a.results.read_text()) if a.results.is_file() else {}
     for other in a.merge:
         results.update(json.loads(other.read_text()))
     if a.recheck:
-        work, m = Path(a.recheck[0]), a.recheck[1]
+        m = a.recheck[0]
         mm = results[m]["mutmut"]
-        parts = a.recheck[2:]
+        parts = a.recheck[1:]
         names = [k for k, v in mm["status"].items() if v not in KILLED and k not in EQUIVALENT
                  and (not parts or any(p in k for p in parts))]
-        again = recheck(ROOT, work, m, MODULES[m], names)
+        with tempfile.TemporaryDirectory(prefix="clamp-mutation-") as tmp:
+            again = recheck(ROOT, Path(tmp), m, MODULES[m], names, a.max_children)
         mm["status"].update(again)
         mm["rechecked"] = {**mm.get("rechecked", {}), **again}
         _save(a, results)
