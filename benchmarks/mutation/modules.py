@@ -150,3 +150,21 @@ EQUIVALENT.update({
     _V + "x_check_set_models__mutmut_54": 'getattr(s.distribution, "estimator_") without default: a distribution '
         "without estimator_ failed export_set already (not a fitted feature set)",
 })
+
+_B = "classifier.model.baseline."
+EQUIVALENT.update({
+    **{_B + f"x_conformal_quantile__mutmut_{i}": "dtype=float dropped: numeric scores sort the same and the result "
+       "is float()" for i in (4, 6)},
+    _B + "x_conformal_quantile__mutmut_19": 'float("INF") is inf, as float("inf")',
+    _B + "x__change_classifier__mutmut_6": "max_iter=100 dropped: 100 is scikit-learn's default",
+    _B + "x__change_classifier__mutmut_7": "learning_rate=0.1 dropped: 0.1 is scikit-learn's default",
+    _B + "x__quantile_regressor__mutmut_10": "max_iter=100 dropped: 100 is scikit-learn's default",
+    **{_B + f"xǁBaselineModelǁfit__mutmut_{i}": "the thread limit of the fit: the same results with more threads"
+       for i in (1, 2, 7)},
+    _B + "xǁBaselineModelǁfit__mutmut_13": "the default log returns 0 instead of None: its value is never used",
+    **{_B + f"xǁBaselineModelǁ_fit__mutmut_{i}": "to_numpy(None) instead of float: the paired file's columns are "
+       "numeric, the arithmetic after it is the same" for i in (31, 35, 40, 96)},
+    _B + "xǁBaselineModelǁ_fit__mutmut_60": "GroupKFold.split ignores y: the same folds without it",
+    **{_B + f"xǁBaselineModelǁpredict_matrix__mutmut_{i}": "dtype=float dropped: numeric inputs give the same "
+       "predictions" for i in (3, 5)},
+})
