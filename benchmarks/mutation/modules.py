@@ -10,12 +10,21 @@ MODULES: dict[str, list[str]] = {
     "classifier/severity.py": ["tests/test_severity.py", "tests/protocol/test_study_threshold.py",
                                "classifier/severity.py"],
     "classifier/features.py": ["tests/features/test_features.py", "tests/features/test_numerics.py",
-                               "tests/features/test_feature_pieces.py"],
+                               "tests/features/test_feature_pieces.py", "tests/features/test_feature_refusals.py"],
     "classifier/model/predictive.py": ["tests/model/test_conformal_ranks.py", "tests/model/test_predictive_exact.py",
-                                       "tests/model/test_model.py",
+                                       *(f"tests/model/test_model.py::{t}" for t in (
+                                           "test_torque_distribution_closed_forms",
+                                           "test_sets_never_contradict_the_interval",
+                                           "test_conformal_levels_cover_fresh_assemblies",
+                                           "test_torque_model_on_a_constant_bin_and_unseen_bins",
+                                           "test_predict_picks_the_reduced_set_and_flags_ood")),
                                        "classifier/model/predictive.py"],
-    "classifier/model/torque_model.py": ["tests/model/test_model.py", "classifier/model/torque_model.py"],
-    "classifier/model/baseline.py": ["tests/model/test_conformal_ranks.py", "tests/baseline/test_model.py"],
+    "classifier/model/torque_model.py": ["tests/model/test_torque_model_exact.py",
+                                         "tests/model/test_persistence_numpy.py::test_numpy_estimator_agrees_with_scikit_learn",
+                                         "tests/model/test_persistence_numpy.py::test_binary_logistic_and_constant_bins",
+                                         "tests/model/test_model.py::test_torque_model_on_a_constant_bin_and_unseen_bins",
+                                         "classifier/model/torque_model.py"],
+    "classifier/model/baseline.py": ["tests/model/test_conformal_ranks.py", "tests/baseline/test_model_exact.py"],
     "classifier/protocol.py": ["tests/protocol/test_protocol.py", "tests/protocol/test_protocol_from_curves.py",
                                "tests/protocol/test_domain.py", "tests/protocol/test_domain_tolerances.py"],
     "classifier/model/protocol_domain.py": ["tests/protocol/test_domain.py", "tests/protocol/test_domain_messages.py",
@@ -24,7 +33,10 @@ MODULES: dict[str, list[str]] = {
                                     "classifier/rig/sweep_law.py"],
     "classifier/rig/units.py": ["tests/rig/test_units_table.py", "tests/rig/test_bad_input.py",
                                 "classifier/rig/units.py"],
-    "classifier/model/persistence.py": ["tests/model/test_persistence.py"],
+    "classifier/model/persistence.py": ["tests/model/test_persistence.py", "tests/model/test_persistence_refusals.py"],
+    "classifier/model/file_validation.py": ["tests/model/test_file_validation.py",
+                                            "tests/hostile/test_model_validation.py",
+                                            "classifier/model/file_validation.py"],
 }
 
 #: the FMU tests run against each C mutant (tests/fmu: closed forms, steady states, the sweep's hold, a pipe at
@@ -36,10 +48,14 @@ C_TESTS: list[str] = ["tests/fmu/test_sweep_hold.py", "tests/fmu/test_steady_sta
 #: mutant name -> why it is equivalent (re-check after the module changes: mutmut numbers its mutants per
 #: function, so an edit can renumber them)
 EQUIVALENT: dict[str, str] = {
-    "classifier.severity.x_severity_of__mutmut_17":
+    "classifier.severity.x_severity_of__mutmut_2":
         "np.asarray(SEVERITIES, dtype=None): the same names as numpy str_ instead of Python str objects",
-    "classifier.severity.x_severity_of__mutmut_19":
-        "np.asarray(SEVERITIES) without dtype: as _17",
+    "classifier.severity.x_severity_of__mutmut_4":
+        "np.asarray(SEVERITIES) without dtype: as _2",
+    "classifier.model.torque_model.x_distribution_families__mutmut_11":
+        "LogisticRegression without C=1.0: 1.0 is scikit-learn's default",
+    "classifier.model.torque_model.xǁTorqueBinClassifierǁfit__mutmut_12":
+        ".astype(None): numpy reads dtype None as float64, the same as float",
     **{f"classifier.features.x_zeta_from_peak__mutmut_{i}": "the damping-above-2 branch is dead code: the closed "
        "form's peak at damping 2 is 1.047 < 1.05, so every t that passes the first check exceeds it; moving hi "
        "to 3 or the branch's comparison or its NaN changes nothing" for i in (13, 16, 18, 19, 20)},
@@ -114,3 +130,43 @@ IMPORT_TIME: dict[str, str] = {
     "classifier.features.x__per_level": "builds FEATURES (names, units, descriptions); every "
                                    "feature test reads features by these names, units and descriptions are not tested",
 }
+
+_S = "classifier.model.persistence."
+EQUIVALENT.update({
+    _S + "x__read_numpy_part__mutmut_11": 'the arrays\' part name dropped: check_numpy_part\'s default is the same '
+        '"predict.npz"',
+    _S + "x__untrusted_names__mutmut_12": 'getattr(exc, "args", None): every exception has args, the default is '
+        "never used",
+    _S + "x__untrusted_names__mutmut_15": "getattr(exc, \"args\") without default: as _12",
+    **{_S + f"x_save_model__mutmut_{i}": "the temporary file's name: any name beside the target behaves the same "
+       "(renamed into place, or removed on failure)" for i in (63, 64)},
+    **{_S + f"x_save_model__mutmut_{i}": "the manifest's layout in the file (indentation, key order): the same "
+       "JSON to every reader" for i in (78, 79, 81, 82, 83, 84)},
+})
+
+_V = "classifier.model.file_validation."
+EQUIVALENT.update({
+    **{_V + f"x_check_set_models__mutmut_{i}": 'entry.get("estimator") misread as None: the input-width check then '
+       "runs on sets with a numpy path too, where it repeats what their arrays' shapes checked (a pipeline's "
+       "n_features_in_ is its scaler's, whose mean has the set's length)" for i in (39, 40, 41)},
+    _V + "x_check_set_models__mutmut_54": 'getattr(s.distribution, "estimator_") without default: a distribution '
+        "without estimator_ failed export_set already (not a fitted feature set)",
+})
+
+_B = "classifier.model.baseline."
+EQUIVALENT.update({
+    **{_B + f"x_conformal_quantile__mutmut_{i}": "dtype=float dropped: numeric scores sort the same and the result "
+       "is float()" for i in (4, 6)},
+    _B + "x_conformal_quantile__mutmut_19": 'float("INF") is inf, as float("inf")',
+    _B + "x__change_classifier__mutmut_6": "max_iter=100 dropped: 100 is scikit-learn's default",
+    _B + "x__change_classifier__mutmut_7": "learning_rate=0.1 dropped: 0.1 is scikit-learn's default",
+    _B + "x__quantile_regressor__mutmut_10": "max_iter=100 dropped: 100 is scikit-learn's default",
+    **{_B + f"xǁBaselineModelǁfit__mutmut_{i}": "the thread limit of the fit: the same results with more threads"
+       for i in (1, 2, 7)},
+    _B + "xǁBaselineModelǁfit__mutmut_13": "the default log returns 0 instead of None: its value is never used",
+    **{_B + f"xǁBaselineModelǁ_fit__mutmut_{i}": "to_numpy(None) instead of float: the paired file's columns are "
+       "numeric, the arithmetic after it is the same" for i in (31, 35, 40, 96)},
+    _B + "xǁBaselineModelǁ_fit__mutmut_60": "GroupKFold.split ignores y: the same folds without it",
+    **{_B + f"xǁBaselineModelǁpredict_matrix__mutmut_{i}": "dtype=float dropped: numeric inputs give the same "
+       "predictions" for i in (3, 5)},
+})

@@ -19,8 +19,13 @@ from pathlib import Path
 PYTHON = sys.executable
 MUTMUT = str(Path(sys.executable).with_name("mutmut"))
 #: pytest options of every run: no cache, no gremlins plugin, doctests only where a module is named
-PYTEST_ARGS = ["-p", "no:cacheprovider", "-p", "no:gremlins", "-o", "addopts=", "--doctest-modules", "-x", "-q"]
-COPY = ["classifier", "tests", "datasets", "fmu_src", "pyproject.toml", "setup.py"]
+PYTEST_ARGS = ["-p", "no:cacheprovider", "-p", "no:gremlins", "-p", "benchmarks.mutation.fast_first", "-o", "addopts=",
+               "--doctest-modules", "-x", "-q"]
+#: one thread for OpenMP and BLAS: mutmut forks a process that has run scikit-learn's gradient boosting, and
+#: OpenMP's thread pool does not survive a fork (the child waits for threads it does not have: a hang that
+#: mutmut, whose limit is CPU time, never ends, or a spin that it ends as a "timeout" counted as killed)
+ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+COPY = ["classifier", "tests", "datasets", "fmu_src", "pyproject.toml", "setup.py", "benchmarks/mutation/fast_first.py"]
 
 
 def scratch_copy(root: Path, dest: Path) -> Path:
@@ -31,6 +36,7 @@ def scratch_copy(root: Path, dest: Path) -> Path:
         if src.is_dir():
             shutil.copytree(src, dest / name, ignore=ignore)
         elif src.exists():
+            (dest / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, dest / name)
     return dest
 
@@ -40,7 +46,7 @@ def _mutmut_config(module: str, tests: list[str]) -> str:
     q = lambda xs: "[" + ", ".join(json.dumps(x) for x in xs) + "]"       # noqa: E731
     return (f"\n[tool.mutmut]\nsource_paths = [\"classifier\"]\nonly_mutate = {q([module])}\n"
             f"pytest_add_cli_args_test_selection = {q(tests)}\n"
-            f"pytest_add_cli_args = {q(PYTEST_ARGS)}\nalso_copy = [\"datasets\", \"fmu_src\"]\n")
+            f"pytest_add_cli_args = {q(PYTEST_ARGS)}\nalso_copy = [\"datasets\", \"fmu_src\", \"benchmarks\"]\n")
 
 
 def run_mutmut(work: Path, module: str, tests: list[str], env: dict, max_children: int) -> dict:
@@ -60,6 +66,37 @@ def run_mutmut(work: Path, module: str, tests: list[str], env: dict, max_childre
     status = {k: status_by_exit_code[v] for k, v in codes.items()}
     names = [n for n, st in status.items() if st not in ("killed", "caught by type check", "timeout")]
     return {"status": status, "diffs": _diffs(work, module, names, env)}
+
+
+def partial_mutmut(work: Path, module: str) -> dict:
+    """The mutmut results so far of a run still going (or stopped) in the scratch copy ``work``: the mutants
+    tested, their diffs; ``not_run`` counts the others (left out of the score)."""
+    from mutmut.stats import status_by_exit_code
+
+    codes = json.loads((work / "mutants" / (module + ".meta")).read_text())["exit_code_by_key"]
+    status = {k: status_by_exit_code[v] for k, v in codes.items() if v is not None}
+    names = [n for n, st in status.items() if st not in ("killed", "caught by type check", "timeout")]
+    env = {**os.environ, "PYTHONPATH": "."}
+    return {"status": status, "diffs": _diffs(work, module, names, env),
+            "not_run": sum(v is None for v in codes.values())}
+
+
+def recheck(root: Path, work: Path, module: str, tests: list[str], names: list[str], max_children: int = 2
+            ) -> dict[str, str]:
+    """Named mutants run again against the checkout's current tests: mutmut in a fresh scratch copy ``work``
+    (it makes every mutant and its stats run, then tests only these). {name: status}."""
+    from mutmut.stats import status_by_exit_code
+
+    scratch_copy(root, work)
+    pyproject = work / "pyproject.toml"
+    text = re.sub(r"\n\[tool\.mutmut\]\n(?:(?!\[).*(?:\n|$))*", "\n", pyproject.read_text())
+    pyproject.write_text(text + _mutmut_config(module, tests))
+    env = {**os.environ, "PYTHONPATH": ".", "MPLBACKEND": "Agg", "CLAMP_FMU_DIR": str(root / "build" / "fmus"),
+           **ONE_THREAD}
+    subprocess.run(["nice", "-n", "15", MUTMUT, "run", "--max-children", str(max_children), *names], cwd=work,
+                   env=env, capture_output=True, text=True)
+    codes = json.loads((work / "mutants" / (module + ".meta")).read_text())["exit_code_by_key"]
+    return {n: status_by_exit_code[codes[n]] for n in names if codes.get(n) is not None}
 
 
 _DIFFS = """import json, sys
@@ -138,11 +175,22 @@ def run_constants(work: Path, module: str, tests: list[str], env: dict) -> dict:
 def run_module(root: Path, work: Path, module: str, tests: list[str], max_children: int = 2) -> dict:
     """Both passes on one module; seconds of each."""
     env = {**os.environ, "PYTHONPATH": str(work), "CLAMP_FMU_DIR": str(root / "build" / "fmus"),
-           "MPLBACKEND": "Agg"}
-    t0 = time.perf_counter()
+           "MPLBACKEND": "Agg", **ONE_THREAD}
+    t0, c0 = time.perf_counter(), children_cpu()
     mm = run_mutmut(work, module, tests, {**env, "PYTHONPATH": "."}, max_children)   # mutmut runs in mutants/
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), children_cpu()
     const = run_constants(work, module, tests, env)
-    t2 = time.perf_counter()
+    t2, c2 = time.perf_counter(), children_cpu()
     return {"module": module, "tests": tests, "mutmut": mm, "constants": const,
-            "seconds": {"mutmut": round(t1 - t0, 1), "constants": round(t2 - t1, 1)}}
+            "seconds": {"mutmut": round(t1 - t0, 1), "constants": round(t2 - t1, 1)},
+            "cpu_seconds": {"mutmut": round(c1 - c0, 1), "constants": round(c2 - c1, 1)},
+            "load_average": round(os.getloadavg()[0], 1)}
+
+
+def children_cpu() -> float:
+    """CPU seconds (user + system) of every finished child process and its descendants so far: unlike wall
+    time, it hardly depends on how many other jobs share the machine."""
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime

@@ -27,6 +27,15 @@ def _section(title: str, res: dict, equivalent: dict, import_time: dict) -> list
     s = score(status, equivalent, import_time)
     out = [f"### {title}", "", f"{s['killed']} of {s['total'] - s['equivalent']} non-equivalent mutants killed "
            f"(**{100 * s['score']:.1f} %**); {s['equivalent']} equivalent.", ""]
+    again = res.get("mutmut", {}).get("rechecked", {})
+    if again:
+        killed = sorted(k.rsplit(".", 1)[-1] for k, v in again.items() if v in KILLED)
+        out += [f"{len(again)} survivors of the run were run again against tests added after it "
+                f"(`--recheck`): {len(killed)} killed ({', '.join(killed) or 'none'}).", ""]
+    not_run = res.get("mutmut", {}).get("not_run")
+    if not_run:
+        out += [f"A partial run: {not_run} mutants were not run when it was stopped (the slowest by mutmut's "
+                "estimate; the score is over those run), and no constants pass.", ""]
     if s["import"]:
         funcs = sorted({k.rsplit("__mutmut_", 1)[0] for k in s["import"]})
         out += [f"Left out, import-time code ({len(s['import'])} mutants): "
@@ -44,13 +53,15 @@ def _section(title: str, res: dict, equivalent: dict, import_time: dict) -> list
 
 def markdown(results: dict, equivalent: dict, header: list[str], import_time: dict | None = None) -> str:
     """The whole report: a summary table, then one section per module (and one for the C model)."""
-    rows = ["| module | mutants | equivalent | killed | survived | score | seconds |", "|---|---|---|---|---|---|---|"]
+    rows = ["| module | mutants | equivalent | killed | survived | score | wall s | CPU s |",
+            "|---|---|---|---|---|---|---|---|"]
     sections = []
     for name, res in sorted(results.items()):
         status = {**res["mutmut"]["status"], **res["constants"]["status"]} if "mutmut" in res else res["status"]
         s = score(status, equivalent, import_time)
         secs = sum(res["seconds"].values()) if isinstance(res.get("seconds"), dict) else 0.0
+        cpu = sum(res["cpu_seconds"].values()) if isinstance(res.get("cpu_seconds"), dict) else None
         rows.append(f"| `{name}` | {s['total']} | {s['equivalent']} | {s['killed']} | {len(s['survived'])} | "
-                    f"{100 * s['score']:.1f} % | {secs:.0f} |")
+                    f"{100 * s['score']:.1f} %{' (partial)' if res.get('partial') else ''} | {secs:.0f} | {'-' if cpu is None else f'{cpu:.0f}'} |")
         sections += _section(f"`{name}`", res, equivalent, import_time or {})
     return "\n".join(header + ["", "## Scores", ""] + rows + ["", "## Per module", ""] + sections) + "\n"
