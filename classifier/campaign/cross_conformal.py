@@ -10,7 +10,8 @@ For each fold the calibration is fitted again on the other clamps (:func:`.calib
 law, scatter), that world's dataset generated through the FMU (``samples`` clamps, local or Dask, resumable in
 ``work``) and the rig's model family trained on it; the fold's clamps are then scored by that model
 (:class:`.recalibrate.CampaignScores`). Pooled, the scores are those of clamps new to the law that scored them,
-which :func:`.recalibrate.recalibrate_model` turns into the final model's levels.
+which :func:`.recalibrate.recalibrate_model` uses to widen the final model's levels where the rig is wider than
+its world (never to narrow them: that module's docstring says why).
 
 A campaign with fewer than :data:`MIN_CLAMPS` labelled clamps, fewer than 2 torques or fewer than 2 folds gets
 none (the levels then can only widen, and the bundle says why).

@@ -76,14 +76,14 @@ TRUTH_DRIFT = {"gain_sigma": 0.01, "stiffness_sigma": 0.003, "damping_sigma": 0.
 MAIN_SESSIONS = ("s1", "s2")
 
 
-def _campaign(work: Path, spec, drift: dict, log) -> tuple[Path, Path]:
+def _campaign(work: Path, spec, drift: dict, log, seed: int = 31) -> tuple[Path, Path]:
     """The campaign's files (every session) and two manifests: all sessions, and the calibrated ones."""
     folder = work / "campaign"
     full, main = folder / "campaign_all.toml", folder / "campaign.toml"
     if not main.exists():
         t0 = time.perf_counter()
         clamps = [(c, t, s + ["s3"] if len(s) > 1 else s) for c, t, s in campaign_clamps("day")]
-        written, _ = write_campaign(folder, clamps, seed=31, spec=spec, drift=drift)
+        written, _ = write_campaign(folder, clamps, seed=seed, spec=spec, drift=drift)
         written.rename(full)
         blocks = full.read_text(encoding="utf-8").split("\n\n")
         main.write_text("\n\n".join(b for b in blocks if 'session = "s3"' not in b), encoding="utf-8")
@@ -132,8 +132,17 @@ def default_world() -> RigLaw:
     return RigLaw.shipped()
 
 
-#: the study's rigs: name -> (the spec names' prefix, the rig's law, its session drift)
-RIGS = {"final": ("final-rig", final_rig, TRUTH_DRIFT), "default": ("default-world", default_world, DEFAULT_DRIFT)}
+def fresh_rig() -> RigLaw:
+    """A second draw of the same kind of rig (seed 2027), drawn after the first (seed 2026) had informed two
+    design choices (the campaign only widens a level; cross-conformal folds by torque): the figures that no
+    choice saw. Chosen, with the design frozen, before its first run."""
+    return final_rig(seed=2027)
+
+
+#: the study's rigs: name -> (the spec names' prefix, the rig's law, its session drift); "final" is the
+#: development rig (seed 2026), "fresh" the untouched one
+RIGS = {"final": ("final-rig", final_rig, TRUTH_DRIFT), "fresh": ("fresh-rig", fresh_rig, TRUTH_DRIFT),
+        "default": ("default-world", default_world, DEFAULT_DRIFT)}
 
 
 def run(work: Path, samples: int, test: int, workers: int, log=print, rig_name: str = "final") -> dict:
@@ -146,7 +155,8 @@ def run(work: Path, samples: int, test: int, workers: int, log=print, rig_name: 
     if (work / "truth.toml").exists() and (work / "truth.toml").read_text() != spec_text:
         raise SystemExit(f"{work}: holds another rig's study; choose another --work")
     (work / "truth.toml").write_text(spec_text)
-    full, manifest = _campaign(work, parse_spec(spec_text, str(work / "truth.toml")), truth_drift, log)
+    full, manifest = _campaign(work, parse_spec(spec_text, str(work / "truth.toml")), truth_drift, log,
+                               seed=41 if rig_name == "fresh" else 31)
     rows_all = _identified(work, full, workers, log)
     rows = [r for r in rows_all if r.session in MAIN_SESSIONS]
     rig = work / "rig"
@@ -249,7 +259,8 @@ def main(argv=None) -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--work", help="keep the campaign, bundle and test set here")
     ap.add_argument("--rig", choices=tuple(RIGS), default="final",
-                    help="final: the rig unlike the default world; default: the default world itself (no harm)")
+                    help="final: the development rig unlike the default world (seed 2026); fresh: another draw "
+                         "(seed 2027) that no design choice saw; default: the default world itself (no harm)")
     args = ap.parse_args(argv)
     work = Path(args.work) if args.work else Path(tempfile.mkdtemp(prefix="rig-study-"))
     work.mkdir(parents=True, exist_ok=True)

@@ -162,13 +162,18 @@ def test_cross_conformal_scores_each_clamp_by_a_world_fitted_without_it():
         assert not {r.torque_nm for r in rows if r.clamp in saw} & set(torques)     # nor any clamp of its torques
     sc = scores["f"]
     assert len(sc.torque) == 24 and sorted(sc.torque) == sorted(r.torque_nm for r in rows)
-    final = TrainedModel([SetModel("f", ["x"], Shifted(), PredictiveCalibration.from_levels(0.9, 0.99, [0.99] * 3),
-                                   None, "fixed", np.ones(3) / 3, {})], coverage=0.9)
-    out = recalibrate_model(final, rows, scores=scores)
     inside = sc.torque < 12.0
     expected = np.sort(sc.torque_score[inside])[18]
-    assert np.isclose(final.set_models[0].calibration.interval_level_, expected) and expected < 0.99   # narrowed
+    # the pooled scores widen a narrower simulated level to theirs, and never narrow a wider one
+    final = TrainedModel([SetModel("f", ["x"], Shifted(), PredictiveCalibration.from_levels(0.9, 0.1, [0.1] * 3),
+                                   None, "fixed", np.ones(3) / 3, {})], coverage=0.9)
+    out = recalibrate_model(final, rows, scores=scores)
+    assert 0.1 < expected < 0.99 and np.isclose(final.set_models[0].calibration.interval_level_, expected)
     assert out["method"].startswith("cross-conformal") and out["sets"]["f"]["spread"] == (0.78, 0.98)
+    wide = TrainedModel([SetModel("f", ["x"], Shifted(), PredictiveCalibration.from_levels(0.9, 0.99, [0.99] * 3),
+                                  None, "fixed", np.ones(3) / 3, {})], coverage=0.9)
+    recalibrate_model(wide, rows, scores=scores)
+    assert wide.set_models[0].calibration.interval_level_ == 0.99
     few, note = cross_conformal_scores(calibrate_rows(rows[:8]), name="t", folds=4, samples=10, seed=1,
                                        work=Path("/nonexistent"), fold_model=fold_model)
     assert few is None and "needs 9 clamps" in note["note"]
