@@ -167,6 +167,6 @@ EQUIVALENT.update({
     **{_B + f"xǁBaselineModelǁ_fit__mutmut_{i}": "to_numpy(None) instead of float: the paired file's columns are "
        "numeric, the arithmetic after it is the same" for i in (31, 35, 40, 96)},
     _B + "xǁBaselineModelǁ_fit__mutmut_60": "GroupKFold.split ignores y: the same folds without it",
-    **{_B + f"xǁBaselineModelǁpredict_matrix__mutmut_{i}": "dtype=float dropped: numeric inputs give the same "
+    **{_B + f"xǁBaselineModelǁanswer_matrix__mutmut_{i}": "dtype=float dropped: numeric inputs give the same "
        "predictions" for i in (3, 5)},
 })

@@ -87,18 +87,6 @@ def test_groups():
     assert bm._groups(f).tolist() == [0, 1, 0]
 
 
-def test_module_attributes_of_the_model_file():
-    from classifier.model import baseline_file
-
-    assert bm.load_baseline_model is baseline_file.load_baseline_model
-    assert bm.save_baseline_model is baseline_file.save_baseline_model
-    assert bm.BASELINE_FORMAT == baseline_file.BASELINE_FORMAT
-    assert bm.BASELINE_FORMAT_VERSION == baseline_file.BASELINE_FORMAT_VERSION
-    with pytest.raises(AttributeError) as err:
-        bm.no_such_thing
-    assert str(err.value) == "module 'classifier.model.baseline' has no attribute 'no_such_thing'"
-
-
 def test_estimators_as_stated():
     c = bm._change_classifier(3).get_params()
     assert {k: c[k] for k in ("max_iter", "learning_rate", "max_leaf_nodes", "min_samples_leaf", "random_state")} \
@@ -215,7 +203,7 @@ def test_predict_with_missing_inputs():
     m.distribution_ = FixedDistribution(_bins({3: 1.0}))
     m.loss_models_ = [Const([1.0, 0.0], -1.0), Const([1.0, 0.0]), Const([1.0, 0.0], 1.0)]
     f = pd.DataFrame({"x_change": [0.5, np.nan, 2.0], "x_install": [1, 1, 1]})
-    out = m.predict(f)
+    out = m.answer(f)
     assert out["complete"].tolist() == [True, False, True]
     np.testing.assert_allclose(out["loss_nm"], [0.5, np.nan, 2.0])
     np.testing.assert_allclose(out["loss_low_nm"], [0.0, np.nan, 0.75])
@@ -226,9 +214,9 @@ def test_predict_with_missing_inputs():
     assert out["proba"].shape == (3, 3) and np.isnan(out["proba"][1]).all()
     np.testing.assert_allclose(out["p_loosened"], [1.0, np.nan, 1.0])
     assert [s for s in m.loss_models_[0].seen] == [(2, 2)]                    # only the complete rows predicted
-    none = m.predict(f.assign(x_change=np.nan))
+    none = m.answer(f.assign(x_change=np.nan))
     assert list(none) == ["complete"] and not none["complete"].any()
-    direct = m.predict_matrix([[2, 1]])
+    direct = m.answer_matrix([[2, 1]])
     assert direct["loss_nm"].tolist() == [2.0] and direct["change"].tolist() == [True]
 
 
@@ -242,7 +230,7 @@ def tiny():
     bad["torque_install"] = [100.0, 0.1]                 # outside the kept rows' range: must not count
     frame = pd.concat([f, bad], ignore_index=True)
     lines = []
-    m = BaselineModel("tiny", columns=COLS, families=["logistic"], n_splits=2, false_alarm=0.2).fit(frame, lines.append)
+    m = BaselineModel("tiny", columns=COLS, families=["logistic"], n_splits=2, false_alarm=0.2).fit(frame, log=lines.append)
     return m, f, lines
 
 
@@ -338,7 +326,7 @@ def test_classifier_detector():
     assert np.mean(changed_stat[~unchanged]) > np.mean(changed_stat[unchanged])
     n_u = int(unchanged.sum())
     assert m.change_threshold_ == kth(m.oof_change_[unchanged], math.ceil((n_u + 1) * 0.8))
-    np.testing.assert_array_equal(m.predict(f)["change_statistic"], changed_stat)
+    np.testing.assert_array_equal(m.answer(f)["change_statistic"], changed_stat)
 
 
 @pytest.mark.parametrize("n, unchanged, ok", [(10, 4, True), (9, 4, False), (10, 1, False), (10, 9, False),

@@ -344,7 +344,7 @@ def baseline_state():
     return SimpleNamespace(
         input_names=["a", "b"], coverage=0.9, false_alarm=0.02, calibration_=Cal(),
         distribution_=TorqueBinClassifier(None).fit(X, np.full(60, 5.0)),           # one bin: "constant"
-        class_prior_=np.array([0.2, 0.3, 0.5]), guard_=DomainGuard().fit(X, ["a", "b"]),
+        class_prior_=np.array([0.2, 0.3, 0.5]), guard_=DomainGuard().fit(X, feature_names=["a", "b"]),
         loss_models_=[Width(2), Width(2), Width(2)], change_model_=None, change_columns_=None,
         change_threshold_=0.4, loss_widen_nm_=0.1, prior_loosened_=0.3)
 

@@ -445,7 +445,7 @@ def test_numpy_part_of_another_layout_or_over_its_limit(tmp_path, parts, monkeyp
     meta = json.loads(parts["predict.json"])
     meta["layout"] = 2
     p = mf.write(tmp_path / "l.clamp-model", {**parts, "predict.json": json.dumps(meta).encode()})
-    assert _refusal(load_predictor, p) == (f"{p}: the numpy part could not be read (ValueError: numpy part layout "
+    assert _refusal(load_predictor, p) == (f"{p}: the numpy part could not be read (NumpyPartError: numpy part layout "
                                            "2, this package reads 1)")
     p = mf.write(tmp_path / "z.clamp-model", {**parts, "predict.npz": b"not a zip"})
     assert _refusal(load_predictor, p) == (f"{p}: the numpy part could not be read (BadZipFile: File is not a zip "
@@ -475,7 +475,7 @@ def test_a_long_numpy_part_error_is_cut_at_160_characters(tmp_path, parts):
     with zipfile.ZipFile(buf, "w") as z:
         z.writestr("n" * 300 + ".txt", b"x")
     p = mf.write(tmp_path / "n.clamp-model", {**parts, "predict.npz": buf.getvalue()})
-    head = f"{p}: the numpy part could not be read (ValueError: "
+    head = f"{p}: the numpy part could not be read (NumpyPartError: "
     full = "member '" + "n" * 300 + ".txt' is not a .npy array"
     assert _refusal(load_predictor, p) == head + full[:160] + ")"
 

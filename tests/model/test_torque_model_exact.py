@@ -48,7 +48,7 @@ def test_add_one_prior_and_bins_seen():
 def test_smoothing_mixes_the_classifier_with_the_prior():
     t = np.concatenate([np.full(6, MIDS[2]), np.full(2, MIDS[9])])
     m = TorqueBinClassifier(Fixed(), smoothing=0.1).fit(np.zeros((8, 2)), t)
-    p = m.predict_bin_proba([[1, 2], [3, 4], [5, 6]])
+    p = m.predict_proba([[1, 2], [3, 4], [5, 6]])
     prior = np.ones(14)
     prior[[2, 9]] += [6, 2]
     prior /= 22.0
@@ -68,7 +68,7 @@ def test_default_smoothing_is_one_percent():
     m = TorqueBinClassifier(Fixed()).fit(np.zeros((4, 1)), np.full(4, MIDS[5]))
     assert m.smoothing == 0.01
     assert m.estimator_ is None                               # one bin: nothing to classify
-    p = m.predict_bin_proba(np.zeros((2, 1)))
+    p = m.predict_proba(np.zeros((2, 1)))
     prior = np.ones(14)
     prior[5] += 4
     prior /= 18.0
@@ -82,7 +82,7 @@ def test_a_real_family_fits_and_sums_to_one():
     t = np.exp(rng.uniform(np.log(0.5), np.log(12.0), 200))
     X = np.log(t)[:, None] + rng.normal(0, 0.05, (200, 1))
     m = TorqueBinClassifier(distribution_families()["logistic"]).fit(X, t)
-    p = m.predict_bin_proba(np.log([[1.0], [10.0]]))
+    p = m.predict_proba(np.log([[1.0], [10.0]]))
     np.testing.assert_allclose(p.sum(axis=1), 1.0, atol=1e-12)
     mean_bin = p @ np.arange(14)
     assert mean_bin[0] < 4 < 10 < mean_bin[1]                  # 1 N m lies in bin 3, 10 N m in bin 13
