@@ -190,7 +190,11 @@ def run(work: Path, samples: int, test: int, workers: int, log=print, rig_name: 
         metrics, frames[name] = evaluate_model(model, data)
         out[name] = _figures(metrics)
     out["differences"] = paired_differences(frames["shipped model"], frames["rig model, recalibrated"])
-    par = parameter_figures(data) or {}
+    try:
+        par = parameter_figures(data) or {}
+    except ValueError as exc:          # the torque posterior assumes a softening clamp; a rig may harden
+        par = {}
+        out["ceiling_note"] = f"no Bayes ceiling: {str(exc)[-120:]}"
     out["ceiling"] = {"balanced_accuracy": par.get("balanced_accuracy"), "torque_mae_nm": par.get("torque_mae_nm"),
                       "loosened_balanced_accuracy": par.get("below_7.5_balanced_accuracy")}
     out["baseline"] = {name: baseline_rates(load_baseline_model(path), test_pairs) for name, path in

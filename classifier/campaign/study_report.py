@@ -57,11 +57,13 @@ def _targets(r: dict) -> list[str]:
 
     def met(ok):
         return "met" if ok else "not met"
+    ceiling = cal["torque_mae_nm"] if cal.get("torque_mae_nm") is not None else orc["torque_mae_nm"]
+    against = (f"the ceiling {cal['torque_mae_nm']:.3f} ({100 * (mae / cal['torque_mae_nm'] - 1):+.0f} %) and "
+               if cal.get("torque_mae_nm") is not None else "no Bayes ceiling (" + r.get("ceiling_note", "") + "); ")
     rows = [("severity sets cover 0.88-0.92 of new clamps", _fmt(cov), met(0.88 <= cov <= 0.92)),
             ("mean set size <= 1.5 classes", _fmt(size, 2), met(size <= 1.5)),
-            ("torque MAE within 10 % of the rig's ceiling", f"{mae:.3f} N m against the ceiling {cal['torque_mae_nm']:.3f}"
-             f" ({100 * (mae / cal['torque_mae_nm'] - 1):+.0f} %) and the oracle {orc['torque_mae_nm']:.3f} "
-             f"({100 * (mae / orc['torque_mae_nm'] - 1):+.0f} %)", met(mae <= 1.1 * cal["torque_mae_nm"])),
+            ("torque MAE within 10 % of the rig's ceiling", f"{mae:.3f} N m against {against}the oracle "
+             f"{orc['torque_mae_nm']:.3f} ({100 * (mae / orc['torque_mae_nm'] - 1):+.0f} %)", met(mae <= 1.1 * ceiling)),
             ("baseline false alarms within 2 points of 2 %", _rate(fa), met(abs(fa["rate"] - 0.02) <= 0.02)),
             ("losses over 30 % detected >= 95 %", _rate(det), met(det["rate"] >= 0.95)),
             ("calibrate a 32-session campaign in <= 10 min", f"identification {_fmt(r.get('identify_seconds'), 0)} s "
