@@ -36,8 +36,9 @@ def add_parser(subparsers):
     p.add_argument("--fmi", type=int, choices=(2, 3), default=2, help="FMI version used by the identification")
     p.add_argument("--overwrite", action="store_true", help="replace an existing RIG folder")
     p.add_argument("--train", action="store_true",
-                   help="also generate the rig's dataset through the FMU and train its single-session model "
-                        "(RIG/model.clamp-model; resumed in RIG.work/ after an interruption)")
+                   help="also generate the rig's datasets through the FMU and train its single-session and "
+                        "baseline models (RIG/model.clamp-model, RIG/baseline.clamp-baseline; resumed in RIG.work/ "
+                        "after an interruption)")
     p.add_argument("--samples", type=int, default=3000, metavar="N", help="samples of the rig's dataset (default 3000)")
     p.add_argument("--pairs", type=int, default=2500, metavar="P",
                    help="pairs of the rig's paired dataset for its baseline model (default 2500)")
