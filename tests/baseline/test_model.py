@@ -4,7 +4,6 @@ pairs at the stated 2 %, detection of large losses, and a saved model predicting
 import math
 
 import numpy as np
-import pandas as pd
 import pytest
 
 from classifier.model.baseline import BaselineModel, conformal_quantile
@@ -12,20 +11,7 @@ from classifier.model.baseline_figures import baseline_metrics
 from classifier.model.baseline_file import load_baseline_model, save_baseline_model
 from classifier.model.persistence import ModelFileError
 
-
-def synthetic_pairs(n, seed, unchanged_share=0.3):
-    """Pairs like the generator's labels: installation log-uniform 7.5-12 N m, 30 % unchanged, else a
-    uniform loss fraction 0.02-0.93; two inputs: the log torque ratio seen with noise (the change) and the
-    installation's log torque seen with more noise (the baseline's own state)."""
-    rng = np.random.default_rng(seed)
-    ti = np.exp(rng.uniform(np.log(7.5), np.log(12.0), n))
-    unchanged = rng.random(n) < unchanged_share
-    loss = np.where(unchanged, 0.0, rng.uniform(0.02, 0.93, n))
-    tn = ti * (1 - loss)
-    return pd.DataFrame({
-        "sample": np.arange(n), "status": "ok", "torque_install": ti, "torque_now": tn, "preload_loss": ti - tn,
-        "loss_fraction": loss, "unchanged": unchanged.astype(int),
-        "x_change": np.log(tn / ti) + rng.normal(0, 0.03, n), "x_install": np.log(ti) + rng.normal(0, 0.05, n)})
+from .synthetic_pairs import synthetic_pairs
 
 
 @pytest.fixture(scope="module")

@@ -16,21 +16,14 @@ from classifier.model.baseline_data import view_columns
 from classifier.model.predictive import TORQUE_EDGES_NM, PredictiveCalibration, TorqueDistribution
 from classifier.model.torque_model import TorqueBinClassifier, torque_bin
 
+from .synthetic_pairs import synthetic_pairs
+
 COLS = ["x_change", "x_install"]
 
 
 def pairs(n, seed, unchanged_share=0.4):
-    """Paired rows: installation 7.5-12 N m, a share unchanged, else a loss fraction 0.05-0.9; two inputs."""
-    rng = np.random.default_rng(seed)
-    ti = np.exp(rng.uniform(np.log(7.5), np.log(12.0), n))
-    unchanged = rng.random(n) < unchanged_share
-    loss = np.where(unchanged, 0.0, rng.uniform(0.05, 0.9, n))
-    tn = ti * (1 - loss)
-    return pd.DataFrame({
-        "sample": np.arange(n), "status": "ok", "torque_install": ti, "torque_now": tn, "preload_loss": ti - tn,
-        "loss_fraction": loss, "unchanged": unchanged.astype(int),
-        "x_change": np.log(tn / ti) + rng.normal(0, 0.03, n), "x_install": np.log(ti) + rng.normal(0, 0.05, n)})
-
+    """Paired rows (:mod:`.synthetic_pairs`): a share unchanged, else a loss fraction 0.05-0.9; two inputs."""
+    return synthetic_pairs(n, seed, unchanged_share, loss=(0.05, 0.9))
 
 def kth(values, k):
     """The k-th smallest (1-based) of values, +inf beyond n."""
