@@ -125,7 +125,7 @@ def write_bundle(cal: RigCalibration, out: str | Path, *, overwrite: bool = Fals
     train : None (no model), or ``{"samples": N, "pairs": P, "folds": K, "fold_samples": M, "seed": S, "workers": W,
         "scheduler": ADDRESS}`` to generate the rig's datasets (N single sessions, P pairs) and train its
         single-session and baseline models, the former's levels from K cross-conformal folds of M clamps each
-        (:mod:`.cross_conformal`; K = 0: none, the campaign only widens the levels).
+        (:mod:`.cross_conformal`: their scores set the levels; K = 0: none, the campaign only widens them).
     log : progress lines of the training.
     """
     out = Path(out)

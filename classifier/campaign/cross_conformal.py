@@ -6,12 +6,15 @@ clamps is not enough: the other clamps at the same torque pin the law there, so 
 typical than new clamps at the torques in between (measured on the rig study: the interval level fell from 0.85 to
 0.50 and the intervals covered 0.69 of the rig's new clamps at a stated 0.90). Left out by torque, the scores are
 those of clamps between measured torques or farther: at worst conservative.
-For each fold the calibration is fitted again on the other clamps (:func:`.calibrate.calibrate_rows`:
-law, scatter), that world's dataset generated through the FMU (``samples`` clamps, local or Dask, resumable in
-``work``) and the rig's model family trained on it; the fold's clamps are then scored by that model
-(:class:`.recalibrate.CampaignScores`). Pooled, the scores are those of clamps new to the law that scored them,
-which :func:`.recalibrate.recalibrate_model` uses to widen the final model's levels where the rig is wider than
-its world (never to narrow them: that module's docstring says why).
+For each fold the law is fitted again on the other clamps (:func:`.calibrate.calibrate_rows`), that law's world
+drawn with the FULL campaign's scatter (:meth:`.law_fit.LawFit.world_scales`), its dataset generated through the
+FMU (``samples`` clamps, local or Dask, resumable in ``work``) and the rig's model family trained on it; the fold's
+clamps are then scored by that model (:class:`.recalibrate.CampaignScores`). A fold's world is as wide as the final
+one and only its law knows less (nothing at the fold's torques), so its scores are those of clamps at torques no
+law fit saw: at worst larger than a new clamp's under the final model, whose levels
+:func:`.recalibrate.recalibrate_model` sets from them (up or down). (The first design let each fold fit its own,
+wider, scatter: its scores were then too small for the narrower final model, whose intervals covered 0.835 of the
+development rig's new clamps at a stated 0.90.)
 
 A campaign with fewer than :data:`MIN_CLAMPS` labelled clamps, fewer than 2 torques or fewer than 2 folds gets
 none (the levels then can only widen, and the bundle says why).
@@ -52,11 +55,13 @@ def torque_folds(clamps: list[tuple[str, float]], folds: int) -> list[set[str]]:
     return out
 
 
-def _fold_model(cal, name: str, j: int, samples: int, seed: int, work: Path, workers, scheduler, log):
-    """The model of fold ``j``'s world (``cal`` fitted without the fold's clamps)."""
+def _fold_model(cal, name: str, j: int, samples: int, seed: int, work: Path, workers, scheduler, log, *,
+                scales: dict):
+    """The model of fold ``j``'s world: the law of ``cal`` (fitted without the fold's clamps) with the full
+    campaign's world ``scales`` (:meth:`.law_fit.LawFit.world_scales`)."""
     from ..model.train import train
 
-    law = cal.law.rig_law(cal.scatter, name=f"rig law of {name}, fold {j}")
+    law = cal.law.rig_law(cal.scatter, name=f"rig law of {name}, fold {j}", scales=scales)
     text = rig_spec_text(law, name=f"{name} fold {j}", samples=samples, seed=seed)
     spec, data = work / f"fold{j}.toml", work / f"fold{j}.parquet"
     if spec.exists() and spec.read_text(encoding="utf-8") != text:       # another campaign's fold: anew
@@ -85,9 +90,10 @@ def cross_conformal_scores(cal, *, name: str, folds: int, samples: int, seed: in
     parts = torque_folds([(r.clamp, r.torque_nm) for r in labelled], folds)
     work.mkdir(parents=True, exist_ok=True)
     pooled: dict[str, CampaignScores] = {}
+    scales = cal.law.world_scales(cal.scatter)
     for j, ids in enumerate(parts):
         sub = calibrate_rows([r for r in cal.rows if r.clamp not in ids], cal.campaign)
-        model = fold_model(sub, name, j, samples, seed + j, work, workers, scheduler, log)
+        model = fold_model(sub, name, j, samples, seed + j, work, workers, scheduler, log, scales=scales)
         held = [r for r in labelled if r.clamp in ids]
         for sm in model.set_models:
             sc = CampaignScores.of(sm, held)

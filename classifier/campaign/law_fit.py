@@ -31,7 +31,7 @@ import numpy as np
 from ..physics.rig_law import KNOTS, PARAMETERS, RigLaw, from_scale, hat_basis
 from .identified import IdentifiedSession
 from .random_effects import gls
-from .scatter import ScatterFit, first_sessions
+from .scatter import ScatterFit, first_sessions, predictive_sd
 from .shipped_world import law_scale, scatter_sd
 
 __all__ = ["KNOTS", "LENGTH", "PRIOR_SD", "LawFit", "fit_law", "basis"]
@@ -81,22 +81,30 @@ class LawFit:
         m, s = self.mean_scale(name, torque), self.sd_scale(name, torque)
         return from_scale(name, m - z * s), from_scale(name, m + z * s)
 
-    def rig_law(self, scatter: dict[str, ScatterFit], name: str = "rig law") -> RigLaw:
-        """The fitted law as a :class:`~classifier.physics.rig_law.RigLaw` for the generator: the posterior mean
-        departures, and a scatter that holds what the campaign does not know as well as what it measured.
-
-        Per parameter the scale is ``sqrt(s_hi^2 + u^2)``: ``s_hi`` the upper end of the scatter's interval (1,
-        the default world's, where the campaign could not estimate it), ``u`` the law's own uncertainty at its
-        worst torque of the range, as a multiple of the default scatter there (``sd_scale / scatter_sd``). A world
-        drawn with the point estimates alone is narrower than the rig: measured, a rig model trained so covered
-        0.75 of the rig's new clamps with intervals stated at 0.90 (``docs/rig-calibration.md``)."""
+    def world_scales(self, scatter: dict[str, ScatterFit]) -> dict[str, float]:
+        """Per parameter, the scatter of the rig's world as a multiple of the default world's: the spread of a
+        new clamp of the rig at a torque drawn from the training prior, given the campaign,
+        ``sqrt(s_new^2 + mean(u^2))``. ``s_new`` is the predictive spread of a new clamp about the law
+        (:func:`.scatter.predictive_sd`: the estimate, inflated by its degrees of freedom; 1, the default world's,
+        where the campaign could not estimate it); ``u`` the law's own uncertainty as a multiple of the default
+        scatter (``sd_scale / scatter_sd``), averaged in square over the log-uniform torque range. A world drawn at
+        the upper ends of the intervals instead (the campaign's first design) was wider than the rig: its sets
+        covered 0.995 of a rig's new clamps at a stated 0.90, and on the default world it lost accuracy the shipped
+        model has (``docs/rig-calibration-no-harm.md``)."""
         grid = np.geomspace(KNOTS[0], KNOTS[-1], 25)
-        scales = {}
+        out = {}
         for p in PARAMETERS:
             fit = scatter.get(p)
-            s_hi = 1.0 if fit is None or fit.interval is None else float(fit.interval[1])
-            u = float(np.max(self.sd_scale(p, grid) / scatter_sd(p, grid)))
-            scales[p] = float(np.sqrt(s_hi ** 2 + u ** 2))
+            s_new = None if fit is None else predictive_sd(fit.scale, fit.interval, fit.df)
+            u2 = float(np.mean((self.sd_scale(p, grid) / scatter_sd(p, grid)) ** 2))
+            out[p] = float(np.sqrt((1.0 if s_new is None else s_new) ** 2 + u2))
+        return out
+
+    def rig_law(self, scatter: dict[str, ScatterFit], name: str = "rig law", scales: dict | None = None) -> RigLaw:
+        """The fitted law as a :class:`~classifier.physics.rig_law.RigLaw` for the generator: the posterior mean
+        departures, with the scatter :meth:`world_scales` (or ``scales``: a cross-conformal fold keeps the full
+        campaign's, :mod:`.cross_conformal`)."""
+        scales = self.world_scales(scatter) if scales is None else dict(scales)
         return RigLaw({p: np.asarray(self.beta[p], float) for p in PARAMETERS}, scales, name)
 
     def as_dict(self) -> dict:

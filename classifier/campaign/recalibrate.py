@@ -14,19 +14,20 @@ with fewer, a per-class level would be the widest there is, so the set's level i
 the law's range (0.5 or 12 N m) is left out of the interval's calibration: an interval inside the range holds it
 only at level 1, whatever the model knows.
 The model was not trained on the campaign's clamps, but the rig law it was generated from was fitted to them,
-so their scores are smaller than a new clamp's: measured on a rig of 24 labelled clamps, levels set from them
-alone covered 0.53 of the rig's new clamps at a stated 0.90 (``docs/rig-calibration.md``). So the campaign can
-only widen a level, never narrow it: each new level is the larger of the simulated one and the campaign's.
+so their scores under the final model are smaller than a new clamp's: measured on a rig of 24 labelled clamps,
+levels set from them alone covered 0.53 of the rig's new clamps at a stated 0.90 (``docs/rig-calibration.md``).
+So without cross-conformal scores the campaign can only widen a level, never narrow it: each new level is the
+larger of the simulated one and the campaign's.
 
-Cross-conformal (:mod:`.cross_conformal`): each fold of torques is left out of the law fit, its own world
-generated and a model trained on it, and the left-out clamps scored by that model; the pooled scores are those of
-clamps new to the law that scored them, the honest test of whether the rig is wider than its world. They too can
-only widen the final model's levels: the fold models' worlds are wider than the final one at the torques they left
-out (no data there), so their levels are too small for the final model. Measured on the development rig of
-``docs/rig-calibration.md`` with the levels let narrow: the interval level fell from 0.85 to 0.59 and covered
-0.835 of the rig's new clamps at a stated 0.90 (the sets 0.900 with one class each). Letting them narrow needs the
-fold models to answer themselves (CV+, an ensemble of the fold models): not done. For one campaign the coverage
-of conformal levels is spread as :func:`coverage_spread` says (24 clamps at 90 %: 0.82-0.98 for 90 % of campaigns).
+Cross-conformal (:mod:`.cross_conformal`): each fold of torques is left out of the law fit, its world (the law
+fitted without it, the full campaign's scatter) generated and a model trained on it, and the left-out clamps
+scored by that model; the pooled scores are those of clamps new to the law that scored them. They SET the final
+model's levels, up or down: the rig's own recordings, not its simulated world, decide what a stated 0.90 means
+on that rig. Finite samples: the levels come from n scores of exchangeable clamps, so the coverage on the rig is
+at least ``coverage`` in expectation over campaigns (to the extent a fold's scores stand for a new clamp's under
+the final model; :mod:`.cross_conformal` says why they are at worst larger), and for ONE campaign lies in the
+spread :func:`coverage_spread` states (24 clamps at 90 %: 0.82-0.98 for 90 % of campaigns), which the answer's
+recalibration record carries.
 
 Example
 -------
@@ -114,15 +115,16 @@ def recalibrate_model(model, rows: list[IdentifiedSession], coverage: float | No
     feature set: clamps used, old and new levels, classes too thin for their own level, the finite-sample bounds.
 
     scores : per feature set, the cross-conformal scores of the campaign's clamps, each scored by a model whose
-        law never saw its torque (:func:`.cross_conformal.cross_conformal_scores`); without them the final model
-        scores the clamps its law was fitted to. Either way a level can only widen (module docstring).
+        law never saw its torque (:func:`.cross_conformal.cross_conformal_scores`): they set the levels, up or
+        down. Without them the final model scores the clamps its law was fitted to, and a level can only widen
+        (module docstring).
     """
     coverage = float(model.coverage if coverage is None else coverage)
     clamps = first_sessions(rows)
     min_per_class = math.ceil(1 / (1 - coverage)) - 1
     out = {"coverage": coverage, "clamps": len(clamps), "sets": {},
-           "method": "cross-conformal, torques left out of the law fit (widen only)" if scores is not None else
-           "split conformal on the clamps of the law fit (widen only)"}
+           "method": "cross-conformal, torques left out of the law fit (levels set on the campaign)"
+           if scores is not None else "split conformal on the clamps of the law fit (widen only)"}
     for sm in model.set_models:
         sc = scores[sm.name] if scores is not None and sm.name in scores else CampaignScores.of(sm, clamps)
         entry = {"clamps": int(len(sc.torque)), "old": sm.manifest_entry()}
@@ -132,8 +134,9 @@ def recalibrate_model(model, rows: list[IdentifiedSession], coverage: float | No
             out["sets"][sm.name] = entry
             continue
         interval_level, set_levels, thin = levels_from_scores(sc, coverage)
-        interval_level = max(interval_level, sm.calibration.interval_level_)         # widen only (module docstring)
-        set_levels = [min(max(v, o), interval_level) for v, o in zip(set_levels, sm.calibration.set_levels_)]
+        if scores is None or sm.name not in scores:                                # widen only (module docstring)
+            interval_level = max(interval_level, sm.calibration.interval_level_)
+            set_levels = [min(max(v, o), interval_level) for v, o in zip(set_levels, sm.calibration.set_levels_)]
         sm.calibration = PredictiveCalibration.from_levels(coverage, interval_level, set_levels)
         n_inside = int(np.sum((sc.torque > TORQUE_RANGE_NM[0]) & (sc.torque < TORQUE_RANGE_NM[1])))
         entry.update(new=sm.manifest_entry(), thin_classes=thin, set_coverage="marginal" if thin else "per class",

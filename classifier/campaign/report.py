@@ -105,7 +105,7 @@ def _baseline_section(b: dict | None) -> list[str]:
     lines = ["## The rig's baseline model", "",
              f"`baseline.clamp-baseline`: the baseline-referenced model trained on `pairs.parquet`, {ds['samples']} "
              f"pairs of the rig's world (`pairs_spec.toml`: installation 7.5-12 N m, the session drift the repeat "
-             f"sessions measured, each at the upper end of its interval) run through the FMU ({ds['seconds']:.0f} s); "
+             f"sessions measured, each as the predictive spread of a new session) run through the FMU ({ds['seconds']:.0f} s); "
              "use it with `clamp predict --baseline-model RIG --baseline B1 B2 -- C1 C2`.", ""]
     lines += [f"- drift: {n}" for n in b.get("drift_notes", [])]
     lines += [f"- change detector kept: {b['detector']} (detection of losses over 30 % out of fold: " +

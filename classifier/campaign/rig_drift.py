@@ -13,9 +13,13 @@ Per session, in the identified parameters' fit scales (:data:`classifier.physics
   friction of seated clamps sits at the identification's floor, 0 to 0.1 N between sessions of one clamp), the
   drift cannot be measured there and the default world's is kept, with a note.
 
-Each sigma is the upper end of its repeatability interval (the campaign's few pairs can understate the drift, and
-a world too repeatable flags unchanged clamps of the rig: the confidently wrong answer), capped at the spec's
-0.5. The sensor gain's sigma is the default's (1 %): the identification cannot tell a gain from damping, so a gain
+Each sigma is the predictive spread of a new session given the repeatability estimated from the campaign's pairs
+(:func:`.scatter.predictive_sd`: the estimate inflated by its degrees of freedom, the interval's upper end when
+they are 2 or fewer), capped at the spec's 0.5: the campaign's few pairs can understate the drift, and a world too
+repeatable flags unchanged clamps of the rig (the confidently wrong answer), which the threshold's check against the
+measured unchanged pairs (:mod:`.false_alarm`) guards as well. (The first design took the intervals' upper ends:
+on the default world that made the paired world more than twice as drifting as the truth, and the rig's baseline
+model detected 0.34 of the losses the shipped one detects at 0.65, ``docs/rig-calibration-no-harm.md``.) The sensor gain's sigma is the default's (1 %): the identification cannot tell a gain from damping, so a gain
 drift of the rig is already inside the damping's sigma. Without repeat sessions the default world's drift is
 kept, and the result says so.
 
@@ -33,6 +37,7 @@ import numpy as np
 
 from ..generate.spec import PAIR_DEFAULTS
 from .identified import SCALES, IdentifiedSession
+from .scatter import predictive_sd
 
 __all__ = ["pair_drift", "DEFAULT_DRIFT", "MAX_SIGMA"]
 
@@ -43,11 +48,11 @@ DEFAULT_DRIFT = {"gain_sigma": 0.01, "stiffness_sigma": 0.003, "damping_sigma": 
 MAX_SIGMA = 0.5
 
 
-def _upper(rep) -> float | None:
-    """The repeatability's upper interval end (its estimate when it has no interval), or None."""
+def _new_session(rep) -> float | None:
+    """The predictive spread of a new session (:func:`.scatter.predictive_sd`), or None."""
     if rep is None or rep.sd is None:
         return None
-    return float(rep.interval[1]) if rep.interval is not None else float(rep.sd)
+    return predictive_sd(rep.sd, rep.interval, rep.df)
 
 
 def _median_abs(rows: list[IdentifiedSession], name: str) -> float:
@@ -69,13 +74,13 @@ def pair_drift(repeatability: dict, rows: list[IdentifiedSession]) -> tuple[dict
     repeated = {r.clamp for r in rows if sum(x.clamp == r.clamp for x in rows) >= 2}
     again = [r for r in rows if r.clamp in repeated]
     notes = []
-    fn, zeta = _upper(par.get("f_n")), _upper(par.get("zeta"))
+    fn, zeta = _new_session(par.get("f_n")), _new_session(par.get("zeta"))
     if fn is not None:
         drift["stiffness_sigma"] = 2.0 * fn
     if zeta is not None:
         drift["damping_sigma"] = math.sqrt(max(zeta ** 2 - (fn or 0.0) ** 2, 0.0))
     for name, key, what in (("alpha", "cubic_sigma", "softening"), ("F_c", "friction_sigma", "friction")):
-        up, scale = _upper(par.get(name)), _median_abs(again, name)
+        up, scale = _new_session(par.get(name)), _median_abs(again, name)
         if up is None:
             continue
         if not scale > up:
@@ -91,7 +96,7 @@ def pair_drift(repeatability: dict, rows: list[IdentifiedSession]) -> tuple[dict
                          f"capped (the rig's sessions differ more than any paired world can say)")
             drift[key] = MAX_SIGMA
     missing = [k for k, p in (("stiffness", "f_n"), ("damping", "zeta"), ("softening", "alpha"), ("friction", "F_c"))
-               if _upper(par.get(p)) is None]
+               if _new_session(par.get(p)) is None]
     if missing:
         notes.append(f"the repeat sessions give no repeatability of {', '.join(missing)}: the default world's drift "
                      "is kept for it")

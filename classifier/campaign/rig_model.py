@@ -37,10 +37,14 @@ def _toml_list(values) -> str:
     return "[" + ", ".join(f"{float(v):.10g}" for v in values) + "]"
 
 
-def rig_spec_text(law: RigLaw, *, name: str, samples: int, seed: int, pairs: dict | None = None) -> str:
+def rig_spec_text(law: RigLaw, *, name: str, samples: int, seed: int, pairs: dict | None = None,
+                  session: dict | None = None) -> str:
     """The generator spec of the rig's world (module docstring); with ``pairs`` (the ``[pairs]`` sigmas,
     :func:`.rig_drift.pair_drift`) the paired world of the rig's baseline model instead: the shipped paired spec
-    (``datasets/specs/pairs.toml``: installation torques 7.5-12 N m) with the rig's law and session drift."""
+    (``datasets/specs/pairs.toml``: installation torques 7.5-12 N m) with the rig's law and session drift; with
+    ``session`` (the same sigmas) a single-session world whose every clamp is measured in a session of its own
+    drift (the ``[session]`` table; a rig's campaign fit holds that drift inside its scatter, so the rig's own
+    world has none: for the studies' true worlds)."""
     text = data_file("specs/pairs.toml" if pairs else "specs/default.toml").read_text(encoding="utf-8")
     header = (f"# The world of rig calibration {name!r} (clamp calibrate): the default training spec with the rig's\n"
               "# clamp law and scatter ([rig_law]: departures from the shipped law at the knots, fit scales of\n"
@@ -58,6 +62,8 @@ def rig_spec_text(law: RigLaw, *, name: str, samples: int, seed: int, pairs: dic
     lines += [f"{p} = {_toml_list(d[p])}" for p in PARAMETERS]
     lines += ["", "[rig_law.scatter]          # multiples of the default world's scatter"]
     lines += [f"{p} = {d['scatter'][p]:.6g}" for p in PARAMETERS]
+    if session:
+        lines += ["", "[session]"] + [f"{k} = {float(v):.6g}" for k, v in session.items()]
     out = header + text.rstrip("\n") + "\n" + "\n".join(lines) + "\n"
     parse_spec(out, f"<rig spec {name}>")        # the spec it writes is one the generator reads
     return out

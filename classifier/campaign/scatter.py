@@ -33,7 +33,7 @@ from .identified import PARAMETERS, IdentifiedSession
 from .random_effects import RandomEffectsFit, fit_random_effects
 from .shipped_world import scatter_sd
 
-__all__ = ["ScatterFit", "fit_scatter", "fit_repeatability", "first_sessions", "LEVEL"]
+__all__ = ["ScatterFit", "fit_scatter", "fit_repeatability", "first_sessions", "predictive_sd", "LEVEL"]
 
 #: coverage of every interval of the campaign
 LEVEL = 0.9
@@ -54,6 +54,23 @@ class ScatterFit:
     def sd(self, torque) -> np.ndarray | None:
         """The rig's standard deviation across clamps at ``torque`` in the parameter's fit scale."""
         return None if self.scale is None else self.scale * scatter_sd(self.parameter, torque)
+
+
+def predictive_sd(sd: float | None, interval: tuple[float, float] | None, df: int) -> float | None:
+    """The standard deviation a NEW clamp (or session) is drawn with, given a spread estimated as ``sd`` from
+    ``df`` degrees of freedom: ``sd * sqrt(df / (df - 2))``, the spread of the predictive (Student t) of a new
+    draw, whose variance is the estimate's times ``df / (df - 2)`` (an estimate from few clamps is as likely too
+    small as too large, and a world drawn too narrow is the confidently wrong one); with ``df <= 2`` that
+    variance is infinite, so the upper end of the interval; None when nothing was estimated.
+
+    >>> round(predictive_sd(0.3, (0.2, 0.5), 18), 4), predictive_sd(0.3, (0.2, 0.5), 2), predictive_sd(None, None, 0)
+    (0.3182, 0.5, None)
+    """
+    if sd is None:
+        return None
+    if df > 2:
+        return float(sd) * float(np.sqrt(df / (df - 2.0)))
+    return float(interval[1]) if interval is not None else float(sd)
 
 
 def first_sessions(rows: list[IdentifiedSession]) -> list[IdentifiedSession]:

@@ -83,7 +83,9 @@ def _campaign(work: Path, spec, drift: dict, log, seed: int = 31) -> tuple[Path,
     if not main.exists():
         t0 = time.perf_counter()
         clamps = [(c, t, s + ["s3"] if len(s) > 1 else s) for c, t, s in campaign_clamps("day")]
-        written, _ = write_campaign(folder, clamps, seed=seed, spec=spec, drift=drift)
+        truth: dict = {}
+        written, _ = write_campaign(folder, clamps, seed=seed, spec=spec, drift=drift, session_truth=truth)
+        (folder / "session_truth.json").write_text(json.dumps([[c, s, v] for (c, s), v in truth.items()]))
         written.rename(full)
         blocks = full.read_text(encoding="utf-8").split("\n\n")
         main.write_text("\n\n".join(b for b in blocks if 'session = "s3"' not in b), encoding="utf-8")
@@ -104,6 +106,27 @@ def _identified(work: Path, full: Path, workers: int, log) -> list:
     return rows
 
 
+def identification_check(rows: list, truth_file: Path) -> dict:
+    """How far each session's identified parameters lie from that session's true ones, against the standard
+    errors the identification states: per parameter (fit scale) the RMS error, the RMS stated error and the sd of
+    their ratio z (1 when the stated errors are right; above 1 the identification's noise passes for scatter)."""
+    from ..physics.rig_law import to_scale
+
+    truth = {(c, s): v for c, s, v in json.loads(truth_file.read_text())}
+    out = {}
+    for p in PARAMETERS:
+        err, se = [], []
+        for r in rows:
+            t = truth.get((r.clamp, r.session))
+            if t is not None and np.isfinite(r.y(p)):
+                err.append(r.y(p) - float(to_scale(p, t[p])))
+                se.append(r.y_se(p))
+        err, se = np.array(err), np.array(se)
+        out[p] = {"n": int(len(err)), "rms_error": float(np.sqrt(np.mean(err ** 2))),
+                  "rms_stated": float(np.sqrt(np.mean(se ** 2))), "z_sd": float(np.std(err / np.maximum(se, 1e-300)))}
+    return out
+
+
 def _dataset(work: Path, name: str, text: str, workers: int) -> Path:
     """A dataset generated from ``text`` (kept in ``work``)."""
     spec, out = work / f"{name}.toml", work / f"{name}.parquet"
@@ -113,18 +136,42 @@ def _dataset(work: Path, name: str, text: str, workers: int) -> Path:
     return out
 
 
-def _oracle(work: Path, truth: RigLaw, prefix: str, samples: int, workers: int, log):
-    """The model family trained on the rig's TRUE world: the best this model could do with a perfect
-    calibration (kept in work/oracle.clamp-model)."""
+def _oracle(work: Path, truth: RigLaw, prefix: str, samples: int, workers: int, log, session: dict):
+    """The model family trained on the rig's TRUE world (its clamps each in a session of the rig's drift): the best
+    this model could do with a perfect calibration (kept in work/oracle.clamp-model)."""
     from ..model.persistence import save_model
     from ..model.train import train
     from .rig_model import RIG_FAMILIES
 
     path = work / "oracle.clamp-model"
     if not path.exists():
-        data = _dataset(work, "oracle", rig_spec_text(truth, name=f"{prefix}-oracle", samples=samples, seed=779), workers)
+        text = rig_spec_text(truth, name=f"{prefix}-oracle", samples=samples, seed=779, session=session)
+        data = _dataset(work, "oracle", text, workers)
         save_model(train([str(data)], families=list(RIG_FAMILIES), n_splits=5, log=log), path)
     return load_model(path)
+
+
+def effective_scatter(spec, drift: dict, torques=(1.0, 2.0, 4.0, 6.0, 9.0, 12.0), draws: int = 4000) -> dict:
+    """What a campaign's scatter fit should find on this rig: per parameter, the spread across clamps at a fixed
+    torque of ONE session each (the assembly scatter of ``spec`` and one session's ``drift``), as a multiple of
+    the default world's (:func:`.shipped_world.scatter_sd`), the mean over the campaign's ``torques`` (Monte
+    Carlo on the drawn parameters, no FMU)."""
+    from ..generate.sampling import assembly_from_draws
+    from ..generate.spec import SCATTERED
+    from ..physics.rig_law import identified_parameters, to_scale
+    from .shipped_world import scatter_sd
+    from .synthetic import drifted
+
+    rng = np.random.default_rng(5)
+    ratios = {p: [] for p in PARAMETERS}
+    for tau in torques:
+        sessions = [drifted(assembly_from_draws(spec, 0, tau, dict(zip(SCATTERED, rng.standard_normal(len(SCATTERED))))),
+                            rng, drift)[0] for _ in range(draws)]
+        vals = identified_parameters(SimpleNamespace(**{f: np.array([getattr(a, f) for a in sessions])
+                                                        for f in ("k", "m", "c", "b", "F_c")}))
+        for p in PARAMETERS:
+            ratios[p].append(float(np.std(to_scale(p, vals[p]), ddof=1) / scatter_sd(p, tau)))
+    return {p: float(np.mean(v)) for p, v in ratios.items()}
 
 
 def default_world() -> RigLaw:
@@ -139,24 +186,34 @@ def fresh_rig() -> RigLaw:
     return final_rig(seed=2027)
 
 
-#: the study's rigs: name -> (the spec names' prefix, the rig's law, its session drift); "final" is the
-#: development rig (seed 2026), "fresh" the untouched one
-RIGS = {"final": ("final-rig", final_rig, TRUTH_DRIFT), "fresh": ("fresh-rig", fresh_rig, TRUTH_DRIFT),
-        "default": ("default-world", default_world, DEFAULT_DRIFT)}
+def third_rig() -> RigLaw:
+    """A third draw of the same kind of rig (seed 2028), for the figures of the second design (the world drawn
+    as a new clamp's predictive spread, the levels SET by the cross-conformal scores, the test clamps in sessions
+    of the rig's drift): the fresh rig (seed 2027) had by then shown the first design's figures, so it too had
+    informed a choice. Chosen, with the second design frozen, before its first run."""
+    return final_rig(seed=2028)
+
+
+#: the study's rigs: name -> (the spec names' prefix, the rig's law, its session drift, the campaign's seed);
+#: "final" is the development rig (seed 2026), "fresh" the first design's untouched one, "third" the second's
+RIGS = {"final": ("final-rig", final_rig, TRUTH_DRIFT, 31), "fresh": ("fresh-rig", fresh_rig, TRUTH_DRIFT, 41),
+        "third": ("third-rig", third_rig, TRUTH_DRIFT, 51),
+        "default": ("default-world", default_world, DEFAULT_DRIFT, 31)}
 
 
 def run(work: Path, samples: int, test: int, workers: int, log=print, rig_name: str = "final") -> dict:
     """The study of rig ``rig_name`` (:data:`RIGS`) in ``work``; each stage whose output is there from an earlier
     run of the same rig is kept (the campaign's files, its identification, the rig bundle, the test sets, the
     oracle model), so a run cut short goes on where it stopped."""
-    prefix, make_truth, truth_drift = RIGS[rig_name]
+    prefix, make_truth, truth_drift, campaign_seed = RIGS[rig_name]
     truth = make_truth()
-    spec_text = rig_spec_text(truth, name=f"{prefix}-test", samples=test, seed=777)
+    # the rig's new clamps, each measured in one session of the rig's drift (as every campaign session is)
+    spec_text = rig_spec_text(truth, name=f"{prefix}-test", samples=test, seed=777, session=truth_drift)
     if (work / "truth.toml").exists() and (work / "truth.toml").read_text() != spec_text:
         raise SystemExit(f"{work}: holds another rig's study; choose another --work")
     (work / "truth.toml").write_text(spec_text)
     full, manifest = _campaign(work, parse_spec(spec_text, str(work / "truth.toml")), truth_drift, log,
-                               seed=41 if rig_name == "fresh" else 31)
+                               seed=campaign_seed)
     rows_all = _identified(work, full, workers, log)
     rows = [r for r in rows_all if r.session in MAIN_SESSIONS]
     rig = work / "rig"
@@ -179,11 +236,14 @@ def run(work: Path, samples: int, test: int, workers: int, log=print, rig_name: 
            "scatter": {p: (f["scale"], f["interval"]) for p, f in bundle["scatter"].items()},
            "warnings": bundle["warnings"], "baseline_bundle": {k: v for k, v in bundle["models"]["baseline"].items()
                                                                if k not in ("dataset",)},
-           "truth_drift": truth_drift, "rig": rig_name}
+           "truth_drift": truth_drift, "rig": rig_name,
+           "scatter_truth": effective_scatter(parse_spec(spec_text, "<truth>"), truth_drift),
+           "identification_check": identification_check(rows_all, full.parent / "session_truth.json")}
     simulated, recalibrated = _rig_models(rig / "model.clamp-model", manifest)
     out["recalibration"] = recalibrated.info["rig_calibration"]["recalibration"]
     # the default world's oracle is the shipped model itself (trained on that world)
-    oracle = load_model(installed_model()) if rig_name == "default" else _oracle(work, truth, prefix, samples, workers, log)
+    oracle = load_model(installed_model()) if rig_name == "default" else \
+        _oracle(work, truth, prefix, samples, workers, log, truth_drift)
     frames = {}
     for name, model in (("shipped model", load_model(installed_model())), ("rig model", simulated),
                         ("rig model, recalibrated", recalibrated), ("oracle", oracle)):
@@ -243,7 +303,7 @@ def _identified_rows(csv_path: Path, campaign) -> list:
 
 def _rig_models(path: Path, manifest: Path):
     """The rig model with its simulated conformal levels (restored from what the recalibration recorded) and as
-    saved, its levels widened where the campaign's clamps asked for it."""
+    saved, its levels set again on the campaign's clamps (:mod:`.recalibrate`)."""
     from ..model.predictive import PredictiveCalibration
 
     simulated = load_model(path)
@@ -264,7 +324,8 @@ def main(argv=None) -> int:
     ap.add_argument("--work", help="keep the campaign, bundle and test set here")
     ap.add_argument("--rig", choices=tuple(RIGS), default="final",
                     help="final: the development rig unlike the default world (seed 2026); fresh: another draw "
-                         "(seed 2027) that no design choice saw; default: the default world itself (no harm)")
+                         "(seed 2027), the first design's untouched rig; third: a third (seed 2028), the second "
+                         "design's; default: the default world itself (no harm)")
     args = ap.parse_args(argv)
     work = Path(args.work) if args.work else Path(tempfile.mkdtemp(prefix="rig-study-"))
     work.mkdir(parents=True, exist_ok=True)

@@ -143,9 +143,18 @@ def report(r: dict) -> str:
               f"method: {r['recalibration'].get('method', 'widen only')}; for one campaign of this size the "
               f"coverage lies in {rc.get('spread', ['-', '-'])[0]}-{rc.get('spread', ['-', '-'])[1]} (90 % of campaigns).",
               "",
-              "Scatter the campaign found (multiple of the default world's; the rig's truth: 0.33): " +
-              ", ".join(f"{p} {_fmt(s, 2)} ({_fmt(ci[0], 2)}-{_fmt(ci[1], 2)})" if ci else f"{p} n/a"
+              "Scatter the campaign found (multiple of the default world's; in brackets its 90 % interval) beside "
+              "the rig's truth for one session per clamp (a third of the default assembly scatter and one "
+              "session's drift, `effective_scatter`): " +
+              ", ".join((f"{p} {_fmt(s, 2)} ({_fmt(ci[0], 2)}-{_fmt(ci[1], 2)})" if ci else f"{p} n/a")
+                        + f" against {_fmt(r.get('scatter_truth', {}).get(p), 2)}"
                         for p, (s, ci) in r["scatter"].items()) + ".", ""]
+    ic = r.get("identification_check")
+    if ic:
+        lines += ["The identification against each campaign session's true parameters (fit scales; z = error / "
+                  "stated standard error, sd 1 when the stated errors are right): " +
+                  "; ".join(f"{p} RMS error {v['rms_error']:.3g}, stated {v['rms_stated']:.3g}, sd(z) {v['z_sd']:.2f}"
+                            for p, v in ic.items()) + ".", ""]
     lines += ["Shipped model against the rig model on the same new clamps (paired standard errors):", ""]
     lines += _differences(r)
     lines += ["", "## Against its own baseline: new pairs of the rig", ""]
@@ -153,7 +162,7 @@ def report(r: dict) -> str:
     lines += ["", f"The rig's baseline model kept the `{bb['detector']}` detector (out-of-fold detection of losses over "
               "30 % in its simulated world: " + ", ".join(f"{d} {_fmt(v)}" for d, v in bb["detectors_compared"].items())
               + f"). Its threshold against the campaign's measured unchanged pairs: {chk['statement']}.", "",
-              "Drift the repeat pairs gave the rig's paired world (upper ends of the repeatability intervals): " +
+              "Drift the repeat pairs gave the rig's paired world (the predictive spread of a new session given the pairs): " +
               ", ".join(f"{k.split('_')[0]} {v:.3f}" for k, v in bb.get("drift", {}).items()) + ".", ""]
     lines += ["## What the campaign's size buys (learning curve)", "",
               "The fits repeated on parts of the identified campaign (labelled parts: the same number of clamps at "

@@ -68,7 +68,8 @@ def drifted(assembly, rng: np.random.Generator, drift: dict | None):
 
 def write_campaign(folder, clamps: list[tuple[str, float, list[str]]], *, law: str = "alternative",
                    scale: float = 0.3, seed: int = 0, fleet: str | None = None, sample_rate: float = 2000.0,
-                   noise: float = 0.002, spec=None, drift: dict | None = None) -> tuple[Path, dict]:
+                   noise: float = 0.002, spec=None, drift: dict | None = None,
+                   session_truth: dict | None = None) -> tuple[Path, dict]:
     """Write a campaign into ``folder``.
 
     clamps : (clamp id, torque N m, sessions); each session of a clamp records the same assembly again (fresh
@@ -78,6 +79,7 @@ def write_campaign(folder, clamps: list[tuple[str, float, list[str]]], *, law: s
         ``law`` and ``scale``.
     drift : session drift (:func:`drifted`): each session of a clamp is its assembly with its own drift factors
         and sensor gain; None: every session records the same assembly.
+    session_truth : a dict to fill with (clamp, session) -> that session's true identified parameters.
 
     Returns the manifest's path and, per clamp, its true identified parameters.
     """
@@ -95,6 +97,8 @@ def write_campaign(folder, clamps: list[tuple[str, float, list[str]]], *, law: s
             truth[clamp] = identified_of(a)
             for s in sessions:
                 session, gain = drifted(a, rng, drift)
+                if session_truth is not None:
+                    session_truth[(clamp, s)] = identified_of(session)
                 for level, ext in ((1.0, "tdms"), (2.0, "csv")):
                     rec = synthesize_recording(session.fmu_parameters(), level, "up", sample_rate=sample_rate,
                                                noise=noise, seed=int(rng.integers(1 << 30)), fmu=fmu)

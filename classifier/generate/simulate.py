@@ -25,7 +25,7 @@ from ..curves import TransmissibilityCurve
 from ..features import compute_features
 from ..fmu.rig_protocol import run_stepped, run_sweep
 from .sampling import draw_assembly
-from .spec import Spec, curve_key
+from .spec import SESSION_SIGMAS, Spec, curve_key
 
 ASSEMBLY_COLUMNS = ("torque", "severity", "severity_rank", "clearance", "nut_factor", "preload", "unseated",
                     "m", "k", "c", "b", "F_c", "v_eps")
@@ -78,6 +78,20 @@ def measure_session(spec: Spec, assembly, rng: np.random.Generator, fmu, *, gain
     return row, curves, clean, problems
 
 
+def session_of(spec: Spec, index: int, assembly):
+    """The one session sample ``index`` is: with a ``[session]`` table, ``assembly`` with its k, c, b and F_c
+    multiplied by lognormal factors ``exp(sigma z)`` of the table's sigmas and the session's sensor gain, the
+    normals z (``SESSION_SIGMAS`` order) drawn from the sample's own session stream ``default_rng([seed, index,
+    3])`` (so a spec without the table makes the same samples as before); without it the assembly and gain 1.
+    Returns ``(assembly, gain)``; the row's k, c, b, F_c are then the session's."""
+    if not spec.session:
+        return assembly, 1.0
+    z = np.random.default_rng([int(spec.seed), int(index), 3]).standard_normal(len(SESSION_SIGMAS))
+    f = {k: math.exp(spec.session[k] * v) for k, v in zip(SESSION_SIGMAS, z)}
+    return replace(assembly, k=assembly.k * f["stiffness_sigma"], c=assembly.c * f["damping_sigma"],
+                   b=assembly.b * f["cubic_sigma"], F_c=assembly.F_c * f["friction_sigma"]), f["gain_sigma"]
+
+
 def simulate_sample(spec: Spec, index: int, fmu) -> dict:
     """The row of sample ``index`` (see ``datasets/specs/README.md`` for the columns)."""
     row: dict = {"sample": index, "status": "ok", "message": ""}
@@ -90,10 +104,11 @@ def simulate_sample(spec: Spec, index: int, fmu) -> dict:
     except Exception as exc:  # noqa: BLE001 - recorded, never crashes the run
         row.update(status="failed", message=f"drawing the assembly: {type(exc).__name__}: {exc}")
         return row
+    assembly, gain = session_of(spec, index, assembly)
     d = assembly.as_dict()
     row.update({name: d[name] for name in ASSEMBLY_COLUMNS if name in d})
     row["severity_rank"] = int(severity_index(assembly.torque))
-    part, curves, clean, problems = measure_session(spec, assembly, rng, fmu)
+    part, curves, clean, problems = measure_session(spec, assembly, rng, fmu, gain=gain)
     row.update(part)
     if problems:
         row["status"] = "escape" if any(s == "escape" for s, _ in problems) else "failed"

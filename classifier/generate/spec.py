@@ -93,6 +93,9 @@ class PairSpec:
     friction_sigma: float = 0.0
 
 
+#: the drift sigmas of one session (the [session] table of a single-session spec; the same names in [pairs])
+SESSION_SIGMAS = ("gain_sigma", "stiffness_sigma", "damping_sigma", "cubic_sigma", "friction_sigma")
+
 #: defaults of the [pairs] table (datasets/specs/README.md says where each comes from)
 PAIR_DEFAULTS = {"unchanged_share": 0.3, "loss": Draw("uniform", 0.02, 0.93), "gain_sigma": 0.01,
                  "stiffness_sigma": 0.003, "damping_sigma": 0.0, "cubic_sigma": 0.0, "friction_sigma": 0.0}
@@ -119,6 +122,7 @@ class Spec:
     law: str = "calibrated"      # the clamp law the assemblies follow: a key of LAWS
     pairs: PairSpec | None = None  # paired sessions ([pairs]); None: one session per sample
     rig_law: object | None = None  # law "rig": the RigLaw of the [rig_law] table
+    session: dict | None = None  # [session]: one session's own drift (SESSION_SIGMAS); None: none
 
     def law_module(self):
         """The clamp law this spec names: a module of :data:`LAWS` (imported on use), or for ``law = "rig"`` the
@@ -317,10 +321,24 @@ def parse_spec(text: str, path: str = "<spec>") -> Spec:
         noise_rel = no.number("transmissibility_rel", 0.0, low=0.0, high=0.5)
         no.finish()
     pairs = _pairs(top.table("pairs", required=False), by, torque)
+    session = _session(top.table("session", required=False), pairs)
     rig_law = _rig_law(top, law)
     top.finish()
     return Spec(path, text, name, samples, seed, by, torque, clearance, scatter, scale,
-                Excitation(tuple(float(v) for v in levels), g_n), protocol, grid, noise_rel, law, pairs, rig_law)
+                Excitation(tuple(float(v) for v in levels), g_n), protocol, grid, noise_rel, law, pairs, rig_law,
+                session)
+
+
+def _session(r: _Reader | None, pairs: PairSpec | None) -> dict | None:
+    """The [session] table: the drift of the one session each sample is (lognormal sigmas, 0 to 0.5)."""
+    if r is None:
+        return None
+    if pairs is not None:
+        raise SpecError(f"{r.path}: session: a paired spec's sessions drift by the [pairs] sigmas; "
+                        "[session] is for single-session specs")
+    out = {k: float(r.number(k, 0.0, low=0.0, high=0.5)) for k in SESSION_SIGMAS}
+    r.finish()
+    return out
 
 
 def _rig_law(top: "_Reader", law: str):

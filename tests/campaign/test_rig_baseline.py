@@ -56,8 +56,13 @@ def test_no_measured_pair_says_the_rate_is_the_simulated_worlds():
     assert r["status"] == "none" and r["threshold"] == 1.0 and "simulated world alone" in r["statement"]
 
 
-def _rep(name, upper):
-    return Repeatability(name, upper / 1.5, (upper / 3, upper), 8, 8)
+def _rep(name, new):
+    """A repeatability from 8 pairs whose predictive spread of a new session is ``new``: the estimate times the
+    Student t(8)'s standard deviation (scipy's)."""
+    from scipy import stats
+
+    sd = new / float(stats.t(8).std())
+    return Repeatability(name, sd, (sd / 2, sd * 1.5), 8, 8)
 
 
 def test_the_repeatability_becomes_the_paired_worlds_drift_by_the_parameters_definitions():
@@ -85,12 +90,13 @@ def test_the_repeatability_becomes_the_paired_worlds_drift_by_the_parameters_def
 
 def test_a_measured_drift_is_recovered_by_the_repeat_sessions():
     """Clamps at 9 N m measured in three sessions whose damping and friction move by 4 % and 6 % (the draw's own
-    sd): the drift's upper ends hold the truth and are not far above it."""
+    sd): the paired world's drift is the truth's within 20 % (an sd from 80 degrees of freedom has a standard error
+    of 8 %)."""
     truth = {"zeta": 0.04, "F_c": 0.06, "f_n": 0.0005, "alpha": 0.03}
     rows = draw_rows([9.0], 40, scale=0.3, seed=5, sessions=3, session_sd=truth)
     drift, _ = pair_drift(fit_repeatability(rows), rows)
-    assert 0.04 <= drift["damping_sigma"] < 0.06
-    assert 0.06 <= drift["friction_sigma"] < 0.09
+    assert abs(drift["damping_sigma"] / 0.04 - 1) < 0.2, drift
+    assert abs(drift["friction_sigma"] / 0.06 - 1) < 0.2, drift
 
 
 def test_the_paired_spec_carries_the_rigs_law_and_drift():
@@ -146,8 +152,9 @@ def test_cross_conformal_scores_each_clamp_by_a_world_fitted_without_it():
             p = np.exp(-0.5 * ((np.arange(14)[None, :] - X[:, :1]) / 1.5) ** 2)
             return TorqueDistribution(p / p.sum(axis=1, keepdims=True))
 
-    def fold_model(sub, name, j, samples, seed, work, workers, scheduler, log):
+    def fold_model(sub, name, j, samples, seed, work, workers, scheduler, log, *, scales):
         seen.append({r.clamp for r in sub.rows})
+        assert scales == cal.law.world_scales(cal.scatter)          # every fold's world is as wide as the final
         return TrainedModel([SetModel("f", ["x"], Shifted(), PredictiveCalibration.from_levels(0.9, 0.5, [0.5] * 3),
                                       None, "fixed", np.ones(3) / 3, {})], coverage=0.9)
 
@@ -164,7 +171,7 @@ def test_cross_conformal_scores_each_clamp_by_a_world_fitted_without_it():
     assert len(sc.torque) == 24 and sorted(sc.torque) == sorted(r.torque_nm for r in rows)
     inside = sc.torque < 12.0
     expected = np.sort(sc.torque_score[inside])[18]
-    # the pooled scores widen a narrower simulated level to theirs, and never narrow a wider one
+    # the pooled scores set the level, whatever the simulated one was (narrower or wider)
     final = TrainedModel([SetModel("f", ["x"], Shifted(), PredictiveCalibration.from_levels(0.9, 0.1, [0.1] * 3),
                                    None, "fixed", np.ones(3) / 3, {})], coverage=0.9)
     out = recalibrate_model(final, rows, scores=scores)
@@ -173,7 +180,12 @@ def test_cross_conformal_scores_each_clamp_by_a_world_fitted_without_it():
     wide = TrainedModel([SetModel("f", ["x"], Shifted(), PredictiveCalibration.from_levels(0.9, 0.99, [0.99] * 3),
                                   None, "fixed", np.ones(3) / 3, {})], coverage=0.9)
     recalibrate_model(wide, rows, scores=scores)
-    assert wide.set_models[0].calibration.interval_level_ == 0.99
+    assert np.isclose(wide.set_models[0].calibration.interval_level_, expected)
+    # without them the clamps of the law fit only widen: a wider simulated level stays
+    kept = TrainedModel([SetModel("f", ["x"], Shifted(), PredictiveCalibration.from_levels(0.9, 0.99, [0.99] * 3),
+                                  None, "fixed", np.ones(3) / 3, {})], coverage=0.9)
+    assert recalibrate_model(kept, rows)["method"].startswith("split conformal")
+    assert kept.set_models[0].calibration.interval_level_ == 0.99
     few, note = cross_conformal_scores(calibrate_rows(rows[:8]), name="t", folds=4, samples=10, seed=1,
                                        work=Path("/nonexistent"), fold_model=fold_model)
     assert few is None and "needs 9 clamps" in note["note"]

@@ -91,3 +91,42 @@ def test_arrays_of_torque_and_nut_factor_broadcast_like_the_shipped_law():
     a, b = law.clamp_parameters(tau, nut_factor=nut), clamp_law.clamp_parameters(tau, nut_factor=nut)
     for f in ("k", "c", "b", "F_c", "m"):
         assert np.shape(getattr(a, f)) == (3, 3) and np.allclose(getattr(a, f), getattr(b, f), rtol=1e-10), f
+
+
+def test_the_world_of_a_fit_is_its_predictive_spread():
+    """A new clamp's spread given an estimate from df degrees of freedom is the Student t's (scipy's variance),
+    and the world of a fitted campaign sits near the rig's scatter: not below the estimate, not far above it."""
+    from scipy import stats
+
+    from classifier.campaign.scatter import predictive_sd
+
+    assert predictive_sd(1.0, (0.5, 2.0), 18) ** 2 == pytest.approx(stats.t(18).var(), rel=1e-12)
+    assert predictive_sd(1.0, (0.5, 2.0), 2) == 2.0                 # infinite t variance: the interval's end
+    dep = {p: np.zeros(8) for p in ("f_n", "zeta", "alpha", "F_c")}
+    law = RigLaw(dep, {p: 0.3 for p in dep}, "truth")
+    rows = draw_rows([1.0, 2.0, 3.0, 5.0, 7.5, 10.0], 6, seed=12, spec=parse_spec(_spec_text(law), "<rig>"))
+    scatter = fit_scatter(rows)
+    scales = fit_law(rows, scatter).world_scales(scatter)
+    for p in dep:
+        assert scatter[p].scale <= scales[p] <= 0.3 * 1.8, (p, scatter[p].scale, scales[p])
+    empty = fit_law([], {}).world_scales({})         # nothing measured: the default world and the prior's width
+    assert all(v > 1.0 for v in empty.values()), empty
+
+
+def test_a_rigs_single_session_scatter_is_its_assembly_scatter_and_one_sessions_drift():
+    """The study's yardstick for the scatter fit (classifier/campaign/study.py:effective_scatter): the default world
+    is 1 by definition of the multiple; a rig at a third of it, a third; one session's 20 % friction drift adds to
+    F_c in quadrature and leaves f_n alone."""
+    from classifier.campaign.study import effective_scatter
+
+    def world(scale):
+        return parse_spec(_spec_text(RigLaw({p: np.zeros(8) for p in ("f_n", "zeta", "alpha", "F_c")},
+                                            {p: scale for p in ("f_n", "zeta", "alpha", "F_c")}, "x")), "<x>")
+
+    one = effective_scatter(world(1.0), {}, draws=1500)
+    third = effective_scatter(world(1 / 3), {}, draws=1500)
+    for p in one:
+        assert one[p] == pytest.approx(1.0, abs=0.06), (p, one)
+        assert third[p] == pytest.approx(1 / 3, abs=0.03), (p, third)
+    drift = effective_scatter(world(1 / 3), {"friction_sigma": 0.2}, draws=1500)
+    assert drift["F_c"] > third["F_c"] + 0.05 and drift["f_n"] == pytest.approx(third["f_n"], abs=0.02)
