@@ -36,7 +36,9 @@ from ..resources import file_sha256
 from .calibrate import RigCalibration
 from .identified import PARAMETERS
 from .manifest import CampaignError
+from . import left_out
 from .cross_conformal import cross_conformal_scores
+from .scatter import first_sessions
 from .report import write_report
 from .rig_baseline import rig_pairs_spec_text, train_rig_baseline
 from .rig_model import rig_spec_text, train_rig_model
@@ -107,6 +109,10 @@ def _train(spec_text: str, out: Path, train: dict, log, cal: RigCalibration) -> 
                                            workers=train.get("workers"), scheduler=train.get("scheduler"), log=log)
     summary = train_rig_model(spec, work / "train.parquet", work / "model.clamp-model", rows=cal.rows, rig=rig,
                               workers=train.get("workers"), scheduler=train.get("scheduler"), log=log, scores=scores)
+    recs = cross.pop("left_out_records", None)
+    if recs is not None:       # before and after on the campaign's clamps, each left out (:mod:`.left_out`)
+        recs["shipped model"] = left_out.shipped_records(first_sessions(cal.rows))
+        summary["left_out"] = left_out.before_after(recs)
     summary["recalibration"]["cross_conformal"] = cross
     pairs_text, drift, drift_notes = rig_pairs_spec_text(cal, name=f"rig {name}", samples=int(train.get("pairs", 2500)),
                                                   seed=int(train.get("seed", 20261218)) + 1)

@@ -32,7 +32,9 @@ from typing import Callable
 
 from ..generate.run import generate
 from ..generate.storage import parts_dir
+from . import left_out
 from .calibrate import calibrate_rows
+from .prior import TorquePrior
 from .recalibrate import CampaignScores
 from .rig_model import RIG_FAMILIES, rig_spec_text
 from .scatter import first_sessions
@@ -91,6 +93,8 @@ def cross_conformal_scores(cal, *, name: str, folds: int, samples: int, seed: in
     work.mkdir(parents=True, exist_ok=True)
     pooled: dict[str, CampaignScores] = {}
     scales = cal.law.world_scales(cal.scatter)
+    corr = left_out.residual_correlation(cal.rows, cal.scatter)
+    rig, ceiling = [], []
     for j, ids in enumerate(parts):
         sub = calibrate_rows([r for r in cal.rows if r.clamp not in ids], cal.campaign)
         model = fold_model(sub, name, j, samples, seed + j, work, workers, scheduler, log, scales=scales)
@@ -98,5 +102,15 @@ def cross_conformal_scores(cal, *, name: str, folds: int, samples: int, seed: in
         for sm in model.set_models:
             sc = CampaignScores.of(sm, held)
             pooled[sm.name] = pooled[sm.name] + sc if sm.name in pooled else sc
+        sm = left_out.set_model_for(model, held)
+        if sm is not None:
+            torque, cid = [r.torque_nm for r in held], [r.clamp for r in held]
+            rig.append(left_out.records(left_out.predict(sm, held), torque, cid, sm.calibration))
+            # the models' answers start from the training prior: so does the ceiling beside them
+            ceiling.append(left_out.records(left_out.bayes_distribution(held, sub.law, cal.scatter,
+                                                                        TorquePrior.training(), corr), torque, cid))
         log(f"fold {j}: {len(held)} clamps left out of the law fit, scored")
-    return pooled, {"folds": len(parts), "samples": samples, "clamps": [sorted(p) for p in parts]}
+    done = {"folds": len(parts), "samples": samples, "clamps": [sorted(p) for p in parts]}
+    if rig:
+        done["left_out_records"] = {"rig model": left_out.pool(rig), "ceiling": left_out.pool(ceiling)}
+    return pooled, done

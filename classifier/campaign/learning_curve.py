@@ -1,13 +1,14 @@
 """What a campaign's size buys: the calibration fitted again on parts of an identified campaign (6, 12, 24
-labelled clamps; 4, 8, 16 repeat pairs) and each fit held against the rig's truth, for a study where the truth is
-known (:mod:`.study`). Only the fits are repeated (:func:`.calibrate.calibrate_rows`, seconds), not the
-identification, nor a model.
+labelled clamps; 4, 8, 16 repeat pairs) and each fit held against the rig's truth where a study knows it
+(:mod:`.study`), else against the whole campaign's fit (the bundle's report: how far a smaller campaign would have
+landed from what this one found, and how sure it would have been). Only the fits are repeated
+(:func:`.calibrate.calibrate_rows`, seconds), not the identification, nor a model.
 
 Per part:
 
 * the law's error: per parameter, the RMS over the law's knots inside the labelled torques of (fitted mean -
-  true mean) in units of the default world's scatter at that torque, and the share of knots whose 90 % band holds
-  the truth;
+  true mean) in units of the default world's scatter at that torque, the share of knots whose 90 % band holds
+  the truth, and the law's own uncertainty there (RMS of its standard deviation, same unit);
 * the scatter of f_n as a multiple of the default world's, with its interval (the truth's multiple beside it);
 * the session drift the baseline's world would get (:func:`.rig_drift.pair_drift`: damping and friction sigmas);
 * the false-alarm interval that n measured unchanged pairs, none flagged, leave (:func:`.false_alarm.clopper_pearson`).
@@ -52,7 +53,8 @@ def law_error(fit, truth, torques) -> dict:
     for p in PARAMETERS:
         err = (fit.mean_scale(p, t) - truth.mean_scale(p, t)) / scatter_sd(p, t)
         held = np.abs(fit.mean_scale(p, t) - truth.mean_scale(p, t)) <= 1.645 * fit.sd_scale(p, t)
-        out[p] = {"rms_in_scatter_sd": float(np.sqrt(np.mean(err ** 2))), "band_holds": float(np.mean(held))}
+        out[p] = {"rms_in_scatter_sd": float(np.sqrt(np.mean(err ** 2))), "band_holds": float(np.mean(held)),
+                  "sd_in_scatter_sd": float(np.sqrt(np.mean((fit.sd_scale(p, t) / scatter_sd(p, t)) ** 2)))}
     return out
 
 
@@ -70,13 +72,16 @@ def _figures(rows, truth) -> dict:
             if pairs else None}
 
 
-def learning_curve(rows, truth, *, labelled_sizes=(6, 12, 24), pair_sizes=(4, 8, 16)) -> dict:
-    """The fits on parts of the identified ``rows`` (module docstring): ``{"labelled": [...], "pairs": [...]}``.
+def learning_curve(rows, truth=None, *, labelled_sizes=(6, 12, 24), pair_sizes=(4, 8, 16)) -> dict:
+    """The fits on parts of the identified ``rows`` (module docstring): ``{"labelled": [...], "pairs": [...],
+    "reference": "truth" | "campaign"}``; ``truth``: the rig's true law (anything with ``mean_scale``), else the
+    whole campaign's fitted law is the reference.
 
     The labelled parts keep every repeat session of their clamps; the pair parts keep every labelled clamp's
     first session and add repeat sessions (every clamp's second session before any third one) until ``n`` pairs."""
     firsts = first_sessions(rows)
-    out = {"labelled": [], "pairs": []}
+    out = {"labelled": [], "pairs": [], "reference": "truth" if truth is not None else "campaign"}
+    truth = calibrate_rows(rows).law if truth is None else truth
     for ids in labelled_subsets([(r.clamp, r.torque_nm) for r in firsts], labelled_sizes):
         out["labelled"].append(_figures([r for r in rows if r.clamp in ids], truth))
     first_of = {r.clamp: r for r in firsts}

@@ -117,6 +117,62 @@ def _baseline_section(b: dict | None) -> list[str]:
     return lines + [""]
 
 
+def _left_out_section(lo: dict | None) -> list[str]:
+    """Before and after on the campaign's own clamps, each left out (:mod:`.left_out`)."""
+    if not lo or not lo.get("figures"):
+        return []
+    figs = lo["figures"]
+    names = [n for n in ("shipped model", "rig model", "ceiling") if n in figs]
+    label = {"shipped model": "shipped model (its levels)", "rig model": "rig model of the clamp's fold (its levels)",
+             "ceiling": "ceiling: Bayes on the identified parameters, fitted world"}
+    n = next(iter(figs.values()))["clamps"]
+    lines = ["## Before and after, on the campaign's clamps left out", "",
+             f"Each of the {n} labelled clamps judged by models and a law that never saw its torque: the rig model "
+             "of its cross-conformal fold (the law fitted without the fold's torques), the shipped model, and the "
+             "ceiling, Bayes on the clamp's identified parameters under the fold's fitted world (what no model of "
+             "that world's recordings beats on average; a law the campaign got wrong is wrong for it too). The "
+             "training prior for all three. With so few clamps each figure is rough (a coverage near 0.9 from "
+             f"{n} clamps has a standard error of about {np.sqrt(0.09 / max(n, 1)):.2f}).", "",
+             "| figure | " + " | ".join(label[k] for k in names) + " |", "|---|" + "---|" * len(names)]
+    for key, text in (("torque_mae_nm", "torque MAE (N m)"), ("loosened_balanced_accuracy", "loosened balanced accuracy"),
+                      ("balanced_accuracy", "3-class balanced accuracy"), ("set_coverage", "severity-set coverage"),
+                      ("set_mean_size", "mean set size"), ("interval_coverage", "torque interval coverage")):
+        lines.append(f"| {text} | " + " | ".join(_g(figs[k].get(key), 3) for k in names) + " |")
+    for k, d in lo.get("paired", {}).items():
+        lines.append("")
+        lines.append(f"- MAE, {k}: {d['difference_nm']:+.3f} N m (paired standard error {d['se_nm']:.3f})")
+    return lines + [""]
+
+
+def _learning_section(cal: RigCalibration) -> list[str]:
+    """What parts of this campaign would have found (:mod:`.learning_curve`, against the whole campaign)."""
+    from .learning_curve import learning_curve
+
+    lc = learning_curve(cal.rows)
+    parts = lc["labelled"] + lc["pairs"]
+    if len(parts) < 2:
+        return []
+    lines = ["## What the campaign's size buys", "",
+             "The fits repeated on parts of this campaign (the same number of clamps at every torque; then all "
+             "labelled clamps with 4, 8, 16 repeat sessions where there are so many): how far each part's law lands "
+             "from the whole campaign's and how sure it is, in default-scatter standard deviations (mean over f_n, "
+             "zeta, alpha, F_c), the scatter of f_n it finds, the drift the baseline's world would get, and the "
+             "false-alarm interval its unchanged pairs leave if none is flagged.", "",
+             "| part | law: distance to the whole campaign's | law: its own sd | scatter of f_n | damping drift | "
+             "friction drift | false-alarm interval |", "|---|---|---|---|---|---|---|"]
+    for part in parts:
+        law = part["law"]
+        sc, fa = part["scatter_f_n"], part["false_alarm_interval_none_flagged"]
+        lines.append(f"| {part['labelled']} labelled, {part['pairs']} pairs | "
+                     f"{np.mean([v['rms_in_scatter_sd'] for v in law.values()]):.2f} | "
+                     f"{np.mean([v['sd_in_scatter_sd'] for v in law.values()]):.2f} | "
+                     + ("n/a" if sc["scale"] is None else f"{sc['scale']:.2f} ({sc['interval'][0]:.2f}-"
+                        f"{sc['interval'][1]:.2f})")
+                     + f" | {part['drift']['damping_sigma']:.3f} | {part['drift']['friction_sigma']:.3f} | "
+                     + ("-" if fa is None else f"0-{fa[1]:.2f}") + " |")
+    return lines + [""]
+
+
 def write_report(cal: RigCalibration, out_dir: Path, identity: dict, models: dict | None = None) -> Path:
     """Write ``report.md`` and ``law.png`` into ``out_dir``; returns the report's path."""
     plot_law(cal, out_dir / "law.png")
@@ -181,11 +237,13 @@ def write_report(cal: RigCalibration, out_dir: Path, identity: dict, models: dic
     else:
         lines += ["No model trained (`clamp calibrate --train` trains one); `spec.toml` is the generator spec of the "
                   "rig's world (`clamp generate --spec RIG/spec.toml`).", ""]
+    lines += _left_out_section((models or {}).get("left_out"))
     lines += _baseline_section((models or {}).get("baseline"))
+    lines += _learning_section(cal)
     lines += ["## Not in this bundle", "",
-              "Before/after figures on new clamps of this rig need clamps the campaign did not calibrate on; the rig "
-              "study (`python -m classifier.campaign.study`, docs/rig-calibration.md) measures them on a simulated "
-              "rig, with a learning curve of what 6-24 labelled clamps and 4-16 repeat pairs buy.", ""]
+              "Figures on NEW clamps of this rig (not the campaign's) need clamps the campaign did not calibrate on; "
+              "the rig study (`python -m classifier.campaign.study`, docs/rig-calibration.md) measures them on "
+              "simulated rigs, against each rig's truth.", ""]
     path = out_dir / "report.md"
     path.write_text("\n".join(lines), encoding="utf-8")
     return path

@@ -19,7 +19,8 @@ they are 2 or fewer), capped at the spec's 0.5: the campaign's few pairs can und
 repeatable flags unchanged clamps of the rig (the confidently wrong answer), which the threshold's check against the
 measured unchanged pairs (:mod:`.false_alarm`) guards as well. (The first design took the intervals' upper ends:
 on the default world that made the paired world more than twice as drifting as the truth, and the rig's baseline
-model detected 0.34 of the losses the shipped one detects at 0.65, ``docs/rig-calibration-no-harm.md``.) The sensor gain's sigma is the default's (1 %): the identification cannot tell a gain from damping, so a gain
+model detected 0.34 of the losses the shipped one detects at 0.65, ``docs/rig-calibration-no-harm.md``.)
+The sensor gain's sigma is the default's (1 %): the identification cannot tell a gain from damping, so a gain
 drift of the rig is already inside the damping's sigma. Without repeat sessions the default world's drift is
 kept, and the result says so.
 
