@@ -26,9 +26,11 @@ MODULES: dict[str, list[str]] = {
                                          "classifier/model/torque_model.py"],
     "classifier/model/baseline.py": ["tests/model/test_conformal_ranks.py", "tests/baseline/test_model_exact.py"],
     "classifier/protocol.py": ["tests/protocol/test_protocol.py", "tests/protocol/test_protocol_from_curves.py",
-                               "tests/protocol/test_domain.py", "tests/protocol/test_domain_tolerances.py"],
+                               "tests/protocol/test_domain.py", "tests/protocol/test_domain_tolerances.py",
+                               "tests/protocol/test_domain_messages.py", "tests/protocol/test_protocol_exact.py"],
     "classifier/model/protocol_domain.py": ["tests/protocol/test_domain.py", "tests/protocol/test_domain_messages.py",
-                                            "tests/protocol/test_domain_tolerances.py"],
+                                            "tests/protocol/test_domain_tolerances.py",
+                                            "tests/protocol/test_domain_exact.py"],
     "classifier/rig/sweep_law.py": ["tests/rig/test_sweep_rate_robust.py", "tests/rig/test_sweep_law_exact.py",
                                     "classifier/rig/sweep_law.py"],
     "classifier/rig/units.py": ["tests/rig/test_units_table.py", "tests/rig/test_bad_input.py",
@@ -169,4 +171,25 @@ EQUIVALENT.update({
     _B + "xǁBaselineModelǁ_fit__mutmut_60": "GroupKFold.split ignores y: the same folds without it",
     **{_B + f"xǁBaselineModelǁanswer_matrix__mutmut_{i}": "dtype=float dropped: numeric inputs give the same "
        "predictions" for i in (3, 5)},
+})
+
+_PR = "classifier.protocol."
+EQUIVALENT.update({
+    _PR + "xǁProtocolǁstepped_frequencies__mutmut_7": "floor(x - 1e-9) for floor(x + 1e-9): where they differ "
+        "(x within 1e-9 below an integer) the last point is the band's end either way (placed, or appended), "
+        "the same count, apart by at most 1e-9 step Hz",
+    **{_PR + f"xǁProtocolǁfrom_dict__mutmut_{i}": "swept left a list: __post_init__ makes it a tuple of floats "
+       "(checked: test_levels_and_swept_become_tuples_of_floats)" for i in (34, 35, 36)},
+    _PR + "x_protocol_of__mutmut_9": "from_meta(None, ...): from_meta begins with meta = meta or {}",
+    **{_PR + f"x__kind_word__mutmut_{i}": 'the word for a kind that is neither "sweep" nor "stepped": unreachable, '
+       "Protocol admits only those two and None, and every caller passes a kind that is not None"
+       for i in (2, 4, 13, 14)},
+    **{_PR + f"x__level_refusal__mutmut_{i}": "np.asarray(levels_g) without dtype=float: __post_init__ makes "
+       "levels_g a tuple of floats, float64 either way" for i in (20, 22)},
+    _PR + "x__level_refusal__mutmut_29": "rel < LEVEL_TOL for <=: rel = |r - 1| with r within [0.5, 2] is a "
+        "multiple of 2**-53 (exact subtraction) and 0.01 is not, so rel never equals LEVEL_TOL",
+    _PR + "x__level_refusal__mutmut_37": "101 * LEVEL_TOL for 100 * in the message: 1.01 prints as 1 at :.0f",
+    _PR + "x__pace_refusals__mutmut_22": ">= RATE_TOL for >: |r - 1| with r within [0.5, 2] is a multiple of "
+        "2**-53 and 0.1 is not, so it never equals RATE_TOL",
+    _PR + "x__pace_refusals__mutmut_25": "101 * RATE_TOL for 100 * in the message: 10.1 prints as 10 at :.0f",
 })
