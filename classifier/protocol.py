@@ -396,8 +396,8 @@ def _pace_refusals(trained: Protocol, m: Protocol, name: str) -> list[str]:
 
 
 def refusals(trained: Protocol, measured: Protocol, name: str, level_g: float | None = None) -> list[str]:
-    """Why one curve measured with ``measured`` (one direction) lies outside the protocol a model was
-    ``trained`` on: one line per reason, each starting with ``name`` and giving the curve's value against
+    """Why one curve measured with ``measured`` (one direction; a ``"both"`` is held direction by direction)
+    lies outside the protocol a model was ``trained`` on: one line per reason, each starting with ``name`` and giving the curve's value against
     the model's (empty: inside). ``level_g`` is the curve's nominal level, used when ``measured`` has none."""
     out = []
     kind, law = measured.kind, measured.sweep_law
@@ -408,8 +408,9 @@ def refusals(trained: Protocol, measured: Protocol, name: str, level_g: float | 
                  else "")
         out.append(f"{name}: a {law} sweep (a straight line through frequency against time leaves "
                    f"{measured.rate_fit_rms_hz:.3g} Hz RMS{extra}); the model was trained on linear sweeps")
-    if measured.direction not in trained.directions:
-        out.append(f"{name}: a {measured.direction}-sweep; the model was trained on "
+    outside = [d for d in measured.directions if d not in trained.directions]     # a "both" measured: each
+    if outside:
+        out.append(f"{name}: a {' and '.join(outside)}-sweep; the model was trained on "
                    f"{' and '.join(trained.directions)}-sweeps only")
     out += _pace_refusals(trained, measured, name)
     lo, hi = measured.f_low, measured.f_high

@@ -331,3 +331,13 @@ def test_the_rate_assumed_for_a_curve_that_states_none_is_1_hz_per_s():
     from classifier.identify.fmu_sweep import sweep_rate
 
     assert sweep_rate(curve()) == (1.0, "assumed (the paper's protocol)")
+
+
+def test_a_measured_both_is_held_direction_by_direction():
+    """Curves swept both ways (e.g. Protocol.from_curves of an up and a down curve) against a model of both ways
+    pass; against an up-only model the down-sweep alone is refused."""
+    both = Protocol.sweep(111.0, 149.0, direction="both")
+    up = Protocol.sweep(111.0, 149.0, direction="up")
+    assert refusals(both, both, "c", 1.0) == []
+    assert refusals(up, both, "c", 1.0) == ["c: a down-sweep; the model was trained on up-sweeps only"]
+    assert refusals(both, up, "c", 1.0) == []
