@@ -45,6 +45,7 @@ from .manifest import read_manifest
 from .paired_figures import paired_differences
 from .rig_drift import DEFAULT_DRIFT
 from .rig_model import rig_spec_text
+from .study_ceiling import identified_ceiling
 from .study_report import report
 from .synthetic import campaign_clamps, write_campaign
 
@@ -71,6 +72,8 @@ def _figures(metrics: dict) -> dict:
 #: default world's 3 % damping / 5 % softening / 5 % friction): what the campaign's repeat pairs should find
 TRUTH_DRIFT = {"gain_sigma": 0.01, "stiffness_sigma": 0.003, "damping_sigma": 0.04, "cubic_sigma": 0.03,
                "friction_sigma": 0.06}
+#: new clamps of the test set identified for the ceiling of :mod:`.study_ceiling` (about 3 s of a core each)
+CEILING_CLAMPS = 200
 #: sessions of the campaign: s1 and s2 are calibrated from; s3 of the re-measured clamps only feeds the
 #: learning curve's 16 pairs
 MAIN_SESSIONS = ("s1", "s2")
@@ -257,6 +260,11 @@ def run(work: Path, samples: int, test: int, workers: int, log=print, rig_name: 
         out["ceiling_note"] = f"no Bayes ceiling: {str(exc)[-120:]}"
     out["ceiling"] = {"balanced_accuracy": par.get("balanced_accuracy"), "torque_mae_nm": par.get("torque_mae_nm"),
                       "loosened_balanced_accuracy": par.get("below_7.5_balanced_accuracy")}
+    cal = calibrate_rows(rows, read_manifest(manifest))
+    out["ceiling_identified"] = identified_ceiling(
+        data.frame, parse_spec(spec_text, str(work / "truth.toml")), cal,
+        {k: frames[k] for k in ("rig model, recalibrated", "oracle", "shipped model")}, n=CEILING_CLAMPS,
+        workers=workers, cache=work / "ceiling_identified.json", log=log)
     out["baseline"] = {name: baseline_rates(load_baseline_model(path), test_pairs) for name, path in
                        (("shipped baseline model", SHIPPED_BASELINE), ("rig baseline model", rig / "baseline.clamp-baseline"))}
     out["learning_curve"] = learning_curve(rows_all, truth)

@@ -57,18 +57,30 @@ def _targets(r: dict) -> list[str]:
 
     def met(ok):
         return "met" if ok else "not met"
-    ceiling = cal["torque_mae_nm"] if cal.get("torque_mae_nm") is not None else orc["torque_mae_nm"]
-    against = (f"the ceiling {cal['torque_mae_nm']:.3f} ({100 * (mae / cal['torque_mae_nm'] - 1):+.0f} %) and "
-               if cal.get("torque_mae_nm") is not None else "no Bayes ceiling (" + r.get("ceiling_note", "") + "); ")
+    ci = r.get("ceiling_identified")
+    true_bayes = (f"Bayes on the true parameters {cal['torque_mae_nm']:.3f} ({100 * (mae / cal['torque_mae_nm'] - 1):+.0f} %)"
+                  if cal.get("torque_mae_nm") is not None else "no Bayes on the true parameters ("
+                  + r.get("ceiling_note", "") + ")")
+    against = f"{true_bayes}; the oracle {orc['torque_mae_nm']:.3f} ({100 * (mae / orc['torque_mae_nm'] - 1):+.0f} %)"
+    if ci:
+        c_mae, m_mae = ci["figures"]["ceiling"]["torque_mae_nm"], ci["figures"]["rig model, recalibrated"]["torque_mae_nm"]
+        d = ci["paired"]["rig model, recalibrated - ceiling"]
+        mae_row = (f"on {ci['identified']} of the new clamps: {m_mae:.3f} N m against the issue's ceiling (Bayes on "
+                   f"their identified parameters under the fitted world) {c_mae:.3f} ({100 * (m_mae / c_mae - 1):+.0f} %, "
+                   f"paired se {d['se_nm']:.3f} N m); on all: {mae:.3f} N m against {against}")
+        mae_met = (f"{met(m_mae <= 1.1 * c_mae)} (the issue's ceiling); "
+                   f"{met(mae <= 1.1 * orc['torque_mae_nm'])} (the oracle)")
+    else:
+        mae_row, mae_met = f"{mae:.3f} N m against {against}", met(mae <= 1.1 * orc["torque_mae_nm"]) + " (the oracle)"
     rows = [("severity sets cover 0.88-0.92 of new clamps", _fmt(cov), met(0.88 <= cov <= 0.92)),
             ("mean set size <= 1.5 classes", _fmt(size, 2), met(size <= 1.5)),
-            ("torque MAE within 10 % of the rig's ceiling", f"{mae:.3f} N m against {against}the oracle "
-             f"{orc['torque_mae_nm']:.3f} ({100 * (mae / orc['torque_mae_nm'] - 1):+.0f} %)", met(mae <= 1.1 * ceiling)),
+            ("torque MAE within 10 % of the rig's ceiling", mae_row, mae_met),
             ("baseline false alarms within 2 points of 2 %", _rate(fa), met(abs(fa["rate"] - 0.02) <= 0.02)),
             ("losses over 30 % detected >= 95 %", _rate(det), met(det["rate"] >= 0.95)),
             ("calibrate a 32-session campaign in <= 10 min", f"identification {_fmt(r.get('identify_seconds'), 0)} s "
-             f"(every session, 2 workers), fits and both models {r['calibrate_seconds']:.0f} s; on 2 cores loaded by "
-             "other jobs (benchmarks/bench_calibrate.py times it quiet)", "see the times")]
+             f"(every session, 2 workers), fits and both models {r['calibrate_seconds']:.0f} s (2 cores; other jobs "
+             "beside it are named in the page that quotes it)",
+             met((r.get('identify_seconds') or 0) + r['calibrate_seconds'] <= 600))]
     return ["| target (issue 21) | measured | |", "|---|---|---|"] + [f"| {a} | {b} | {c} |" for a, b, c in rows]
 
 
@@ -88,6 +100,24 @@ def _learning(r: dict) -> list[str]:
             + ("n/a" if sc["scale"] is None else f"{sc['scale']:.2f} ({sc['interval'][0]:.2f}-{sc['interval'][1]:.2f})")
             + f" | {part['drift']['damping_sigma']:.3f} | {part['drift']['friction_sigma']:.3f} | "
             + ("-" if fa is None else f"0-{fa[1]:.2f}") + " |")
+    return lines
+
+
+def _ceiling_identified(r: dict) -> list[str]:
+    """The issue's ceiling on new clamps (:mod:`.study_ceiling`) beside the models on the same clamps."""
+    ci = r.get("ceiling_identified")
+    if not ci:
+        return []
+    f = ci["figures"]
+    lines = [f"The rig's ceiling as issue 21 defines it, on {ci['identified']} of the new clamps (the first "
+             f"{ci['asked']} of the test set, each identified from its stored curves): Bayes on the identified "
+             "parameters under the calibration's fitted world (`classifier/campaign/study_ceiling.py`). Torque MAE "
+             "(N m) on those clamps: ceiling " + f"{f['ceiling']['torque_mae_nm']:.3f}, " +
+             ", ".join(f"{k} {v['torque_mae_nm']:.3f} ({ci['paired'][k + ' - ceiling']['difference_nm']:+.3f}, paired "
+                       f"se {ci['paired'][k + ' - ceiling']['se_nm']:.3f})" for k, v in f.items() if k != "ceiling")
+             + ". Where a model beats it, the four identified parameters carry less than the model's features (the "
+             "identification's errors are many times the errors it states, see above): the issue's ceiling is then "
+             "no bound, and the oracle and Bayes on the true parameters are the references.", ""]
     return lines
 
 
@@ -155,6 +185,7 @@ def report(r: dict) -> str:
                   "stated standard error, sd 1 when the stated errors are right): " +
                   "; ".join(f"{p} RMS error {v['rms_error']:.3g}, stated {v['rms_stated']:.3g}, sd(z) {v['z_sd']:.2f}"
                             for p, v in ic.items()) + ".", ""]
+    lines += _ceiling_identified(r)
     lines += ["Shipped model against the rig model on the same new clamps (paired standard errors):", ""]
     lines += _differences(r)
     lines += ["", "## Against its own baseline: new pairs of the rig", ""]
