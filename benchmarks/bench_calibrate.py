@@ -7,7 +7,7 @@ identified alone (the unit of the campaign's work). Target (issue 21): the whole
 fits (and with --train the rig's datasets and models: the cross-conformal folds, the single-session model, the
 paired world and the baseline model), in <= 10 min on 2 cores.
 
-    python benchmarks/bench_calibrate.py [--workers 2] [--train --samples 3000 --pairs 2500 --folds 4] [--keep DIR]
+    python benchmarks/bench_calibrate.py [--workers 2] [--train --samples 3000 --pairs 2500 --folds 6] [--keep DIR]
 """
 from __future__ import annotations
 
@@ -31,7 +31,7 @@ def main() -> None:
     ap.add_argument("--train", action="store_true")
     ap.add_argument("--samples", type=int, default=3000)
     ap.add_argument("--pairs", type=int, default=2500)
-    ap.add_argument("--folds", type=int, default=4)
+    ap.add_argument("--folds", type=int, default=6)                 # clamp calibrate's default
     ap.add_argument("--keep", metavar="DIR", help="write the campaign here and keep it (reused when there)")
     args = ap.parse_args()
     folder = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="bench-calibrate-"))
