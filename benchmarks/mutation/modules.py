@@ -193,3 +193,11 @@ EQUIVALENT.update({
         "2**-53 and 0.1 is not, so it never equals RATE_TOL",
     _PR + "x__pace_refusals__mutmut_25": "101 * RATE_TOL for 100 * in the message: 10.1 prints as 10 at :.0f",
 })
+EQUIVALENT.update({
+    **{_PR + f"x_refusals__mutmut_{i}": "the join of the directions outside the model's: a model sweeps up, down or "
+       "both, so at most one direction of a measured protocol lies outside it and the join has nothing to join"
+       for i in (31, 32)},
+    **{_PR + f"x_refusals__mutmut_{i}": "the join of the model's directions in the direction refusal: a refusal "
+       "needs a direction outside the model's, so the model sweeps one way and the join has one word"
+       for i in (34, 35)},
+})
