@@ -202,7 +202,12 @@ def write_report(cal: RigCalibration, out_dir: Path, identity: dict, models: dic
     lines += ["", "## The prior of every answer", "", f"{cal.prior.name}; its classes: " +
               ", ".join(f"{k} {v:.2f}" for k, v in cal.prior.classes().items()) +
               f"; P(torque < 7.5 N m) before any measurement: {cal.prior.p_below(7.5):.2f}.", ""]
-    lines += ["## The identified clamp sessions", ""]
+    lines += ["## The identified clamp sessions", "",
+              "The +- are the identification's statistical standard errors (white residuals about the fitted "
+              "model). They understate its errors: on simulated rigs (`python -m classifier.campaign.study`) the "
+              "identified parameters lay 8 to 33 times their stated errors from each session's truth (a session's "
+              "sensor gain passes for damping, the friction is the hardest to tell). The fits above take the excess "
+              "for scatter or drift: their worlds err wide, never narrow.", ""]
     lines += _identified_table(cal)
     lines += ["", "## The rig's model", ""]
     if models:
