@@ -86,9 +86,11 @@ def _targets(r: dict) -> list[str]:
 
 def _learning(r: dict) -> list[str]:
     lc = r["learning_curve"]
+    st, dr = r.get("scatter_truth", {}), r.get("truth_drift", {})
     lines = ["| part of the campaign | law error, RMS in default-scatter sd (f_n, zeta, alpha, F_c) | knots whose 90 % "
-             "band holds the truth | scatter of f_n (truth 0.33) | damping drift (truth 0.04) | friction drift (truth "
-             "0.06) | false-alarm interval, n pairs none flagged |", "|---|---|---|---|---|---|---|"]
+             f"band holds the truth | scatter of f_n (truth {_fmt(st.get('f_n'), 2)}) | damping drift (truth "
+             f"{_fmt(dr.get('damping_sigma'), 2)}) | friction drift (truth {_fmt(dr.get('friction_sigma'), 2)}) | "
+             "false-alarm interval, n pairs none flagged |", "|---|---|---|---|---|---|---|"]
     for part in lc["labelled"] + lc["pairs"]:
         law = part["law"]
         sc = part["scatter_f_n"]
