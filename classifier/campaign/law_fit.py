@@ -6,10 +6,13 @@ Per parameter, in its fit scale (:mod:`.identified`)::
     y_i = shipped(tau_i) + d(tau_i) + u_i + e_i
 
 d is the departure, piecewise linear in ln(tau) between the :data:`KNOTS` (constant beyond them), its values at
-the knots with a Gaussian-process prior about 0: standard deviation :data:`PRIOR_SD` (departures a rig may
-plausibly show) and correlation ``exp(-(ln t_k - ln t_l)^2 / (2 LENGTH^2))``, so that a departure the campaign
-sees at 2 and 5 N m carries smoothly to 3 N m, and a torque range no labelled clamp covers stays near the
-shipped law with the prior's width. u_i is the clamp's scatter at that torque (variance from :mod:`.scatter`:
+the knots with a Gaussian-process prior about 0: standard deviation ``a`` :data:`PRIOR_SD` (departures a rig may
+plausibly show, ``a`` the amplitude the campaign's own data support: :func:`departure_amplitude`, empirical Bayes)
+and correlation ``exp(-(ln t_k - ln t_l)^2 / (2 LENGTH^2))``, so that a departure the campaign sees at 2 and 5 N m
+carries smoothly to 3 N m, and a torque range no labelled clamp covers stays near the shipped law with the prior's
+width. A campaign whose clamps the shipped law explains gets a small ``a``: a law near the shipped one (measured on the
+default world with the prior's amplitude fixed at 1, the law followed the campaign's noise and its model lost
+0.23 N m of torque MAE against the shipped one, ``docs/rig-calibration-no-harm.md``). u_i is the clamp's scatter at that torque (variance from :mod:`.scatter`:
 the rig's own where the campaign estimates it, else the default world's), e_i the identification error. The
 posterior mean and covariance of the knot values give the law and its uncertainty at every torque.
 
@@ -62,6 +65,7 @@ class LawFit:
     cov: dict
     n_clamps: int
     torques: list = field(default_factory=list)
+    amplitude: dict = field(default_factory=dict)     # per parameter, the departure prior's fitted amplitude
 
     def mean_scale(self, name: str, torque) -> np.ndarray:
         """The rig law's mean of ``name`` at ``torque`` in the fit scale."""
@@ -86,7 +90,8 @@ class LawFit:
         new clamp of the rig at a torque drawn from the training prior, given the campaign,
         ``sqrt(s_new^2 + mean(u^2))``. ``s_new`` is the predictive spread of a new clamp about the law
         (:func:`.scatter.predictive_sd`: the estimate, inflated by its degrees of freedom; 1, the default world's,
-        where the campaign could not estimate it); ``u`` the law's own uncertainty as a multiple of the default
+        where the campaign could not estimate it or its interval holds 1: the shipped world stands unless the
+        campaign refutes it); ``u`` the law's own uncertainty as a multiple of the default
         scatter (``sd_scale / scatter_sd``), averaged in square over the log-uniform torque range. A world drawn at
         the upper ends of the intervals instead (the campaign's first design) was wider than the rig: its sets
         covered 0.995 of a rig's new clamps at a stated 0.90, and on the default world it lost accuracy the shipped
@@ -96,6 +101,8 @@ class LawFit:
         for p in PARAMETERS:
             fit = scatter.get(p)
             s_new = None if fit is None else predictive_sd(fit.scale, fit.interval, fit.df)
+            if fit is not None and fit.interval is not None and fit.interval[0] <= 1.0 <= fit.interval[1]:
+                s_new = 1.0           # the campaign does not refute the default world's scatter: it stands
             u2 = float(np.mean((self.sd_scale(p, grid) / scatter_sd(p, grid)) ** 2))
             out[p] = float(np.sqrt((1.0 if s_new is None else s_new) ** 2 + u2))
         return out
@@ -110,24 +117,48 @@ class LawFit:
     def as_dict(self) -> dict:
         return {"departure": "piecewise linear in ln(torque) between the knots, Gaussian-process prior",
                 "knots_nm": KNOTS.tolist(), "length_ln_torque": LENGTH, "prior_sd": dict(PRIOR_SD),
-                "n_clamps": self.n_clamps, "torques_nm": self.torques,
+                "n_clamps": self.n_clamps, "torques_nm": self.torques, "amplitude": dict(self.amplitude),
                 "beta": {p: self.beta[p].tolist() for p in PARAMETERS},
                 "cov": {p: self.cov[p].tolist() for p in PARAMETERS}}
 
 
+#: largest departure amplitude the campaign may claim, as a multiple of :data:`PRIOR_SD`
+AMPLITUDE_MAX = 3.0
+_AMPLITUDES = np.linspace(0.0, AMPLITUDE_MAX, 61)
+
+
+def departure_amplitude(y, B, var, name: str) -> float:
+    """How far this rig's law departs from the shipped one, as the campaign's data say: the amplitude ``a`` of the
+    departure's prior (its covariance ``a^2`` times :func:`prior_cov`), from the marginal likelihood of the
+    residuals ``y`` (identified minus shipped, fit scale) with the basis ``B`` and the clamps' variances ``var``:
+    ``sqrt(E[a^2])`` under a flat prior on ``a`` over 0 to :data:`AMPLITUDE_MAX` (hierarchical Bayes on a grid; the
+    likelihood's maximum alone is often 0 and would leave the law no uncertainty). Small when the shipped law
+    explains the campaign, so that the law stays near it; near the truth's amplitude when the rig departs."""
+    K = B @ prior_cov(name) @ B.T
+    ll = np.empty(len(_AMPLITUDES))
+    for i, a in enumerate(_AMPLITUDES):
+        V = a * a * K + np.diag(var)
+        ll[i] = -0.5 * (np.linalg.slogdet(V)[1] + float(y @ np.linalg.solve(V, y)))
+    w = np.exp(ll - ll.max())
+    return float(np.sqrt(np.sum(w * _AMPLITUDES ** 2) / np.sum(w)))
+
+
 def fit_law(rows: list[IdentifiedSession], scatter: dict[str, ScatterFit]) -> LawFit:
     """Fit the rig's law to the labelled clamps of ``rows`` (module docstring); ``scatter`` from
-    :func:`.scatter.fit_scatter` (an entry without a scale uses the default world's scatter)."""
+    :func:`.scatter.fit_scatter` (an entry without a scale uses the default world's scatter). The prior's amplitude
+    is the campaign's own (:func:`departure_amplitude`); without labelled clamps the prior as stated."""
     use = first_sessions(rows)
     tau = np.array([r.torque_nm for r in use], float)
-    beta, cov = {}, {}
+    beta, cov, amp = {}, {}, {}
     for p in PARAMETERS:
         if not use:
-            beta[p], cov[p] = np.zeros(len(KNOTS)), prior_cov(p)
+            beta[p], cov[p], amp[p] = np.zeros(len(KNOTS)), prior_cov(p), 1.0
             continue
         fit = scatter.get(p)
         s = 1.0 if fit is None or fit.scale is None else max(fit.scale, 0.05)
         y = np.array([r.y(p) for r in use]) - law_scale(p, tau)
         var = np.array([r.y_se(p) for r in use]) ** 2 + (s * scatter_sd(p, tau)) ** 2
-        beta[p], cov[p] = gls(y, basis(tau), var, prior_cov=prior_cov(p))
-    return LawFit(beta, cov, len(use), sorted({float(t) for t in tau}))
+        B = basis(tau)
+        amp[p] = departure_amplitude(y, B, var, p)
+        beta[p], cov[p] = gls(y, B, var, prior_cov=amp[p] ** 2 * prior_cov(p) + 1e-12 * np.eye(len(KNOTS)))
+    return LawFit(beta, cov, len(use), sorted({float(t) for t in tau}), amp)

@@ -21,9 +21,12 @@ larger of the simulated one and the campaign's.
 
 Cross-conformal (:mod:`.cross_conformal`): each fold of torques is left out of the law fit, its world (the law
 fitted without it, the full campaign's scatter) generated and a model trained on it, and the left-out clamps
-scored by that model; the pooled scores are those of clamps new to the law that scored them. They SET the final
-model's levels, up or down: the rig's own recordings, not its simulated world, decide what a stated 0.90 means
-on that rig. Finite samples: the levels come from n scores of exchangeable clamps, so the coverage on the rig is
+scored by that model; the pooled scores are those of clamps new to the law that scored them. They test the final
+model's simulated levels (:func:`refuted`: the count of the campaign's clamps each covers, a binomial test) and
+SET a refuted level, up or down: the rig's own recordings, not its simulated world, decide what a stated 0.90
+means on that rig; a level they do not refute stays, since thousands of simulated clamps fix it more precisely
+than 24 real ones (measured on the default world, levels always set from the campaign covered 0.970 where the
+shipped model covers 0.897, ``docs/rig-calibration-no-harm.md``). Finite samples: the levels come from n scores of exchangeable clamps, so the coverage on the rig is
 at least ``coverage`` in expectation over campaigns (to the extent a fold's scores stand for a new clamp's under
 the final model; :mod:`.cross_conformal` says why they are at worst larger), and for ONE campaign lies in the
 spread :func:`coverage_spread` states (24 clamps at 90 %: 0.82-0.98 for 90 % of campaigns), which the answer's
@@ -40,7 +43,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.stats import beta
+from scipy.stats import beta, binomtest
 
 from ..model.predictive import TORQUE_RANGE_NM, PredictiveCalibration, conformal_level
 from ..severity import SEVERITIES, severity_index
@@ -109,6 +112,24 @@ def levels_from_scores(sc: CampaignScores, coverage: float) -> tuple[float, list
     return interval, sets, thin
 
 
+#: two-sided binomial p-value below which the campaign's clamps refute a simulated level
+REFUTE_P = 0.10
+
+
+def refuted(sc: CampaignScores, interval_level: float, set_levels, coverage: float) -> dict:
+    """Whether the campaign's scores refute the simulated levels: of the n clamps (inside the law's range for the
+    interval), k are covered at the simulated level; refuted when the two-sided binomial test of k against
+    ``coverage`` gives p < :data:`REFUTE_P`. Returns ``{"interval": bool, "sets": bool, "k_n": ...}``."""
+    inside = (sc.torque > TORQUE_RANGE_NM[0]) & (sc.torque < TORQUE_RANGE_NM[1])
+    ki, ni = int(np.sum(sc.torque_score[inside] <= interval_level + 1e-12)), int(inside.sum())
+    own = np.asarray(set_levels, float)[severity_index(sc.torque)]
+    ks, ns = int(np.sum(sc.class_score <= own + 1e-12)), int(len(sc.torque))
+    p_i = binomtest(ki, ni, coverage).pvalue if ni else 1.0
+    p_s = binomtest(ks, ns, coverage).pvalue if ns else 1.0
+    return {"interval": bool(p_i < REFUTE_P), "sets": bool(p_s < REFUTE_P),
+            "interval_covered": [ki, ni], "sets_covered": [ks, ns], "p": [float(p_i), float(p_s)]}
+
+
 def recalibrate_model(model, rows: list[IdentifiedSession], coverage: float | None = None,
                       scores: dict[str, CampaignScores] | None = None) -> dict:
     """Refit ``model``'s conformal levels (in place) on the labelled clamps of ``rows``; returns what was done per
@@ -134,9 +155,17 @@ def recalibrate_model(model, rows: list[IdentifiedSession], coverage: float | No
             out["sets"][sm.name] = entry
             continue
         interval_level, set_levels, thin = levels_from_scores(sc, coverage)
+        old_i, old_s = sm.calibration.interval_level_, list(sm.calibration.set_levels_)
         if scores is None or sm.name not in scores:                                # widen only (module docstring)
-            interval_level = max(interval_level, sm.calibration.interval_level_)
-            set_levels = [min(max(v, o), interval_level) for v, o in zip(set_levels, sm.calibration.set_levels_)]
+            interval_level = max(interval_level, old_i)
+            set_levels = [min(max(v, o), interval_level) for v, o in zip(set_levels, old_s)]
+        else:                                 # set by the campaign only where its clamps refute the simulated level
+            entry["refuted"] = refuted(sc, old_i, old_s, coverage)
+            if not entry["refuted"]["interval"]:
+                interval_level = old_i
+            if not entry["refuted"]["sets"]:
+                set_levels = old_s
+            set_levels = [min(v, interval_level) for v in set_levels]
         sm.calibration = PredictiveCalibration.from_levels(coverage, interval_level, set_levels)
         n_inside = int(np.sum((sc.torque > TORQUE_RANGE_NM[0]) & (sc.torque < TORQUE_RANGE_NM[1])))
         entry.update(new=sm.manifest_entry(), thin_classes=thin, set_coverage="marginal" if thin else "per class",

@@ -8,11 +8,15 @@ Per session, in the identified parameters' fit scales (:data:`classifier.physics
 * ``log f_n`` = 0.5 log k + const: the stiffness factor's sigma is twice the repeatability of log f_n;
 * ``log zeta`` = log c - 0.5 log k + const: the damping's sigma is what remains of the repeatability of log zeta
   once the stiffness part is taken out;
-* ``alpha`` = b / m and ``F_c``: absolute repeatabilities, made relative by the median value of the re-measured
-  clamps (the drift of b and F_c is lognormal in the generator); where the spread is not below that median (the
-  friction of seated clamps sits at the identification's floor, 0 to 0.1 N between sessions of one clamp), the
-  drift cannot be measured there and the default world's is kept, with a note.
+* ``alpha`` = b / m and ``F_c``: the default world's drift, always, with a note giving the spread the pairs
+  show: measured on simulated rigs, the identification's errors of these two are 8 to 33 times those it states
+  (0.03-0.06 N of F_c), so their session spread measures the identification more than the clamp (on the default
+  world it read a friction drift of 0.60 for a truth of 0.05, and the paired world built on it detected 0.45 of
+  the large losses the shipped model detects at 0.65). A rig whose friction drifts more than the default is then
+  caught by the threshold's check against the measured unchanged pairs (:mod:`.false_alarm`).
 
+A stiffness or damping drift whose interval holds the default world's keeps the default (the campaign does not
+refute it); otherwise:
 Each sigma is the predictive spread of a new session given the repeatability estimated from the campaign's pairs
 (:func:`.scatter.predictive_sd`: the estimate inflated by its degrees of freedom, the interval's upper end when
 they are 2 or fewer), capped at the spec's 0.5: the campaign's few pairs can understate the drift, and a world too
@@ -56,6 +60,11 @@ def _new_session(rep) -> float | None:
     return predictive_sd(rep.sd, rep.interval, rep.df)
 
 
+def _holds(rep, value: float) -> bool:
+    """Whether the repeatability's interval holds ``value`` (the campaign does not refute it)."""
+    return rep is not None and rep.interval is not None and rep.interval[0] <= value <= rep.interval[1]
+
+
 def _median_abs(rows: list[IdentifiedSession], name: str) -> float:
     vals = [abs(r.y(name)) for r in rows if math.isfinite(r.y(name))]
     return float(np.median(vals)) if vals else math.nan
@@ -76,7 +85,7 @@ def pair_drift(repeatability: dict, rows: list[IdentifiedSession]) -> tuple[dict
     again = [r for r in rows if r.clamp in repeated]
     notes = []
     fn, zeta = _new_session(par.get("f_n")), _new_session(par.get("zeta"))
-    if fn is not None:
+    if fn is not None and not _holds(par.get("f_n"), DEFAULT_DRIFT["stiffness_sigma"] / 2.0):
         drift["stiffness_sigma"] = 2.0 * fn
     if zeta is not None:
         drift["damping_sigma"] = math.sqrt(max(zeta ** 2 - (fn or 0.0) ** 2, 0.0))
@@ -84,13 +93,13 @@ def pair_drift(repeatability: dict, rows: list[IdentifiedSession]) -> tuple[dict
         up, scale = _new_session(par.get(name)), _median_abs(again, name)
         if up is None:
             continue
-        if not scale > up:
-            notes.append(f"the {what} drift cannot be measured on these clamps: its session spread ({up:.3g} in "
-                         f"{SCALES[name][0]}'s unit) is not below their median value ({scale:.3g}; a parameter near "
-                         f"the identification's floor, e.g. the friction of seated clamps); the default world's "
-                         f"{DEFAULT_DRIFT[key]:g} is kept")
-            continue
-        drift[key] = up / scale
+        spread = f"{up / scale:.2g} of their median" if scale > up else f"{up:.3g} in {SCALES[name][0]}'s unit"
+        notes.append(f"the {what} drift is the default world's {DEFAULT_DRIFT[key]:g}: the session spread the "
+                     f"repeat sessions show ({spread}) measures the identification more than the clamp (its "
+                     "errors of alpha and F_c are many times those it states, docs/rig-calibration.md); the "
+                     "threshold is held against the measured unchanged pairs instead")
+    if zeta is not None and _holds(par.get("zeta"), DEFAULT_DRIFT["damping_sigma"]):
+        drift["damping_sigma"] = DEFAULT_DRIFT["damping_sigma"]     # not refuted by the pairs: the default stands
     for key, v in drift.items():
         if v > MAX_SIGMA:
             notes.append(f"the measured {key.split('_')[0]} drift ({v:.2f}) exceeds the generator's {MAX_SIGMA}: "

@@ -197,10 +197,17 @@ def third_rig() -> RigLaw:
     return final_rig(seed=2028)
 
 
+def fourth_rig() -> RigLaw:
+    """A fourth draw (seed 2029), for the figures of the third design (the law's departure with the amplitude the
+    campaign supports, the shipped scatter, drift and levels wherever the campaign does not refute them), chosen
+    after the default world had shown the second design's harm and before its first run."""
+    return final_rig(seed=2029)
+
+
 #: the study's rigs: name -> (the spec names' prefix, the rig's law, its session drift, the campaign's seed);
 #: "final" is the development rig (seed 2026), "fresh" the first design's untouched one, "third" the second's
 RIGS = {"final": ("final-rig", final_rig, TRUTH_DRIFT, 31), "fresh": ("fresh-rig", fresh_rig, TRUTH_DRIFT, 41),
-        "third": ("third-rig", third_rig, TRUTH_DRIFT, 51),
+        "third": ("third-rig", third_rig, TRUTH_DRIFT, 51), "fourth": ("fourth-rig", fourth_rig, TRUTH_DRIFT, 61),
         "default": ("default-world", default_world, DEFAULT_DRIFT, 31)}
 
 
@@ -333,7 +340,7 @@ def main(argv=None) -> int:
     ap.add_argument("--rig", choices=tuple(RIGS), default="final",
                     help="final: the development rig unlike the default world (seed 2026); fresh: another draw "
                          "(seed 2027), the first design's untouched rig; third: a third (seed 2028), the second "
-                         "design's; default: the default world itself (no harm)")
+                         "design's; fourth: a fourth (seed 2029), the third design's; default: the default world itself (no harm)")
     args = ap.parse_args(argv)
     work = Path(args.work) if args.work else Path(tempfile.mkdtemp(prefix="rig-study-"))
     work.mkdir(parents=True, exist_ok=True)

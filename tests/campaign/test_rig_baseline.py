@@ -72,31 +72,34 @@ def test_the_repeatability_becomes_the_paired_worlds_drift_by_the_parameters_def
             for c, a, f in (("a", -3e10, 0.1), ("b", -5e10, 0.3)) for s in ("s1", "s2")]
     rows.append(IdentifiedSession("lone", "s1", 1.0, (), {"f_n": 120.0, "zeta": 0.05, "alpha": -9e10, "F_c": 2.0},
                                   {}, {}, 0.0))
-    rep = {"n_clamps": 2, "parameters": {"f_n": _rep("f_n", 0.002), "zeta": _rep("zeta", 0.05),
+    rep = {"n_clamps": 2, "parameters": {"f_n": _rep("f_n", 0.004), "zeta": _rep("zeta", 0.09),
                                          "alpha": _rep("alpha", 0.2), "F_c": _rep("F_c", 0.01)}}
     drift, notes = pair_drift(rep, rows)
-    assert math.isclose(drift["stiffness_sigma"], 0.004)                 # k ~ f_n^2
-    assert math.isclose(drift["damping_sigma"], math.sqrt(0.05 ** 2 - 0.002 ** 2))   # zeta ~ c / sqrt(k)
-    assert math.isclose(drift["cubic_sigma"], 0.2 / 4.0)                 # median |alpha| of a, b: 4e10
-    assert math.isclose(drift["friction_sigma"], 0.01 / 0.2)             # median F_c of a, b: 0.2 N
-    assert drift["gain_sigma"] == DEFAULT_DRIFT["gain_sigma"] and notes == []
-    rep["parameters"]["F_c"] = _rep("F_c", 0.2)                # a spread as large as the friction: not measurable
-    floor, notes = pair_drift(rep, rows)
-    assert floor["friction_sigma"] == DEFAULT_DRIFT["friction_sigma"] and "friction drift cannot be measured" in notes[0]
+    assert math.isclose(drift["stiffness_sigma"], 0.008)                 # k ~ f_n^2
+    assert math.isclose(drift["damping_sigma"], math.sqrt(0.09 ** 2 - 0.004 ** 2))   # zeta ~ c / sqrt(k)
+    # softening and friction: the default world's, the pairs' spread said (0.2 / 4e10 median |alpha|, 0.01 / 0.2 N)
+    assert drift["cubic_sigma"] == DEFAULT_DRIFT["cubic_sigma"] and drift["friction_sigma"] == DEFAULT_DRIFT["friction_sigma"]
+    assert "softening drift is the default world's 0.05" in notes[0] and "(0.05 of their median)" in notes[0]
+    assert "friction drift is the default world's 0.05" in notes[1] and "(0.05 of their median)" in notes[1]
+    assert drift["gain_sigma"] == DEFAULT_DRIFT["gain_sigma"] and len(notes) == 2
+    rep["parameters"]["f_n"] = _rep("f_n", 0.0015)             # intervals holding the default: the default stands
+    rep["parameters"]["zeta"] = _rep("zeta", 0.03)
+    kept, _ = pair_drift(rep, rows)
+    assert kept["stiffness_sigma"] == DEFAULT_DRIFT["stiffness_sigma"] and kept["damping_sigma"] == 0.03
     rep["parameters"]["zeta"] = _rep("zeta", 0.9)                       # a damping drift beyond the generator's
     capped, notes = pair_drift(rep, rows)
     assert capped["damping_sigma"] == MAX_SIGMA and any("exceeds the generator's" in n for n in notes)
 
 
 def test_a_measured_drift_is_recovered_by_the_repeat_sessions():
-    """Clamps at 9 N m measured in three sessions whose damping and friction move by 4 % and 6 % (the draw's own
-    sd): the paired world's drift is the truth's within 20 % (an sd from 80 degrees of freedom has a standard error
-    of 8 %)."""
-    truth = {"zeta": 0.04, "F_c": 0.06, "f_n": 0.0005, "alpha": 0.03}
+    """Clamps at 9 N m measured in three sessions whose damping and friction move by 8 % and 6 % (the draw's own
+    sd): the paired world's damping drift is the truth's within 20 % (an sd from 80 degrees of freedom has a
+    standard error of 8 %); the friction's is the default world's (the identification cannot measure it)."""
+    truth = {"zeta": 0.08, "F_c": 0.06, "f_n": 0.0005, "alpha": 0.03}
     rows = draw_rows([9.0], 40, scale=0.3, seed=5, sessions=3, session_sd=truth)
     drift, _ = pair_drift(fit_repeatability(rows), rows)
-    assert abs(drift["damping_sigma"] / 0.04 - 1) < 0.2, drift
-    assert abs(drift["friction_sigma"] / 0.06 - 1) < 0.2, drift
+    assert abs(drift["damping_sigma"] / 0.08 - 1) < 0.2, drift
+    assert drift["friction_sigma"] == DEFAULT_DRIFT["friction_sigma"]
 
 
 def test_the_paired_spec_carries_the_rigs_law_and_drift():
@@ -171,7 +174,8 @@ def test_cross_conformal_scores_each_clamp_by_a_world_fitted_without_it():
     assert len(sc.torque) == 24 and sorted(sc.torque) == sorted(r.torque_nm for r in rows)
     inside = sc.torque < 12.0
     expected = np.sort(sc.torque_score[inside])[18]
-    # the pooled scores set the level, whatever the simulated one was (narrower or wider)
+    # the pooled scores set a level they refute (0.1 covers almost none of them), and keep one they do not (0.99
+    # covers all 20: for 20 clamps at 90 %, P(20 of 20) = 0.9^20 = 0.12, not below the test's 0.10)
     final = TrainedModel([SetModel("f", ["x"], Shifted(), PredictiveCalibration.from_levels(0.9, 0.1, [0.1] * 3),
                                    None, "fixed", np.ones(3) / 3, {})], coverage=0.9)
     out = recalibrate_model(final, rows, scores=scores)
@@ -179,8 +183,9 @@ def test_cross_conformal_scores_each_clamp_by_a_world_fitted_without_it():
     assert out["method"].startswith("cross-conformal") and out["sets"]["f"]["spread"] == (0.78, 0.98)
     wide = TrainedModel([SetModel("f", ["x"], Shifted(), PredictiveCalibration.from_levels(0.9, 0.99, [0.99] * 3),
                                   None, "fixed", np.ones(3) / 3, {})], coverage=0.9)
-    recalibrate_model(wide, rows, scores=scores)
-    assert np.isclose(wide.set_models[0].calibration.interval_level_, expected)
+    kept_wide = recalibrate_model(wide, rows, scores=scores)["sets"]["f"]["refuted"]
+    assert out["sets"]["f"]["refuted"]["interval"] and not kept_wide["interval"]
+    assert kept_wide["interval_covered"] == [20, 20] and wide.set_models[0].calibration.interval_level_ == 0.99
     # without them the clamps of the law fit only widen: a wider simulated level stays
     kept = TrainedModel([SetModel("f", ["x"], Shifted(), PredictiveCalibration.from_levels(0.9, 0.99, [0.99] * 3),
                                   None, "fixed", np.ones(3) / 3, {})], coverage=0.9)
