@@ -218,7 +218,8 @@ def write_report(cal: RigCalibration, out_dir: Path, identity: dict, models: dic
         recal = models.get("recalibration", {})
         cross = recal.get("cross_conformal") or {}
         how = (f"each scored by the model of a world fitted without it ({cross['folds']} cross-conformal folds of "
-               f"{cross['samples']} simulated clamps each), so the levels may narrow as well as widen"
+               f"{cross['samples']} simulated clamps each); a simulated level their count refutes (two-sided "
+               "binomial test, p < 0.10) is set from them, up or down, one they do not refute stays"
                if cross.get("folds") else
                f"the rig law was fitted to the same clamps, so the levels may only widen ({cross.get('note', '')})")
         lines += [f"Its conformal levels were set again on the campaign's {recal.get('clamps', 0)} labelled clamps "
