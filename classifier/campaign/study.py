@@ -72,6 +72,8 @@ def _figures(metrics: dict) -> dict:
 #: default world's 3 % damping / 5 % softening / 5 % friction): what the campaign's repeat pairs should find
 TRUTH_DRIFT = {"gain_sigma": 0.01, "stiffness_sigma": 0.003, "damping_sigma": 0.04, "cubic_sigma": 0.03,
                "friction_sigma": 0.06}
+#: the calibration's design these figures are of (docs/rig-calibration*.md tell the three apart)
+DESIGN = "third"
 #: new clamps of the test set identified for the ceiling of :mod:`.study_ceiling` (about 3 s of a core each)
 CEILING_CLAMPS = 200
 #: sessions of the campaign: s1 and s2 are calibrated from; s3 of the re-measured clamps only feeds the
@@ -246,7 +248,7 @@ def run(work: Path, samples: int, test: int, workers: int, log=print, rig_name: 
            "scatter": {p: (f["scale"], f["interval"]) for p, f in bundle["scatter"].items()},
            "warnings": bundle["warnings"], "baseline_bundle": {k: v for k, v in bundle["models"]["baseline"].items()
                                                                if k not in ("dataset",)},
-           "truth_drift": truth_drift, "rig": rig_name,
+           "truth_drift": truth_drift, "rig": rig_name, "design": DESIGN,
            "scatter_truth": effective_scatter(parse_spec(spec_text, "<truth>"), truth_drift),
            "identification_check": identification_check(rows_all, full.parent / "session_truth.json")}
     simulated, recalibrated = _rig_models(rig / "model.clamp-model", manifest)
