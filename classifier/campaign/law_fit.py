@@ -12,8 +12,9 @@ and correlation ``exp(-(ln t_k - ln t_l)^2 / (2 LENGTH^2))``, so that a departur
 carries smoothly to 3 N m, and a torque range no labelled clamp covers stays near the shipped law with the prior's
 width. A campaign whose clamps the shipped law explains gets a small ``a``: a law near the shipped one (measured on the
 default world with the prior's amplitude fixed at 1, the law followed the campaign's noise and its model lost
-0.23 N m of torque MAE against the shipped one, ``docs/rig-calibration-no-harm.md``). u_i is the clamp's scatter at that torque (variance from :mod:`.scatter`:
-the rig's own where the campaign estimates it, else the default world's), e_i the identification error. The
+0.23 N m of torque MAE against the shipped one, ``docs/rig-calibration-no-harm.md``).
+u_i is the clamp's scatter at that torque (variance from :mod:`.scatter`: the rig's own where the campaign
+estimates it, else the default world's), e_i the identification error. The
 posterior mean and covariance of the knot values give the law and its uncertainty at every torque.
 
 Example

@@ -26,11 +26,12 @@ model's simulated levels (:func:`refuted`: the count of the campaign's clamps ea
 SET a refuted level, up or down: the rig's own recordings, not its simulated world, decide what a stated 0.90
 means on that rig; a level they do not refute stays, since thousands of simulated clamps fix it more precisely
 than 24 real ones (measured on the default world, levels always set from the campaign covered 0.970 where the
-shipped model covers 0.897, ``docs/rig-calibration-no-harm.md``). Finite samples: the levels come from n scores of exchangeable clamps, so the coverage on the rig is
-at least ``coverage`` in expectation over campaigns (to the extent a fold's scores stand for a new clamp's under
-the final model; :mod:`.cross_conformal` says why they are at worst larger), and for ONE campaign lies in the
-spread :func:`coverage_spread` states (24 clamps at 90 %: 0.82-0.98 for 90 % of campaigns), which the answer's
-recalibration record carries.
+shipped model covers 0.897, ``docs/rig-calibration-no-harm.md``).
+Finite samples: a level set from n scores of exchangeable clamps covers the rig at least ``coverage`` in
+expectation over campaigns (to the extent a fold's scores stand for a new clamp's under the final model;
+:mod:`.cross_conformal` says why they are at worst larger), and for ONE campaign its coverage lies in the spread
+:func:`coverage_spread` states (24 clamps at 90 %: 0.82-0.98 for 90 % of campaigns); a level kept is one those
+scores could not tell from ``coverage``. The answer's recalibration record carries both.
 
 Example
 -------
@@ -136,15 +137,15 @@ def recalibrate_model(model, rows: list[IdentifiedSession], coverage: float | No
     feature set: clamps used, old and new levels, classes too thin for their own level, the finite-sample bounds.
 
     scores : per feature set, the cross-conformal scores of the campaign's clamps, each scored by a model whose
-        law never saw its torque (:func:`.cross_conformal.cross_conformal_scores`): they set the levels, up or
-        down. Without them the final model scores the clamps its law was fitted to, and a level can only widen
-        (module docstring).
+        law never saw its torque (:func:`.cross_conformal.cross_conformal_scores`): they set a level they refute
+        (:func:`refuted`), up or down. Without them the final model scores the clamps its law was fitted to, and a
+        level can only widen (module docstring).
     """
     coverage = float(model.coverage if coverage is None else coverage)
     clamps = first_sessions(rows)
     min_per_class = math.ceil(1 / (1 - coverage)) - 1
     out = {"coverage": coverage, "clamps": len(clamps), "sets": {},
-           "method": "cross-conformal, torques left out of the law fit (levels set on the campaign)"
+           "method": "cross-conformal, torques left out of the law fit (a level refuted is set on the campaign)"
            if scores is not None else "split conformal on the clamps of the law fit (widen only)"}
     for sm in model.set_models:
         sc = scores[sm.name] if scores is not None and sm.name in scores else CampaignScores.of(sm, clamps)

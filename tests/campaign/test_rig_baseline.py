@@ -78,7 +78,8 @@ def test_the_repeatability_becomes_the_paired_worlds_drift_by_the_parameters_def
     assert math.isclose(drift["stiffness_sigma"], 0.008)                 # k ~ f_n^2
     assert math.isclose(drift["damping_sigma"], math.sqrt(0.09 ** 2 - 0.004 ** 2))   # zeta ~ c / sqrt(k)
     # softening and friction: the default world's, the pairs' spread said (0.2 / 4e10 median |alpha|, 0.01 / 0.2 N)
-    assert drift["cubic_sigma"] == DEFAULT_DRIFT["cubic_sigma"] and drift["friction_sigma"] == DEFAULT_DRIFT["friction_sigma"]
+    assert drift["cubic_sigma"] == DEFAULT_DRIFT["cubic_sigma"]
+    assert drift["friction_sigma"] == DEFAULT_DRIFT["friction_sigma"]
     assert "softening drift is the default world's 0.05" in notes[0] and "(0.05 of their median)" in notes[0]
     assert "friction drift is the default world's 0.05" in notes[1] and "(0.05 of their median)" in notes[1]
     assert drift["gain_sigma"] == DEFAULT_DRIFT["gain_sigma"] and len(notes) == 2
