@@ -82,3 +82,18 @@ def test_repeatability_is_the_session_spread_beyond_the_identification_error():
 def test_no_repeat_sessions_gives_no_repeatability():
     rep = fit_repeatability(draw_rows([2.0], 3, seed=5))
     assert rep["n_clamps"] == 0 and rep["parameters"]["f_n"].sd is None
+
+
+def test_the_departures_amplitude_is_what_the_campaign_supports():
+    """Hierarchical Bayes on the prior's amplitude: a campaign of the shipped law's world leaves the law near the
+    shipped one (small amplitudes); a campaign of the alternative law's world claims a departure."""
+    from classifier.campaign.law_fit import AMPLITUDE_MAX
+
+    torques = [1.0, 2.0, 4.0, 6.0, 9.0, 12.0]
+    shipped = draw_rows(torques, 4, scale=0.3, seed=41)
+    alternative = draw_rows(torques, 4, law="alternative", scale=0.3, seed=41)
+    a_shipped = fit_law(shipped, fit_scatter(shipped)).amplitude
+    a_alt = fit_law(alternative, fit_scatter(alternative)).amplitude
+    assert max(a_shipped.values()) < 0.4, a_shipped                      # 0.07-0.18 for this draw
+    assert max(a_alt.values()) > 0.7 and all(0 < v <= AMPLITUDE_MAX for v in a_alt.values()), a_alt
+    assert np.mean(list(a_alt.values())) > 2 * np.mean(list(a_shipped.values()))
