@@ -253,15 +253,16 @@ def run(work: Path, samples: int, test: int, workers: int, log=print, rig_name: 
            "identification_check": identification_check(rows_all, full.parent / "session_truth.json")}
     simulated, recalibrated = _rig_models(rig / "model.clamp-model", manifest)
     out["recalibration"] = recalibrated.info["rig_calibration"]["recalibration"]
-    # the default world's oracle is the shipped model itself (trained on that world)
-    oracle = load_model(installed_model()) if rig_name == "default" else \
-        _oracle(work, truth, prefix, samples, workers, log, truth_drift)
+    # the default world's oracle too is this pipeline on the true world (the shipped model had 10000 clamps and
+    # three families to choose from: its difference from the rig model is not all the campaign's doing)
+    oracle = _oracle(work, truth, prefix, samples, workers, log, truth_drift)
     frames = {}
     for name, model in (("shipped model", load_model(installed_model())), ("rig model", simulated),
                         ("rig model, recalibrated", recalibrated), ("oracle", oracle)):
         metrics, frames[name] = evaluate_model(model, data)
         out[name] = _figures(metrics)
     out["differences"] = paired_differences(frames["shipped model"], frames["rig model, recalibrated"])
+    out["differences_oracle"] = paired_differences(frames["oracle"], frames["rig model, recalibrated"])
     try:
         par = parameter_figures(data) or {}
     except ValueError as exc:          # the torque posterior assumes a softening clamp; a rig may harden

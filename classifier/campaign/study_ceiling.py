@@ -7,7 +7,7 @@ sees, so it is what a model of that world's recordings could reach on average; b
 oracle on the same clamps.
 
 Identifying a clamp costs about 3 s of one core, so a part of the test set is used (``n`` clamps, the first ones:
-the test set's order is its random draw). Kept in ``work/ceiling_identified.json``.
+the test set's order is its random draw). The identifications are kept in ``work/ceiling_identified.json``.
 
 Example
 -------
@@ -73,15 +73,19 @@ def identified_ceiling(frame, spec, cal, models: dict, *, n: int = 200, workers:
     """The ceiling on the first ``n`` rows of the test ``frame`` (module docstring) under the fitted world of
     ``cal`` (:class:`.calibrate.RigCalibration`), with the figures of ``models`` (name -> per-row frame of
     :func:`classifier.model.evaluate.evaluate_model` on the whole test set) on the same clamps."""
-    if cache is not None and cache.exists():
-        return json.loads(cache.read_text())
     rows = frame.head(n)
-    jobs = [(i, float(r["torque_nm"]), curves_of_row(r, spec)) for i, (_, r) in enumerate(rows.iterrows())]
-    with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:
-        ident = list(pool.map(_identify, jobs))
+    kept = json.loads(cache.read_text()) if cache is not None and cache.exists() else None
+    if isinstance(kept, list):                       # the identifications (the costly part), not the figures
+        ident = [None if d is None else IdentifiedSession(**d) for d in kept]
+    else:
+        jobs = [(i, float(r["torque_nm"]), curves_of_row(r, spec)) for i, (_, r) in enumerate(rows.iterrows())]
+        with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:
+            ident = list(pool.map(_identify, jobs))
+        if cache is not None:
+            cache.write_text(json.dumps([None if r is None else r.as_dict() for r in ident]))
     keep = [k for k, r in enumerate(ident) if r is not None]
     clamps = [ident[k] for k in keep]
-    log(f"ceiling: {len(clamps)} of {len(jobs)} test clamps identified")
+    log(f"ceiling: {len(clamps)} of {len(ident)} test clamps identified")
     corr = left_out.residual_correlation(cal.rows, cal.scatter)
     torque = np.array([r.torque_nm for r in clamps])
     dist = left_out.bayes_distribution(clamps, cal.law, cal.scatter, TorquePrior.training(), corr)
@@ -91,7 +95,5 @@ def identified_ceiling(frame, spec, cal, models: dict, *, n: int = 200, workers:
         err = np.abs(f.iloc[keep]["torque_nm"].to_numpy(float) - torque)
         out["figures"][name] = {"clamps": len(keep), "torque_mae_nm": float(err.mean())}
         out["paired"][f"{name} - ceiling"] = left_out.paired_mae(ceiling, {"abs_errors_nm": err.tolist()})
-    out["identified"], out["asked"] = len(clamps), len(jobs)
-    if cache is not None:
-        cache.write_text(json.dumps(out, indent=1, default=float))
+    out["identified"], out["asked"] = len(clamps), len(ident)
     return out
