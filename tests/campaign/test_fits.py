@@ -39,12 +39,15 @@ def test_the_alternative_law_is_recovered_where_the_campaign_measured(alt_rig):
             m, s = float(law.mean_scale(name, t)), float(law.sd_scale(name, t))
             z.append((m - truth) / s)
             shipped = float(law_scale(name, t))
-            if abs(shipped - truth) > 3 * s:          # where the rig's law differs from the shipped law
+            if abs(shipped - truth) > 3 * s and law.refuted[name]:      # where the campaign tells the laws apart
                 total += 1
                 closer += abs(m - truth) < abs(shipped - truth)
     z = np.abs(z)
     assert np.mean(z < 1.645) >= 0.7 and np.mean(z < 2.6) >= 0.9, np.round(z, 2)
-    assert total >= 6 and closer == total          # the fit moves toward the rig wherever it differs
+    assert total >= 5 and closer == total          # the fit moves toward the rig wherever it differs
+    # the alternative law's softening, friction and damping depart beyond what 24 clamps' scatter explains; its
+    # f_n departs by less than the clamps' scatter tells (the shipped f_n law stands, with its band)
+    assert [law.refuted[p] for p in ("f_n", "zeta", "alpha", "F_c")] == [False, True, True, True]
 
 
 def test_a_thin_campaign_stays_near_the_shipped_law_with_a_wide_interval():
