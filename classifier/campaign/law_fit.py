@@ -89,10 +89,11 @@ class LawFit:
     def world_scales(self, scatter: dict[str, ScatterFit]) -> dict[str, float]:
         """Per parameter, the scatter of the rig's world as a multiple of the default world's: the spread of a
         new clamp of the rig at a torque drawn from the training prior, given the campaign,
-        ``sqrt(s_new^2 + mean(u^2))`` (``u = 0`` where the campaign does not refute the shipped law). ``s_new`` is the predictive spread of a new clamp about the law
-        (:func:`.scatter.predictive_sd`: the estimate, inflated by its degrees of freedom; 1, the default world's,
-        where the campaign could not estimate it or its interval holds 1: the shipped world stands unless the
-        campaign refutes it); ``u`` the law's own uncertainty as a multiple of the default
+        ``sqrt(s_new^2 + mean(u^2))`` (``u = 0`` where the campaign does not refute the shipped law). ``s_new`` is
+        the predictive spread of a new clamp about the law (:func:`.scatter.predictive_sd`: the estimate,
+        inflated by its degrees of freedom; 1, the default world's, where the campaign could not estimate it or
+        its interval holds 1: the shipped world stands unless the campaign refutes it); ``u`` the law's own
+        uncertainty as a multiple of the default
         scatter (``sd_scale / scatter_sd``), averaged in square over the log-uniform torque range. A world drawn at
         the upper ends of the intervals instead (the campaign's first design) was wider than the rig: its sets
         covered 0.995 of a rig's new clamps at a stated 0.90, and on the default world it lost accuracy the shipped
@@ -128,7 +129,7 @@ class LawFit:
 
 #: twice the log-likelihood ratio (best amplitude against none) below which the campaign does not refute the shipped
 #: law: 2.71, the 5 % point of the boundary test's half chi-square(1) (measured: 0-1.0 on a campaign of the default
-#: world, 27-243 on the four study rigs)
+#: world, 27-243 on the development, third and fourth study rigs)
 DEPARTURE_LR = 2.71
 #: largest departure amplitude the campaign may claim, as a multiple of :data:`PRIOR_SD`
 AMPLITUDE_MAX = 3.0

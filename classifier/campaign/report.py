@@ -188,7 +188,12 @@ def write_report(cal: RigCalibration, out_dir: Path, identity: dict, models: dic
     lines += ["", "## The rig's law beside the shipped one", "",
               "The mean of each identified parameter against torque, fitted as a departure from the shipped law "
               "(piecewise linear in ln torque, Gaussian-process prior: where the campaign has no labelled clamp the "
-              "law stays near the shipped one with the prior's width).", "", "![law](law.png)", ""]
+              "law stays near the shipped one with the prior's width).", "",
+              "Where the campaign's clamps refute the shipped law (likelihood ratio of the departure's best "
+              "amplitude against none, `law_fit.py: DEPARTURE_LR`): " +
+              ", ".join(f"{p} {'refuted' if cal.law.refuted.get(p) else 'not refuted (the shipped law stands)'}"
+                        f" (amplitude {cal.law.amplitude.get(p, 1.0):.2f} x the prior's)" for p in PARAMETERS) + ".",
+              "", "![law](law.png)", ""]
     lines += _law_table(cal)
     lines += ["", "## Assembly scatter at a fixed torque", "",
               "Spread across clamps of the same torque beyond the identification error, as a multiple of the default "
