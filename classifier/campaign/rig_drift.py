@@ -16,8 +16,7 @@ Per session, in the identified parameters' fit scales (:data:`classifier.physics
   caught by the threshold's check against the measured unchanged pairs (:mod:`.false_alarm`).
 
 A stiffness or damping drift whose interval holds the default world's keeps the default (the campaign does not
-refute it); otherwise:
-Each sigma is the predictive spread of a new session given the repeatability estimated from the campaign's pairs
+refute it). Otherwise each sigma is the predictive spread of a new session given the repeatability estimated from the campaign's pairs
 (:func:`.scatter.predictive_sd`: the estimate inflated by its degrees of freedom, the interval's upper end when
 they are 2 or fewer), capped at the spec's 0.5: the campaign's few pairs can understate the drift, and a world too
 repeatable flags unchanged clamps of the rig (the confidently wrong answer), which the threshold's check against the
