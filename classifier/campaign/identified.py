@@ -60,6 +60,15 @@ class IdentifiedSession:
     def as_dict(self) -> dict:
         return asdict(self)
 
+    @classmethod
+    def of(cls, ident, clamp: str, session: str, torque_nm: float | None, files=(), features=None
+           ) -> "IdentifiedSession":
+        """The session's row from an :class:`~classifier.identify.identification.Identification`."""
+        est = ident.estimates
+        return cls(clamp, session, torque_nm, tuple(files), {p: float(est[p].value) for p in PARAMETERS},
+                   {p: float(est[p].sigma) for p in PARAMETERS}, dict(features or {}), float(ident.rms_relative),
+                   list(ident.messages))
+
 
 def identify_session(session: ClampSession, fmi_version: int = 2) -> IdentifiedSession:
     """Read and identify one clamp session's recordings."""
@@ -77,12 +86,9 @@ def identify_session(session: ClampSession, fmi_version: int = 2) -> IdentifiedS
         raise
     except ValueError as exc:      # the identification's own checks of the curves
         raise CampaignError(f"clamp {session.clamp!r}, session {session.session!r}: {exc}") from None
-    est = ident.estimates
-    return IdentifiedSession(
-        session.clamp, session.session, session.torque_nm, tuple(str(f) for f in session.files),
-        {p: float(est[p].value) for p in PARAMETERS}, {p: float(est[p].sigma) for p in PARAMETERS},
-        {k: float(v) for k, v in compute_features(curves).items() if v is not None and math.isfinite(v)},
-        float(ident.rms_relative), list(ident.messages))
+    return IdentifiedSession.of(
+        ident, session.clamp, session.session, session.torque_nm, tuple(str(f) for f in session.files),
+        {k: float(v) for k, v in compute_features(curves).items() if v is not None and math.isfinite(v)})
 
 
 def _one(args):

@@ -100,12 +100,13 @@ def bayes_distribution(clamps: list[IdentifiedSession], law, scatter: dict[str, 
     u2 = np.stack([law.sd_scale(p, t) ** 2 for p in PARAMETERS], axis=1)
     log_prior = np.log(np.maximum(np.diff(prior.cdf(edges)), 1e-300))
     cell_bin = np.clip(np.searchsorted(TORQUE_EDGES_NM, t, side="right") - 1, 0, len(TORQUE_EDGES_NM) - 2)
+    world = s[:, :, None] * corr[None] * s[:, None, :]                                 # (cells, 4, 4)
+    world[:, range(4), range(4)] += u2
     out = np.zeros((len(clamps), len(TORQUE_EDGES_NM) - 1))
     for i, r in enumerate(clamps):
         y = np.array([r.y(p) for p in PARAMETERS])
-        se2 = np.array([r.y_se(p) for p in PARAMETERS]) ** 2
-        cov = s[:, :, None] * corr[None] * s[:, None, :]
-        cov[:, range(4), range(4)] += u2 + se2[None, :]
+        cov = world.copy()
+        cov[:, range(4), range(4)] += np.array([r.y_se(p) for p in PARAMETERS]) ** 2
         resid = y[None, :] - mu
         sol = np.linalg.solve(cov, resid[..., None])[..., 0]
         logl = -0.5 * (np.einsum("ij,ij->i", resid, sol) + np.linalg.slogdet(cov)[1]) + log_prior

@@ -33,7 +33,7 @@ from ..errors import ClampError
 from ..generate.spec import curve_key
 from ..identify.identification import identify
 from . import left_out
-from .identified import PARAMETERS, IdentifiedSession
+from .identified import IdentifiedSession
 from .prior import TorquePrior
 
 __all__ = ["curves_of_row", "identified_ceiling"]
@@ -60,12 +60,8 @@ def _identify(job) -> IdentifiedSession | None:
         ident = identify(curves)
     except (ClampError, ValueError):
         return None
-    est = ident.estimates
-    value = {p: float(est[p].value) for p in PARAMETERS}
-    sigma = {p: float(est[p].sigma) for p in PARAMETERS}
-    if not all(math.isfinite(v) for v in (*value.values(), *sigma.values())):
-        return None
-    return IdentifiedSession(f"test-{i}", "s1", float(torque), (), value, sigma, {}, float(ident.rms_relative))
+    row = IdentifiedSession.of(ident, f"test-{i}", "s1", float(torque))
+    return row if all(math.isfinite(v) for v in (*row.value.values(), *row.sigma.values())) else None
 
 
 def identified_ceiling(frame, spec, cal, models: dict, *, n: int = 200, workers: int = 2, cache: Path | None = None,
@@ -74,9 +70,8 @@ def identified_ceiling(frame, spec, cal, models: dict, *, n: int = 200, workers:
     ``cal`` (:class:`.calibrate.RigCalibration`), with the figures of ``models`` (name -> per-row frame of
     :func:`classifier.model.evaluate.evaluate_model` on the whole test set) on the same clamps."""
     rows = frame.head(n)
-    kept = json.loads(cache.read_text()) if cache is not None and cache.exists() else None
-    if isinstance(kept, list):                       # the identifications (the costly part), not the figures
-        ident = [None if d is None else IdentifiedSession(**d) for d in kept]
+    if cache is not None and cache.exists():          # the identifications (the costly part), not the figures
+        ident = [None if d is None else IdentifiedSession(**d) for d in json.loads(cache.read_text())]
     else:
         jobs = [(i, float(r["torque_nm"]), curves_of_row(r, spec)) for i, (_, r) in enumerate(rows.iterrows())]
         with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..fmu import ClampPipe
 from ..generate.sampling import assembly_from_draws
+from ..generate.simulate import drift_session
 from ..generate.spec import SCATTERED, parse_spec
 from ..physics.rig_law import identified_parameters
 from ..resources import data_file
@@ -60,10 +61,7 @@ def drifted(assembly, rng: np.random.Generator, drift: dict | None):
     session's sensor gain (``gain_sigma``); without ``drift`` the assembly itself and gain 1."""
     if not drift:
         return assembly, 1.0
-    z = rng.standard_normal(5)
-    f = {k: float(np.exp(drift.get(k, 0.0) * v)) for k, v in zip(DRIFT_KEYS, z)}
-    return dataclasses.replace(assembly, k=assembly.k * f["stiffness_sigma"], c=assembly.c * f["damping_sigma"],
-                               b=assembly.b * f["cubic_sigma"], F_c=assembly.F_c * f["friction_sigma"]), f["gain_sigma"]
+    return drift_session(assembly, drift, dict(zip(DRIFT_KEYS, rng.standard_normal(len(DRIFT_KEYS)))))
 
 
 def write_campaign(folder, clamps: list[tuple[str, float, list[str]]], *, law: str = "alternative",

@@ -78,18 +78,25 @@ def measure_session(spec: Spec, assembly, rng: np.random.Generator, fmu, *, gain
     return row, curves, clean, problems
 
 
+def drift_session(assembly, sigmas: dict, z: dict):
+    """One session of ``assembly``: its k, c, b and F_c multiplied by ``exp(sigma z)`` for the
+    ``stiffness_sigma``, ``damping_sigma``, ``cubic_sigma`` and ``friction_sigma`` of ``sigmas`` (missing: 0) and
+    the standard normals ``z`` under the same names, and the session's sensor gain from ``gain_sigma``.
+    Returns ``(assembly, gain)``."""
+    f = {k: math.exp(float(sigmas.get(k, 0.0)) * float(z[k])) for k in SESSION_SIGMAS}
+    return replace(assembly, k=assembly.k * f["stiffness_sigma"], c=assembly.c * f["damping_sigma"],
+                   b=assembly.b * f["cubic_sigma"], F_c=assembly.F_c * f["friction_sigma"]), f["gain_sigma"]
+
+
 def session_of(spec: Spec, index: int, assembly):
-    """The one session sample ``index`` is: with a ``[session]`` table, ``assembly`` with its k, c, b and F_c
-    multiplied by lognormal factors ``exp(sigma z)`` of the table's sigmas and the session's sensor gain, the
-    normals z (``SESSION_SIGMAS`` order) drawn from the sample's own session stream ``default_rng([seed, index,
-    3])`` (so a spec without the table makes the same samples as before); without it the assembly and gain 1.
-    Returns ``(assembly, gain)``; the row's k, c, b, F_c are then the session's."""
+    """The one session sample ``index`` is: with a ``[session]`` table, ``assembly`` moved by its sigmas
+    (:func:`drift_session`), the normals (``SESSION_SIGMAS`` order) drawn from the sample's own session stream
+    ``default_rng([seed, index, 3])`` (so a spec without the table makes the same samples as before); without it the
+    assembly and gain 1. Returns ``(assembly, gain)``; the row's k, c, b, F_c are then the session's."""
     if not spec.session:
         return assembly, 1.0
     z = np.random.default_rng([int(spec.seed), int(index), 3]).standard_normal(len(SESSION_SIGMAS))
-    f = {k: math.exp(spec.session[k] * v) for k, v in zip(SESSION_SIGMAS, z)}
-    return replace(assembly, k=assembly.k * f["stiffness_sigma"], c=assembly.c * f["damping_sigma"],
-                   b=assembly.b * f["cubic_sigma"], F_c=assembly.F_c * f["friction_sigma"]), f["gain_sigma"]
+    return drift_session(assembly, spec.session, dict(zip(SESSION_SIGMAS, z)))
 
 
 def simulate_sample(spec: Spec, index: int, fmu) -> dict:
